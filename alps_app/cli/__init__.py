@@ -1,0 +1,44 @@
+"""``alps-cli``: headless GPR commands.
+
+Each sub-command lives in its own module of this package and exposes
+``register(subparsers)``, which adds its parser and sets ``func(args) -> int`` as default.
+Errors raised on purpose (:class:`~alps_app.errors.ALPSError`) end the program with exit code 1
+and a one-line message on standard error, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from alps_app import __version__
+from alps_app.errors import ALPSError
+
+_COMMAND_MODULES = ("info", "convert", "process", "trace", "propagate", "export", "demo")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="alps-cli", description="Headless ALPS commands for GPR radargrams and layer picks."
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in _COMMAND_MODULES:
+        importlib.import_module(f"{__name__}.{name}").register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ALPSError, OSError) as exc:
+        print(f"alps-cli {args.command}: error: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

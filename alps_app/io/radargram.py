@@ -1,0 +1,250 @@
+"""The :class:`Radargram`: one GPR profile with its axes, geolocation and processing history.
+
+Conventions (used by every reader, processing step and the picking core):
+
+* ``data`` is float32 with axis order ``[sample, trace]``.
+* Sample (row) indices are 0-based **rows of ``data``**. ``first_sample`` records which sample of
+  the *full recorded trace* row 0 is: readgssi drops the first sample of every GSSI trace (the
+  trace-header word), so a DZT read through readgssi has ``first_sample = 1``; a MATLAB matrix
+  keeps every sample (``first_sample = 0``). The original ALPS stored 1-based indices of the full
+  trace, so an ALPS index ``k`` is row ``k - 1 - first_sample`` here
+  (:meth:`Radargram.row_from_alps_index` and :meth:`Radargram.alps_index_from_row`).
+* Two-way travel time of row ``j`` is ``(j - time_zero_sample) * sample_interval_ns`` (ns) and
+  depth is ``twtt * c / (2 sqrt(permittivity))`` (m), with ``c`` the speed of light in vacuum.
+* Per-trace arrays (``trace_time``, ``lat``, ``lon``, ``elevation``, ``distance``) have length
+  ``n_traces`` and hold NaN where a value is unknown.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from alps_app.errors import ALPSParameterError
+
+SPEED_OF_LIGHT_M_PER_NS = 0.299792458
+"""Speed of light in vacuum, m/ns."""
+
+EARTH_RADIUS_M = 6_371_008.8
+"""Mean Earth radius (IUGG), m, used by the haversine distance."""
+
+
+def haversine_m(lat1: np.ndarray, lon1: np.ndarray, lat2: np.ndarray, lon2: np.ndarray) -> np.ndarray:
+    """Great-circle distance (m) between points given in decimal degrees (arrays broadcast)."""
+    p1, p2 = np.radians(lat1), np.radians(lat2)
+    dphi = p2 - p1
+    dlmb = np.radians(np.asarray(lon2) - np.asarray(lon1))
+    a = np.sin(dphi / 2) ** 2 + np.cos(p1) * np.cos(p2) * np.sin(dlmb / 2) ** 2
+    return 2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
+
+
+def along_track_distance_m(lat: np.ndarray, lon: np.ndarray) -> np.ndarray:
+    """Cumulative haversine distance (m) along a track, 0 at the first point.
+
+    NaN positions contribute no distance (the distance is carried over them) and stay NaN in the
+    output, so a gap in the GPS record never produces a NaN for later traces.
+    """
+    lat = np.asarray(lat, dtype=float)
+    lon = np.asarray(lon, dtype=float)
+    out = np.full(lat.shape, np.nan)
+    ok = np.isfinite(lat) & np.isfinite(lon)
+    if not ok.any():
+        return out
+    la, lo = lat[ok], lon[ok]
+    steps = haversine_m(la[:-1], lo[:-1], la[1:], lo[1:])
+    out[ok] = np.concatenate([[0.0], np.cumsum(steps)])
+    return out
+
+
+@dataclass(frozen=True)
+class ProcessingStep:
+    """One entry of a radargram's processing history: a step name and its parameters."""
+
+    name: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "params": dict(self.params)}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> ProcessingStep:
+        return cls(str(d["name"]), dict(d.get("params", {})))
+
+
+_PER_TRACE = ("trace_time", "lat", "lon", "elevation", "distance")
+
+
+@dataclass
+class Radargram:
+    """A GPR profile: amplitudes ``[sample, trace]`` plus everything needed to place them.
+
+    Attributes
+    ----------
+    data
+        float32 amplitudes, shape ``(n_samples, n_traces)``.
+    sample_interval_ns
+        Time between two samples, ns.
+    time_zero_sample
+        Row (may be fractional) at which two-way time is zero (the snow surface after time-zero
+        correction).
+    permittivity
+        Relative permittivity used to turn two-way time into depth (2.0 for firn by default).
+    first_sample
+        Index in the full recorded trace of row 0 (1 for DZT read through readgssi).
+    frequency_mhz, antenna
+        Antenna centre frequency (MHz) and name, when known.
+    scans_per_m, scans_per_s
+        Acquisition rates (0 or None when not recorded).
+    trace_time
+        Per-trace acquisition time, POSIX seconds (UTC).
+    lat, lon, elevation
+        Per-trace position, decimal degrees and metres.
+    distance
+        Per-trace along-track distance (m). When None it is derived from lat/lon by haversine.
+    sources
+        Paths of the file(s) the profile was read from.
+    history
+        Ordered processing steps applied since reading.
+    header
+        Raw header fields of the source format (for DZT the readgssi header, JSON-safe values).
+    channel
+        Channel read from a multi-channel file.
+    """
+
+    data: np.ndarray
+    sample_interval_ns: float
+    time_zero_sample: float = 0.0
+    permittivity: float = 2.0
+    first_sample: int = 0
+    frequency_mhz: float | None = None
+    antenna: str = ""
+    scans_per_m: float | None = None
+    scans_per_s: float | None = None
+    trace_time: np.ndarray | None = None
+    lat: np.ndarray | None = None
+    lon: np.ndarray | None = None
+    elevation: np.ndarray | None = None
+    distance: np.ndarray | None = None
+    sources: tuple[str, ...] = ()
+    history: tuple[ProcessingStep, ...] = ()
+    header: dict[str, Any] = field(default_factory=dict)
+    channel: int = 0
+
+    def __post_init__(self) -> None:
+        self.data = np.asarray(self.data, dtype=np.float32)
+        if self.data.ndim != 2:
+            raise ALPSParameterError(f"radargram data must be 2-D [sample, trace], got {self.data.shape}")
+        if not (self.sample_interval_ns > 0):
+            raise ALPSParameterError(f"sample interval must be > 0 ns, got {self.sample_interval_ns}")
+        if not (self.permittivity >= 1.0):
+            raise ALPSParameterError(f"relative permittivity must be >= 1, got {self.permittivity}")
+        for name in _PER_TRACE:
+            v = getattr(self, name)
+            if v is None:
+                continue
+            v = np.asarray(v, dtype=float)
+            if v.shape != (self.n_traces,):
+                raise ALPSParameterError(
+                    f"{name} must have one value per trace ({self.n_traces}), got shape {v.shape}"
+                )
+            setattr(self, name, v)
+        self.sources = tuple(str(s) for s in self.sources)
+        self.history = tuple(self.history)
+
+    # --- shape and axes -------------------------------------------------------------------
+    @property
+    def n_samples(self) -> int:
+        return int(self.data.shape[0])
+
+    @property
+    def n_traces(self) -> int:
+        return int(self.data.shape[1])
+
+    @property
+    def range_ns(self) -> float:
+        """Length of the recorded time window, ns."""
+        return self.n_samples * self.sample_interval_ns
+
+    @property
+    def velocity_m_per_ns(self) -> float:
+        """Wave speed in the medium, m/ns."""
+        return SPEED_OF_LIGHT_M_PER_NS / np.sqrt(self.permittivity)
+
+    def twtt_ns(self, rows: np.ndarray | float | None = None) -> np.ndarray:
+        """Two-way travel time (ns) of the given rows (all rows when None)."""
+        r = np.arange(self.n_samples, dtype=float) if rows is None else np.asarray(rows, float)
+        return (r - self.time_zero_sample) * self.sample_interval_ns
+
+    def depth_m(self, rows: np.ndarray | float | None = None) -> np.ndarray:
+        """Depth (m) of the given rows below the time-zero surface (all rows when None)."""
+        return self.twtt_ns(rows) * self.velocity_m_per_ns / 2.0
+
+    @property
+    def has_gps(self) -> bool:
+        return self.lat is not None and self.lon is not None and bool(np.isfinite(self.lat).any())
+
+    @property
+    def gps_fraction(self) -> float:
+        """Fraction of traces with a finite position."""
+        if self.lat is None or self.lon is None or self.n_traces == 0:
+            return 0.0
+        return float(np.mean(np.isfinite(self.lat) & np.isfinite(self.lon)))
+
+    def distance_m(self) -> np.ndarray:
+        """Along-track distance per trace (m): stored, else haversine from GPS, else NaN."""
+        if self.distance is not None:
+            return self.distance
+        if self.has_gps:
+            return along_track_distance_m(self.lat, self.lon)
+        return np.full(self.n_traces, np.nan)
+
+    @property
+    def length_m(self) -> float:
+        """Along-track length of the profile (m), NaN without positions."""
+        d = self.distance_m()
+        return float(np.nanmax(d) - np.nanmin(d)) if np.isfinite(d).any() else float("nan")
+
+    # --- ALPS index convention ----------------------------------------------------------
+    def row_from_alps_index(self, k: np.ndarray | int) -> np.ndarray:
+        """Convert 1-based full-trace sample indices (ALPS layer files) to 0-based rows."""
+        return np.asarray(k, dtype=np.int64) - 1 - self.first_sample
+
+    def alps_index_from_row(self, row: np.ndarray | int) -> np.ndarray:
+        """Convert 0-based rows to 1-based full-trace sample indices (ALPS layer files)."""
+        return np.asarray(row, dtype=np.int64) + 1 + self.first_sample
+
+    # --- derivation helpers used by processing steps ----------------------------------------
+    def with_step(self, name: str, data: np.ndarray | None = None, **changes: Any) -> Radargram:
+        """Return a copy with new ``data`` and attribute ``changes``, recording a history step.
+
+        ``changes`` may contain a ``params`` dict for the history entry; all other keys replace
+        attributes of the radargram.
+        """
+        params = changes.pop("params", {})
+        new = replace(
+            self,
+            data=self.data if data is None else data,
+            history=(*self.history, ProcessingStep(name, dict(params))),
+            header=copy.deepcopy(self.header),
+            **changes,
+        )
+        return new
+
+    def select_traces(self, index: np.ndarray | slice) -> dict[str, np.ndarray | None]:
+        """Per-trace attributes restricted to ``index``, as keyword arguments for ``with_step``."""
+        out: dict[str, np.ndarray | None] = {}
+        for name in _PER_TRACE:
+            v = getattr(self, name)
+            out[name] = None if v is None else v[index]
+        return out
+
+    def __repr__(self) -> str:
+        src = ", ".join(self.sources) or "memory"
+        return (
+            f"Radargram({self.n_samples} samples x {self.n_traces} traces, "
+            f"dt={self.sample_interval_ns:g} ns, eps_r={self.permittivity:g}, "
+            f"gps={self.gps_fraction:.0%}, steps={len(self.history)}, source={src})"
+        )

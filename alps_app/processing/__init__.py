@@ -1,0 +1,1 @@
+"""processing (to be filled)."""

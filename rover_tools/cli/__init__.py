@@ -1,0 +1,45 @@
+"""``rover-tools``: headless rover commands (wheel design, truth-model simulation, IDeA).
+
+Each group of sub-commands lives in its own module of this package and exposes
+``register(subparsers)``, which adds its parsers and sets ``func(args) -> int`` as default.
+Errors raised on purpose (:class:`~rover_tools.errors.RoverToolsError`) end the program with
+exit code 1 and a one-line message on standard error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from rover_tools import __version__
+from rover_tools.errors import RoverToolsError
+
+_COMMAND_MODULES = ("wheel", "simulate", "idea")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rover-tools",
+        description="Snow-rover wheel design, truth-model simulation and immobilization detection.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in _COMMAND_MODULES:
+        importlib.import_module(f"{__name__}.{name}").register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (RoverToolsError, OSError) as exc:
+        print(f"rover-tools {args.command}: error: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

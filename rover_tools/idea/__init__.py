@@ -1,0 +1,1 @@
+"""idea (to be filled)."""

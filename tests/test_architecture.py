@@ -1,0 +1,38 @@
+"""The core packages never import Qt (import-linter contracts in pyproject.toml)."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_core_is_free_of_qt() -> None:
+    lint = shutil.which("lint-imports") or str(Path(sys.executable).with_name("lint-imports"))
+    if not Path(lint).exists():
+        pytest.fail("import-linter is part of the [test] extra and must be installed")
+    result = subprocess.run(
+        [lint, "--config", str(REPO / "pyproject.toml")],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "Contracts: 2 kept, 0 broken" in result.stdout
+
+
+def test_core_import_does_not_load_qt() -> None:
+    code = (
+        "import sys, alps_app.io, alps_app.processing, alps_app.picking, rover_tools.terramechanics,"
+        " rover_tools.simulation, rover_tools.idea;"
+        " bad=[m for m in ('PySide6','pyqtgraph','superqt') if m in sys.modules];"
+        " print(bad); sys.exit(1 if bad else 0)"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stdout + result.stderr
