@@ -89,7 +89,9 @@ class RoverLog:
         self.channels = {k: np.asarray(v, dtype=float) for k, v in self.channels.items()}
         for k, v in self.channels.items():
             if v.shape != (n,):
-                raise ParameterError(f"RoverLog channel {k!r} must have shape ({n},), got {v.shape}")
+                raise ParameterError(
+                    f"RoverLog channel {k!r} must have shape ({n},), got {v.shape}"
+                )
         self.events = {k: int(v) for k, v in self.events.items()}
 
     @property

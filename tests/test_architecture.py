@@ -29,10 +29,12 @@ def test_core_is_free_of_qt() -> None:
 
 def test_core_import_does_not_load_qt() -> None:
     code = (
-        "import sys, alps_app.io, alps_app.processing, alps_app.picking, rover_tools.terramechanics,"
-        " rover_tools.simulation, rover_tools.idea;"
+        "import sys, alps_app.io, alps_app.processing, alps_app.picking,"
+        " rover_tools.terramechanics, rover_tools.simulation, rover_tools.idea;"
         " bad=[m for m in ('PySide6','pyqtgraph','superqt') if m in sys.modules];"
         " print(bad); sys.exit(1 if bad else 0)"
     )
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=False
+    )
     assert result.returncode == 0, result.stdout + result.stderr

@@ -32,7 +32,9 @@ EARTH_RADIUS_M = 6_371_008.8
 """Mean Earth radius (IUGG), m, used by the haversine distance."""
 
 
-def haversine_m(lat1: np.ndarray, lon1: np.ndarray, lat2: np.ndarray, lon2: np.ndarray) -> np.ndarray:
+def haversine_m(
+    lat1: np.ndarray, lon1: np.ndarray, lat2: np.ndarray, lon2: np.ndarray
+) -> np.ndarray:
     """Great-circle distance (m) between points given in decimal degrees (arrays broadcast)."""
     p1, p2 = np.radians(lat1), np.radians(lat2)
     dphi = p2 - p1
@@ -136,9 +138,13 @@ class Radargram:
     def __post_init__(self) -> None:
         self.data = np.asarray(self.data, dtype=np.float32)
         if self.data.ndim != 2:
-            raise ALPSParameterError(f"radargram data must be 2-D [sample, trace], got {self.data.shape}")
+            raise ALPSParameterError(
+                f"radargram data must be 2-D [sample, trace], got {self.data.shape}"
+            )
         if not (self.sample_interval_ns > 0):
-            raise ALPSParameterError(f"sample interval must be > 0 ns, got {self.sample_interval_ns}")
+            raise ALPSParameterError(
+                f"sample interval must be > 0 ns, got {self.sample_interval_ns}"
+            )
         if not (self.permittivity >= 1.0):
             raise ALPSParameterError(f"relative permittivity must be >= 1, got {self.permittivity}")
         for name in _PER_TRACE:

@@ -1,0 +1,52 @@
+"""``alps-cli process IN --recipe R --out OUT.h5``: run a processing recipe on a radargram.
+
+``R`` is a preset name (``default``: the thesis chain; ``none``: no processing) or a TOML/JSON
+recipe file. The result, with its processing history, is written as an HDF5 radargram. One
+progress line per step goes to standard error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from alps_app.io import read_radargram
+from alps_app.io.hdf5 import write_radargram_h5
+from alps_app.processing import apply_recipe, list_presets, load_recipe
+
+
+def _progress(i: int, n: int, name: str) -> None:
+    print(f"[{i + 1}/{n}] {name}", file=sys.stderr, flush=True)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Read ``args.input``, apply ``args.recipe`` and write ``args.out``."""
+    recipe = load_recipe(args.recipe)
+    rg = read_radargram(args.input, channel=args.channel)
+    out = apply_recipe(rg, recipe, progress=_progress)
+    write_radargram_h5(args.out, out)
+    print(
+        f"wrote {args.out}: {out.n_samples} samples x {out.n_traces} traces, "
+        f"{len(recipe)} step(s) of recipe {recipe.name!r}",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``process`` sub-command."""
+    parser = subparsers.add_parser(
+        "process",
+        help="apply a processing recipe and write an HDF5 radargram",
+        description="Run a processing recipe on a radargram and write the result as HDF5.",
+    )
+    parser.add_argument("input", type=Path, metavar="IN", help="radargram (DZT, MAT or HDF5)")
+    parser.add_argument(
+        "--recipe",
+        default="default",
+        help=f"preset ({', '.join(list_presets())}) or TOML/JSON recipe file (default: default)",
+    )
+    parser.add_argument("--out", type=Path, required=True, help="output HDF5 file")
+    parser.add_argument("--channel", type=int, default=0, help="channel of a multi-channel DZT")
+    parser.set_defaults(func=run)

@@ -1,0 +1,108 @@
+"""``alps-cli trace IN --seed TRACE:SAMPLE ... --out OUT``: trace layers from seed points.
+
+Every seed becomes its own layer, traced across the whole file with the given windows. Seeds
+are 0-based trace and row of the data as traced (after the recipe, if any).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from alps_app.errors import ALPSParameterError
+from alps_app.io import read_radargram
+from alps_app.io.radargram import Radargram
+from alps_app.picking.commands import AddLayer
+from alps_app.picking.layers import MODES, Layer, LayerSet
+from alps_app.processing import apply_recipe, load_recipe
+
+from .export import OUTPUT_SUFFIXES, write_output
+
+NO_RECIPE = "none"
+
+
+def read_processed(path: str | os.PathLike[str], recipe: str = NO_RECIPE) -> Radargram:
+    """Read a radargram and apply a processing recipe (``"none"``: the data as stored)."""
+    rg = read_radargram(path)
+    if recipe == NO_RECIPE:
+        return rg
+    return apply_recipe(rg, load_recipe(recipe))
+
+
+def parse_seed(text: str) -> tuple[int, int]:
+    """``"TRACE:SAMPLE"`` as a pair of ints (argparse type)."""
+    try:
+        trace, sample = (int(v) for v in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a seed is TRACE:SAMPLE, got {text!r}") from None
+    return trace, sample
+
+
+def layer_summary(layer: Layer) -> str:
+    """One line describing a traced layer."""
+    traced = int(layer.valid.sum())
+    flagged = int(layer.low_confidence.sum())
+    return (
+        f"  layer {layer.id} {layer.name!r}: {traced}/{layer.n_traces} traces picked, "
+        f"{flagged} low-confidence (N={layer.N} H={layer.H} P={layer.P} {layer.mode})"
+    )
+
+
+def add_window_arguments(parser: argparse.ArgumentParser) -> None:
+    """The --N/--H/--P/--mode/--polarity options."""
+    parser.add_argument("--N", type=int, default=200, help="search window, samples (200)")
+    parser.add_argument("--H", type=int, default=20, help="shift window, samples (20)")
+    parser.add_argument("--P", type=int, default=4, help="peak window, samples (4)")
+    parser.add_argument("--mode", choices=MODES, default="alps", help="tracing mode (alps)")
+    parser.add_argument(
+        "--polarity", type=int, choices=(1, -1), default=1, help="1: maxima, -1: minima"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    if out.suffix.lower() not in OUTPUT_SUFFIXES:
+        raise ALPSParameterError(f"--out must end in one of {', '.join(OUTPUT_SUFFIXES)}")
+    rg = read_processed(args.input, args.recipe)
+    layerset = LayerSet(radargram=rg)
+    for seed in args.seed:
+        command = AddLayer(
+            layerset, seed, args.N, args.H, args.P, args.mode, polarity=args.polarity
+        )
+        command.do()
+        for warning in command.result.warnings:
+            print(f"  warning ({command.layer.name}): {warning}")
+    write_output(out, layerset)
+    print(f"traced {len(layerset)} layer(s) on {args.input} -> {out}")
+    for layer in layerset:
+        print(layer_summary(layer))
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "trace",
+        help="trace layers from seed points",
+        description="Trace one layer per --seed across a radargram and write the layers.",
+    )
+    parser.add_argument("input", metavar="IN", help="radargram file")
+    parser.add_argument(
+        "--seed",
+        action="append",
+        required=True,
+        type=parse_seed,
+        metavar="TRACE:SAMPLE",
+        help="seed point (0-based trace and row); repeat for several layers",
+    )
+    add_window_arguments(parser)
+    parser.add_argument(
+        "--recipe",
+        default=NO_RECIPE,
+        metavar="none|default|R",
+        help="processing before tracing: none (data as stored), a preset name or a recipe file",
+    )
+    parser.add_argument(
+        "--out", required=True, metavar="OUT", help="output: " + "|".join(OUTPUT_SUFFIXES)
+    )
+    parser.set_defaults(func=run)

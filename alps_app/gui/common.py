@@ -1,0 +1,379 @@
+"""Building blocks shared by every tab of the ALPS window.
+
+* :class:`TaskPanel` runs long work off the GUI thread and shows its progress with a Cancel
+  button, so the window never freezes.
+* :func:`show_error` turns any exception (or message) into an error dialog; the app keeps running.
+* :func:`export_plot_png` and :func:`export_curves_csv` save what a plot shows.
+* :class:`FloatLineEdit` is a line edit for a bounded float that turns red on invalid input.
+* :func:`make_plot_widget` creates a plot with the project's look (white background, labelled axes).
+"""
+
+from __future__ import annotations
+
+import csv
+import logging
+import os
+import tempfile
+import traceback
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyqtgraph as pg
+import pyqtgraph.exporters
+from PySide6.QtCore import QObject, QRunnable, QThreadPool, Signal
+from PySide6.QtGui import QDoubleValidator, QValidator
+from PySide6.QtWidgets import (
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QMessageBox,
+    QProgressBar,
+    QPushButton,
+    QWidget,
+)
+
+from alps_app.errors import ALPSError, ALPSFormatError
+
+log = logging.getLogger(__name__)
+
+ProgressCallback = Callable[[float, str], None]
+"""``progress(fraction, message)``: fraction of the work done in [0, 1] and a short status text."""
+
+CancelledCallback = Callable[[], bool]
+"""``cancelled() -> bool``: True once the user asked to stop; the work should return early."""
+
+
+class TaskCancelled(ALPSError):
+    """Raised inside a task function to stop early after the user pressed Cancel."""
+
+
+class _TaskSignals(QObject):
+    progress = Signal(float, str)
+    succeeded = Signal(object)
+    failed = Signal(object)
+    finished = Signal()
+
+
+class _Task(QRunnable):
+    """One call of ``fn(progress, cancelled)`` on a pool thread, reporting through signals."""
+
+    def __init__(self, fn: Callable[[ProgressCallback, CancelledCallback], Any]) -> None:
+        super().__init__()
+        self.fn = fn
+        self.signals = _TaskSignals()
+        self.cancel_requested = False
+
+    def cancelled(self) -> bool:
+        return self.cancel_requested
+
+    def run(self) -> None:
+        try:
+            result = self.fn(self.signals.progress.emit, self.cancelled)
+        except TaskCancelled as exc:
+            self.signals.failed.emit(exc)
+        except Exception as exc:  # any failure is shown to the user instead of killing the thread
+            exc.__alps_traceback__ = traceback.format_exc()
+            self.signals.failed.emit(exc)
+        else:
+            if self.cancel_requested:
+                self.signals.failed.emit(TaskCancelled("cancelled"))
+            else:
+                self.signals.succeeded.emit(result)
+        finally:
+            self.signals.finished.emit()
+
+
+class TaskPanel(QWidget):
+    """A progress bar, a status text and a Cancel button for work running in a worker thread.
+
+    The panel hides itself while idle. One task runs at a time: :meth:`run` refuses a second one
+    until the first has finished (``busy`` tells). The task function receives two callables,
+    ``progress(fraction, message)`` and ``cancelled() -> bool`` (see :data:`ProgressCallback`,
+    :data:`CancelledCallback`); its return value is handed to ``on_success`` on the GUI thread.
+    Errors go to ``on_error`` (by default :func:`show_error`); a cancelled task calls neither.
+
+    Signals
+    -------
+    busyChanged(bool)
+        Emitted when a task starts (True) and when it ends (False).
+    """
+
+    busyChanged = Signal(bool)
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._label = QLabel(self)
+        self._bar = QProgressBar(self)
+        self._bar.setRange(0, 1000)
+        self._bar.setTextVisible(False)
+        self._bar.setMaximumWidth(220)
+        self._cancel = QPushButton("Cancel", self)
+        self._cancel.clicked.connect(self.cancel)
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self._label)
+        layout.addWidget(self._bar)
+        layout.addWidget(self._cancel)
+        self._task: _Task | None = None
+        self.setVisible(False)
+
+    @property
+    def busy(self) -> bool:
+        """True while a task is running."""
+        return self._task is not None
+
+    def run(
+        self,
+        fn: Callable[[ProgressCallback, CancelledCallback], Any],
+        on_success: Callable[[Any], None],
+        *,
+        label: str = "Working",
+        on_error: Callable[[BaseException], None] | None = None,
+        cancellable: bool = True,
+    ) -> bool:
+        """Start ``fn(progress, cancelled)`` on a worker thread; return False if already busy."""
+        if self._task is not None:
+            return False
+        task = _Task(fn)
+        task.setAutoDelete(False)
+        task.signals.progress.connect(self._on_progress)
+        task.signals.succeeded.connect(on_success)
+        error_handler = on_error or (lambda exc: show_error(self.window(), exc))
+        task.signals.failed.connect(
+            lambda exc: None if isinstance(exc, TaskCancelled) else error_handler(exc)
+        )
+        task.signals.finished.connect(self._on_finished)
+        self._task = task
+        self._label.setText(label)
+        self._bar.setRange(0, 0)
+        self._cancel.setEnabled(cancellable)
+        self._cancel.setVisible(cancellable)
+        self.setVisible(True)
+        self.busyChanged.emit(True)
+        QThreadPool.globalInstance().start(task)
+        return True
+
+    def cancel(self) -> None:
+        """Ask the running task to stop (it checks ``cancelled()`` between steps)."""
+        if self._task is not None:
+            self._task.cancel_requested = True
+            self._label.setText("Cancelling")
+
+    def _on_progress(self, fraction: float, message: str) -> None:
+        self._bar.setRange(0, 1000)
+        self._bar.setValue(int(round(1000 * min(max(fraction, 0.0), 1.0))))
+        if message:
+            self._label.setText(message)
+
+    def _on_finished(self) -> None:
+        self._task = None
+        self.setVisible(False)
+        self.busyChanged.emit(False)
+
+
+def error_text(exc_or_message: BaseException | str) -> tuple[str, str]:
+    """The one-paragraph message and the detail text (traceback) for an error dialog."""
+    if isinstance(exc_or_message, str):
+        return exc_or_message, ""
+    exc = exc_or_message
+    if isinstance(exc, ALPSFormatError):
+        return f"Cannot read {Path(exc.path).name}:\n{exc.reason}\n\n({exc.path})", ""
+    if isinstance(exc, ALPSError):
+        return str(exc), ""
+    if isinstance(exc, OSError):
+        name = f" {exc.filename}" if exc.filename else ""
+        return f"File error{name}: {exc.strerror or exc}", ""
+    detail = getattr(exc, "__alps_traceback__", "") or "".join(
+        traceback.format_exception(type(exc), exc, exc.__traceback__)
+    )
+    return f"Unexpected error ({type(exc).__name__}): {exc}", detail
+
+
+def show_error(
+    parent: QWidget | None, exc_or_message: BaseException | str, title: str = "ALPS"
+) -> None:
+    """Show an error in a dialog (with the traceback under "Details" for unexpected errors).
+
+    Errors raised on purpose by the core (:class:`~alps_app.errors.ALPSError`) show only their
+    message; a malformed file shows its name and what is wrong with it.
+    """
+    text, detail = error_text(exc_or_message)
+    log.error("%s%s", text, f"\n{detail}" if detail else "")
+    if detail:
+        box = QMessageBox(QMessageBox.Icon.Critical, title, text, QMessageBox.StandardButton.Ok)
+        box.setParent(parent, box.windowFlags())
+        box.setDetailedText(detail)
+        box.exec()
+    else:
+        QMessageBox.critical(parent, title, text)
+
+
+def _plot_item(target: Any) -> Any:
+    """The graphics item to export for a PlotWidget, GraphicsLayoutWidget, PlotItem or scene."""
+    if isinstance(target, pg.PlotWidget):
+        return target.getPlotItem()
+    if isinstance(target, pg.GraphicsView):
+        return target.scene()
+    return target
+
+
+def export_plot_png(plot_item_or_widget: Any, path: str | os.PathLike[str], width: int = 0) -> Path:
+    """Save what a pyqtgraph plot shows as a PNG image.
+
+    Parameters
+    ----------
+    plot_item_or_widget
+        A ``PlotWidget``, ``GraphicsLayoutWidget``, ``PlotItem`` or graphics scene.
+    path
+        Output file (``.png``).
+    width
+        Image width in pixels; 0 keeps the on-screen size.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    exporter = pyqtgraph.exporters.ImageExporter(_plot_item(plot_item_or_widget))
+    if width > 0:
+        exporter.parameters()["width"] = int(width)
+    out = Path(path)
+    exporter.export(str(out))
+    return out
+
+
+def _curve_points(
+    curves: Mapping[str, Any] | Iterable[Any],
+) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    if isinstance(curves, Mapping):
+        items = [(str(name), *xy) for name, xy in curves.items()]
+    else:
+        items = [(c.name() or f"curve{i}", *c.getData()) for i, c in enumerate(curves)]
+    out = []
+    for name, x, y in items:
+        x = np.asarray([] if x is None else x, dtype=float)
+        y = np.asarray([] if y is None else y, dtype=float)
+        if x.shape != y.shape:
+            raise ValueError(f"curve {name!r}: x has shape {x.shape} but y has {y.shape}")
+        out.append((name, x, y))
+    return out
+
+
+def export_curves_csv(
+    curves: Mapping[str, tuple[np.ndarray, np.ndarray]] | Iterable[pg.PlotDataItem],
+    path: str | os.PathLike[str],
+    x_label: str = "x",
+    y_label: str = "y",
+) -> Path:
+    """Write plotted curves to a long-format CSV with columns ``curve,<x_label>,<y_label>``.
+
+    Parameters
+    ----------
+    curves
+        ``{name: (x, y)}`` or an iterable of ``PlotDataItem`` (named by ``item.name()``).
+    path
+        Output file; written atomically (temporary file, then rename).
+    x_label, y_label
+        Column headers, preferably with units (``"slip"``, ``"drawbar_pull_N"``).
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    rows = _curve_points(curves)
+    out = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", dir=out.parent or ".")
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(["curve", x_label, y_label])
+            for name, x, y in rows:
+                writer.writerows((name, repr(float(a)), repr(float(b))) for a, b in zip(x, y))
+        os.replace(tmp, out)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return out
+
+
+class FloatLineEdit(QLineEdit):
+    """A line edit for a float in ``[minimum, maximum]`` that turns red while the text is invalid.
+
+    Signals
+    -------
+    valueChanged(float)
+        Emitted with the new value whenever the text becomes a valid number in range.
+    """
+
+    valueChanged = Signal(float)
+
+    _INVALID_STYLE = "QLineEdit { background: #ffd6d6; }"
+
+    def __init__(
+        self,
+        value: float = 0.0,
+        minimum: float = -np.inf,
+        maximum: float = np.inf,
+        decimals: int = 6,
+        parent: QWidget | None = None,
+    ) -> None:
+        super().__init__(parent)
+        validator = QDoubleValidator(float(minimum), float(maximum), decimals, self)
+        validator.setNotation(QDoubleValidator.Notation.ScientificNotation)
+        validator.setLocale(self.locale().c())
+        self.setValidator(validator)
+        self._minimum, self._maximum = float(minimum), float(maximum)
+        self.textChanged.connect(self._on_text)
+        self.setValue(value)
+
+    def is_valid(self) -> bool:
+        """True when the text is a number within the bounds."""
+        state, _, _ = self.validator().validate(self.text(), 0)
+        return state == QValidator.State.Acceptable and self._parse() is not None
+
+    def value(self) -> float | None:
+        """The current value, or None while the text is invalid."""
+        return self._parse() if self.is_valid() else None
+
+    def setValue(self, value: float) -> None:
+        """Set the text to ``value`` (repr formatting, so it round-trips exactly)."""
+        self.setText(repr(float(value)))
+
+    def _parse(self) -> float | None:
+        try:
+            v = float(self.text())
+        except ValueError:
+            return None
+        return v if self._minimum <= v <= self._maximum else None
+
+    def _on_text(self, _text: str) -> None:
+        valid = self.is_valid()
+        self.setStyleSheet("" if valid else self._INVALID_STYLE)
+        if valid:
+            self.valueChanged.emit(self._parse())
+
+
+def make_plot_widget(
+    title: str = "",
+    x_label: str = "",
+    x_unit: str = "",
+    y_label: str = "",
+    y_unit: str = "",
+    parent: QWidget | None = None,
+) -> pg.PlotWidget:
+    """A ``PlotWidget`` with a white background, black axes, a grid and labelled axes."""
+    plot = pg.PlotWidget(parent=parent, background="w")
+    item = plot.getPlotItem()
+    if title:
+        item.setTitle(title, color="k")
+    for side, label, unit in (("bottom", x_label, x_unit), ("left", y_label, y_unit)):
+        axis = item.getAxis(side)
+        axis.setPen("k")
+        axis.setTextPen("k")
+        if label:
+            item.setLabel(side, label, units=unit or None, color="k")
+    item.showGrid(x=True, y=True, alpha=0.2)
+    return plot

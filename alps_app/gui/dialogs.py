@@ -1,0 +1,91 @@
+"""The questions the application asks the user, each one function.
+
+Keeping every modal dialog behind a function of this module lets tests answer them by
+monkeypatching (``monkeypatch.setattr(dialogs, "confirm", lambda *a: True)``), so no test ever
+blocks on a dialog.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QFileDialog, QMessageBox, QWidget
+
+RADARGRAM_FILTER = "GPR files (*.DZT *.dzt *.mat *.h5 *.hdf5);;All files (*)"
+LAYER_FILTER = "Layer files (*.h5 *.hdf5 *_layers.mat *.mat);;All files (*)"
+SESSION_FILTER = "ALPS session (*.h5)"
+EXPORT_FILTER = (
+    "CSV table (*.csv);;GeoJSON (*.geojson);;KML (*.kml);;ALPS layer file (*_layers.mat)"
+)
+RECIPE_FILTER = "Processing recipe (*.toml *.json)"
+
+
+def confirm(parent: QWidget | None, title: str, text: str) -> bool:
+    """Ask a yes/no question; True for yes."""
+    answer = QMessageBox.question(parent, title, text)
+    return answer == QMessageBox.StandardButton.Yes
+
+
+def inform(parent: QWidget | None, title: str, text: str) -> None:
+    """Show an information message."""
+    QMessageBox.information(parent, title, text)
+
+
+def ask_next_file_action(parent: QWidget | None, name: str) -> str:
+    """Ask how to get layers onto the next file: ``"propagate"``, ``"import"`` or ``"cancel"``."""
+    box = QMessageBox(parent)
+    box.setWindowTitle("Next file")
+    box.setText(f"Open {name}: propagate the current layers onto it, or import layers from a file?")
+    propagate = box.addButton("Propagate", QMessageBox.ButtonRole.AcceptRole)
+    imported = box.addButton("Import", QMessageBox.ButtonRole.ActionRole)
+    box.addButton(QMessageBox.StandardButton.Cancel)
+    box.exec()
+    clicked = box.clickedButton()
+    if clicked is propagate:
+        return "propagate"
+    if clicked is imported:
+        return "import"
+    return "cancel"
+
+
+def ask_save_changes(parent: QWidget | None, name: str) -> str:
+    """Ask what to do with unsaved edits of ``name``: ``"save"``, ``"discard"`` or ``"cancel"``."""
+    buttons = (
+        QMessageBox.StandardButton.Save
+        | QMessageBox.StandardButton.Discard
+        | QMessageBox.StandardButton.Cancel
+    )
+    answer = QMessageBox.question(
+        parent, "Unsaved layers", f"The layers of {name} have unsaved edits. Save them?", buttons
+    )
+    if answer == QMessageBox.StandardButton.Save:
+        return "save"
+    if answer == QMessageBox.StandardButton.Discard:
+        return "discard"
+    return "cancel"
+
+
+def ask_restore(parent: QWidget | None, description: str) -> bool:
+    """Offer to restore edits found in a recovery file after a crash."""
+    return confirm(
+        parent,
+        "Restore unsaved work",
+        f"ALPS did not close normally. Unsaved layers were recovered:\n\n{description}\n\n"
+        "Restore them?",
+    )
+
+
+def open_file_names(parent: QWidget | None, caption: str, folder: str, filt: str) -> list[str]:
+    """Choose one or more existing files (empty list when cancelled)."""
+    names, _ = QFileDialog.getOpenFileNames(parent, caption, folder, filt)
+    return list(names)
+
+
+def open_file_name(parent: QWidget | None, caption: str, folder: str, filt: str) -> str:
+    """Choose one existing file ("" when cancelled)."""
+    name, _ = QFileDialog.getOpenFileName(parent, caption, folder, filt)
+    return name
+
+
+def save_file_name(parent: QWidget | None, caption: str, path: str, filt: str) -> str:
+    """Choose a file to write ("" when cancelled)."""
+    name, _ = QFileDialog.getSaveFileName(parent, caption, path, filt)
+    return name

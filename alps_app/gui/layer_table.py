@@ -1,0 +1,142 @@
+"""The layer table: one row per layer of the current file, editable through core commands."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import QAbstractItemView, QColorDialog, QHeaderView, QTableView, QWidget
+
+from alps_app.picking.commands import SetLayerParams
+from alps_app.picking.layers import LayerSet
+
+COLUMNS = ("Name", "Colour", "Visible", "N", "H", "P", "Low conf.")
+"""Column titles; N, H and P are the search, shift and peak windows in samples."""
+
+_ATTRIBUTE = {0: "name", 3: "N", 4: "H", 5: "P"}
+
+Index = QModelIndex | QPersistentModelIndex
+_ROOT = QModelIndex()
+
+
+def qcolor(colour: tuple[float, float, float]) -> QColor:
+    """The ``QColor`` of an RGB colour in [0, 1]."""
+    return QColor.fromRgbF(*colour)
+
+
+class LayerTableModel(QAbstractTableModel):
+    """Table model over a :class:`~alps_app.picking.layers.LayerSet`.
+
+    Edits become :class:`~alps_app.picking.commands.SetLayerParams` commands handed to
+    ``push(command)``, which records them on the undo stack (and raises on invalid values).
+    """
+
+    def __init__(self, push: Callable[[Any], None], parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._push = push
+        self.layerset: LayerSet | None = None
+
+    def set_layerset(self, layerset: LayerSet | None) -> None:
+        """Show ``layerset`` (None: empty table)."""
+        self.beginResetModel()
+        self.layerset = layerset
+        self.endResetModel()
+
+    def refresh(self) -> None:
+        """Re-read every row (after the layer set changed)."""
+        self.beginResetModel()
+        self.endResetModel()
+
+    def layer_id(self, row: int) -> int:
+        """Id of the layer shown in ``row``."""
+        return self.layerset.ids[row]
+
+    def row_of(self, layer_id: int) -> int:
+        return self.layerset.index_of(layer_id)
+
+    def rowCount(self, parent: Index = _ROOT) -> int:
+        return 0 if parent.isValid() or self.layerset is None else len(self.layerset)
+
+    def columnCount(self, parent: Index = _ROOT) -> int:
+        return 0 if parent.isValid() else len(COLUMNS)
+
+    def headerData(self, section: int, orientation: Qt.Orientation, role: int = 0) -> Any:
+        if role == Qt.ItemDataRole.DisplayRole and orientation == Qt.Orientation.Horizontal:
+            return COLUMNS[section]
+        return None
+
+    def flags(self, index: Index) -> Qt.ItemFlag:
+        base = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
+        if index.column() in _ATTRIBUTE:
+            return base | Qt.ItemFlag.ItemIsEditable
+        if index.column() == 2:
+            return base | Qt.ItemFlag.ItemIsUserCheckable
+        return base
+
+    def data(self, index: Index, role: int = Qt.ItemDataRole.DisplayRole) -> Any:
+        if self.layerset is None or not index.isValid():
+            return None
+        layer = self.layerset[self.layer_id(index.row())]
+        col = index.column()
+        if role in (Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole):
+            if col in _ATTRIBUTE:
+                return getattr(layer, _ATTRIBUTE[col])
+            if col == 6:
+                return int(np.count_nonzero(layer.low_confidence & layer.valid))
+            return None
+        if role == Qt.ItemDataRole.BackgroundRole and col == 1:
+            return qcolor(layer.colour)
+        if role == Qt.ItemDataRole.CheckStateRole and col == 2:
+            return Qt.CheckState.Checked if layer.visible else Qt.CheckState.Unchecked
+        if role == Qt.ItemDataRole.ToolTipRole and col == 6:
+            return "Traces the tracer flagged for review (drawn with red crosses)"
+        return None
+
+    def setData(self, index: Index, value: Any, role: int = Qt.ItemDataRole.EditRole) -> bool:
+        if self.layerset is None or not index.isValid():
+            return False
+        layer_id = self.layer_id(index.row())
+        col = index.column()
+        if col == 2 and role == Qt.ItemDataRole.CheckStateRole:
+            visible = Qt.CheckState(value) == Qt.CheckState.Checked
+            self._push(SetLayerParams(self.layerset, layer_id, visible=visible))
+            return True
+        if col in _ATTRIBUTE and role == Qt.ItemDataRole.EditRole:
+            name = _ATTRIBUTE[col]
+            new = str(value) if name == "name" else int(value)
+            if new == getattr(self.layerset[layer_id], name):
+                return False
+            self._push(SetLayerParams(self.layerset, layer_id, **{name: new}))
+            return True
+        return False
+
+    def set_colour(self, row: int, colour: tuple[float, float, float]) -> None:
+        """Change the colour of the layer in ``row`` (RGB in [0, 1])."""
+        self._push(SetLayerParams(self.layerset, self.layer_id(row), colour=colour))
+
+
+class LayerTable(QTableView):
+    """The view of a :class:`LayerTableModel`; double-click the colour cell to change it."""
+
+    def __init__(self, model: LayerTableModel, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setModel(model)
+        self.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        self.verticalHeader().setVisible(False)
+        header = self.horizontalHeader()
+        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        self.doubleClicked.connect(self._on_double_click)
+
+    def _on_double_click(self, index: QModelIndex) -> None:
+        if index.column() != 1:
+            return
+        model: LayerTableModel = self.model()
+        current = model.data(index, Qt.ItemDataRole.BackgroundRole)
+        chosen = QColorDialog.getColor(current, self, "Layer colour")
+        if chosen.isValid():
+            model.set_colour(index.row(), (chosen.redF(), chosen.greenF(), chosen.blueF()))

@@ -1,0 +1,66 @@
+"""A small map of the transect's GPS track: every file, the current one highlighted, the cursor."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtWidgets import QWidget
+
+
+class TrackMap(pg.PlotWidget):
+    """Longitude/latitude plot of the files of a transect (equal metric scale on both axes).
+
+    The x axis is longitude scaled by ``cos(latitude)`` of the track's centre, so distances look
+    the same in both directions.
+    """
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent=parent, background="w")
+        item = self.getPlotItem()
+        item.setAspectLocked(True)
+        item.hideButtons()
+        item.showGrid(x=True, y=True, alpha=0.2)
+        for side in ("bottom", "left"):
+            item.getAxis(side).setPen("k")
+            item.getAxis(side).setTextPen("k")
+        item.setLabel("bottom", "Longitude x cos(lat) (deg)", color="k")
+        item.setLabel("left", "Latitude (deg)", color="k")
+        self._coslat = 1.0
+        self._tracks: list[pg.PlotDataItem] = []
+        self._cursor = pg.ScatterPlotItem(size=10, brush=(255, 60, 200), pen="k")
+        self._cursor.setZValue(10)
+        self.addItem(self._cursor)
+        self.setMinimumSize(160, 140)
+
+    def set_tracks(
+        self, tracks: Sequence[tuple[np.ndarray, np.ndarray] | None], current: int
+    ) -> None:
+        """Draw one ``(lat, lon)`` track per file (None: no GPS); file ``current`` in red."""
+        for t in self._tracks:
+            self.removeItem(t)
+        self._tracks = []
+        lats = [t[0][np.isfinite(t[0])] for t in tracks if t is not None]
+        finite = np.concatenate(lats) if lats else np.zeros(0)
+        self._coslat = float(np.cos(np.radians(finite.mean()))) if finite.size else 1.0
+        for i, track in enumerate(tracks):
+            if track is None:
+                continue
+            lat, lon = track
+            is_current = i == current
+            pen = pg.mkPen(
+                (220, 30, 30) if is_current else (120, 120, 120), width=3 if is_current else 2
+            )
+            curve = pg.PlotDataItem(np.asarray(lon) * self._coslat, lat, pen=pen, connect="finite")
+            curve.setZValue(2 if is_current else 1)
+            self.addItem(curve)
+            self._tracks.append(curve)
+        self.getPlotItem().autoRange()
+
+    def set_cursor(self, lat: float, lon: float) -> None:
+        """Mark the position under the radargram cursor (NaN hides the mark)."""
+        if np.isfinite(lat) and np.isfinite(lon):
+            self._cursor.setData([lon * self._coslat], [lat])
+        else:
+            self._cursor.setData([], [])

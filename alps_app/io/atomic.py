@@ -1,0 +1,46 @@
+"""Atomic file replacement: a writer never leaves a half-written file under the final name."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import stat
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+
+def _permissions(final: Path) -> int:
+    """Mode of the file being replaced, else the default for new files (0o666 minus umask)."""
+    if final.exists():
+        return stat.S_IMODE(final.stat().st_mode)
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+@contextlib.contextmanager
+def atomic_target(path: str | os.PathLike[str]) -> Iterator[Path]:
+    """Yield a temporary path next to ``path``; move it onto ``path`` when the block succeeds.
+
+    The temporary file lives in the destination folder (so :func:`os.replace` is an atomic
+    rename on the same file system) and keeps the destination's suffix (some writers choose
+    the format from it). The result gets the permissions of the file it replaces, or those of
+    a newly created file (the temporary file itself is private). If the block raises, the
+    temporary file is removed and ``path`` is left untouched.
+    """
+    final = Path(path)
+    fd, tmp_name = tempfile.mkstemp(
+        dir=final.parent if str(final.parent) else ".",
+        prefix=f".{final.name}.",
+        suffix=f".tmp{final.suffix}",
+    )
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        yield tmp
+        os.chmod(tmp, _permissions(final))
+        os.replace(tmp, final)
+    finally:
+        if tmp.exists():
+            tmp.unlink()

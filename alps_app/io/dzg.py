@@ -1,0 +1,264 @@
+"""GSSI ``.DZG`` GPS records: a tolerant reader and a writer.
+
+A DZG file is a sequence of blocks, each a ``$GSSIS,<scan>,<tick>`` sentence (the radar scan
+at which the GPS message arrived) followed by NMEA sentences of that fix (``$GPGGA`` and/or
+``$GPRMC``, any talker ID). The reader accepts
+
+* complete sentences with checksums (a sentence whose checksum is wrong is skipped; in a
+  file whose sentences carry checksums, a sentence without one, typically a line cut short by
+  truncation, is skipped too),
+* empty fields: no altitude (elevation NaN), no time (time NaN), no position (block skipped),
+* the short form of the GreenTrACS files: ``$GSSIS,<scan>,0`` then
+  ``$GPGGA,0,<ddmm.mmmm>,N,<dddmm.mmmm>,W`` with no other field and no checksum (a time
+  field that is not ``hhmmss[.ss]``, such as ``0``, counts as no time).
+
+Fix-quality flags are not used to reject positions: receivers such as the one of the ImpDAR
+test file report quality 0 with a usable position. Latitude takes GGA over RMC when both are
+present; RMC supplies the calendar date.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import math
+import os
+from dataclasses import dataclass
+from functools import reduce
+from pathlib import Path
+
+import numpy as np
+
+from alps_app.errors import ALPSFormatError, ALPSParameterError
+from alps_app.io.atomic import atomic_target
+from alps_app.io.gps_track import GpsTrack, make_track
+
+
+def nmea_checksum(body: str) -> str:
+    """Two-digit hex XOR checksum of an NMEA sentence body (between ``$`` and ``*``)."""
+    return f"{reduce(lambda a, c: a ^ ord(c), body, 0):02X}"
+
+
+def _split_sentence(line: str, require_checksum: bool) -> list[str] | None:
+    """Fields of one NMEA-like sentence, or None when it is damaged."""
+    line = line.strip()
+    if not line.startswith("$"):
+        return None
+    body = line[1:]
+    if "*" in body:
+        body, _, given = body.partition("*")
+        if given.strip().upper() != nmea_checksum(body):
+            return None
+    elif require_checksum:
+        return None
+    return body.split(",")
+
+
+def _coordinate(value: str, hemisphere: str, max_degrees: int) -> float:
+    """Decimal degrees from an NMEA ``(d)ddmm.mmmm`` field and its hemisphere letter."""
+    raw = float(value)
+    if not math.isfinite(raw):
+        raise ValueError(f"coordinate {value!r} is not a number")
+    degrees = math.floor(raw / 100.0)
+    minutes = raw - 100.0 * degrees
+    out = degrees + minutes / 60.0
+    if not (raw >= 0.0 and minutes < 60.0 and out <= max_degrees):
+        raise ValueError(f"coordinate {value!r} out of range")
+    if hemisphere.upper() in ("S", "W"):
+        return -out
+    if hemisphere.upper() not in ("N", "E"):
+        raise ValueError(f"hemisphere {hemisphere!r}")
+    return out
+
+
+def _time_of_day(value: str) -> float:
+    """Seconds since midnight from ``hhmmss[.ss]``; NaN when the field is not such a time."""
+    if len(value) < 6 or not value[:6].isdigit():
+        return math.nan
+    h, m, s = int(value[:2]), int(value[2:4]), float(value[4:])
+    if h > 23 or m > 59 or s >= 61:
+        return math.nan
+    return 3600.0 * h + 60.0 * m + s
+
+
+def _date(value: str) -> dt.date | None:
+    try:
+        return dt.datetime.strptime(value, "%d%m%y").date()
+    except ValueError:
+        return None
+
+
+@dataclass
+class _Fix:
+    scan: int
+    lat: float = math.nan
+    lon: float = math.nan
+    elevation: float = math.nan
+    time: float = math.nan
+    date: dt.date | None = None
+    from_gga: bool = False
+
+    def take_gga(self, f: list[str]) -> None:
+        """Position, time and altitude of a GGA sentence (all or nothing)."""
+        if len(f) < 6 or not f[2] or not f[4]:
+            return
+        lat, lon = _coordinate(f[2], f[3], 90), _coordinate(f[4], f[5], 180)
+        alt = float(f[9]) if len(f) > 9 and f[9] else math.nan
+        self.lat, self.lon, self.time = lat, lon, _time_of_day(f[1])
+        self.elevation = alt if math.isfinite(alt) else math.nan
+        self.from_gga = True
+
+    def take_rmc(self, f: list[str]) -> None:
+        """Date of an RMC sentence, and its position and time unless a GGA gave them."""
+        if len(f) < 10:
+            return
+        if not self.from_gga and f[3] and f[5]:
+            lat, lon = _coordinate(f[3], f[4], 90), _coordinate(f[5], f[6], 180)
+            self.lat, self.lon, self.time = lat, lon, _time_of_day(f[1])
+        self.date = _date(f[9])
+
+
+def _parse_lines(lines: list[str]) -> list[_Fix]:
+    require_checksum = any("*" in ln for ln in lines if "GGA" in ln or "RMC" in ln)
+    fixes: list[_Fix] = []
+    current: _Fix | None = None
+    for line in lines:
+        is_gssis = line.lstrip().startswith("$GSSIS")
+        fields = _split_sentence(line, require_checksum and not is_gssis)
+        if not fields:
+            continue
+        kind = fields[0]
+        try:
+            if kind == "GSSIS":
+                current = _Fix(int(fields[1]))
+                fixes.append(current)
+            elif current is not None and kind.endswith("GGA"):
+                current.take_gga(fields)
+            elif current is not None and kind.endswith("RMC"):
+                current.take_rmc(fields)
+        except (ValueError, IndexError):
+            if kind == "GSSIS":
+                current = None
+            continue
+    return [f for f in fixes if math.isfinite(f.lat) and math.isfinite(f.lon)]
+
+
+def _absolute_times(fixes: list[_Fix]) -> tuple[np.ndarray, bool]:
+    """Fix times as POSIX seconds when a date is known, else unwrapped seconds of day."""
+    tod = np.array([f.time for f in fixes])
+    ok = np.isfinite(tod)
+    if ok.sum() > 1:
+        steps = np.diff(tod[ok])
+        tod[ok] = tod[ok] + 86400.0 * np.concatenate([[0], np.cumsum(steps < -43200.0)])
+    dated = [(i, f.date) for i, f in enumerate(fixes) if f.date is not None and ok[i]]
+    if not dated:
+        return tod, False
+    i0, d0 = dated[0]
+    midnight = dt.datetime(d0.year, d0.month, d0.day, tzinfo=dt.UTC).timestamp()
+    day0 = midnight - 86400.0 * math.floor(tod[i0] / 86400.0)
+    return tod + day0, True
+
+
+def read_dzg(path: str | os.PathLike[str]) -> GpsTrack:
+    """Read the GPS fixes of a GSSI ``.DZG`` file.
+
+    Parameters
+    ----------
+    path
+        The DZG file.
+
+    Returns
+    -------
+    GpsTrack
+        One fix per ``$GSSIS`` block with a usable position, indexed by scan number, with
+        elevation (m) and time (s) NaN where the record lacks them.
+
+    Raises
+    ------
+    ALPSFormatError
+        When the file cannot be read or holds no usable position.
+    """
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise ALPSFormatError(path, f"cannot read GPS file ({exc.strerror})") from exc
+    if not raw.strip():
+        raise ALPSFormatError(path, "empty GPS file")
+    lines = raw.decode("ascii", errors="replace").splitlines()
+    fixes = _parse_lines(lines)
+    if not fixes:
+        raise ALPSFormatError(path, "no $GSSIS block with a valid $GPGGA/$GPRMC position")
+    times, has_date = _absolute_times(fixes)
+    return make_track(
+        np.array([f.scan for f in fixes], dtype=float),
+        np.array([f.lat for f in fixes]),
+        np.array([f.lon for f in fixes]),
+        np.array([f.elevation for f in fixes]),
+        times,
+        has_date=has_date,
+    )
+
+
+def _nmea_coordinate(value: float, width: int, pos: str, neg: str) -> tuple[str, str]:
+    a = abs(value)
+    degrees = int(a)
+    minutes = (a - degrees) * 60.0
+    if round(minutes, 6) >= 60.0:
+        degrees, minutes = degrees + 1, 0.0
+    return f"{degrees:0{width}d}{minutes:09.6f}", pos if value >= 0 else neg
+
+
+def _sentence(body: str) -> str:
+    return f"${body}*{nmea_checksum(body)}"
+
+
+def write_dzg(
+    path: str | os.PathLike[str],
+    scans: np.ndarray,
+    lat: np.ndarray,
+    lon: np.ndarray,
+    elevation: np.ndarray | None = None,
+    times: np.ndarray | None = None,
+) -> None:
+    """Write a GSSI ``.DZG`` file: one ``$GSSIS`` + ``$GPGGA`` (+ ``$GPRMC``) block per fix.
+
+    Parameters
+    ----------
+    path
+        Destination file (replaced atomically).
+    scans
+        0-based scan (trace) number of each fix.
+    lat, lon
+        Decimal degrees; fixes with a NaN coordinate are not written.
+    elevation
+        Metres above mean sea level (empty GGA altitude field where NaN or when None).
+    times
+        POSIX seconds (UTC). When given, each block also carries an ``$GPRMC`` sentence with
+        the date; otherwise the time fields are left empty. The GSSI tick field of ``$GSSIS``
+        is not recorded and is written as ``-1``.
+    """
+    scans = np.asarray(scans)
+    lat = np.asarray(lat, dtype=float)
+    lon = np.asarray(lon, dtype=float)
+    n = scans.size
+    elevation = np.full(n, np.nan) if elevation is None else np.asarray(elevation, dtype=float)
+    t = np.full(n, np.nan) if times is None else np.asarray(times, dtype=float)
+    if not (lat.shape == lon.shape == elevation.shape == t.shape == (n,)):
+        raise ALPSParameterError("scans, lat, lon, elevation and times must have the same length")
+    lines: list[str] = []
+    for i in range(n):
+        if not (np.isfinite(lat[i]) and np.isfinite(lon[i])):
+            continue
+        la, ns = _nmea_coordinate(lat[i], 2, "N", "S")
+        lo, ew = _nmea_coordinate(lon[i], 3, "E", "W")
+        alt = f"{elevation[i]:.3f}" if np.isfinite(elevation[i]) else ""
+        hms, ddmmyy = "", ""
+        if np.isfinite(t[i]):
+            stamp = dt.datetime.fromtimestamp(float(t[i]), tz=dt.UTC)
+            hms = f"{stamp:%H%M%S}.{stamp.microsecond // 10000:02d}"
+            ddmmyy = f"{stamp:%d%m%y}"
+        lines.append(f"$GSSIS,{int(scans[i])},-1")
+        lines.append(_sentence(f"GPGGA,{hms},{la},{ns},{lo},{ew},1,08,1.0,{alt},M,0.0,M,,"))
+        if ddmmyy:
+            lines.append(_sentence(f"GPRMC,{hms},A,{la},{ns},{lo},{ew},0.0,0.0,{ddmmyy},,,A"))
+    with atomic_target(path) as tmp:
+        tmp.write_text("\r\n".join(lines) + "\r\n", encoding="ascii")

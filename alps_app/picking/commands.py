@@ -1,0 +1,472 @@
+"""Undoable edits of a :class:`~alps_app.picking.layers.LayerSet` and the :class:`CommandStack`.
+
+Every change a user makes to the layers is a command object with ``do()`` (which also redoes),
+``undo()`` and a ``text`` for menus. A command computes its result (e.g. a trace) the first
+time it is done and stores both states, so undo and redo restore *exactly* the earlier states
+without re-running the tracer. Commands whose :attr:`Command.merge_id` is not -1 may absorb a
+following command of the same kind (a drag of a point becomes one undo step). The GUI wraps
+these objects in a ``QUndoStack``; scripts and tests use :class:`CommandStack`.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+from psygnal import Signal
+
+from alps_app.errors import ALPSParameterError
+from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
+from alps_app.picking.layers import EDITABLE_ATTRIBUTES, Layer, LayerSet
+from alps_app.picking.tracer import TraceResult, retrace, trace_layer
+
+
+class Command(ABC):
+    """Base class of the undoable edits.
+
+    Attributes
+    ----------
+    text
+        Short description for undo/redo menus ("Add layer 3").
+    merge_id
+        Commands with equal ``merge_id`` (not -1) may merge; see :meth:`merge_with`.
+    """
+
+    merge_id = -1
+
+    def __init__(self, layerset: LayerSet, text: str) -> None:
+        self.layerset = layerset
+        self.text = text
+
+    @abstractmethod
+    def do(self) -> None:
+        """Apply (or re-apply) the edit."""
+
+    @abstractmethod
+    def undo(self) -> None:
+        """Revert the edit."""
+
+    def merge_with(self, other: Command) -> bool:
+        """Absorb ``other`` (already done) into this command; False when not possible."""
+        return False
+
+
+def _trace_kwargs(layer: Layer) -> dict[str, Any]:
+    return {"N": layer.N, "H": layer.H, "P": layer.P, "mode": layer.mode}
+
+
+class AddLayer(Command):
+    """Seed and trace a new layer across the whole file.
+
+    Parameters
+    ----------
+    layerset
+        Target; its radargram must be loaded.
+    seed
+        ``(trace, row)`` clicked by the user.
+    N, H, P
+        Search, shift and peak windows (samples), thesis eq. 2.1.
+    mode, polarity
+        Tracing mode (``"alps"`` or ``"global"``) and +1 (maxima) / -1 (minima).
+    name, colour
+        Defaults: "Layer <id>" and the next colour of the cycle.
+
+    Attributes
+    ----------
+    result
+        The tracer's :class:`~alps_app.picking.tracer.TraceResult` (status, warnings), after
+        the first ``do()``.
+    """
+
+    def __init__(
+        self,
+        layerset: LayerSet,
+        seed: tuple[int, int],
+        N: int = 200,
+        H: int = 20,
+        P: int = 4,
+        mode: str = "alps",
+        *,
+        polarity: int = 1,
+        name: str | None = None,
+        colour: tuple[float, float, float] | None = None,
+    ) -> None:
+        super().__init__(layerset, "Add layer")
+        self.seed = (int(seed[0]), int(seed[1]))
+        self.layer = Layer(
+            id=layerset.new_id(),
+            picks=np.full(layerset.n_traces, -1),
+            N=N,
+            H=H,
+            P=P,
+            mode=mode,
+            polarity=polarity,
+            name=name or "",
+            colour=colour or layerset.next_colour(),
+            seeds=[self.seed],
+        )
+        if not self.layer.name:
+            self.layer.name = f"Layer {self.layer.id}"
+        self.text = f"Add {self.layer.name}"
+        self.result: TraceResult | None = None
+        self._traced = False
+
+    def do(self) -> None:
+        if not self._traced:
+            rg = self.layerset.require_radargram()
+            self.result = trace_layer(
+                rg.data,
+                self.seed[0],
+                self.seed[1],
+                **_trace_kwargs(self.layer),
+                polarity=self.layer.polarity,
+                prepared=self.layerset.prepared(),
+            )
+            self.layer.picks = np.asarray(self.result.picks, np.int64).copy()
+            self.layer.confidence = np.asarray(self.result.confidence, float).copy()
+            self.layer.low_confidence = np.asarray(self.result.low_confidence, bool).copy()
+            self._traced = True
+        self.layerset.insert(self.layer.copy())
+
+    def undo(self) -> None:
+        self.layerset.remove(self.layer.id)
+
+
+class DeleteLayer(Command):
+    """Remove a layer (undo puts it back at its place)."""
+
+    def __init__(self, layerset: LayerSet, layer_id: int) -> None:
+        layer = layerset[layer_id]
+        super().__init__(layerset, f"Delete {layer.name}")
+        self.layer_id = layer_id
+        self._removed: tuple[Layer, int] | None = None
+
+    def do(self) -> None:
+        self._removed = self.layerset.remove(self.layer_id)
+
+    def undo(self) -> None:
+        layer, index = self._removed
+        self.layerset.insert(layer, index)
+
+
+class _TraceEdit(Command):
+    """A command replacing a layer's picks/confidence/flags at some traces.
+
+    Edits that compute their new values when constructed (:class:`MovePoint`,
+    :class:`SmoothLayer`) capture the layer's state then: push them right away.
+    """
+
+    def __init__(self, layerset: LayerSet, layer_id: int, text: str) -> None:
+        super().__init__(layerset, text)
+        self.layer_id = layer_id
+        self.traces = np.zeros(0, np.int64)
+        self._old: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._new: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def _remember(self, traces: np.ndarray, new: tuple[np.ndarray, ...]) -> None:
+        layer = self.layerset[self.layer_id]
+        self.traces = np.asarray(traces, np.int64)
+        self._old = (
+            layer.picks[self.traces].copy(),
+            layer.confidence[self.traces].copy(),
+            layer.low_confidence[self.traces].copy(),
+        )
+        self._new = tuple(np.asarray(a).copy() for a in new)
+
+    def do(self) -> None:
+        self.layerset.write_traces(self.layer_id, self.traces, *self._new)
+
+    def undo(self) -> None:
+        self.layerset.write_traces(self.layer_id, self.traces, *self._old)
+
+
+class RetraceRegion(_TraceEdit):
+    """Re-trace a layer over traces ``t0..t1`` (inclusive) from a point clicked inside.
+
+    The seed is appended to the layer's seeds, so the layer stays reproducible.
+    """
+
+    def __init__(
+        self, layerset: LayerSet, layer_id: int, region: tuple[int, int], seed: tuple[int, int]
+    ) -> None:
+        super().__init__(layerset, layer_id, f"Retrace {layerset[layer_id].name}")
+        t0, t1 = sorted(int(t) for t in region)
+        n = layerset.n_traces
+        if not (0 <= t0 <= t1 < n) or not (t0 <= int(seed[0]) <= t1):
+            raise ALPSParameterError(
+                f"retrace region {t0}..{t1} must lie in 0..{n - 1} and contain seed {seed}"
+            )
+        self.region = (t0, t1)
+        self.seed = (int(seed[0]), int(seed[1]))
+        self._old_seeds: list[tuple[int, int]] = []
+        self.result: TraceResult | None = None
+
+    def do(self) -> None:
+        layer = self.layerset[self.layer_id]
+        if self._new is None:
+            rg = self.layerset.require_radargram()
+            self.result = retrace(
+                rg.data,
+                layer.picks,
+                region=self.region,
+                seed=self.seed,
+                **_trace_kwargs(layer),
+                polarity=layer.polarity,
+                prepared=self.layerset.prepared(),
+            )
+            traces = np.arange(self.region[0], self.region[1] + 1)
+            self._remember(
+                traces,
+                (
+                    np.asarray(self.result.picks, np.int64)[traces],
+                    np.asarray(self.result.confidence, float)[traces],
+                    np.asarray(self.result.low_confidence, bool)[traces],
+                ),
+            )
+        self._old_seeds = list(layer.seeds)
+        self.layerset.set_attributes(self.layer_id, seeds=[*layer.seeds, self.seed])
+        super().do()
+
+    def undo(self) -> None:
+        super().undo()
+        self.layerset.set_attributes(self.layer_id, seeds=self._old_seeds)
+
+
+class MovePoint(_TraceEdit):
+    """Place one or several points of a layer by hand (a click, or a drag of several points).
+
+    Moved points get no tracer confidence (NaN) and are not flagged. Consecutive moves of the
+    same points of the same layer merge into one undo step (a drag).
+
+    Parameters
+    ----------
+    traces, rows
+        Traces to move and their new rows (clipped into the data).
+    """
+
+    merge_id = 1
+
+    def __init__(
+        self,
+        layerset: LayerSet,
+        layer_id: int,
+        traces: int | Sequence[int] | np.ndarray,
+        rows: int | Sequence[int] | np.ndarray,
+    ) -> None:
+        layer = layerset[layer_id]
+        super().__init__(layerset, layer_id, f"Move points of {layer.name}")
+        traces = np.atleast_1d(np.asarray(traces, np.int64))
+        rows = np.broadcast_to(np.atleast_1d(np.asarray(rows, np.int64)), traces.shape)
+        if traces.size == 0 or traces.min() < 0 or traces.max() >= layerset.n_traces:
+            raise ALPSParameterError(f"traces to move must lie in 0..{layerset.n_traces - 1}")
+        order = np.argsort(traces, kind="stable")
+        traces, rows = traces[order], clip_rows(rows[order], layerset.ref.n_samples)
+        if np.unique(traces).size != traces.size:
+            raise ALPSParameterError("each trace may be moved only once per command")
+        n = traces.size
+        self._remember(traces, (rows, np.full(n, np.nan), np.zeros(n, bool)))
+
+    def merge_with(self, other: Command) -> bool:
+        if not (
+            isinstance(other, MovePoint)
+            and other.layerset is self.layerset
+            and other.layer_id == self.layer_id
+            and np.array_equal(other.traces, self.traces)
+        ):
+            return False
+        self._new = other._new
+        self._old = other._old
+        return True
+
+
+class SmoothLayer(_TraceEdit):
+    """Gaussian smoothing of a layer over ``window`` traces (ALPS' Smooth Layer)."""
+
+    def __init__(
+        self, layerset: LayerSet, layer_id: int, window: int = SMOOTH_WINDOW_TRACES
+    ) -> None:
+        layer = layerset[layer_id]
+        super().__init__(layerset, layer_id, f"Smooth {layer.name}")
+        self.window = window
+        smoothed = smooth_picks(layer.picks, window)
+        changed = np.flatnonzero(smoothed != layer.picks)
+        self._remember(
+            changed,
+            (smoothed[changed], layer.confidence[changed], layer.low_confidence[changed]),
+        )
+
+
+class SetLayerParams(Command):
+    """Change layer attributes: name, colour, visible, notes, N, H, P, mode, polarity."""
+
+    def __init__(self, layerset: LayerSet, layer_id: int, **changes: Any) -> None:
+        layer = layerset[layer_id]
+        super().__init__(layerset, f"Change {', '.join(changes)} of {layer.name}")
+        unknown = set(changes) - set(EDITABLE_ATTRIBUTES)
+        if unknown:
+            raise ALPSParameterError(f"cannot change layer attribute(s) {sorted(unknown)}")
+        layer.copy(**changes)  # validates the new values
+        self.layer_id = layer_id
+        self.changes = changes
+        self._old: dict[str, Any] = {}
+
+    def do(self) -> None:
+        self._old = self.layerset.set_attributes(self.layer_id, **self.changes)
+
+    def undo(self) -> None:
+        self.layerset.set_attributes(self.layer_id, **self._old)
+
+
+class ImportLayers(Command):
+    """Add layers from elsewhere (an ALPS file, another session); ids are renumbered on clash."""
+
+    def __init__(self, layerset: LayerSet, layers: Iterable[Layer]) -> None:
+        super().__init__(layerset, "Import layers")
+        self.layers: list[Layer] = []
+        used = set(layerset.ids)
+        for layer in layers:
+            if layer.id in used:
+                layer = layer.copy(id=max(used) + 1)
+            used.add(layer.id)
+            self.layers.append(layer.copy())
+        self.text = f"Import {len(self.layers)} layer(s)"
+
+    def do(self) -> None:
+        for layer in self.layers:
+            self.layerset.insert(layer.copy())
+
+    def undo(self) -> None:
+        for layer in reversed(self.layers):
+            self.layerset.remove(layer.id)
+
+
+class CommandStack:
+    """A linear undo history of :class:`Command` objects (the model of ``QUndoStack``).
+
+    Parameters
+    ----------
+    limit
+        Maximum number of commands kept (0: unlimited). The oldest commands are dropped.
+
+    Signals
+    -------
+    index_changed(index)
+        After push, undo and redo.
+    clean_changed(clean)
+        When the stack enters or leaves its clean (saved) state.
+    """
+
+    index_changed = Signal(int)
+    clean_changed = Signal(bool)
+
+    def __init__(self, limit: int = 0) -> None:
+        if limit < 0:
+            raise ALPSParameterError(f"undo limit must be >= 0, got {limit}")
+        self.limit = int(limit)
+        self._commands: list[Command] = []
+        self._index = 0
+        self._clean_index: int | None = 0
+
+    @property
+    def index(self) -> int:
+        """Number of commands currently applied."""
+        return self._index
+
+    @property
+    def count(self) -> int:
+        return len(self._commands)
+
+    def command(self, i: int) -> Command:
+        return self._commands[i]
+
+    def is_clean(self) -> bool:
+        return self._clean_index == self._index
+
+    @property
+    def modified(self) -> bool:
+        """True when the state differs from the last :meth:`set_clean` (the last save)."""
+        return not self.is_clean()
+
+    def _changed(self, was_clean: bool) -> None:
+        self.index_changed.emit(self._index)
+        if was_clean != self.is_clean():
+            self.clean_changed.emit(self.is_clean())
+
+    def set_clean(self) -> None:
+        """Mark the current state as saved."""
+        was_clean = self.is_clean()
+        self._clean_index = self._index
+        if not was_clean:
+            self.clean_changed.emit(True)
+
+    def push(self, command: Command) -> None:
+        """Do ``command`` and record it (merging it into the top command when possible).
+
+        Commands after the current index (undone ones) are discarded. If ``do()`` raises,
+        nothing is recorded.
+        """
+        was_clean = self.is_clean()
+        command.do()
+        del self._commands[self._index :]
+        if self._clean_index is not None and self._clean_index > self._index:
+            self._clean_index = None
+        top = self._commands[-1] if self._commands else None
+        if (
+            top is not None
+            and command.merge_id != -1
+            and top.merge_id == command.merge_id
+            and self._clean_index != self._index
+            and top.merge_with(command)
+        ):
+            self._changed(was_clean)
+            return
+        self._commands.append(command)
+        self._index += 1
+        if self.limit and len(self._commands) > self.limit:
+            drop = len(self._commands) - self.limit
+            del self._commands[:drop]
+            self._index -= drop
+            if self._clean_index is not None:
+                self._clean_index = self._clean_index - drop if self._clean_index >= drop else None
+        self._changed(was_clean)
+
+    def can_undo(self) -> bool:
+        return self._index > 0
+
+    def can_redo(self) -> bool:
+        return self._index < len(self._commands)
+
+    def undo_text(self) -> str:
+        return self._commands[self._index - 1].text if self.can_undo() else ""
+
+    def redo_text(self) -> str:
+        return self._commands[self._index].text if self.can_redo() else ""
+
+    def undo(self) -> None:
+        """Undo the last applied command (no-op when there is none)."""
+        if not self.can_undo():
+            return
+        was_clean = self.is_clean()
+        self._index -= 1
+        self._commands[self._index].undo()
+        self._changed(was_clean)
+
+    def redo(self) -> None:
+        """Redo the next undone command (no-op when there is none)."""
+        if not self.can_redo():
+            return
+        was_clean = self.is_clean()
+        self._commands[self._index].do()
+        self._index += 1
+        self._changed(was_clean)
+
+    def clear(self) -> None:
+        """Forget all commands; the current state becomes clean."""
+        was_clean = self.is_clean()
+        self._commands.clear()
+        self._index = 0
+        self._clean_index = 0
+        if not was_clean:
+            self.clean_changed.emit(True)

@@ -1,0 +1,310 @@
+"""The HDF5 session file of a layer set, and the autosave/recovery store.
+
+Layout (``version`` 1)::
+
+    /                     attrs: format="ALPS session", version, uid, software
+    /radargram            attrs: source, n_traces, n_samples (-1 unknown), first_sample,
+                                 sample_interval_ns (NaN unknown), time_zero_sample,
+                                 permittivity, content_hash, history (JSON list)
+                          datasets (when known): lat, lon, elevation, distance
+    /radargram/data       optional: the picked-on radargram itself (alps_app.io.hdf5)
+    /layers               attrs: order (layer ids, in display order)
+    /layers/<id>          attrs: id, name, colour (RGB in [0, 1]), N, H, P, mode, polarity,
+                                 visible, notes
+                          datasets: picks int64, confidence float64, low_confidence bool,
+                                    seeds int64 [k, 2] (trace, row)
+    /link                 optional, attrs: previous_source, previous_uid;
+                          dataset layer_map int64 [k, 2] (this id, previous id)
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+
+from alps_app import __version__
+from alps_app.errors import ALPSFormatError
+from alps_app.io.hdf5 import read_radargram_group, write_radargram_group
+from alps_app.io.radargram import ProcessingStep
+from alps_app.picking.export import atomic_write
+from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
+
+SESSION_FORMAT = "ALPS session"
+SESSION_VERSION = 1
+RECOVERY_SUFFIX = ".alps-recovery.h5"
+_PER_TRACE = ("lat", "lon", "elevation", "distance")
+
+
+# --- writing ---------------------------------------------------------------------------------
+def _write_ref(group: h5py.Group, ref: RadargramRef, content_hash: str) -> None:
+    group.attrs.update(
+        {
+            "source": ref.source,
+            "n_traces": ref.n_traces,
+            "n_samples": -1 if ref.n_samples is None else ref.n_samples,
+            "first_sample": ref.first_sample,
+            "sample_interval_ns": np.nan
+            if ref.sample_interval_ns is None
+            else ref.sample_interval_ns,
+            "time_zero_sample": ref.time_zero_sample,
+            "permittivity": ref.permittivity,
+            "content_hash": content_hash,
+            "history": json.dumps([step.to_dict() for step in ref.history]),
+        }
+    )
+    for name in _PER_TRACE:
+        values = getattr(ref, name)
+        if values is not None:
+            group.create_dataset(name, data=np.asarray(values, float))
+
+
+def _write_layer(group: h5py.Group, layer: Layer) -> None:
+    group.attrs.update(
+        {
+            "id": layer.id,
+            "name": layer.name,
+            "colour": np.asarray(layer.colour, float),
+            "N": layer.N,
+            "H": layer.H,
+            "P": layer.P,
+            "mode": layer.mode,
+            "polarity": layer.polarity,
+            "visible": layer.visible,
+            "notes": layer.notes,
+        }
+    )
+    group.create_dataset("picks", data=layer.picks)
+    group.create_dataset("confidence", data=layer.confidence)
+    group.create_dataset("low_confidence", data=layer.low_confidence)
+    group.create_dataset("seeds", data=np.asarray(layer.seeds, np.int64).reshape(-1, 2))
+
+
+def write_session(h5: h5py.File, layerset: LayerSet, *, include_data: bool = False) -> None:
+    """Write ``layerset`` into an open, empty HDF5 file (see the module docstring)."""
+    h5.attrs.update(
+        {
+            "format": SESSION_FORMAT,
+            "version": SESSION_VERSION,
+            "uid": layerset.uid,
+            "software": f"alps-polar {__version__}",
+        }
+    )
+    rg_group = h5.create_group("radargram")
+    _write_ref(rg_group, layerset.ref, layerset.content_hash())
+    if include_data:
+        write_radargram_group(rg_group.create_group("data"), layerset.require_radargram())
+    layers = h5.create_group("layers")
+    layers.attrs["order"] = np.asarray(layerset.ids, np.int64)
+    for layer in layerset:
+        _write_layer(layers.create_group(str(layer.id)), layer)
+    if layerset.link is not None:
+        link = h5.create_group("link")
+        link.attrs["previous_source"] = layerset.link.previous_source
+        link.attrs["previous_uid"] = layerset.link.previous_uid
+        pairs = np.array(sorted(layerset.link.layer_map.items()), np.int64).reshape(-1, 2)
+        link.create_dataset("layer_map", data=pairs)
+
+
+def save_session(
+    path: str | os.PathLike[str], layerset: LayerSet, *, include_data: bool = False
+) -> Path:
+    """Save ``layerset`` as an HDF5 session file, atomically.
+
+    Parameters
+    ----------
+    path
+        Destination (``.h5``).
+    layerset
+        The layers and their radargram reference.
+    include_data
+        Also store the radargram data (processed, as picked on); needs it loaded.
+    """
+
+    def write(tmp: Path) -> None:
+        with h5py.File(tmp, "w") as h5:
+            write_session(h5, layerset, include_data=include_data)
+
+    return atomic_write(path, write)
+
+
+# --- reading ---------------------------------------------------------------------------------
+def _text(value: Any) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def _read_ref(group: h5py.Group) -> RadargramRef:
+    a = group.attrs
+    n_samples = int(a["n_samples"])
+    dt = float(a["sample_interval_ns"])
+    per_trace = {name: group[name][()] for name in _PER_TRACE if name in group}
+    return RadargramRef(
+        source=_text(a["source"]),
+        n_traces=int(a["n_traces"]),
+        n_samples=None if n_samples < 0 else n_samples,
+        first_sample=int(a["first_sample"]),
+        sample_interval_ns=None if not np.isfinite(dt) else dt,
+        time_zero_sample=float(a["time_zero_sample"]),
+        permittivity=float(a["permittivity"]),
+        history=tuple(ProcessingStep.from_dict(d) for d in json.loads(_text(a["history"]))),
+        content_hash=_text(a["content_hash"]),
+        **per_trace,
+    )
+
+
+def _read_layer(group: h5py.Group) -> Layer:
+    a = group.attrs
+    return Layer(
+        id=int(a["id"]),
+        picks=group["picks"][()],
+        confidence=group["confidence"][()],
+        low_confidence=group["low_confidence"][()],
+        name=_text(a["name"]),
+        colour=tuple(float(c) for c in a["colour"]),
+        N=int(a["N"]),
+        H=int(a["H"]),
+        P=int(a["P"]),
+        mode=_text(a["mode"]),
+        polarity=int(a["polarity"]),
+        seeds=[tuple(s) for s in group["seeds"][()].tolist()],
+        visible=bool(a["visible"]),
+        notes=_text(a["notes"]),
+    )
+
+
+def read_session(h5: h5py.File) -> LayerSet:
+    """Read a layer set from an open session file (KeyError/ValueError when malformed)."""
+    if _text(h5.attrs.get("format", "")) != SESSION_FORMAT:
+        raise ValueError("not an ALPS session file")
+    version = int(h5.attrs["version"])
+    if version > SESSION_VERSION:
+        raise ValueError(f"session version {version} is newer than this ALPS ({SESSION_VERSION})")
+    ref = _read_ref(h5["radargram"])
+    radargram = None
+    if "data" in h5["radargram"]:
+        radargram = read_radargram_group(h5["radargram"]["data"])
+    layers = h5["layers"]
+    ordered = [_read_layer(layers[str(int(i))]) for i in layers.attrs["order"]]
+    link = None
+    if "link" in h5:
+        g = h5["link"]
+        link = TransectLink(
+            _text(g.attrs["previous_source"]),
+            _text(g.attrs["previous_uid"]),
+            {int(k): int(v) for k, v in g["layer_map"][()].tolist()},
+        )
+    layerset = LayerSet(ref, layers=ordered, link=link, uid=_text(h5.attrs["uid"]))
+    if radargram is not None:
+        layerset.attach(radargram, ref=ref)
+    return layerset
+
+
+def load_session(path: str | os.PathLike[str]) -> LayerSet:
+    """Load a session file written by :func:`save_session`.
+
+    Raises
+    ------
+    ALPSFormatError
+        When the file is missing, not HDF5, not a session, or inconsistent.
+    """
+    try:
+        with h5py.File(path, "r") as h5:
+            return read_session(h5)
+    except FileNotFoundError as exc:
+        raise ALPSFormatError(path, "no such session file") from exc
+    except OSError as exc:
+        raise ALPSFormatError(path, f"not a readable HDF5 file ({exc})") from exc
+    except KeyError as exc:
+        raise ALPSFormatError(path, f"incomplete session file (missing {exc})") from exc
+    except (ValueError, TypeError) as exc:
+        raise ALPSFormatError(path, f"malformed session file ({exc})") from exc
+
+
+# --- autosave / recovery -----------------------------------------------------------------------
+@dataclass(frozen=True)
+class RecoveryEntry:
+    """A recoverable session found by :meth:`RecoveryStore.entries`.
+
+    Attributes
+    ----------
+    path
+        The recovery file.
+    uid
+        :attr:`LayerSet.uid` of the session.
+    source
+        Radargram path of the session.
+    n_layers
+        Number of layers saved.
+    saved_at
+        POSIX time of the last autosave.
+    """
+
+    path: Path
+    uid: str
+    source: str
+    n_layers: int
+    saved_at: float
+
+
+class RecoveryStore:
+    """Autosave files of open sessions in one folder, one file per layer set.
+
+    The GUI saves into it on a timer and after each command, lists its entries after a crash
+    to offer a restore, and discards a layer set's file after a clean save or exit.
+
+    Parameters
+    ----------
+    directory
+        Folder of the recovery files (created when missing).
+    """
+
+    def __init__(self, directory: str | os.PathLike[str]) -> None:
+        self.directory = Path(directory)
+
+    def path_for(self, uid: str) -> Path:
+        """Recovery file of the layer set with ``uid``."""
+        return self.directory / f"{uid}{RECOVERY_SUFFIX}"
+
+    def save(self, layerset: LayerSet) -> Path:
+        """Write (atomically) the recovery file of ``layerset``."""
+        self.directory.mkdir(parents=True, exist_ok=True)
+        return save_session(self.path_for(layerset.uid), layerset)
+
+    def entries(self) -> list[RecoveryEntry]:
+        """Readable recovery files, newest first (unreadable ones are left out)."""
+        found = []
+        for path in self.directory.glob(f"*{RECOVERY_SUFFIX}"):
+            try:
+                with h5py.File(path, "r") as h5:
+                    entry = RecoveryEntry(
+                        path=path,
+                        uid=_text(h5.attrs["uid"]),
+                        source=_text(h5["radargram"].attrs["source"]),
+                        n_layers=len(h5["layers"].attrs["order"]),
+                        saved_at=path.stat().st_mtime,
+                    )
+            except (OSError, KeyError, ValueError):
+                continue
+            found.append(entry)
+        return sorted(found, key=lambda e: e.saved_at, reverse=True)
+
+    def load(self, entry: RecoveryEntry) -> LayerSet:
+        """The layer set saved in ``entry``."""
+        return load_session(entry.path)
+
+    def discard(self, uid: str) -> None:
+        """Delete the recovery file of ``uid`` (no error when there is none)."""
+        self.path_for(uid).unlink(missing_ok=True)
+
+    def discard_all(self) -> None:
+        """Delete every recovery file of the store."""
+        for path in self.directory.glob(f"*{RECOVERY_SUFFIX}"):
+            path.unlink(missing_ok=True)
+
+    def __repr__(self) -> str:
+        return f"RecoveryStore({str(self.directory)!r}, {len(self.entries())} entries)"

@@ -1,0 +1,559 @@
+"""Layer tracer: follow one internal reflection horizon (IRH) across a radargram from a seed.
+
+Two modes share one interface (:func:`trace_layer`, :func:`trace_layers`, :func:`retrace`):
+
+``"alps"``
+    The greedy tracer of the original ALPS (thesis section 2.3.3, eq. 2.1), reproduced pick for
+    pick. At each trace the pick is the first maximum of the 11-sample moving average within the
+    peak window ``P``; the shift to the next trace is the first minimum over ``h`` in
+    ``[-H/2, H/2]`` of the ASDF cost, the mean squared difference between the ``N``-sample
+    search window of this trace and the next trace shifted by ``h`` (on the unsmoothed data). The
+    tracer runs forward from the seed to the last trace, then backward to the first, with the
+    original's conventions (window of ``N`` samples starting ``N/2`` above the centre; the
+    backward shift lags one trace). Where the original failed (a window reaching the top or bottom
+    of the data, rows of the smoothed trace it never fills, more traces than samples, a seed in the
+    last five traces), the pass ends at that edge: the remaining traces of that direction are -1,
+    ``status`` says which direction stopped and ``warnings`` says where.
+``"global"``
+    A jump-free dynamic-programming (Viterbi) path through a moving band of rows, see
+    :mod:`alps_app.picking.viterbi`. It is anchored at the seed and at ``extra_seeds`` and cannot
+    touch or cross ``barriers`` (rows of layers already picked).
+
+Data are ``[sample, trace]`` arrays (a :class:`~alps_app.io.radargram.Radargram` is accepted too)
+or a :class:`PreparedRadargram`; samples and traces are 0-based rows and columns.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from alps_app.errors import ALPSParameterError
+from alps_app.picking import _asdf_kernels as kern
+from alps_app.picking import viterbi
+
+MODES = ("alps", "global")
+"""Tracing modes."""
+
+STATUSES = ("ok", "edge_forward", "edge_backward", "edge_both")
+"""Values of :attr:`TraceResult.status`.
+
+``"ok"``: every trace of the requested range is traced. ``"edge_forward"`` /
+``"edge_backward"``: the pass towards the last / first trace ended early (the window reached the
+top or bottom of the data, or in ``global`` mode the band was closed by barriers); ``"edge_both"``:
+both passes did.
+"""
+
+REVIEW_THRESHOLD = 0.3
+"""Confidence below which :attr:`TraceResult.low_confidence` flags a traced trace."""
+
+
+@dataclass(frozen=True)
+class TraceResult:
+    """Result of tracing one layer.
+
+    Attributes
+    ----------
+    picks
+        int64 ``[n_traces]``: 0-based row of the layer in every trace, -1 where not traced.
+    cost
+        float64 ``[n_traces]``: ``alps``: the minimum ASDF cost (data units squared) of the step
+        that predicted the pick; ``global``: the path's cost of the step into the trace
+        (dimensionless). NaN at anchors and untraced traces.
+    margin
+        float64 ``[n_traces]``: ``alps``: ``(c2 - c1) / c2`` with ``c1`` the minimum ASDF cost and
+        ``c2`` the lowest competing local minimum over the shifts (the largest cost if there is
+        none), in [0, 1], 0 for a tie; ``global``: the same ratio for the best other state of the
+        band outside the peak window around the path. NaN where there is no step.
+    confidence
+        float64 ``[n_traces]`` in [0, 1]: ``alps``: margin times the waveform similarity of the
+        matched windows (``1 - cost / (mean power of both windows)``, clipped); ``global``: the
+        same margin times ``1 - step cost`` (clipped). 1 at anchors, 0 where not traced.
+    status
+        One of :data:`STATUSES`.
+    warnings
+        Human-readable notes on where and why a pass stopped.
+    review_threshold
+        Confidence below which a traced trace is flagged for review.
+    """
+
+    picks: np.ndarray
+    cost: np.ndarray
+    margin: np.ndarray
+    confidence: np.ndarray
+    status: str
+    warnings: tuple[str, ...] = ()
+    review_threshold: float = REVIEW_THRESHOLD
+
+    @property
+    def traced(self) -> np.ndarray:
+        """bool ``[n_traces]``: traces that have a pick."""
+        return self.picks >= 0
+
+    @property
+    def low_confidence(self) -> np.ndarray:
+        """bool ``[n_traces]``: traced traces whose confidence is below ``review_threshold``."""
+        return self.traced & (self.confidence < self.review_threshold)
+
+
+class PreparedRadargram:
+    """A radargram converted once for the tracer: float64, trace-major, validated.
+
+    Build it once per loaded file and pass it as ``data`` to the tracing functions so that
+    repeated interactive calls skip the conversion (the 11-point smoothing of the ``alps`` peak
+    search is evaluated inside the compiled loop, only at the rows it needs).
+
+    Parameters
+    ----------
+    data
+        ``[sample, trace]`` amplitudes (any real dtype) or a Radargram.
+
+    Raises
+    ------
+    ALPSParameterError
+        If the data are not a non-empty 2-D array of finite values.
+    """
+
+    def __init__(self, data: Any) -> None:
+        array = np.asarray(getattr(data, "data", data))
+        if array.ndim != 2 or array.size == 0:
+            raise ALPSParameterError(
+                f"radargram data must be a non-empty 2-D [sample, trace] array, got {array.shape}"
+            )
+        if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
+            raise ALPSParameterError(f"radargram data must be real numbers, got {array.dtype}")
+        traces = np.ascontiguousarray(array.T, dtype=np.float64)
+        if not np.isfinite(traces).all():
+            raise ALPSParameterError("radargram data contain NaN or infinite values")
+        self.traces = traces
+        """float64 ``[trace, sample]`` copy of the data."""
+        self.n_traces, self.n_samples = traces.shape
+
+    @classmethod
+    def of(cls, data: Any) -> PreparedRadargram:
+        """``data`` itself if it is already prepared, else a new :class:`PreparedRadargram`."""
+        return data if isinstance(data, cls) else cls(data)
+
+
+def _even_window(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not float(value).is_integer():
+        raise ALPSParameterError(f"{name} must be an integer number of samples, got {value!r}")
+    v = int(value)
+    if v <= 0 or v % 2:
+        raise ALPSParameterError(
+            f"{name} must be a positive even number of samples (the tracer uses {name}/2), got {v}"
+        )
+    return v
+
+
+def _windows(N: Any, H: Any, P: Any) -> tuple[int, int, int]:
+    """Validated search, shift and peak windows (samples)."""
+    return _even_window("N", N), _even_window("H", H), _even_window("P", P)
+
+
+def _point(prep: PreparedRadargram, point: Sequence[int], what: str) -> tuple[int, int]:
+    trace, sample = (int(v) for v in point)
+    if not (0 <= trace < prep.n_traces and 0 <= sample < prep.n_samples):
+        raise ALPSParameterError(
+            f"{what} (trace {trace}, sample {sample}) is outside the data "
+            f"({prep.n_traces} traces x {prep.n_samples} samples)"
+        )
+    return trace, sample
+
+
+def _range(prep: PreparedRadargram, start: int | None, stop: int | None) -> tuple[int, int]:
+    first = 0 if start is None else int(start)
+    last = prep.n_traces - 1 if stop is None else int(stop)
+    if not 0 <= first <= last < prep.n_traces:
+        raise ALPSParameterError(
+            f"trace range {first}..{last} is not inside 0..{prep.n_traces - 1}"
+        )
+    return first, last
+
+
+def _row_bounds(
+    prep: PreparedRadargram, barriers: Any, seed: tuple[int, int]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per-trace lowest and highest allowed row given barrier layers (rows, -1 = none).
+
+    Each barrier keeps the layer on the side where the seed is; a barrier without a pick at the
+    seed trace is judged at its pick nearest to the seed trace.
+    """
+    lo = np.zeros(prep.n_traces, dtype=np.int64)
+    hi = np.full(prep.n_traces, prep.n_samples - 1, dtype=np.int64)
+    if barriers is None:
+        return lo, hi
+    rows = np.atleast_2d(np.asarray(barriers))
+    if rows.size == 0:
+        return lo, hi
+    if rows.ndim != 2 or rows.shape[1] != prep.n_traces:
+        raise ALPSParameterError(
+            f"barriers must be an array [n_barriers, {prep.n_traces}] of rows, got {rows.shape}"
+        )
+    rows = rows.astype(np.int64)
+    seed_trace, seed_row = seed
+    for k, row in enumerate(rows):
+        defined = np.flatnonzero(row >= 0)
+        if defined.size == 0:
+            continue
+        ref = row[defined[np.argmin(np.abs(defined - seed_trace))]]
+        if ref == seed_row:
+            raise ALPSParameterError(f"the seed lies on barrier {k} (row {ref})")
+        if ref < seed_row:
+            lo = np.where(row >= 0, np.maximum(lo, row + 1), lo)
+        else:
+            hi = np.where(row >= 0, np.minimum(hi, row - 1), hi)
+    return lo, hi
+
+
+def _status(forward_stopped: bool, backward_stopped: bool) -> str:
+    if forward_stopped and backward_stopped:
+        return "edge_both"
+    if forward_stopped:
+        return "edge_forward"
+    if backward_stopped:
+        return "edge_backward"
+    return "ok"
+
+
+def _cut_at_barriers(
+    picks: np.ndarray, seed_trace: int, lo: np.ndarray, hi: np.ndarray
+) -> tuple[bool, bool]:
+    """Untrace everything beyond the first pick (outward from the seed) outside ``lo..hi``."""
+    bad = (picks >= 0) & ((picks < lo) | (picks > hi))
+    after = np.flatnonzero(bad[seed_trace:])
+    before = np.flatnonzero(bad[: seed_trace + 1])
+    if after.size:
+        picks[seed_trace + after[0] :] = -1
+    if before.size:
+        picks[: before[-1] + 1] = -1
+    return bool(after.size), bool(before.size)
+
+
+def _alps_confidence(margin: np.ndarray, similarity: np.ndarray, picks: np.ndarray) -> np.ndarray:
+    conf = np.where(np.isnan(margin), 1.0, margin * similarity)
+    return np.where(picks >= 0, conf, 0.0)
+
+
+def _trace_alps(
+    prep: PreparedRadargram,
+    seed: tuple[int, int],
+    windows: tuple[int, int, int],
+    first: int,
+    last: int,
+    polarity: int,
+    lo: np.ndarray,
+    hi: np.ndarray,
+) -> TraceResult:
+    n, h, p = windows
+    m = prep.n_traces
+    picks = np.full(m, -1, dtype=np.int64)
+    cost = np.full(m, np.nan)
+    margin = np.full(m, np.nan)
+    sim = np.full(m, np.nan)
+    seed_trace, seed_row = seed
+    args = (n, h, p)
+    fw = kern.forward_pass(
+        prep.traces, seed_trace, seed_row, *args, last, polarity, picks, cost, margin, sim
+    )
+    bw = kern.backward_pass(
+        prep.traces, seed_trace, seed_row, *args, first, polarity, picks, cost, margin, sim
+    )
+    fw_stop, bw_stop = fw == kern.PASS_STOPPED, bw == kern.PASS_STOPPED
+    fw_bar, bw_bar = _cut_at_barriers(picks, seed_trace, lo, hi)
+    untraced = picks < 0
+    cost[untraced] = np.nan
+    margin[untraced] = np.nan
+    warnings = _edge_warnings(picks, seed_trace, first, last, fw_stop, bw_stop, fw_bar, bw_bar)
+    return TraceResult(
+        picks=picks,
+        cost=cost,
+        margin=margin,
+        confidence=_alps_confidence(margin, sim, picks),
+        status=_status(fw_stop or fw_bar, bw_stop or bw_bar),
+        warnings=warnings,
+    )
+
+
+def _edge_warnings(
+    picks: np.ndarray,
+    seed_trace: int,
+    first: int,
+    last: int,
+    fw_stop: bool,
+    bw_stop: bool,
+    fw_bar: bool = False,
+    bw_bar: bool = False,
+) -> tuple[str, ...]:
+    traced = np.flatnonzero(picks >= 0)
+    notes = []
+    if fw_stop or fw_bar:
+        end = traced.max() if traced.size else seed_trace - 1
+        why = "would touch a barrier layer" if fw_bar else "reached the edge of the data"
+        notes.append(f"forward pass {why} after trace {end}; traces {end + 1}..{last} untraced")
+    if bw_stop or bw_bar:
+        end = traced.min() if traced.size else seed_trace + 1
+        why = "would touch a barrier layer" if bw_bar else "reached the edge of the data"
+        notes.append(f"backward pass {why} before trace {end}; traces {first}..{end - 1} untraced")
+    return tuple(notes)
+
+
+def trace_layer(
+    data: Any,
+    seed_trace: int,
+    seed_sample: int,
+    N: int = 200,
+    H: int = 20,
+    P: int = 4,
+    mode: str = "alps",
+    start: int | None = None,
+    stop: int | None = None,
+    *,
+    polarity: int = 1,
+    extra_seeds: Sequence[tuple[int, int]] = (),
+    barriers: np.ndarray | None = None,
+    prepared: PreparedRadargram | None = None,
+) -> TraceResult:
+    """Trace one layer from a seed point.
+
+    Parameters
+    ----------
+    data
+        ``[sample, trace]`` array, Radargram or :class:`PreparedRadargram`.
+    seed_trace, seed_sample
+        0-based trace and row of the seed click (the pick there is the peak of the smoothed trace
+        within ``P/2`` rows of it).
+    N, H, P
+        Search window, shift window and peak window (samples, positive even integers; thesis
+        section 2.3.3).
+    mode
+        ``"alps"`` (the original greedy tracer) or ``"global"`` (jump-free Viterbi path).
+    start, stop
+        First and last trace (inclusive) to trace; the others stay -1. The seed must be inside.
+    polarity
+        1 to follow maxima of the trace, -1 to follow minima (peak search only; the ASDF cost does
+        not depend on polarity).
+    extra_seeds
+        ``global`` mode: further (trace, sample) points the path must pass through.
+    barriers
+        ``[n_barriers, n_traces]`` rows of layers already picked (-1 = no pick). ``global``: the
+        path stays strictly on the seed's side of each one; ``alps``: a pass ends before the
+        first pick that would touch or cross one.
+    prepared
+        A cache of ``data`` built earlier (used instead of converting ``data`` again).
+
+    Returns
+    -------
+    TraceResult
+
+    Raises
+    ------
+    ALPSParameterError
+        For odd or non-positive windows, an unknown mode or polarity, seeds or a trace range
+        outside the data, or a seed lying on a barrier.
+    """
+    prep = prepared if prepared is not None else PreparedRadargram.of(data)
+    windows = _windows(N, H, P)
+    if mode not in MODES:
+        raise ALPSParameterError(f"mode must be one of {MODES}, got {mode!r}")
+    if polarity not in (1, -1):
+        raise ALPSParameterError(f"polarity must be 1 (maxima) or -1 (minima), got {polarity!r}")
+    seed = _point(prep, (seed_trace, seed_sample), "the seed")
+    first, last = _range(prep, start, stop)
+    if not first <= seed[0] <= last:
+        raise ALPSParameterError(f"the seed trace {seed[0]} is outside the range {first}..{last}")
+    pins = [_point(prep, s, "an extra seed") for s in extra_seeds]
+    if pins and mode != "global":
+        raise ALPSParameterError("extra seeds (pinned points) need mode='global'")
+    if any(not first <= t <= last for t, _ in pins):
+        raise ALPSParameterError(f"extra seeds must lie in the trace range {first}..{last}")
+    lo, hi = _row_bounds(prep, barriers, seed)
+    if mode == "alps":
+        return _trace_alps(prep, seed, windows, first, last, polarity, lo, hi)
+    return _trace_global(prep, seed, pins, windows, first, last, polarity, lo, hi)
+
+
+def _trace_global(
+    prep: PreparedRadargram,
+    seed: tuple[int, int],
+    pins: list[tuple[int, int]],
+    windows: tuple[int, int, int],
+    first: int,
+    last: int,
+    polarity: int,
+    lo: np.ndarray,
+    hi: np.ndarray,
+) -> TraceResult:
+    for t, r in pins:
+        if not lo[t] <= r <= hi[t]:
+            raise ALPSParameterError(f"extra seed (trace {t}, sample {r}) is across a barrier")
+    path = viterbi.trace_path(prep.traces, seed, pins, *windows, first, last, polarity, lo, hi)
+    traced = path.picks >= 0
+    conf = np.where(np.isnan(path.cost), 1.0, path.coherence * np.clip(1.0 - path.cost, 0, 1))
+    return TraceResult(
+        picks=path.picks,
+        cost=path.cost,
+        margin=path.margin,
+        confidence=np.where(traced, conf, 0.0),
+        status=_status(path.forward_stopped, path.backward_stopped),
+        warnings=path.warnings,
+    )
+
+
+def _per_layer(name: str, value: Any, count: int) -> list[Any]:
+    if np.ndim(value) == 0:
+        return [value] * count
+    values = list(value)
+    if len(values) != count:
+        raise ALPSParameterError(f"{name} has {len(values)} values for {count} seeds")
+    return values
+
+
+def trace_layers(
+    data: Any,
+    seeds: Sequence[tuple[int, int]],
+    N: int | Sequence[int] = 200,
+    H: int | Sequence[int] = 20,
+    P: int | Sequence[int] = 4,
+    mode: str | Sequence[str] = "alps",
+    start: int | None = None,
+    stop: int | None = None,
+    *,
+    polarity: int | Sequence[int] = 1,
+    barriers: np.ndarray | None = None,
+    prepared: PreparedRadargram | None = None,
+    workers: int | None = None,
+) -> list[TraceResult]:
+    """Trace one layer per seed; same semantics as :func:`trace_layer`.
+
+    The data are prepared once and the layers run in parallel threads (the compiled loops release
+    the GIL).
+
+    Parameters
+    ----------
+    seeds
+        (trace, sample) of every layer.
+    N, H, P, mode, polarity
+        One value for all layers or one per layer.
+    workers
+        Number of threads (default: the number of CPUs, at most the number of layers).
+
+    Returns
+    -------
+    list of TraceResult, in the order of ``seeds``.
+    """
+    prep = prepared if prepared is not None else PreparedRadargram.of(data)
+    seeds = [tuple(s) for s in seeds]
+    k = len(seeds)
+    per = {
+        name: _per_layer(name, value, k)
+        for name, value in (("N", N), ("H", H), ("P", P), ("mode", mode), ("polarity", polarity))
+    }
+    for i in range(k):
+        _windows(per["N"][i], per["H"][i], per["P"][i])
+
+    def one(i: int) -> TraceResult:
+        return trace_layer(
+            prep,
+            seeds[i][0],
+            seeds[i][1],
+            per["N"][i],
+            per["H"][i],
+            per["P"][i],
+            per["mode"][i],
+            start,
+            stop,
+            polarity=per["polarity"][i],
+            barriers=barriers,
+        )
+
+    if k == 0:
+        return []
+    n_workers = min(k, workers if workers is not None else _cpu_count())
+    if n_workers <= 1:
+        return [one(i) for i in range(k)]
+    with ThreadPoolExecutor(max_workers=n_workers) as pool:
+        return list(pool.map(one, range(k)))
+
+
+def _cpu_count() -> int:
+    import os
+
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def retrace(
+    data: Any,
+    picks: np.ndarray,
+    region: tuple[int, int],
+    seed: tuple[int, int],
+    N: int = 200,
+    H: int = 20,
+    P: int = 4,
+    mode: str = "alps",
+    *,
+    confidence: np.ndarray | None = None,
+    **kw: Any,
+) -> TraceResult:
+    """Re-trace traces ``region[0]..region[1]`` (inclusive) of a layer from a seed inside them.
+
+    As ALPS' local modification (thesis section 2.3.3): the region is traced from the seed with
+    :func:`trace_layer` restricted to it, and the new picks replace the old ones there in a copy
+    of ``picks``.
+
+    Parameters
+    ----------
+    data
+        As for :func:`trace_layer`.
+    picks
+        int ``[n_traces]`` current rows of the layer (-1 = no pick).
+    region
+        First and last trace (inclusive) to re-trace.
+    seed
+        (trace, sample) of the new seed, inside the region.
+    N, H, P, mode
+        As for :func:`trace_layer`.
+    confidence
+        The layer's current confidence, kept outside the region (default: 1 where there is an
+        old pick, the picks being the user's to keep, 0 elsewhere).
+    **kw
+        Further keyword arguments of :func:`trace_layer` (``polarity``, ``barriers``...).
+
+    Returns
+    -------
+    TraceResult
+        For the whole layer (cost and margin NaN outside the region); ``status`` and
+        ``warnings`` describe the re-traced region.
+    """
+    prep = kw.pop("prepared", None) or PreparedRadargram.of(data)
+    old = np.asarray(picks, dtype=np.int64)
+    if old.shape != (prep.n_traces,):
+        raise ALPSParameterError(
+            f"picks must have one row per trace ({prep.n_traces}), got {old.shape}"
+        )
+    if confidence is None:
+        old_conf = np.where(old >= 0, 1.0, 0.0)
+    else:
+        old_conf = np.asarray(confidence, dtype=np.float64)
+        if old_conf.shape != old.shape:
+            raise ALPSParameterError(
+                f"confidence must have one value per trace ({prep.n_traces}), got {old_conf.shape}"
+            )
+    t0, t1 = (int(v) for v in region)
+    if not t0 <= int(seed[0]) <= t1:
+        raise ALPSParameterError(f"the seed trace {seed[0]} is outside the region {t0}..{t1}")
+    new = trace_layer(prep, seed[0], seed[1], N, H, P, mode, t0, t1, **kw)
+    inside = np.zeros(prep.n_traces, dtype=bool)
+    inside[t0 : t1 + 1] = True
+    return TraceResult(
+        picks=np.where(inside, new.picks, old),
+        cost=np.where(inside, new.cost, np.nan),
+        margin=np.where(inside, new.margin, np.nan),
+        confidence=np.where(inside, new.confidence, np.where(old >= 0, old_conf, 0.0)),
+        status=new.status,
+        warnings=new.warnings,
+    )

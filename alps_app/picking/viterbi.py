@@ -1,0 +1,444 @@
+"""Jump-free layer path by dynamic programming (Viterbi): the tracer's ``global`` mode.
+
+The ``alps`` tracer follows one greedy path and never recovers once it hops to a neighbouring
+reflector. Here the layer is the cheapest continuous path of rows ``r_t`` through the traces,
+with ``|r_t - r_{t-1}| <= H/2``, minimising the sum over traces of
+
+* ``dissimilarity``: the normalised squared difference of the ``N``-sample windows centred on
+  ``r_{t-1}`` in trace ``t-1`` and on ``r_t`` in trace ``t``,
+  ``sum (a - b)**2 / sum (a**2 + b**2)`` in [0, 2] (the ASDF of thesis eq. 2.1 made
+  scale-free; 0 for identical windows, about 1 for unrelated ones);
+* ``PEAK_WEIGHT *`` the peak deficit at ``r_t``: how far the smoothed trace (11-sample moving
+  average, window truncated at the data edges) at ``r_t`` lies below its extremum within
+  ``P/2`` rows, divided by the amplitude scale of the seed, clipped to [0, 1]. This is the
+  negative normalised peak strength measured from the local peak, so every reflector's crest
+  costs 0 and a stronger neighbour does not attract the path;
+* ``SHIFT_WEIGHT * (shift / (H/2))**2``, a small preference for flat continuation.
+
+Band: the states of trace ``t`` are the ``4 H + 1`` rows centred on the cheapest state of trace
+``t - 1`` (a moving band re-centred at every trace, so it follows a layer wandering over the
+whole depth at up to ``H/2`` rows per trace), limited to the rows allowed by barriers. Towards a
+pinned point the band centre is kept inside the cone of rows from which the pin can still be
+reached. Anchors (the seed and the pinned points) split the layer into segments: a backward
+segment from the first anchor, pinned segments between anchors and a forward segment from the
+last one. Picks are the extremum of the smoothed trace within ``P/2`` rows of the path, inside
+the barrier limits; anchors are picked exactly at their local peak.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from alps_app.errors import ALPSParameterError
+
+PEAK_WEIGHT = 1.0
+"""Weight of the peak-deficit term (per trace, dimensionless)."""
+
+SHIFT_WEIGHT = 1.0
+"""Weight of the squared relative shift (per trace, dimensionless)."""
+
+REFERENCE_FRACTION = 0.5
+"""Fraction of the anchor's smoothed amplitude above which a crest counts as fully strong."""
+
+HORIZON = 128
+"""Traces a chunk of the path looks ahead (see :func:`trace_path`)."""
+
+COMMIT = 64
+"""Traces of a chunk kept before the next chunk starts from its end."""
+
+_INF = np.inf
+
+
+@dataclass(frozen=True)
+class Path:
+    """A ``global`` path over all traces (see :func:`trace_path`).
+
+    ``picks``: int64 rows (-1 untraced). ``cost``: the path's cost of the step into each trace
+    (dimensionless, see the module docstring). ``margin`` in [0, 1]: how much more the cheapest
+    step into a state more than ``P`` rows away from the path costs than the path's step
+    (clipped; 1 if there is no such state): small where another reflector matches as well
+    locally. ``coherence`` in [0, 1]: the best correlation coefficient of the windows compared in
+    that step. All NaN at anchors and untraced traces.
+    """
+
+    picks: np.ndarray
+    cost: np.ndarray
+    margin: np.ndarray
+    coherence: np.ndarray
+    forward_stopped: bool
+    backward_stopped: bool
+    warnings: tuple[str, ...]
+
+
+@njit(cache=True, nogil=True)
+def _smooth_rows(trace, r0, count, out):
+    """Clipped 11-sample moving average of ``trace`` at rows ``r0 .. r0 + count - 1``."""
+    n = trace.size
+    for i in range(count):
+        r = r0 + i
+        a = max(r - 5, 0)
+        b = min(r + 5, n - 1)
+        if a > b:
+            out[i] = np.nan
+            continue
+        s = 0.0
+        for k in range(a, b + 1):
+            s += trace[k]
+        out[i] = s / (b - a + 1)
+
+
+@njit(cache=True, nogil=True)
+def local_peak(trace, row, half_p, lo, hi, polarity):
+    """Row of the first extremum of the smoothed trace within ``row +- P/2`` and ``lo..hi``."""
+    a = max(row - half_p, lo, 0)
+    b = min(row + half_p, hi, trace.size - 1)
+    if a > b:
+        return min(max(row, lo), hi)
+    vals = np.empty(b - a + 1)
+    _smooth_rows(trace, a, b - a + 1, vals)
+    best = 0
+    for i in range(1, b - a + 1):
+        if polarity * vals[i] > polarity * vals[best]:
+            best = i
+    return a + best
+
+
+@njit(cache=True, nogil=True)
+def _peak_cost(trace, offs, band, half_p, polarity, amp, out):
+    """Peak cost (see module docstring) of the ``band`` rows starting at ``offs``."""
+    sm = np.empty(band + 2 * half_p)
+    _smooth_rows(trace, offs - half_p, band + 2 * half_p, sm)
+    for i in range(band):
+        v = polarity * sm[i + half_p]
+        if np.isnan(v):
+            out[i] = 1.0
+            continue
+        top = v
+        for k in range(i, i + 2 * half_p + 1):
+            w = polarity * sm[k]
+            if w > top:
+                top = w
+        out[i] = min((top - v) / amp, 1.0) + min(max(1.0 - v / amp, 0.0), 1.0)
+
+
+@njit(cache=True, nogil=True)
+def _window_moments(x, count, n, mean, std):
+    """Mean and standard deviation of ``x[i : i + n]`` for ``i < count`` (sliding sums)."""
+    s1 = 0.0
+    s2 = 0.0
+    for k in range(n):
+        s1 += x[k]
+        s2 += x[k] * x[k]
+    for i in range(count):
+        mean[i] = s1 / n
+        std[i] = np.sqrt(max(s2 / n - mean[i] * mean[i], 0.0))
+        if i + n < x.size:
+            s1 += x[i + n] - x[i]
+            s2 += x[i + n] * x[i + n] - x[i] * x[i]
+
+
+@njit(cache=True, nogil=True)
+def _padded(trace, first, count, out):
+    """``out[i] = trace[first + i]``, 0 outside the trace."""
+    n = trace.size
+    for i in range(count):
+        k = first + i
+        out[i] = trace[k] if 0 <= k < n else 0.0
+
+
+@njit(cache=True, nogil=True)
+def _dissimilarity(prev, cur, offs, band, half_n, half_h, bufs, out, coherence):
+    """Waveform dissimilarity for each band state (row of ``out``) and each shift (column).
+
+    With ``rho[i, j]`` the correlation coefficient of the ``N``-sample window centred on row
+    ``offs + i`` of ``prev`` and the window centred on row ``offs + i + j - H/2`` of ``cur``
+    (samples outside a trace count as 0), ``out[i, j] = max_j rho[i, :] - rho[i, j]`` and
+    ``coherence[i] = max_j rho[i, :]`` clipped to [0, 1].
+    """
+    n_shift = 2 * half_h + 1
+    n = 2 * half_n
+    span = band + n
+    a, b, ma, sa, mb, sb, sab = bufs
+    _padded(prev, offs - half_n, span, a)
+    _padded(cur, offs - half_n - half_h, span + 2 * half_h, b)
+    _window_moments(a, band, n, ma, sa)
+    _window_moments(b, band + 2 * half_h, n, mb, sb)
+    for j in range(n_shift):
+        sab[j] = 0.0
+    for k in range(n):
+        x = a[k]
+        for j in range(n_shift):
+            sab[j] += x * b[k + j]
+    for i in range(band):
+        top = -1.0
+        for j in range(n_shift):
+            den = sa[i] * sb[i + j]
+            rho = (sab[j] / n - ma[i] * mb[i + j]) / den if den > 0.0 else 0.0
+            out[i, j] = rho
+            top = max(top, rho)
+        for j in range(n_shift):
+            out[i, j] = top - out[i, j]
+        coherence[i] = min(max(top, 0.0), 1.0)
+        x_add = a[i + n]
+        x_rem = a[i]
+        for j in range(n_shift):
+            sab[j] += x_add * b[i + n + j] - x_rem * b[i + j]
+
+
+@njit(cache=True, nogil=True)
+def chunk(
+    data,
+    t0,
+    step,
+    n_steps,
+    r0,
+    pin_steps,
+    pin_row,
+    lo,
+    hi,
+    n,
+    h,
+    p,
+    polarity,
+    amp,
+    rows,
+    cost,
+    margin,
+    coherence,
+):
+    """Viterbi path over traces ``t0, t0 + step, ...`` (``n_steps`` steps) from row ``r0``.
+
+    ``pin_steps >= 0`` means the path must reach row ``pin_row`` ``pin_steps`` steps after
+    ``t0`` (the band is kept inside the cone of rows from which it can). Writes, per step ``k``,
+    ``rows[k]``, ``cost[k]`` (cost of the step into it), ``margin[k]`` and ``coherence[k]``
+    (see :class:`Path`). Returns the number of steps done (``n_steps`` unless barriers closed
+    the band).
+    """
+    half_n = n // 2
+    half_h = h // 2
+    width = 2 * h
+    band = 2 * width + 1
+    n_shift = h + 1
+    acc = np.full((n_steps + 1, band), _INF)
+    back = np.zeros((n_steps + 1, band), dtype=np.int16)
+    local = np.full((n_steps + 1, band), _INF)
+    coh_in = np.zeros((n_steps + 1, band))
+    offs = np.empty(n_steps + 1, dtype=np.int64)
+    dis = np.empty((band, n_shift))
+    deficit = np.empty(band)
+    coh = np.empty(band)
+    span = band + 2 * half_n
+    bufs = (np.empty(span), np.empty(span + h), np.empty(band), np.empty(band),
+            np.empty(band + h), np.empty(band + h), np.empty(n_shift))  # fmt: skip
+    offs[0] = r0 - width
+    acc[0, width] = 0.0
+    done = 0
+    best_prev = width
+    for k in range(1, n_steps + 1):
+        tp = t0 + step * (k - 1)
+        t = tp + step
+        centre = offs[k - 1] + best_prev
+        reach = half_h * (pin_steps - k)
+        if pin_steps >= 0:
+            centre = min(max(centre, pin_row - reach), pin_row + reach)
+        offs[k] = centre - width
+        delta = offs[k] - offs[k - 1]
+        _dissimilarity(data[tp], data[t], offs[k - 1], band, half_n, half_h, bufs, dis, coh)
+        _peak_cost(data[t], offs[k], band, p // 2, polarity, amp, deficit)
+        best_now = -1
+        for i in range(band):
+            r = offs[k] + i
+            if r < lo[t] or r > hi[t]:
+                continue
+            if pin_steps >= 0 and abs(r - pin_row) > reach:
+                continue
+            best = _INF
+            best_j = 0
+            best_ip = 0
+            for j in range(n_shift):
+                ip = i + delta - (j - half_h)
+                if ip < 0 or ip >= band:
+                    continue
+                rel = (j - half_h) / half_h
+                v = acc[k - 1, ip] + coh[ip] * (dis[ip, j] + PEAK_WEIGHT * deficit[i])
+                v += SHIFT_WEIGHT * abs(rel)
+                if v < best:
+                    best = v
+                    best_j = j
+                    best_ip = ip
+            if best == _INF:
+                continue
+            acc[k, i] = best
+            back[k, i] = best_j - half_h
+            local[k, i] = best - acc[k - 1, best_ip]
+            coh_in[k, i] = coh[best_ip]
+            if best_now < 0 or acc[k, i] < acc[k, best_now]:
+                best_now = i
+        if best_now < 0:
+            break
+        best_prev = best_now
+        done = k
+    i = best_prev
+    if pin_steps == done:
+        i = pin_row - offs[done]
+    for k in range(done, -1, -1):
+        rows[k] = offs[k] + i
+        if k == 0:
+            break
+        ip = rows[k] - back[k, i] - offs[k - 1]
+        cost[k] = local[k, i]
+        coherence[k] = coh_in[k, i]
+        alt = _INF
+        for m in range(band):
+            if abs(m - i) > p and local[k, m] < alt:
+                alt = local[k, m]
+        margin[k] = min(max(alt - local[k, i], 0.0), 1.0)
+        i = ip
+    return done
+
+
+def _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp, out) -> int:
+    """Run :func:`chunk` with a receding horizon over one segment.
+
+    Each chunk looks ``HORIZON`` traces ahead and commits its first ``COMMIT`` traces, so a noisy
+    stretch shorter than the look-ahead is bridged while the noise accumulated along two parallel
+    reflectors (which grows without bound along a long free-ended path) never decides between
+    them. ``out`` holds the per-trace ``path``, ``cost``, ``margin`` and ``coherence`` arrays to
+    fill. Returns the number of steps done.
+    """
+    k0, row = 0, r0
+    while True:
+        todo = n_steps - k0
+        n_chunk = min(HORIZON, todo)
+        rows = np.full(n_chunk + 1, -1, dtype=np.int64)
+        per_step = [np.full(n_chunk + 1, np.nan) for _ in range(3)]
+        pin_steps = todo if end_row >= 0 else -1
+        start = t0 + step * k0
+        done = chunk(data, start, step, n_chunk, row, pin_steps, end_row, lo, hi, *windows,
+                     polarity, amp, rows, *per_step)  # fmt: skip
+        keep = done if done < n_chunk or n_chunk == todo else COMMIT
+        first = 1 if k0 else 0
+        idx = start + step * np.arange(first, keep + 1)
+        for target, values in zip(out, [rows, *per_step]):
+            target[idx] = values[first : keep + 1]
+        k0 += keep
+        row = int(rows[keep])
+        if done < n_chunk or k0 == n_steps:
+            return k0
+
+
+@njit(cache=True, nogil=True)
+def _path_amplitude(data, traces, rows, polarity, default):
+    """Median of the smoothed amplitude (polarity applied) along a path; ``default`` if not > 0."""
+    vals = np.empty(traces.size)
+    one = np.empty(1)
+    for i in range(traces.size):
+        _smooth_rows(data[traces[i]], rows[i], 1, one)
+        vals[i] = polarity * one[0]
+    med = np.median(vals)
+    return med if med > 0.0 else default
+
+
+def _anchor_amplitude(data: np.ndarray, trace: int, row: int, polarity: int) -> float:
+    """``REFERENCE_FRACTION`` of an anchor's smoothed amplitude (the trace's RMS if not > 0)."""
+    amp = _path_amplitude(data, np.array([trace]), np.array([row]), polarity, 0.0)
+    if amp > 0.0:
+        return REFERENCE_FRACTION * float(amp)
+    rms = float(np.sqrt(np.mean(data[trace] ** 2)))
+    return rms if rms > 0.0 else 1.0
+
+
+def trace_path(
+    data: np.ndarray,
+    seed: tuple[int, int],
+    pins: list[tuple[int, int]],
+    n: int,
+    h: int,
+    p: int,
+    first: int,
+    last: int,
+    polarity: int,
+    lo: np.ndarray,
+    hi: np.ndarray,
+) -> Path:
+    """Global path through ``seed`` and ``pins`` over traces ``first..last``.
+
+    Parameters
+    ----------
+    data
+        float64 ``[trace, sample]`` (trace-major) amplitudes.
+    seed, pins
+        (trace, row) anchors; pins must lie on different traces from each other and the seed.
+    n, h, p
+        Search, shift and peak windows (samples, even).
+    first, last
+        Trace range (inclusive).
+    polarity
+        1 for maxima, -1 for minima.
+    lo, hi
+        int64 ``[n_traces]`` lowest and highest allowed row per trace (barriers).
+
+    Raises
+    ------
+    ALPSParameterError
+        If two anchors share a trace or consecutive anchors are further apart than ``H/2`` rows
+        per trace.
+    """
+    n_traces = data.shape[0]
+    half_p = p // 2
+    anchors = sorted(
+        (t, int(local_peak(data[t], r, half_p, lo[t], hi[t], polarity))) for t, r in [seed, *pins]
+    )
+    traces = [t for t, _ in anchors]
+    if len(set(traces)) != len(traces):
+        raise ALPSParameterError("the seed and the extra seeds must lie on different traces")
+    for (ta, ra), (tb, rb) in zip(anchors[:-1], anchors[1:]):
+        if abs(rb - ra) > (h // 2) * (tb - ta):
+            raise ALPSParameterError(
+                f"pinned points (trace {ta}, row {ra}) and (trace {tb}, row {rb}) are more than "
+                f"H/2 = {h // 2} rows per trace apart"
+            )
+    path = np.full(n_traces, -1, dtype=np.int64)
+    cost, margin, coherence = (np.full(n_traces, np.nan) for _ in range(3))
+    notes: list[str] = []
+    plan = [(anchors[0], -1, anchors[0][0] - first, -1)]
+    plan += [(a, 1, b[0] - a[0], b[1]) for a, b in zip(anchors[:-1], anchors[1:])]
+    plan.append((anchors[-1], 1, last - anchors[-1][0], -1))
+    stopped = []
+    for (t0, r0), step, n_steps, end_row in plan:
+        amp = _anchor_amplitude(data, t0, r0, polarity)
+        out = (path, cost, margin, coherence)
+        done = _segment(data, t0, step, n_steps, r0, end_row, lo, hi, (n, h, p), polarity, amp, out)
+        stopped.append(done < n_steps)
+        if done < n_steps:
+            end = t0 + step * done
+            notes.append(f"barriers close the band after trace {end}: the path stops there")
+    picks = _snap(data, path, half_p, lo, hi, polarity)
+    for t, r in anchors:
+        picks[t], cost[t], margin[t], coherence[t] = r, np.nan, np.nan, np.nan
+    return Path(
+        picks=picks,
+        cost=cost,
+        margin=margin,
+        coherence=coherence,
+        forward_stopped=any(stopped[1:]),
+        backward_stopped=stopped[0],
+        warnings=tuple(notes),
+    )
+
+
+@njit(cache=True, nogil=True)
+def _snap_kernel(data, path, half_p, lo, hi, polarity, out):
+    for t in range(path.size):
+        if path[t] >= 0:
+            out[t] = local_peak(data[t], path[t], half_p, lo[t], hi[t], polarity)
+
+
+def _snap(data, path, half_p, lo, hi, polarity):
+    """Move every path row to the smoothed trace's extremum within ``P/2`` rows (barriers kept)."""
+    out = np.full(path.size, -1, dtype=np.int64)
+    _snap_kernel(data, path, half_p, lo, hi, polarity, out)
+    return out

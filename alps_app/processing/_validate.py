@@ -1,0 +1,43 @@
+"""Parameter checks shared by the processing steps (they raise :class:`ALPSParameterError`)."""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+from alps_app.errors import ALPSParameterError
+
+
+def number(name: str, value: object) -> float:
+    """Return ``value`` as a finite float, or raise naming the parameter."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ALPSParameterError(f"{name} must be a number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ALPSParameterError(f"{name} must be finite, got {value!r}")
+    return v
+
+
+def positive(name: str, value: object) -> float:
+    """Return ``value`` as a float > 0, or raise naming the parameter."""
+    v = number(name, value)
+    if v <= 0:
+        raise ALPSParameterError(f"{name} must be > 0, got {value!r}")
+    return v
+
+
+def non_negative(name: str, value: object) -> float:
+    """Return ``value`` as a float >= 0, or raise naming the parameter."""
+    v = number(name, value)
+    if v < 0:
+        raise ALPSParameterError(f"{name} must be >= 0, got {value!r}")
+    return v
+
+
+def positive_int(name: str, value: object) -> int:
+    """Return ``value`` as an int >= 1, or raise naming the parameter."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ALPSParameterError(f"{name} must be an integer, got {value!r}")
+    if int(value) < 1:
+        raise ALPSParameterError(f"{name} must be >= 1, got {value!r}")
+    return int(value)

@@ -1,0 +1,88 @@
+"""Filters along the time axis: zero-phase Butterworth band-pass and dewow."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage, signal
+
+from alps_app.errors import ALPSParameterError
+from alps_app.io.radargram import Radargram
+from alps_app.processing._validate import positive, positive_int
+
+_TRACE_BLOCK = 1024
+"""Traces filtered at a time, to bound the float64 work arrays of scipy."""
+
+
+def sampling_frequency_mhz(rg: Radargram) -> float:
+    """Sampling frequency of the traces, MHz (1000 / sample interval in ns)."""
+    return 1000.0 / rg.sample_interval_ns
+
+
+def butterworth_bandpass_sos(
+    low_mhz: float, high_mhz: float, fs_mhz: float, order: int = 4
+) -> np.ndarray:
+    """Second-order sections of a Butterworth band-pass with -3 dB corners at the given MHz."""
+    low_mhz, high_mhz = positive("low_mhz", low_mhz), positive("high_mhz", high_mhz)
+    order = positive_int("order", order)
+    if not low_mhz < high_mhz < fs_mhz / 2:
+        raise ALPSParameterError(
+            f"band-pass needs 0 < low_mhz < high_mhz < Nyquist ({fs_mhz / 2:g} MHz), "
+            f"got {low_mhz:g}-{high_mhz:g} MHz"
+        )
+    return signal.butter(order, [low_mhz, high_mhz], btype="bandpass", fs=fs_mhz, output="sos")
+
+
+def bandpass(
+    rg: Radargram, low_mhz: float = 250.0, high_mhz: float = 550.0, order: int = 4
+) -> Radargram:
+    """Zero-phase IIR Butterworth band-pass along the sample axis (thesis section 2.3.2).
+
+    The filter runs forward and backward (``scipy.signal.sosfiltfilt``), so it introduces no
+    time shift and its amplitude response is the square of the Butterworth response: 1 in the
+    pass band, 0.5 (-6 dB) at the corner frequencies. The thesis uses 250-550 MHz on 400 MHz
+    data.
+
+    Parameters
+    ----------
+    rg
+        Radargram.
+    low_mhz, high_mhz
+        Corner frequencies of the pass band, MHz.
+    order
+        Butterworth order of each pass.
+    """
+    sos = butterworth_bandpass_sos(low_mhz, high_mhz, sampling_frequency_mhz(rg), order)
+    padding = 3 * (2 * sos.shape[0] + 1)
+    if rg.n_samples <= padding:
+        raise ALPSParameterError(
+            f"the band-pass needs traces longer than {padding} samples, got {rg.n_samples}"
+        )
+    out = np.empty_like(rg.data)
+    for t0 in range(0, rg.n_traces, _TRACE_BLOCK):
+        block = rg.data[:, t0 : t0 + _TRACE_BLOCK]
+        out[:, t0 : t0 + _TRACE_BLOCK] = signal.sosfiltfilt(sos, block, axis=0)
+    params = {"low_mhz": float(low_mhz), "high_mhz": float(high_mhz), "order": int(order)}
+    return rg.with_step("bandpass", out, params=params)
+
+
+def window_rows(rg: Radargram, window_ns: float) -> int:
+    """Number of rows (at least 1) spanned by a time window of ``window_ns`` ns."""
+    window_ns = positive("window_ns", window_ns)
+    return max(1, int(round(window_ns / rg.sample_interval_ns)))
+
+
+def dewow(rg: Radargram, window_ns: float = 5.0) -> Radargram:
+    """Remove the low-frequency "wow" of each trace: subtract its running mean in time.
+
+    Parameters
+    ----------
+    rg
+        Radargram.
+    window_ns
+        Length of the running mean, ns (a few periods of the antenna's centre frequency;
+        5 ns is two periods at 400 MHz). Near the ends of a trace the mean is taken over the
+        rows available (edge value repeated).
+    """
+    size = window_rows(rg, window_ns)
+    trend = ndimage.uniform_filter1d(rg.data, size, axis=0, mode="nearest")
+    return rg.with_step("dewow", rg.data - trend, params={"window_ns": float(window_ns)})

@@ -1,0 +1,126 @@
+"""Interactive latency of the ALPS window: seed a layer, box-retrace 1,000 traces.
+
+Run with ``QT_QPA_PLATFORM=offscreen python benchmarks/bench_gui_latency.py``.
+
+A synthetic 4096-sample x 5,000-trace radargram is written as a DZT and opened in the real main
+window. Each measurement is the wall time from delivering the user's input (a click in *add*
+mode; Enter in *modify* mode after a point and a 1,000-trace box were chosen) until control is
+back in the event loop with everything redrawn (``processEvents`` returned). Timings are printed
+with their ratio to an empty event-loop round trip measured in the same run; the target is
+under 100 ms per interaction.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+N_SAMPLES = 4096
+N_TRACES = 5000
+REGION_TRACES = 1000
+REPEATS = 7
+TARGET_MS = 100.0
+
+
+def _elapsed_ms(action, app) -> float:
+    t0 = time.perf_counter()
+    action()
+    app.processEvents()
+    return (time.perf_counter() - t0) * 1000.0
+
+
+def main() -> int:
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QApplication
+
+    from alps_app.gui import dialogs
+    from alps_app.gui.main_window import MainWindow
+    from alps_app.io import write_radargram
+    from alps_app.synthetic import synthetic_firn
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ["ALPS_CONFIG_DIR"] = str(Path(tmp) / "config")
+        os.environ["ALPS_RECOVERY_DIR"] = str(Path(tmp) / "recovery")
+        dialogs.ask_save_changes = lambda *a: "discard"
+        rg, truth = synthetic_firn(N_SAMPLES - 1, N_TRACES, seed=7)
+        path = Path(tmp) / "bench.DZT"
+        write_radargram(path, rg)
+
+        window = MainWindow(tab_names=("picking",))
+        window.resize(1400, 900)
+        window.show()
+        tab = window.tab("picking")
+        tab.open_files([path], wait=True)
+        for _ in range(10):
+            app.processEvents()
+        viewport = tab.view.viewport()
+        layerset = tab.current_layerset()
+        seed_trace = N_TRACES // 2
+        seed_row = int(truth.peak_rows[0, seed_trace])
+
+        def point(trace: int, row: float):
+            return tab.view.data_to_widget(trace, row)
+
+        def seed() -> None:
+            QTest.mouseClick(
+                viewport,
+                Qt.MouseButton.LeftButton,
+                Qt.KeyboardModifier.NoModifier,
+                point(seed_trace, seed_row),
+            )
+
+        empty = [_elapsed_ms(lambda: None, app) for _ in range(50)]
+        tab.set_mode("add")
+        first_seed = _elapsed_ms(seed, app)
+        seeds = []
+        for _ in range(REPEATS):
+            tab.state.undo.undo()
+            app.processEvents()
+            seeds.append(_elapsed_ms(seed, app))
+        layer_id = layerset.ids[-1]
+
+        t0, t1 = seed_trace - REGION_TRACES // 2, seed_trace + REGION_TRACES // 2 - 1
+        retraces = []
+        for _ in range(REPEATS + 1):
+            tab.set_mode("modify")
+            row = int(layerset[layer_id].picks[seed_trace])
+            QTest.mouseClick(
+                viewport,
+                Qt.MouseButton.LeftButton,
+                Qt.KeyboardModifier.NoModifier,
+                point(seed_trace, row),
+            )
+            tab.interaction.select_region(t0, t1)
+            app.processEvents()
+            retraces.append(_elapsed_ms(lambda: QTest.keyClick(tab.view, Qt.Key.Key_Return), app))
+        assert tab.state.undo.undoText().startswith("Retrace"), "the retrace did not run"
+        first_retrace, retraces = retraces[0], retraces[1:]
+        window.close()
+
+    base = statistics.median(empty)
+    print(f"radargram {N_SAMPLES} samples x {N_TRACES} traces, retrace box {REGION_TRACES} traces")
+    print(f"empty event-loop round trip: median {base:.3f} ms")
+    print(f"first seed (includes one-time compilation): {first_seed:.1f} ms")
+    print(f"first retrace (includes one-time compilation): {first_retrace:.1f} ms")
+    ok = True
+    for name, values in (("seed layer", seeds), ("box retrace", retraces)):
+        med, worst = statistics.median(values), max(values)
+        ok &= worst < TARGET_MS
+        print(
+            f"{name:12s}: median {med:7.1f} ms, max {worst:7.1f} ms, "
+            f"ratio to empty round trip {med / base:8.0f}x, target < {TARGET_MS:.0f} ms: "
+            f"{'met' if worst < TARGET_MS else 'NOT met'}"
+        )
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,109 @@
+"""``rover-tools idea``: replay the immobilization detector over logs, identify hypotheses.
+
+``rover-tools idea replay LOG... [--bank FILE] [--json OUT|-] [--csv OUT] [--plot DIR]``
+    runs the detector over each log (CSV, HDF5 or FrostyBoy ``.mat``), prints one line per log
+    and writes the JSON report (layout in :mod:`rover_tools.idea.report`), the metrics CSV
+    and one timeline PNG per log plus the bank scatter.
+
+``rover-tools idea identify LOG... --segments SPEC [--segments SPEC...] --out bank.json``
+    fits a hypothesis bank from log segments (``SPEC`` as in
+    :func:`rover_tools.idea.identify.parse_segments`; one ``--segments`` for all logs or one
+    per log).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from rover_tools.errors import ParameterError
+from rover_tools.idea.bank import default_bank, load_bank, save_bank
+from rover_tools.idea.identify import identify_bank, parse_segments
+from rover_tools.idea.plots import bank_figure, replay_figure, save_figure
+from rover_tools.idea.replay import replay
+from rover_tools.idea.report import document_json, metrics_csv, write_text
+from rover_tools.logio import read_log
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``idea`` command and its ``replay`` and ``identify`` sub-commands."""
+    parser = subparsers.add_parser(
+        "idea", help="incipient-immobilization detection (replay, identify)"
+    )
+    sub = parser.add_subparsers(dest="idea_command", required=True, metavar="SUBCOMMAND")
+
+    rep = sub.add_parser("replay", help="run the detector over rover logs")
+    rep.add_argument("logs", nargs="+", type=Path, metavar="LOG")
+    rep.add_argument("--bank", type=Path, help="hypothesis bank JSON (default: FrostyBoy)")
+    rep.add_argument("--json", dest="json_out", metavar="OUT", help="JSON report, '-' = stdout")
+    rep.add_argument("--csv", dest="csv_out", type=Path, metavar="OUT", help="metrics CSV")
+    rep.add_argument("--plot", type=Path, metavar="DIR", help="write PNG figures into DIR")
+    rep.add_argument("--threshold", type=float, default=0.0, help="pair threshold (0)")
+    rep.add_argument("--gate-speed", type=float, default=1.0, help="gate speed, m/s (1)")
+    rep.add_argument("--arm-speed", type=float, default=0.3, help="arming speed, m/s (0.3)")
+    rep.add_argument("--average", type=int, default=1, help="trailing samples averaged (1)")
+    rep.set_defaults(func=run_replay)
+
+    ide = sub.add_parser("identify", help="identify a hypothesis bank from log segments")
+    ide.add_argument("logs", nargs="+", type=Path, metavar="LOG")
+    ide.add_argument(
+        "--segments",
+        action="append",
+        required=True,
+        metavar="SPEC",
+        help="GROUP:START:STOP[,...], e.g. nominal:20:80,immobilization:start-20:stop",
+    )
+    ide.add_argument("--out", type=Path, required=True, help="bank JSON to write")
+    ide.add_argument("--no-refine", action="store_true", help="least squares only")
+    ide.add_argument("--tolerance", type=float, default=0.05, help="duplicate tolerance (0.05)")
+    ide.add_argument("--plot", type=Path, metavar="DIR", help="write the Phi-Gamma scatter")
+    ide.set_defaults(func=run_identify)
+
+
+def run_replay(args: argparse.Namespace) -> int:
+    """Replay every log; print one line each; write the requested outputs."""
+    bank = default_bank() if args.bank is None else load_bank(args.bank)
+    settings = {
+        "threshold": args.threshold,
+        "gate_speed": args.gate_speed,
+        "arm_speed": args.arm_speed,
+        "average": args.average,
+    }
+    replays = [replay(read_log(path), bank, **settings) for path in args.logs]
+    names = [str(path) for path in args.logs]
+    if args.json_out == "-":
+        sys.stdout.write(document_json(replays, names))
+    else:
+        for name, r in zip(names, replays):
+            found = ", ".join(f"{d.index} ({d.t_s:.1f} s, {d.v_mps:.2f} m/s)" for d in r.detections)
+            print(f"{name}: {len(r.detections)} detection(s) {found}".rstrip())
+        if args.json_out:
+            write_text(args.json_out, document_json(replays, names))
+    if args.csv_out:
+        write_text(args.csv_out, metrics_csv(replays, names))
+    if args.plot:
+        save_figure(bank_figure(bank), args.plot / "bank.png")
+        for path, r in zip(args.logs, replays):
+            save_figure(replay_figure(r), args.plot / f"{path.stem}_replay.png")
+    return 0
+
+
+def run_identify(args: argparse.Namespace) -> int:
+    """Identify a bank from the logs' segments and write it."""
+    logs = [read_log(path) for path in args.logs]
+    specs = args.segments * len(logs) if len(args.segments) == 1 else args.segments
+    if len(specs) != len(logs):
+        raise ParameterError(f"{len(args.segments)} --segments for {len(logs)} logs")
+    segments = [parse_segments(spec, log) for spec, log in zip(specs, logs)]
+    bank = identify_bank(
+        logs, segments, refine=not args.no_refine, tolerance=args.tolerance, name=args.out.stem
+    )
+    save_bank(args.out, bank)
+    print(
+        f"{args.out}: {bank.n_nominal} nominal and {bank.n_immobilization} immobilization "
+        "hypotheses"
+    )
+    if args.plot:
+        save_figure(bank_figure(bank), args.plot / f"{args.out.stem}.png")
+    return 0

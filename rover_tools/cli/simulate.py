@@ -1,0 +1,82 @@
+"""``rover-tools simulate`` and ``rover-tools montecarlo``: the truth-model simulator."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rover_tools.errors import ParameterError
+from rover_tools.logio import write_log
+from rover_tools.simulation.engine import simulate
+from rover_tools.simulation.montecarlo import run_montecarlo, write_summary_csv
+from rover_tools.simulation.plotting import plot_result
+from rover_tools.simulation.scenario import load_scenario
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``simulate`` and ``montecarlo`` sub-commands."""
+    sim = subparsers.add_parser(
+        "simulate",
+        help="simulate one run of a scenario",
+        description="Simulate one run of a truth-model scenario (a TOML file or preset name) "
+        "and save it as a rover log at the scenario's output rate.",
+    )
+    sim.add_argument("scenario", help="scenario TOML file or preset name (e.g. fig6_12)")
+    sim.add_argument("--seed", type=int, default=None, help="random seed (default: the scenario's)")
+    sim.add_argument("--out", required=True, help="rover log to write (.h5 or .csv)")
+    sim.add_argument("--csv", default=None, help="also write the log as CSV")
+    sim.add_argument("--plot", default=None, help="also write a PNG of the main time series")
+    sim.set_defaults(func=run_simulate)
+
+    mc = subparsers.add_parser(
+        "montecarlo",
+        help="simulate many random terrains in parallel",
+        description="Run N simulations of a scenario with independent random terrains on Dask "
+        "(a local cluster by default) or a process pool, and write one summary row per run.",
+    )
+    mc.add_argument("scenario", help="scenario TOML file or preset name (e.g. fig6_13)")
+    mc.add_argument("--runs", type=int, required=True, help="number of runs")
+    mc.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    where = mc.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None, help="local worker processes")
+    where.add_argument("--scheduler", default=None, help="address of a dask.distributed scheduler")
+    mc.add_argument("--out", required=True, help="summary CSV to write")
+    mc.set_defaults(func=run_monte_carlo)
+
+
+def run_simulate(args: argparse.Namespace) -> int:
+    scenario = load_scenario(args.scenario)
+    result = simulate(scenario, seed=args.seed).at_rate(scenario.output_rate_Hz)
+    log = result.to_rover_log()
+    written = [write_log(args.out, log)]
+    if args.csv:
+        written.append(write_log(args.csv, log))
+    if args.plot:
+        written.append(plot_result(result, args.plot, title=scenario.description))
+    stop = result.events.get("stop")
+    outcome = f"immobilized at t = {result.t[stop]:.1f} s" if stop is not None else "kept moving"
+    print(f"{scenario.name}: {outcome}; wrote {', '.join(str(p) for p in written)}")
+    return 0
+
+
+def run_monte_carlo(args: argparse.Namespace) -> int:
+    if args.runs < 1:
+        raise ParameterError(f"--runs must be >= 1, got {args.runs}")
+    scenario = load_scenario(args.scenario)
+
+    def progress(done: int, total: int) -> None:
+        print(f"\r{done}/{total} runs", end="", file=sys.stderr, flush=True)
+
+    summaries = run_montecarlo(
+        scenario,
+        args.runs,
+        seed=args.seed,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=progress,
+    )
+    print(file=sys.stderr)
+    write_summary_csv(args.out, summaries)
+    stuck = sum(s.immobilized for s in summaries)
+    print(f"{scenario.name}: {stuck} of {len(summaries)} runs immobilized; wrote {args.out}")
+    return 0

@@ -1,0 +1,80 @@
+"""Drive commands of a run: open-loop voltage or closed-loop speed setpoints per wheel.
+
+A command is a schedule of wheel-speed setpoints (closed loop) or voltage fractions (open loop)
+for the left and right sides, optionally changed at given times (a turn, thesis section 7.4.2),
+and an optional reaction to the immobilization detector (all wheels to one low setpoint).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rover_tools.errors import ParameterError
+from rover_tools.simulation.kinematics import LEFT
+
+MOTOR_MODES = ("open-loop", "closed-loop")
+
+
+@dataclass(frozen=True)
+class SideCommand:
+    """Command values for the left and right wheels from ``time_s`` on.
+
+    In open loop the values are fractions of the rated voltage (0.375 = 37.5 %); in closed loop
+    they are wheel-speed setpoints, rad/s.
+    """
+
+    time_s: float
+    left: float
+    right: float
+
+
+@dataclass(frozen=True)
+class DriveCommand:
+    """The drive schedule of a run.
+
+    Attributes
+    ----------
+    mode
+        ``"open-loop"`` (fixed voltage, thesis section 6.3.2) or ``"closed-loop"`` (PI speed
+        control, thesis section 7.4.2).
+    schedule
+        Command changes in time order; the first one must start at 0 s.
+    detector_reaction_rad_s
+        When set, the setpoint of all four wheels once the immobilization detector flags
+        (closed-loop speed, rad/s; converted to the matching voltage in open loop). ``None``: no
+        reaction.
+    """
+
+    mode: str = "open-loop"
+    schedule: tuple[SideCommand, ...] = field(default=(SideCommand(0.0, 0.375, 0.375),))
+    detector_reaction_rad_s: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.mode not in MOTOR_MODES:
+            raise ParameterError(f"motor mode must be one of {MOTOR_MODES}, got {self.mode!r}")
+        if not self.schedule or self.schedule[0].time_s != 0.0:
+            raise ParameterError("the command schedule must start at time 0 s")
+        times = [c.time_s for c in self.schedule]
+        if times != sorted(times):
+            raise ParameterError("the command schedule must be in time order")
+        if self.mode == "open-loop":
+            for c in self.schedule:
+                if not (-1.0 <= c.left <= 1.0 and -1.0 <= c.right <= 1.0):
+                    raise ParameterError("open-loop voltage fractions must be in [-1, 1]")
+
+    def drives_forward(self) -> bool:
+        """Whether every command (and the detector reaction) is >= 0."""
+        values = [v for c in self.schedule for v in (c.left, c.right)]
+        if self.detector_reaction_rad_s is not None:
+            values.append(self.detector_reaction_rad_s)
+        return min(values) >= 0
+
+    def values(self, t_s: float) -> np.ndarray:
+        """Per-wheel command at time ``t_s``, shape ``(4,)`` (fractions or rad/s)."""
+        current = self.schedule[0]
+        for c in self.schedule:
+            if c.time_s <= t_s:
+                current = c
+        return np.where(LEFT, current.left, current.right)

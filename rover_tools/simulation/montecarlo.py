@@ -1,0 +1,202 @@
+"""Monte Carlo runs of a scenario over random terrains, in parallel, and their summary table.
+
+Each run draws its own random walks and torque noise from a seed derived from the base seed
+(:func:`run_seeds`), so a Monte Carlo is reproducible and its runs are independent. Runs go to
+a :mod:`dask.distributed` cluster (a local one by default, or an existing scheduler) or, when
+``distributed`` is not installed, to a :class:`concurrent.futures.ProcessPoolExecutor`.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from os import PathLike
+from pathlib import Path
+
+import numpy as np
+
+from rover_tools.errors import ParameterError
+from rover_tools.simulation.engine import simulate
+from rover_tools.simulation.result import SimulationResult
+from rover_tools.simulation.scenario import Scenario
+
+BACKENDS = ("auto", "dask", "processes")
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """The outcome of one run.
+
+    Attributes
+    ----------
+    run
+        Index of the run in the Monte Carlo.
+    seed
+        Seed of the run's random generator.
+    immobilized
+        Whether the rover's speed fell below the scenario's stop speed.
+    stop_time_s, stop_distance_m
+        Time and distance travelled when it did (NaN otherwise), s and m.
+    min_k_kPa_per_m, min_c_kPa
+        Smallest stiffness and cohesion met under any wheel.
+    detection_time_s, detection_distance_m
+        First detection of the immobilization detector (NaN without detection).
+    lead_time_s, lead_distance_m
+        Time and distance from the detection to the stop (NaN unless both happened).
+    """
+
+    run: int
+    seed: int
+    immobilized: bool
+    stop_time_s: float
+    stop_distance_m: float
+    min_k_kPa_per_m: float
+    min_c_kPa: float
+    detection_time_s: float
+    detection_distance_m: float
+    lead_time_s: float
+    lead_distance_m: float
+
+
+def summarize(result: SimulationResult, run: int = 0, seed: int = 0) -> RunSummary:
+    """Summary of one simulated run (uses the ``stop`` and ``detect_imm`` events)."""
+    nan = float("nan")
+    stop = result.events.get("stop")
+    detect = result.events.get("detect_imm")
+    stop_t = float(result.t[stop]) if stop is not None else nan
+    stop_d = float(result.distance[stop]) if stop is not None else nan
+    det_t = float(result.t[detect]) if detect is not None else nan
+    det_d = float(result.distance[detect]) if detect is not None else nan
+    return RunSummary(
+        run=run,
+        seed=seed,
+        immobilized=stop is not None,
+        stop_time_s=stop_t,
+        stop_distance_m=stop_d,
+        min_k_kPa_per_m=float(np.min(result.k_kPa_per_m)),
+        min_c_kPa=float(np.min(result.c_kPa)),
+        detection_time_s=det_t,
+        detection_distance_m=det_d,
+        lead_time_s=stop_t - det_t,
+        lead_distance_m=stop_d - det_d,
+    )
+
+
+def run_seeds(seed: int, runs: int) -> list[int]:
+    """Independent per-run seeds derived from one base seed (:class:`numpy.random.SeedSequence`)."""
+    return [int(s.generate_state(1)[0]) for s in np.random.SeedSequence(seed).spawn(runs)]
+
+
+def run_one(scenario: Scenario, run: int, seed: int) -> RunSummary:
+    """Simulate and summarize one run (the unit of work sent to the workers)."""
+    return summarize(simulate(scenario, seed=seed), run=run, seed=seed)
+
+
+def _dask_available() -> bool:
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def run_montecarlo(
+    scenario: Scenario,
+    runs: int,
+    seed: int = 0,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    backend: str = "auto",
+    progress: Callable[[int, int], None] | None = None,
+) -> list[RunSummary]:
+    """Run ``runs`` simulations of ``scenario`` with independent random terrains.
+
+    Parameters
+    ----------
+    scenario
+        The scenario (normally with random walks).
+    runs
+        Number of runs (>= 1).
+    seed
+        Base seed; run ``i`` uses ``run_seeds(seed, runs)[i]``.
+    workers
+        Number of worker processes (default: the number of CPUs).
+    scheduler
+        Address of a running ``dask.distributed`` scheduler; ``None`` starts a local cluster.
+    backend
+        ``"dask"``, ``"processes"`` (a process pool) or ``"auto"`` (dask when importable).
+    progress
+        Called with ``(done, runs)`` as results come in.
+
+    Returns
+    -------
+    list of RunSummary
+        In run order.
+    """
+    if runs < 1:
+        raise ParameterError(f"runs must be >= 1, got {runs}")
+    if backend not in BACKENDS:
+        raise ParameterError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if workers is not None and workers < 1:
+        raise ParameterError(f"workers must be >= 1, got {workers}")
+    use_dask = backend == "dask" or (backend == "auto" and _dask_available())
+    if scheduler is not None and not use_dask:
+        raise ParameterError("a scheduler address needs dask.distributed")
+    seeds = run_seeds(seed, runs)
+    n_workers = workers or os.cpu_count() or 1
+    if use_dask:
+        return _run_dask(scenario, seeds, n_workers, scheduler, progress)
+    return _run_pool(scenario, seeds, n_workers, progress)
+
+
+def _run_pool(scenario, seeds, n_workers, progress) -> list[RunSummary]:
+    results: list[RunSummary] = []
+    with ProcessPoolExecutor(max_workers=n_workers) as pool:
+        runs = range(len(seeds))
+        for summary in pool.map(run_one, [scenario] * len(seeds), runs, seeds):
+            results.append(summary)
+            if progress is not None:
+                progress(len(results), len(seeds))
+    return results
+
+
+def _run_dask(scenario, seeds, n_workers, scheduler, progress) -> list[RunSummary]:
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(
+            n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+    client = Client(cluster if cluster is not None else scheduler)
+    try:
+        scattered = client.scatter(scenario, broadcast=True)
+        futures = [client.submit(run_one, scattered, i, s, pure=False) for i, s in enumerate(seeds)]
+        for done, _ in enumerate(as_completed(futures), start=1):
+            if progress is not None:
+                progress(done, len(seeds))
+        return client.gather(futures)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+SUMMARY_COLUMNS = tuple(f.name for f in dataclasses.fields(RunSummary))
+"""Columns of the summary CSV, in order."""
+
+
+def write_summary_csv(path: str | PathLike[str], summaries: Sequence[RunSummary]) -> Path:
+    """Write one row per run (:data:`SUMMARY_COLUMNS`; ``immobilized`` as 0/1)."""
+    path = Path(path)
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(SUMMARY_COLUMNS)
+        for s in summaries:
+            row = dataclasses.astuple(s)
+            writer.writerow(int(v) if isinstance(v, bool) else v for v in row)
+    return path

@@ -1,0 +1,119 @@
+"""Wheel drive model: BLDC torque-speed line, PI speed control, current limit, torque noise.
+
+All speeds and torques are at the wheel (after the 40:1 gearbox), thesis section 6.3.2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rover_tools.errors import ParameterError
+
+
+@dataclass(frozen=True)
+class MotorModel:
+    """Electrical and control parameters of the four identical wheel drives.
+
+    The open-loop operating point moves along the straight torque-speed line of the applied
+    voltage (thesis fig. 6.3a)::
+
+        T = slope * (omega_nl(V) - omega),   omega_nl(V) = no_load_speed_rad_s * V / rated_voltage_V
+
+    Attributes
+    ----------
+    rated_voltage_V
+        Design voltage of the motors, V (48 V).
+    no_load_speed_rad_s
+        Wheel no-load speed at the rated voltage, rad/s. The default, 11.5 / 0.375 rad/s, is the
+        thesis' 11.5 rad/s no-load wheel speed at 37.5 % of 48 V (section 6.3.2).
+    torque_speed_slope_Nm_per_rad_s
+        Magnitude of the slope of the torque-speed line at the wheel, Nm/(rad/s). Not printed in
+        the thesis (read off the manufacturer's curve, fig. 6.3); the default of 3.9 corresponds to
+        a 0.5 ohm winding with the back-EMF constant implied by the no-load speed, the 40:1
+        gearbox and 80 % efficiency.
+    current_limit_A
+        Motor-controller current limit, A (40 A, thesis sections 3.7 and 5.3).
+    torque_per_amp_Nm_per_A
+        Wheel torque per ampere of motor current, Nm/A; 40 A then gives about 40 Nm at the wheel
+        (thesis section 3.7).
+    torque_noise_Nm
+        Standard deviation of the zero-mean Gaussian noise added to each wheel torque, Nm (2.26 Nm,
+        the residual of the measured torque-speed points, thesis fig. 6.4).
+    kp_V_per_rad_s, ki_V_per_rad_s
+        Gains of the closed-loop PI speed controller acting on the applied voltage, V per rad/s of
+        speed error; the integral term multiplies the running sum of the error over integration
+        steps (thesis section 7.4.2, footnote 5: Kp = 1, Ki = 0.01).
+    closed_loop_base_voltage_V
+        Voltage the PI correction is added to, V. The thesis gives only the gains; the default
+        is the open-loop command of its runs, 37.5 % of 48 V.
+    """
+
+    rated_voltage_V: float = 48.0
+    no_load_speed_rad_s: float = 11.5 / 0.375
+    torque_speed_slope_Nm_per_rad_s: float = 3.9
+    current_limit_A: float = 40.0
+    torque_per_amp_Nm_per_A: float = 1.0
+    torque_noise_Nm: float = 2.26
+    kp_V_per_rad_s: float = 1.0
+    ki_V_per_rad_s: float = 0.01
+    closed_loop_base_voltage_V: float = 0.375 * 48.0
+
+    def __post_init__(self) -> None:
+        for name in (
+            "rated_voltage_V",
+            "no_load_speed_rad_s",
+            "torque_speed_slope_Nm_per_rad_s",
+            "current_limit_A",
+            "torque_per_amp_Nm_per_A",
+        ):
+            if not getattr(self, name) > 0:
+                raise ParameterError(f"MotorModel.{name} must be > 0, got {getattr(self, name)}")
+        if self.torque_noise_Nm < 0:
+            raise ParameterError(
+                f"MotorModel.torque_noise_Nm must be >= 0, got {self.torque_noise_Nm}"
+            )
+
+    @property
+    def torque_limit_Nm(self) -> float:
+        """Wheel torque at the controller current limit, Nm."""
+        return self.current_limit_A * self.torque_per_amp_Nm_per_A
+
+    def voltage_for_speed(self, omega_rad_s: np.ndarray | float) -> np.ndarray:
+        """Voltage whose no-load speed is ``omega_rad_s``, V (the feed-forward of a setpoint)."""
+        return (
+            np.asarray(omega_rad_s, dtype=float) * self.rated_voltage_V / self.no_load_speed_rad_s
+        )
+
+    def line_torque(self, voltage_V: np.ndarray, omega_rad_s: np.ndarray) -> np.ndarray:
+        """Torque on the torque-speed line of ``voltage_V`` at wheel speed ``omega_rad_s``, Nm.
+
+        The torque is limited to +-:attr:`torque_limit_Nm` by the controller current limit.
+        """
+        no_load = (
+            np.asarray(voltage_V, dtype=float) * self.no_load_speed_rad_s / self.rated_voltage_V
+        )
+        torque = self.torque_speed_slope_Nm_per_rad_s * (no_load - np.asarray(omega_rad_s))
+        return np.clip(torque, -self.torque_limit_Nm, self.torque_limit_Nm)
+
+
+class SpeedController:
+    """Per-wheel PI speed controller on the applied voltage (thesis section 7.4.2).
+
+    The voltage is :attr:`MotorModel.closed_loop_base_voltage_V` plus ``Kp e + Ki sum(e)``,
+    with ``e`` the setpoint minus the (noise-free) wheel speed, clipped to +-rated voltage.
+    """
+
+    def __init__(self, motor: MotorModel, n_wheels: int = 4) -> None:
+        self.motor = motor
+        self.error_sum = np.zeros(n_wheels)
+
+    def voltage(self, setpoint_rad_s: np.ndarray, omega_rad_s: np.ndarray) -> np.ndarray:
+        """Applied voltage for this integration step, V (updates the integral state)."""
+        error = np.asarray(setpoint_rad_s, dtype=float) - omega_rad_s
+        self.error_sum += error
+        m = self.motor
+        volts = m.closed_loop_base_voltage_V + m.kp_V_per_rad_s * error
+        volts = volts + m.ki_V_per_rad_s * self.error_sum
+        return np.clip(volts, -m.rated_voltage_V, m.rated_voltage_V)

@@ -1,0 +1,293 @@
+"""Scenario: everything that defines one simulated run, and its TOML file format.
+
+A scenario file (``resources/scenarios/*.toml``) has these tables, all optional except where
+noted; keys carry their units::
+
+    name = "fig6_12"                      # required
+    description = "..."
+    [run]        duration_s = 15.0, dt_s = 0.01, output_rate_Hz = 10.0, seed = 0,
+                 stop_speed_m_s = 0.02, initial_speed_m_s = 0.0
+    [rover]      chassis = "rigid" | "roll-compliant", excavation = true, any RoverBody field
+                 (defaults: FrostyBoy, table 6.1; e.g. restoring_moment_Nm_per_rad_s = 100),
+                 wheel_width_m = 0.45, n_grousers = 68, grouser_height_m
+    [terrain]    preset = "simulation-sinkage-ratio" (a snow preset or file),
+                 k_kPa_per_m = 40.0, c_kPa = 1.2, slip_sinkage = "modified", S = 1.82,
+                 load_slip = "own" | "front-left", any other terrain parameter of the
+                 preset (sinkage_ratio = 0.07, phi_deg = 9, ...),
+                 bulldozing = true, bulldozing_cohesion = "wheel" | "global",
+                 bulldozing_cohesion_scale = 1.0 (0.001 as in the thesis' code)
+    [[terrain.steps]]  parameter = "k" | "c", value = 65.0, wheels = ["fl", "rr"],
+                       time_s = 4.0 (or distance_m = ...)
+    [terrain.random_walk]  k_sigma_kPa_per_m2 = 50, c_sigma_kPa_per_m = 1, step_m = 0.01,
+                           start_time_s = 4.0, k_floor_kPa_per_m = 5, c_floor_kPa = 0.05
+    [motor]      mode = "open-loop" | "closed-loop", and any MotorModel field
+    [[command]]  time_s = 0.0, left = 0.375, right = 0.375   (voltage fractions in open loop,
+                 wheel-speed setpoints in rad/s in closed loop); without [[command]]: 37.5 %
+    [detector]   enabled = false, reaction_rad_s = 3.5 (omit for no reaction)
+    [table]      n_sinkage = 41, n_slip = 41  (force-table resolution; k and c are exact)
+
+Scenarios are found by file path or by preset name (the file stem in ``resources/scenarios``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass, field
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+from alps_app.resources import resource_path
+from rover_tools.errors import LogFormatError, ParameterError, RoverToolsError
+from rover_tools.logs import WHEELS
+from rover_tools.simulation.chassis import SinkageModel
+from rover_tools.simulation.commands import DriveCommand, SideCommand
+from rover_tools.simulation.motor import MotorModel
+from rover_tools.simulation.rover import RoverBody
+from rover_tools.simulation.terrain_field import RandomWalkSpec, TerrainStep
+from rover_tools.simulation.wheel_model import BulldozingOptions
+from rover_tools.terramechanics import Terrain, Wheel, load_terrain
+
+DEFAULT_TERRAIN = "simulation-sinkage-ratio"
+"""Snow preset of the simulations: thesis table 6.2 with the wheel sinkage ratio of eq. 6.14."""
+
+SCENARIO_DIR = ("scenarios",)
+"""Folder of the scenario presets under ``resources/``."""
+
+
+@dataclass(frozen=True)
+class TableResolution:
+    """Grid sizes of the wheel-force table built for a run, in sinkage and in slip.
+
+    The forces are affine in ``k`` and ``c``, so those axes need only their two end points.
+    """
+
+    n_sinkage: int = 41
+    n_slip: int = 41
+
+    def __post_init__(self) -> None:
+        if self.n_sinkage < 3 or self.n_slip < 3:
+            raise ParameterError("force tables need at least 3 sinkages and 3 slips")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One simulated run, fully specified.
+
+    Attributes
+    ----------
+    name, description
+        Identification (the description states the scenario's origin).
+    rover
+        Rigid-body parameters (table 6.1 by default).
+    wheel
+        The wheel (FrostyBoy's: r 0.265 m, b 0.45 m).
+    terrain
+        The nominal terrain (table 6.2 snow), with its nominal ``k`` and ``c``.
+    sinkage
+        Chassis and slip-sinkage model.
+    bulldozing
+        Bulldozing options (the terrain's own ``bulldozing`` flag is not used).
+    motor
+        Drive parameters.
+    command
+        Drive schedule and detector reaction.
+    steps
+        Sudden changes of ``k`` or ``c``.
+    random_walk
+        Random walks of ``k`` and ``c`` (None: none).
+    duration_s, dt_s
+        Simulated time and integration step, s.
+    initial_speed_m_s
+        Speed of the rover at t = 0, m/s, with the wheels rolling at zero slip.
+    output_rate_Hz
+        Rate of the decimated output (rover-log rate), Hz.
+    seed
+        Default seed of the random generator (torque noise and random walks).
+    detector
+        Whether the immobilization detector runs along (at the output rate).
+    stop_speed_m_s
+        Speed under which the rover counts as immobilized, m/s.
+    table
+        Resolution of the wheel-force table.
+    """
+
+    name: str
+    rover: RoverBody = field(default_factory=RoverBody)
+    wheel: Wheel = field(default_factory=lambda: Wheel(0.265, 0.45, 68, 0.05 * 0.265))
+    terrain: Terrain | None = None
+    sinkage: SinkageModel = field(default_factory=SinkageModel)
+    bulldozing: BulldozingOptions = field(default_factory=BulldozingOptions)
+    motor: MotorModel = field(default_factory=MotorModel)
+    command: DriveCommand = field(default_factory=DriveCommand)
+    steps: tuple[TerrainStep, ...] = ()
+    random_walk: RandomWalkSpec | None = None
+    duration_s: float = 10.0
+    dt_s: float = 0.01
+    initial_speed_m_s: float = 0.0
+    output_rate_Hz: float = 10.0
+    seed: int = 0
+    detector: bool = False
+    stop_speed_m_s: float = 0.02
+    table: TableResolution = field(default_factory=TableResolution)
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if self.terrain is None:
+            object.__setattr__(self, "terrain", default_terrain())
+        if not (self.duration_s > 0 and self.dt_s > 0 and self.dt_s < self.duration_s):
+            raise ParameterError("scenario needs 0 < dt_s < duration_s")
+        if not self.output_rate_Hz > 0:
+            raise ParameterError("scenario output_rate_Hz must be > 0")
+
+    @property
+    def k_nominal_kPa_per_m(self) -> float:
+        return float(self.terrain.pressure.k_kPa_per_m)
+
+    @property
+    def c_nominal_kPa(self) -> float:
+        return float(self.terrain.shear.c_kPa)
+
+    def replace(self, **changes: Any) -> Scenario:
+        """Copy with some fields replaced."""
+        return dataclasses.replace(self, **changes)
+
+
+def default_terrain() -> Terrain:
+    """The table 6.2 snow with ``lambda`` = 0.07 (eq. 6.14), ``k`` = 40 kPa/m, ``c`` = 1.2 kPa."""
+    return load_terrain(DEFAULT_TERRAIN).with_values(k_kPa_per_m=40.0, c_kPa=1.2)
+
+
+def scenario_names() -> list[str]:
+    """Names of the shipped scenarios."""
+    folder = resource_path(*SCENARIO_DIR)
+    return sorted(p.stem for p in folder.glob("*.toml"))
+
+
+def scenario_file(name_or_path: str | PathLike[str]) -> Path:
+    """The file of a scenario given by path or by preset name."""
+    path = Path(name_or_path)
+    if path.suffix == ".toml" and (path.is_file() or path.parent != Path(".")):
+        return path
+    preset = resource_path(*SCENARIO_DIR, f"{path.stem}.toml")
+    return preset if preset.is_file() else path
+
+
+def load_scenario(name_or_path: str | PathLike[str]) -> Scenario:
+    """Read a scenario from a TOML file or a preset name.
+
+    Raises
+    ------
+    LogFormatError
+        When the file is missing, is not valid TOML, or holds invalid values (the message
+        names the file and the problem).
+    """
+    path = scenario_file(name_or_path)
+    if not path.is_file():
+        known = ", ".join(scenario_names())
+        raise LogFormatError(path, f"no such scenario file or preset (presets: {known})")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise LogFormatError(path, f"not a readable TOML file: {exc}") from None
+    try:
+        return scenario_from_dict(data)
+    except (RoverToolsError, KeyError, TypeError, ValueError) as exc:
+        raise LogFormatError(path, f"invalid scenario: {exc}") from None
+
+
+def _wheel_indices(names: list[str]) -> tuple[int, ...]:
+    unknown = [n for n in names if n not in WHEELS]
+    if unknown:
+        raise ParameterError(f"unknown wheels {unknown} (use {', '.join(WHEELS)})")
+    return tuple(WHEELS.index(n) for n in names)
+
+
+WHEEL_KEYS = {
+    "wheel_width_m": "width_m",
+    "n_grousers": "n_grousers",
+    "grouser_height_m": "grouser_height_m",
+}
+"""``[rover]`` keys of the wheel (the radius is ``wheel_radius_m`` of :class:`RoverBody`)."""
+
+
+def _rover_and_wheel(section: dict[str, Any]) -> tuple[RoverBody, Wheel]:
+    body_fields = {f.name for f in dataclasses.fields(RoverBody)}
+    extra = set(section) - body_fields - set(WHEEL_KEYS) - {"chassis", "excavation"}
+    if extra:
+        raise ParameterError(f"unknown [rover] keys {sorted(extra)}")
+    rover = RoverBody(**{k: v for k, v in section.items() if k in body_fields})
+    wheel_values = {
+        "width_m": 0.45,
+        "n_grousers": 68,
+        "grouser_height_m": 0.05 * rover.wheel_radius_m,
+    }
+    wheel_values.update({WHEEL_KEYS[k]: v for k, v in section.items() if k in WHEEL_KEYS})
+    return rover, Wheel(radius_m=rover.wheel_radius_m, **wheel_values)
+
+
+def scenario_from_dict(data: dict[str, Any]) -> Scenario:
+    """Build a :class:`Scenario` from the parsed TOML tables (see the module docstring)."""
+    run = dict(data.get("run", {}))
+    rover_section = dict(data.get("rover", {}))
+    rover, wheel = _rover_and_wheel(rover_section)
+    terrain_section = dict(data.get("terrain", {}))
+    steps = tuple(
+        TerrainStep(
+            parameter=s["parameter"],
+            value=float(s["value"]),
+            wheels=_wheel_indices(list(s["wheels"])),
+            time_s=s.get("time_s"),
+            distance_m=s.get("distance_m"),
+        )
+        for s in terrain_section.pop("steps", [])
+    )
+    walk_section = terrain_section.pop("random_walk", None)
+    walk = RandomWalkSpec(**walk_section) if walk_section is not None else None
+    sinkage = SinkageModel(
+        chassis=rover_section.get("chassis", "rigid"),
+        excavation=bool(rover_section.get("excavation", True)),
+        slip_sinkage=terrain_section.pop("slip_sinkage", "modified"),
+        S=float(terrain_section.pop("S", 1.82)),
+        load_slip=terrain_section.pop("load_slip", "own"),
+    )
+    bulldozing = BulldozingOptions(
+        enabled=bool(terrain_section.pop("bulldozing", True)),
+        cohesion=terrain_section.pop("bulldozing_cohesion", "wheel"),
+        cohesion_scale=float(terrain_section.pop("bulldozing_cohesion_scale", 1.0)),
+    )
+    preset = terrain_section.pop("preset", DEFAULT_TERRAIN)
+    values = {"k_kPa_per_m": 40.0, "c_kPa": 1.2}
+    values.update(terrain_section)
+    terrain = load_terrain(preset).with_values(**values)
+    motor_section = dict(data.get("motor", {}))
+    mode = motor_section.pop("mode", "open-loop")
+    motor = MotorModel(**motor_section)
+    detector = dict(data.get("detector", {}))
+    schedule = tuple(
+        SideCommand(float(c["time_s"]), float(c["left"]), float(c["right"]))
+        for c in data.get("command", [{"time_s": 0.0, "left": 0.375, "right": 0.375}])
+    )
+    command = DriveCommand(mode, schedule, detector.get("reaction_rad_s"))
+    return Scenario(
+        name=str(data["name"]),
+        description=str(data.get("description", "")),
+        rover=rover,
+        wheel=wheel,
+        terrain=terrain,
+        sinkage=sinkage,
+        bulldozing=bulldozing,
+        motor=motor,
+        command=command,
+        steps=steps,
+        random_walk=walk,
+        duration_s=float(run.get("duration_s", 10.0)),
+        dt_s=float(run.get("dt_s", 0.01)),
+        initial_speed_m_s=float(run.get("initial_speed_m_s", 0.0)),
+        output_rate_Hz=float(run.get("output_rate_Hz", 10.0)),
+        seed=int(run.get("seed", 0)),
+        detector=bool(detector.get("enabled", False)),
+        stop_speed_m_s=float(run.get("stop_speed_m_s", 0.02)),
+        table=TableResolution(**data.get("table", {})),
+    )

@@ -1,0 +1,131 @@
+"""Rover presets (TOML in ``resources/rovers``): mass, wheels, drivetrain and chassis.
+
+A rover file holds ``name``, ``source``, ``mass_kg``, ``n_wheels``, a ``[wheel]`` table (the
+fields of :class:`~rover_tools.terramechanics.Wheel`) and optional ``[drivetrain]`` and
+``[chassis]`` tables whose keys carry their units (``gear_ratio``, ``gearbox_efficiency``,
+``torque_constant_Nm_per_A``, ``current_limit_A``, ``track_width_m``, ``yaw_inertia_kg_m2``...).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+from alps_app.resources import resource_path
+from rover_tools.errors import LogFormatError, ParameterError
+from rover_tools.terramechanics import Wheel
+
+
+@dataclass(frozen=True)
+class Drivetrain:
+    """Motor and gearbox of one wheel.
+
+    Attributes
+    ----------
+    gear_ratio
+        Motor turns per wheel turn (40 for FrostyBoy).
+    gearbox_efficiency
+        Fraction of the motor torque reaching the wheel, in (0, 1] (0.8 for FrostyBoy).
+    torque_constant_Nm_per_A
+        Motor torque constant, Nm/A, or None when unknown.
+    current_limit_A
+        Motor-controller current limit, A, or None.
+    """
+
+    gear_ratio: float = 1.0
+    gearbox_efficiency: float = 1.0
+    torque_constant_Nm_per_A: float | None = None
+    current_limit_A: float | None = None
+
+    def __post_init__(self) -> None:
+        if not self.gear_ratio > 0:
+            raise ParameterError(f"gear ratio must be > 0, got {self.gear_ratio}")
+        if not 0 < self.gearbox_efficiency <= 1:
+            raise ParameterError(
+                f"gearbox efficiency must be in (0, 1], got {self.gearbox_efficiency}"
+            )
+        if self.torque_constant_Nm_per_A is not None and not self.torque_constant_Nm_per_A > 0:
+            raise ParameterError(
+                f"torque constant must be > 0 Nm/A, got {self.torque_constant_Nm_per_A}"
+            )
+
+    def motor_torque_Nm(self, wheel_torque_Nm: Any) -> Any:
+        """Motor torque, Nm, that delivers ``wheel_torque_Nm`` through the gearbox."""
+        return wheel_torque_Nm / (self.gear_ratio * self.gearbox_efficiency)
+
+    def motor_current_A(self, wheel_torque_Nm: Any) -> Any:
+        """Motor current, A, for a wheel torque (None without a torque constant)."""
+        if self.torque_constant_Nm_per_A is None:
+            return None
+        return self.motor_torque_Nm(wheel_torque_Nm) / self.torque_constant_Nm_per_A
+
+
+@dataclass(frozen=True)
+class Rover:
+    """A rover preset.
+
+    Attributes
+    ----------
+    name, source
+        Preset name and where its values come from.
+    mass_kg
+        Total mass, kg.
+    n_wheels
+        Number of driven wheels sharing the weight equally.
+    wheel
+        Wheel geometry.
+    drivetrain
+        Motor and gearbox.
+    extra
+        The ``[drivetrain]`` and ``[chassis]`` tables of the file as read (every value of
+        thesis table 6.1 for FrostyBoy), keyed ``"drivetrain"`` and ``"chassis"``.
+    """
+
+    name: str
+    mass_kg: float
+    n_wheels: int
+    wheel: Wheel
+    drivetrain: Drivetrain = field(default_factory=Drivetrain)
+    source: str = ""
+    extra: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+
+def list_rovers() -> list[str]:
+    """Names of the rover presets, sorted."""
+    return sorted(path.stem for path in resource_path("rovers").glob("*.toml"))
+
+
+def load_rover(name_or_path: str | PathLike[str]) -> Rover:
+    """A rover from a preset name (see :func:`list_rovers`) or a TOML file."""
+    path = Path(name_or_path)
+    if not path.is_file():
+        path = resource_path("rovers", f"{name_or_path}.toml")
+        if not path.is_file():
+            raise ParameterError(
+                f"{name_or_path!s} is neither a rover file nor a rover preset "
+                f"(presets: {', '.join(list_rovers())})"
+            )
+    try:
+        with path.open("rb") as handle:
+            document = tomllib.load(handle)
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise LogFormatError(path, f"cannot read rover file: {exc}") from exc
+    drive_table = dict(document.get("drivetrain", {}))
+    drive_keys = Drivetrain.__dataclass_fields__
+    try:
+        return Rover(
+            name=str(document.get("name", path.stem)),
+            mass_kg=float(document["mass_kg"]),
+            n_wheels=int(document["n_wheels"]),
+            wheel=Wheel(**document["wheel"]),
+            drivetrain=Drivetrain(**{k: v for k, v in drive_table.items() if k in drive_keys}),
+            source=str(document.get("source", "")),
+            extra={"drivetrain": drive_table, "chassis": dict(document.get("chassis", {}))},
+        )
+    except (KeyError, TypeError, ValueError) as exc:
+        if isinstance(exc, ParameterError):
+            raise ParameterError(f"{path}: {exc}") from exc
+        raise LogFormatError(path, f"malformed rover file: {exc!r}") from exc

@@ -1,0 +1,332 @@
+"""Drive the real ALPS window offscreen: seed, retrace, move, undo/redo, next file, save, recover.
+
+Every dialog is answered by monkeypatching :mod:`alps_app.gui.dialogs` (and ``QMessageBox`` for
+error dialogs), so no test blocks. Layers are checked against the sample transect's ground truth
+and against the picking core called directly.
+"""
+
+from __future__ import annotations
+
+import csv
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shiboken6
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QMessageBox
+
+from alps_app.gui import dialogs
+from alps_app.gui.main_window import MainWindow
+from alps_app.gui.transect import default_session_path
+from alps_app.picking.commands import MovePoint
+from alps_app.picking.propagation import propagate_layerset
+from alps_app.picking.tracer import retrace, trace_layer
+from alps_app.resources import sample_data_path
+
+SEED_TRACE = 500
+LAYER = 1
+"""Layer L01 of the sample: resolvable, isolated, near the top."""
+
+
+def truth_rows(path: Path, layer_id: int) -> np.ndarray:
+    """True row of ``layer_id`` at every trace, read from the sample's ground-truth table."""
+    with path.with_name(f"{path.stem}_truth.csv").open(newline="") as fh:
+        rows = [
+            (int(r["trace"]), int(r["row"]))
+            for r in csv.DictReader(fh)
+            if int(r["layer_id"]) == layer_id
+        ]
+    return np.array([row for _, row in sorted(rows)])
+
+
+@pytest.fixture
+def transect(tmp_path) -> list[Path]:
+    """A writable copy of the sample transect (sessions are saved next to the radargrams)."""
+    src = sample_data_path()
+    for f in src.glob("transect_*"):
+        shutil.copy(f, tmp_path / f.name)
+    return sorted(tmp_path.glob("transect_*.DZT"))
+
+
+@pytest.fixture
+def answers(monkeypatch):
+    """Answers to the application's questions; tests change them. Records what was asked."""
+    state = {"confirm": True, "next": "propagate", "save": "discard", "restore": True, "asked": []}
+
+    def record(name, value):
+        def answer(*args):
+            state["asked"].append(name)
+            return state[value] if isinstance(value, str) else value
+
+        return answer
+
+    monkeypatch.setattr(dialogs, "confirm", record("confirm", "confirm"))
+    monkeypatch.setattr(dialogs, "ask_next_file_action", record("next", "next"))
+    monkeypatch.setattr(dialogs, "ask_save_changes", record("save", "save"))
+    monkeypatch.setattr(dialogs, "ask_restore", record("restore", "restore"))
+    monkeypatch.setattr(dialogs, "inform", record("inform", None))
+    errors = []
+    monkeypatch.setattr(
+        QMessageBox, "critical", lambda parent, title, text, *a: errors.append(text)
+    )
+    state["errors"] = errors
+    return state
+
+
+@pytest.fixture
+def make_window(qtbot, tmp_path, monkeypatch, answers):
+    """Build main windows (picking tab only) with settings and recovery files under tmp_path."""
+    monkeypatch.setenv("ALPS_CONFIG_DIR", str(tmp_path / "config"))
+    monkeypatch.setenv("ALPS_RECOVERY_DIR", str(tmp_path / "recovery"))
+
+    alive = []
+
+    def make(register: bool = True) -> MainWindow:
+        window = MainWindow(tab_names=("picking",))
+        alive.append(window)
+        if register:
+            qtbot.addWidget(window)
+        window.resize(1400, 900)
+        window.show()
+        qtbot.waitExposed(window)
+        return window
+
+    return make
+
+
+def tab_of(window):
+    return window.tab("picking")
+
+
+def open_first(qtbot, tab, files) -> None:
+    assert tab.open_files(files, wait=True)
+    assert tab.state is not None and tab.state.loaded
+    qtbot.wait(50)  # let the plot lay out its axes before clicking on it
+
+
+def widget_pos(tab, trace: float, row: float) -> QPoint:
+    return tab.view.data_to_widget(trace + tab.current_offset(), row)
+
+
+def click(
+    qtbot, tab, trace, row, button=Qt.MouseButton.LeftButton, mod=Qt.KeyboardModifier.NoModifier
+) -> int:
+    """Click at data point (trace, row); returns the row under the mouse at that moment."""
+    landed = row_at(tab, trace, row)
+    QTest.mouseClick(tab.view.viewport(), button, mod, widget_pos(tab, trace, row))
+    qtbot.wait(5)
+    return landed
+
+
+def drag(qtbot, tab, start, end, steps: int = 6) -> None:
+    """Press at ``start`` (trace, row), move to ``end`` in steps, release: a real mouse drag."""
+    vp = tab.view.viewport()
+    p0, p1 = widget_pos(tab, *start), widget_pos(tab, *end)
+    QTest.mousePress(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, p0)
+    for i in range(1, steps + 1):
+        QTest.mouseMove(vp, p0 + (p1 - p0) * (i / steps))
+        qtbot.wait(5)
+    QTest.mouseRelease(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, p1)
+    qtbot.wait(5)
+
+
+def row_at(tab, trace, row) -> int:
+    """The row a click at (trace, row) lands on, after the round trip through screen pixels."""
+    scene = tab.view.mapToScene(widget_pos(tab, trace, row))
+    return int(round(tab.view.viewbox.mapSceneToView(scene).y()))
+
+
+def seed_by_click(qtbot, tab, files, layer=LAYER, trace=SEED_TRACE):
+    tab.set_mode("add")
+    truth = truth_rows(files[tab.current], layer)
+    clicked = click(qtbot, tab, trace, truth[trace])
+    layerset = tab.current_layerset()
+    assert len(layerset) >= 1
+    new = layerset[layerset.ids[-1]]
+    assert new.seeds == [(trace, clicked)]
+    return new, truth
+
+
+def test_click_seeds_a_layer_that_follows_the_ground_truth(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, truth = seed_by_click(qtbot, tab, transect)
+    clicked = layer.seeds[0][1]
+    data = tab.current_layerset().radargram.data
+    np.testing.assert_array_equal(layer.picks, trace_layer(data, SEED_TRACE, clicked).picks)
+    err = np.abs(layer.picks - truth)
+    near = slice(SEED_TRACE - 150, SEED_TRACE + 150)
+    assert np.all(err[near] <= 3), "around the seed the layer must sit on the reflector"
+    assert np.mean(err <= 3) >= 0.75
+    assert tab.state.modified and not tab.state.undo.isClean()
+
+
+def test_box_retrace_repairs_a_displaced_region(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, truth = seed_by_click(qtbot, tab, transect)
+    layerset = tab.current_layerset()
+    region = np.arange(250, 351)
+    assert tab.push(MovePoint(layerset, layer.id, region, truth[region] + 25))
+    damaged = layerset[layer.id].picks.copy()
+    assert np.all(np.abs(damaged[region] - truth[region]) >= 23)
+
+    tab.set_mode("modify")
+    click(qtbot, tab, 300, truth[300])  # on the true reflector, near the displaced layer
+    assert tab.interaction.sel.layer_id == layer.id
+    seed = tab.interaction.sel.seed
+    assert seed[0] == 300 and abs(seed[1] - truth[300]) <= 3
+    drag(qtbot, tab, (240, truth[240] - 150), (360, truth[360] + 150))
+    t0, t1 = tab.interaction.sel.region
+    assert t0 <= 250 and t1 >= 350
+    QTest.keyClick(tab.view, Qt.Key.Key_Return)
+
+    picks = layerset[layer.id].picks
+    expected = retrace(layerset.radargram.data, damaged, (t0, t1), seed, N=200, H=20, P=4).picks
+    np.testing.assert_array_equal(picks, expected)
+    assert np.mean(np.abs(picks[region] - truth[region]) <= 3) >= 0.95
+    outside = np.ones(picks.size, bool)
+    outside[t0 : t1 + 1] = False
+    np.testing.assert_array_equal(picks[outside], damaged[outside])
+
+
+def test_move_a_point_by_clicks_and_by_drag(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, truth = seed_by_click(qtbot, tab, transect)
+    layerset = tab.current_layerset()
+    before = layerset[layer.id].picks.copy()
+
+    tab.set_mode("modify")
+    click(qtbot, tab, 600, before[600], mod=Qt.KeyboardModifier.ControlModifier)
+    assert tab.interaction.sel.moving_trace == 600
+    landed = click(qtbot, tab, 600, before[600] + 60)
+    after = layerset[layer.id].picks
+    assert after[600] == landed
+    assert abs(after[600] - (before[600] + 60)) <= 4
+    changed = np.flatnonzero(after != before)
+    np.testing.assert_array_equal(changed, [600])
+
+    tab.set_mode("move")
+    n_commands = tab.state.undo.count()
+    landed = row_at(tab, 700, before[700] - 50)
+    drag(qtbot, tab, (700, before[700]), (700, before[700] - 50))
+    assert layerset[layer.id].picks[700] == landed
+    assert tab.state.undo.count() == n_commands + 1, "a drag is one undo step"
+
+
+def test_undo_redo_restore_exact_states(qtbot, make_window, transect, answers):
+    window = make_window()
+    tab = tab_of(window)
+    open_first(qtbot, tab, transect)
+    layerset = tab.current_layerset()
+    states = [layerset.snapshot()]
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    states.append(layerset.snapshot())
+    seed_by_click(qtbot, tab, transect, layer=3, trace=200)
+    states.append(layerset.snapshot())
+    tab.set_mode("smooth")
+    click(qtbot, tab, 400, layer.picks[400])
+    states.append(layerset.snapshot())
+    tab.set_mode("delete")
+    second = layerset[layerset.ids[-1]]
+    click(qtbot, tab, 200, second.picks[200])
+    states.append(layerset.snapshot())
+    assert len(layerset) == 1 and answers["asked"].count("confirm") == 2
+    assert all(a != b for a, b in zip(states, states[1:])), "every edit changed the layers"
+
+    window.activateWindow()
+    for expected in reversed(states[:-1]):
+        QTest.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+        assert layerset.snapshot() == expected
+    assert tab.state.undo.isClean()
+    redo_keys = [
+        (Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier),
+        (Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier),
+    ]
+    for i, expected in enumerate(states[1:]):
+        QTest.keyClick(window, *redo_keys[i % 2])
+        assert layerset.snapshot() == expected
+
+
+def test_next_file_propagates_and_prev_file_keeps_edits(qtbot, make_window, transect, answers):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    first = tab.current_layerset()
+    first_state = first.snapshot()
+
+    QTest.mouseClick(tab.btn["next"], Qt.MouseButton.LeftButton)
+    tab.wait_idle()
+    assert tab.current == 1 and "next" in answers["asked"]
+    second = tab.current_layerset()
+    expected = propagate_layerset(first, second.radargram)
+    assert len(second) == 1
+    np.testing.assert_array_equal(second[layer.id].picks, expected[layer.id].picks)
+    truth2 = truth_rows(transect[1], LAYER)
+    assert np.mean(np.abs(second[layer.id].picks - truth2) <= 2) >= 0.75
+    offsets = [s.x_offset for s in tab.view.sections]
+    assert offsets == [0, first.n_traces], "the files are shown side by side"
+
+    QTest.mouseClick(tab.btn["prev"], Qt.MouseButton.LeftButton)
+    assert tab.current == 0 and tab.current_layerset().snapshot() == first_state
+    QTest.mouseClick(tab.btn["next"], Qt.MouseButton.LeftButton)
+    assert tab.current == 1 and tab.current_layerset() is second
+    tab.state.undo.undo()
+    assert len(second) == 0, "propagation is one undoable step"
+
+
+def test_save_and_reopen_gives_identical_layers(qtbot, make_window, transect):
+    window = make_window()
+    tab = tab_of(window)
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect, layer=4, trace=300)
+    saved = tab.current_layerset().snapshot()
+    window.activateWindow()
+    QTest.keyClick(window, Qt.Key.Key_S, Qt.KeyboardModifier.ControlModifier)
+    session = default_session_path(transect[0])
+    assert session.is_file() and not tab.state.modified
+
+    other = tab_of(make_window())
+    open_first(qtbot, other, transect)
+    assert other.state.session_path == session
+    assert other.current_layerset().snapshot() == saved
+    assert not other.state.modified
+
+
+def test_corrupted_file_shows_error_and_window_stays_usable(
+    qtbot, make_window, transect, answers, tmp_path
+):
+    bad = tmp_path / "broken.DZT"
+    bad.write_bytes(transect[0].read_bytes()[:700])
+    tab = tab_of(make_window())
+    assert tab.open_files([bad], wait=True)
+    assert len(answers["errors"]) == 1 and "broken.DZT" in answers["errors"][0]
+    assert tab.state is None or not tab.state.loaded
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+
+
+def test_crash_then_recovery_restores_edits(qtbot, make_window, transect, answers, tmp_path):
+    crashed = make_window(register=False)
+    tab = tab_of(crashed)
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+    edited = tab.current_layerset().snapshot()
+    recovery = tmp_path / "recovery"
+    qtbot.waitUntil(lambda: any(recovery.glob("*")), timeout=10_000)
+    crashed.hide()
+    crashed.deleteLater()  # no closeEvent: nothing saved or cleaned up, as in a crash
+    qtbot.waitUntil(lambda: not shiboken6.isValid(crashed))
+
+    tab = tab_of(make_window())
+    assert tab.offer_recovery()
+    tab.wait_idle()
+    assert "restore" in answers["asked"]
+    assert tab.current_layerset().snapshot() == edited
+    assert tab.state.modified, "restored edits are unsaved until saved"
+    assert not default_session_path(transect[0]).exists()

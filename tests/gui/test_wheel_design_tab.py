@@ -1,0 +1,58 @@
+"""The "Wheel design" tab shows what the core computes, follows edits and rejects bad values."""
+
+from __future__ import annotations
+
+import pytest
+
+from alps_app.gui.tabs import wheel_design
+from rover_tools.terramechanics import Wheel, load_terrain
+from rover_tools.wheel_design import Drivetrain, design_point
+
+
+@pytest.fixture
+def tab(qtbot):
+    """The tab, left alone once its worker thread is idle (so no result lands after it is gone)."""
+    widget = wheel_design.create_tab()
+    qtbot.waitUntil(lambda: widget.point is not None, timeout=5000)
+    yield widget
+    qtbot.waitUntil(lambda: not widget.tasks.busy and not widget._timer.isActive(), timeout=10000)
+    widget.close()
+    widget.deleteLater()
+
+
+def test_title() -> None:
+    assert wheel_design.TITLE == "Wheel design"
+
+
+def test_changing_the_width_shows_the_cores_sinkage(tab, qtbot) -> None:
+    with qtbot.waitSignal(tab.resultsUpdated, timeout=5000):
+        tab.fields["width_m"].setText("0.3")
+    drive = Drivetrain(40.0, 0.8, 0.06497)
+    wheel = Wheel(0.265, 0.3, 68, 0.05 * 0.265)
+    expected = design_point(
+        90.0, 4, wheel, load_terrain("poorly-bonded-low-stiffness"), 0.25, drive
+    )
+    shown = tab.result_labels["sinkage_m"].text()
+    assert shown == wheel_design.format_result("sinkage_m", expected.sinkage_m)
+    assert float(shown) == pytest.approx(expected.sinkage_m, abs=1e-4)
+    torque = tab.result_labels["resistive_torque_Nm"].text()
+    assert float(torque) == pytest.approx(expected.resistive_torque_Nm, abs=0.01)
+
+
+def test_invalid_value_is_rejected_inline(tab, qtbot) -> None:
+    with qtbot.waitSignal(tab.resultsUpdated, timeout=5000):
+        tab.fields["zm_m"].setText("-0.2")
+    assert not tab.fields["zm_m"].is_valid()
+    assert "zm_m" in tab.message.text()
+    assert tab.result_labels["sinkage_m"].text() == "-"
+    with qtbot.waitSignal(tab.resultsUpdated, timeout=5000):
+        tab.fields["zm_m"].setText("0.54")
+    assert tab.point is not None
+
+
+def test_snow_preset_fills_the_form_and_draws_curves(tab, qtbot) -> None:
+    with qtbot.waitSignal(tab.resultsUpdated, timeout=5000):
+        tab.snow_combo.setCurrentText("well-bonded-high-stiffness")
+    assert tab.pressure_combo.currentText() == "bekker"
+    assert tab.fields["Kw_m"].value() == pytest.approx(0.022)
+    qtbot.waitUntil(lambda: len(tab.slip_plot.getPlotItem().listDataItems()) == 2, timeout=10000)

@@ -1,0 +1,81 @@
+"""The nine FrostyBoy events: published detections (Appendix A) and thesis table 7.1."""
+
+from __future__ import annotations
+
+import pytest
+
+from rover_tools.idea import replay
+
+# Thesis table 7.1, rows of the events in the reference data: stop distance [m], stop time [s],
+# velocity at detection [m/s], distance and time to v_x = 0 ([m], [s]; None = "early").
+TABLE_7_1 = {
+    "event_1_1": (0.54, 1.2, 0.97, 0.45, 1.1),
+    "event_1_2": (0.88, 1.5, 0.86, 0.38, 1.0),
+    "event_1_3": (1.34, 1.8, 0.45, None, None),
+    "event_1_4": (1.58, 2.6, 0.91, None, None),
+    "event_1_5": (0.46, 1.0, 0.82, 0.15, 0.7),
+    "event_1_6": (2.66, 4.7, 0.58, 0.67, 2.1),
+    "event_1_7": (2.31, 3.7, 0.95, 1.26, 2.8),
+    "event_1_8": (6.07, 8.0, 0.98, 4.42, 6.6),
+    "event_1_9": (4.69, 5.2, 0.99, None, None),
+}
+DISTANCE_TOL_M, TIME_TOL_S, SPEED_TOL_MPS = 0.3, 0.2, 0.1
+
+# The second published detection of event 1-4 (sample 123) lies at 1.13 m/s, above the 1 m/s
+# gate of the published algorithm, so no gated detector can raise it there; it is reproduced
+# as the first gated sample of the same run of negative pair values instead.
+GATED_LATE = {("event_1_4", "detect_imm2")}
+
+
+def _published(log):
+    return {k: v for k, v in log.events.items() if k.startswith("detect_imm")}
+
+
+@pytest.mark.shared
+def test_published_detections_within_two_samples(frostyboy_logs):
+    checked = 0
+    for name, log in frostyboy_logs.items():
+        found = replay(log).detection_indices
+        for label, index in _published(log).items():
+            if (name, label) in GATED_LATE:
+                continue
+            nearest = min(found, key=lambda d: abs(d - index))
+            assert abs(nearest - index) <= 2, f"{name} {label}: published {index}, found {found}"
+            checked += 1
+    assert checked == 12
+
+
+@pytest.mark.shared
+def test_detection_above_the_gate_is_reproduced_at_the_gate(frostyboy_logs):
+    for name, label in GATED_LATE:
+        log = frostyboy_logs[name]
+        index = log.events[label]
+        result = replay(log)
+        assert log.v_x[index] > 1.0
+        assert (result.pairs[index] < 0).any()
+        first_slow = next(s for s in range(index, log.n_samples) if log.v_x[s] < 1.0)
+        assert (result.pairs[index : first_slow + 1] < 0).any(axis=1).all()
+        assert first_slow in result.detection_indices
+
+
+@pytest.mark.shared
+@pytest.mark.parametrize("name", sorted(TABLE_7_1))
+def test_table_7_1_rows(frostyboy_logs, name):
+    stop_d, stop_t, speed, to_stop_d, to_stop_t = TABLE_7_1[name]
+    m = replay(frostyboy_logs[name]).metrics
+    assert m.stop_distance_m == pytest.approx(stop_d, abs=DISTANCE_TOL_M)
+    assert m.stop_time_s == pytest.approx(stop_t, abs=TIME_TOL_S)
+    assert m.velocity_at_detect_mps == pytest.approx(speed, abs=SPEED_TOL_MPS)
+    assert m.early is (to_stop_d is None)
+    if to_stop_d is None:
+        assert m.distance_to_stop_m is None and m.time_to_stop_s is None
+    else:
+        assert m.distance_to_stop_m == pytest.approx(to_stop_d, abs=DISTANCE_TOL_M)
+        assert m.time_to_stop_s == pytest.approx(to_stop_t, abs=TIME_TOL_S)
+
+
+@pytest.mark.shared
+def test_every_event_is_detected_before_it_stops(frostyboy_logs):
+    for name, log in frostyboy_logs.items():
+        m = replay(log).metrics
+        assert m.detection_index is not None and m.detection_index <= log.events["stop"], name

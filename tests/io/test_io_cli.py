@@ -1,0 +1,80 @@
+"""``alps-cli info`` and ``alps-cli convert``."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import alps_app.cli as cli
+from alps_app.io import read_radargram, write_dzt
+
+
+@pytest.fixture
+def run(monkeypatch, capsys):
+    """Run the real dispatcher restricted to the I/O sub-commands; return (code, out, err)."""
+    monkeypatch.setattr(cli, "_COMMAND_MODULES", ("info", "convert"))
+
+    def _run(*argv: str) -> tuple[int, str, str]:
+        code = cli.main(list(argv))
+        out, err = capsys.readouterr()
+        return code, out, err
+
+    return _run
+
+
+@pytest.mark.shared
+def test_info_json_on_the_impdar_file(run, shared_data):
+    code, out, _ = run("info", str(shared_data / "impdar_gssi" / "test_gssi.DZT"), "--json")
+    assert code == 0
+    info = json.loads(out)
+    assert info["n_samples"] == 2047 and info["n_traces"] == 345
+    assert info["gps_fraction"] == pytest.approx(313 / 345)
+    assert 47.6 < info["lat_min"] <= info["lat_max"] < 47.7
+    assert -122.4 < info["lon_min"] <= info["lon_max"] < -122.2
+    assert info["length_m"] == pytest.approx(0.0, abs=1.0)  # the receiver never moved
+    assert info["header"]["rh_nsamp"] == 2048
+
+
+def test_info_text_and_length(run, tmp_path, radargram):
+    path = tmp_path / "line.DZT"
+    write_dzt(path, radargram)
+    code, out, _ = run("info", str(path))
+    assert code == 0
+    assert f"{radargram.n_samples} samples x {radargram.n_traces} traces" in out
+    code, out, _ = run("info", str(path), "--json")
+    # 0.01 deg of latitude plus 0.02 deg of longitude at 73.3 N, independent of the code
+    dlat = np.radians(0.01) * 6_371_008.8
+    dlon = np.radians(0.02) * 6_371_008.8 * np.cos(np.radians(73.305))
+    assert json.loads(out)["length_m"] == pytest.approx(np.hypot(dlat, dlon), rel=2e-3)
+
+
+@pytest.mark.parametrize("content", [b"", b"not a radargram" * 100])
+def test_bad_input_is_one_line_and_exit_1(run, tmp_path, content):
+    path = tmp_path / "bad.DZT"
+    path.write_bytes(content)
+    code, out, err = run("info", str(path))
+    assert code == 1
+    assert out == ""
+    assert len(err.strip().splitlines()) == 1 and str(path) in err
+
+
+@pytest.mark.parametrize("suffix", [".h5", ".mat", ".DZT"])
+def test_convert_round_trip(run, tmp_path, radargram, suffix):
+    src = tmp_path / "line.DZT"
+    write_dzt(src, radargram, bits=16)
+    dst = tmp_path / f"out{suffix}"
+    code, _, _ = run("convert", str(src), str(dst))
+    assert code == 0
+    back = read_radargram(dst)
+    np.testing.assert_array_equal(back.data, radargram.data)
+    np.testing.assert_allclose(back.lat, radargram.lat, atol=1e-7)
+
+
+def test_convert_refuses_amplitudes_that_do_not_fit(run, tmp_path, radargram):
+    src = tmp_path / "line.DZT"
+    write_dzt(src, radargram, bits=16)
+    code, _, err = run("convert", str(src), str(tmp_path / "o.DZT"), "--bits", "8")
+    assert code == 1 and "8-bit range" in err
+    assert not (tmp_path / "o.DZT").exists()

@@ -1,0 +1,188 @@
+"""GSSI DZT reading and writing (round trips, readgssi compatibility, the real ImpDAR file)."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import struct
+
+import numpy as np
+import pytest
+
+from alps_app.errors import ALPSFormatError, ALPSParameterError
+from alps_app.io.dzt import read_dzt, write_dzt
+
+pytestmark = pytest.mark.usefixtures("quiet")
+
+
+def _readgssi_channels(path):
+    """The arrays readgssi itself returns with its default arguments (no DZG beside the file)."""
+    import readgssi.dzt
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        header, channels, _ = readgssi.dzt.readdzt(str(path))
+    return header, channels
+
+
+@pytest.mark.parametrize("bits", [8, 16, 32])
+@pytest.mark.parametrize("n_channels", [1, 2])
+def test_round_trip_is_exact_and_readgssi_agrees(tmp_path, radargram_factory, bits, n_channels):
+    channels = [radargram_factory(bits=bits, seed=s, gps=False) for s in range(n_channels)]
+    path = tmp_path / "line.DZT"
+    write_dzt(path, channels, bits=bits)
+    offset = 2 ** (bits - 1) if bits < 32 else 0
+    header, raw = _readgssi_channels(path)
+    assert header["rh_nchan"] == n_channels
+    assert header["rh_bits"] == bits
+    assert header["rh_nsamp"] == channels[0].n_samples + 1
+    for ch, rg in enumerate(channels):
+        back = read_dzt(path, channel=ch)
+        np.testing.assert_array_equal(back.data, rg.data)
+        np.testing.assert_array_equal(raw[ch], rg.data.astype(np.int64) + offset)
+        assert back.first_sample == 1
+        assert back.channel == ch
+
+
+def test_header_fields_round_trip(tmp_path, radargram):
+    path = tmp_path / "line.DZT"
+    write_dzt(path, radargram, gps=False)
+    back = read_dzt(path)
+    assert back.sample_interval_ns == pytest.approx(radargram.sample_interval_ns, rel=1e-6)
+    assert back.frequency_mhz == 400.0
+    assert back.antenna == "5103"
+    assert back.scans_per_s == 8.0
+    assert back.scans_per_m == 0.25
+    assert back.permittivity == pytest.approx(2.0)
+    # header clock (2 s resolution) plus 1/sps per trace
+    t0 = radargram.trace_time[0]
+    expected = (t0 - t0 % 2) + np.arange(radargram.n_traces) / 8.0
+    np.testing.assert_allclose(back.trace_time, expected)
+    json.dumps(back.header)
+    assert back.header["rh_nsamp"] == radargram.n_samples + 1
+
+
+def test_frequency_without_known_antenna_name_survives(tmp_path, radargram_factory):
+    rg = radargram_factory(gps=False)
+    rg.antenna, rg.frequency_mhz = "custom horn", 900.0
+    write_dzt(tmp_path / "a.DZT", rg)
+    assert read_dzt(tmp_path / "a.DZT").frequency_mhz == 900.0
+
+
+def test_gps_written_as_dzg_and_read_back(tmp_path, radargram):
+    path = tmp_path / "line.DZT"
+    write_dzt(path, radargram)
+    assert (tmp_path / "line.DZG").is_file()
+    back = read_dzt(path)
+    np.testing.assert_allclose(back.lat, radargram.lat, atol=1e-7)
+    np.testing.assert_allclose(back.lon, radargram.lon, atol=1e-7)
+    np.testing.assert_allclose(back.elevation, radargram.elevation, atol=1e-3)
+    np.testing.assert_allclose(back.trace_time, radargram.trace_time, atol=0.011)
+
+
+def test_full_traces_lose_their_header_word(tmp_path, radargram_factory):
+    rg = radargram_factory(first_sample=0, gps=False)
+    write_dzt(tmp_path / "a.DZT", rg)
+    back = read_dzt(tmp_path / "a.DZT")
+    np.testing.assert_array_equal(back.data, rg.data[1:])
+    # the same reflector keeps its ALPS (1-based full-trace) index
+    assert back.alps_index_from_row(0) == rg.alps_index_from_row(1)
+
+
+def test_later_first_sample_keeps_alps_indices(tmp_path, radargram_factory):
+    rg = radargram_factory(first_sample=3, gps=False)
+    write_dzt(tmp_path / "a.DZT", rg)
+    back = read_dzt(tmp_path / "a.DZT")
+    np.testing.assert_array_equal(back.data[2:], rg.data)
+    np.testing.assert_array_equal(back.data[:2], 0)
+    assert back.alps_index_from_row(2) == rg.alps_index_from_row(0)
+
+
+def test_implausible_header_permittivity_falls_back_to_firn(tmp_path, radargram):
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram)
+    raw = bytearray(path.read_bytes())
+    struct.pack_into("<f", raw, 54, 500.0)
+    path.write_bytes(bytes(raw))
+    assert read_dzt(path).permittivity == 2.0
+
+
+def test_bad_channel_is_a_parameter_error(tmp_path, radargram):
+    write_dzt(tmp_path / "a.DZT", [radargram, radargram])
+    with pytest.raises(ALPSParameterError, match="channel 2"):
+        read_dzt(tmp_path / "a.DZT", channel=2)
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (lambda d: d * 1000.0, "outside the 16-bit range"),
+        (lambda d: np.where(d > 0, np.nan, d), "non-finite"),
+    ],
+)
+def test_unwritable_amplitudes_are_refused(tmp_path, radargram, change, match):
+    radargram.data = change(radargram.data).astype(np.float32)
+    with pytest.raises(ALPSParameterError, match=match):
+        write_dzt(tmp_path / "a.DZT", radargram)
+    assert not any(tmp_path.iterdir())
+
+
+def test_unsupported_bits_and_mismatched_channels(tmp_path, radargram_factory):
+    a, b = radargram_factory(), radargram_factory(n_traces=4)
+    with pytest.raises(ALPSParameterError):
+        write_dzt(tmp_path / "a.DZT", a, bits=12)
+    with pytest.raises(ALPSParameterError):
+        write_dzt(tmp_path / "a.DZT", [a, b])
+
+
+def test_truncated_data_names_the_problem(tmp_path, radargram):
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram, gps=False)
+    path.write_bytes(path.read_bytes()[:-3])
+    with pytest.raises(ALPSFormatError, match="truncated data") as info:
+        read_dzt(path)
+    assert info.value.path == str(path)
+
+
+# --- the real SIR-4000 file of the ImpDAR test data -------------------------------------------
+@pytest.fixture
+def impdar(shared_data):
+    return shared_data / "impdar_gssi" / "test_gssi.DZT"
+
+
+@pytest.mark.shared
+def test_impdar_dzt_matches_a_direct_decoding(impdar):
+    raw = impdar.read_bytes()
+    nsamp, bits = struct.unpack_from("<2h", raw, 4)
+    (rh_data,) = struct.unpack_from("<h", raw, 2)
+    samples = np.frombuffer(raw, dtype="<i4", offset=1024 * rh_data).reshape(-1, nsamp).T
+    rg = read_dzt(impdar)
+    assert bits == 32
+    assert rg.data.shape == (nsamp - 1, samples.shape[1])
+    np.testing.assert_array_equal(rg.data, samples[1:].astype(np.float32))
+    assert rg.first_sample == 1
+    assert rg.frequency_mhz == 200.0  # GSSI model 5106 is a 200 MHz antenna
+    assert rg.scans_per_s == 24.0
+    assert rg.sample_interval_ns == pytest.approx(2300.0 / 2048)
+
+
+@pytest.mark.shared
+def test_impdar_positions_come_from_its_dzg(impdar):
+    rg = read_dzt(impdar)
+    finite = np.isfinite(rg.lat)
+    # fixes at scans 23..335 (0-based traces), no extrapolation beyond them
+    assert finite.sum() == 335 - 23 + 1
+    assert not finite[:23].any() and not finite[336:].any()
+    np.testing.assert_allclose(rg.lat[finite], 47 + 39.2552 / 60)
+    np.testing.assert_allclose(rg.lon[finite], -(122 + 18.5815 / 60))
+    assert np.isnan(rg.elevation).all()
+
+
+@pytest.mark.parametrize("content", [b"", b"garbage", b"<DZX><File><Profile><WayPt><scan>x"])
+def test_damaged_dzx_sidecar_is_ignored_with_a_warning(tmp_path, radargram, content):
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram)
+    (tmp_path / "a.DZX").write_bytes(content)
+    with pytest.warns(UserWarning, match="DZX"):
+        back = read_dzt(path)
+    np.testing.assert_array_equal(back.data, radargram.data)

@@ -1,0 +1,158 @@
+"""Propagation through a transect (ALPS' Next File) and accuracy on the sample transect."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from alps_app.errors import ALPSParameterError
+from alps_app.io import read_radargram
+from alps_app.picking.commands import AddLayer
+from alps_app.picking.layers import Layer, LayerSet
+from alps_app.picking.propagation import (
+    PropagationCancelled,
+    continuation_row,
+    propagate_layerset,
+    propagate_transect,
+)
+from alps_app.picking.tracer import trace_layer
+from alps_app.processing import envelope
+from alps_app.resources import sample_data_path
+
+
+@pytest.fixture(scope="module")
+def transect(small_transect):
+    files, truths = small_transect
+    return [envelope(f) for f in files], [t.rows for t in truths]
+
+
+def test_continuation_row_uses_last_valid_pick():
+    assert continuation_row(Layer(id=1, picks=[5, 6, 7])) == 7
+    assert continuation_row(Layer(id=1, picks=[5, 9, -1, -1])) == 9
+    assert continuation_row(Layer(id=1, picks=[-1, -1])) is None
+
+
+def test_propagate_layerset_seeds_first_trace_with_own_parameters(transect):
+    files, truths = transect
+    first = LayerSet(radargram=files[0])
+    AddLayer(first, (0, int(round(truths[0][0, 0]))), N=60, H=8, P=4, name="a").do()
+    AddLayer(first, (0, int(round(truths[0][3, 0]))), N=100, H=12, P=6, mode="global").do()
+    first.insert(Layer(id=9, picks=np.full(first.n_traces, -1)))  # nothing to propagate
+    nxt = propagate_layerset(first, files[1])
+    assert nxt.ids == (1, 2)
+    assert nxt.link.previous_uid == first.uid and nxt.link.layer_map == {1: 1, 2: 2}
+    for old, new in zip(first, nxt):
+        row = continuation_row(old)
+        assert new.seeds == [(0, row)]
+        assert (new.N, new.H, new.P, new.mode, new.name) == (
+            old.N,
+            old.H,
+            old.P,
+            old.mode,
+            old.name,
+        )
+        direct = trace_layer(files[1].data, 0, row, old.N, old.H, old.P, old.mode)
+        np.testing.assert_array_equal(new.picks, direct.picks)
+
+
+def test_seed_row_is_clipped_into_the_next_file(transect):
+    files, _ = transect
+    first = LayerSet(radargram=files[0])
+    first.insert(Layer(id=1, picks=np.full(first.n_traces, 5000)))
+    (layer,) = propagate_layerset(first, files[1])
+    assert layer.seeds == [(0, files[1].n_samples - 1)]
+    assert layer.picks.max() < files[1].n_samples
+
+
+def test_propagate_transect_progress_cancel_and_paths(transect, tmp_path):
+    files, truths = transect
+    first = LayerSet(radargram=files[0])
+    AddLayer(first, (0, int(round(truths[0][0, 0]))), N=60, H=8, P=4).do()
+    calls = []
+    out = propagate_transect(first, files[1:], progress=lambda d, n: calls.append((d, n)))
+    assert calls == [(1, 2), (2, 2)] and len(out) == 2
+    assert out[1].link.previous_uid == out[0].uid
+    assert out[0].radargram is files[1]
+    light = propagate_transect(first, files[1:], keep_radargrams=False)
+    assert [ls.radargram for ls in light] == [None, None]
+    assert [ls.snapshot() for ls in light] == [ls.snapshot() for ls in out]
+    with pytest.raises(PropagationCancelled):
+        propagate_transect(first, files[1:], cancel=lambda: True)
+    with pytest.raises(ALPSParameterError):
+        propagate_transect(LayerSet(radargram=files[0]), files[1:])
+    loaded = propagate_transect(first, ["f2", "f3"], loader=lambda p: files[1 + int(p.name[1]) - 2])
+    assert [ls.snapshot() for ls in loaded] == [ls.snapshot() for ls in out]
+
+
+def test_layers_continue_across_file_boundaries(transect):
+    files, truths = transect
+    first = LayerSet(radargram=files[0])
+    AddLayer(first, (0, int(round(truths[0][0, 0]))), N=60, H=8, P=4).do()
+    sets = [first, *propagate_transect(first, files[1:])]
+    for a, b in zip(sets, sets[1:]):
+        (la,), (lb,) = list(a), list(b)
+        assert abs(lb.picks[0] - la.picks[-1]) <= la.H // 2 + la.P // 2
+
+
+# --- the bundled sample transect ---------------------------------------------------------------
+def _sample_truth(i: int) -> dict[int, np.ndarray]:
+    rows: dict[int, list[int]] = {}
+    with open(sample_data_path(f"transect_{i:03d}_truth.csv"), newline="") as fh:
+        for r in csv.DictReader(fh):
+            rows.setdefault(int(r["layer_id"]), []).append(int(r["row"]))
+    return {k: np.array(v) for k, v in rows.items()}
+
+
+@pytest.fixture(scope="module")
+def sample_run():
+    paths = sorted(sample_data_path().glob("transect_*.DZT"))
+    if len(paths) < 2:
+        pytest.skip("the sample transect is not bundled")
+    with open(sample_data_path("transect_layers.csv"), newline="") as fh:
+        layers = [(int(r["layer_id"]), r["resolvable"] == "1") for r in csv.DictReader(fh)]
+    files = [envelope(read_radargram(p)) for p in paths]
+    truths = [_sample_truth(i + 1) for i in range(len(paths))]
+    picks = {}
+    for mode in ("alps", "global"):
+        first = LayerSet(radargram=files[0])
+        for lid, _ in layers:
+            AddLayer(first, (0, int(truths[0][lid][0])), mode=mode).do()
+        sets = [first, *propagate_transect(first, files[1:])]
+        picks[mode] = {
+            lid: np.concatenate([ls[k + 1].picks for ls in sets])
+            for k, (lid, _) in enumerate(layers)
+        }
+    truth = {lid: np.concatenate([t[lid] for t in truths]) for lid, _ in layers}
+    return layers, truth, picks
+
+
+@pytest.mark.slow
+def test_global_mode_follows_every_resolvable_layer(sample_run):
+    layers, truth, picks = sample_run
+    report = {}
+    for lid, resolvable in layers:
+        if resolvable:
+            report[lid] = np.mean(np.abs(picks["global"][lid] - truth[lid]) <= 2)
+    assert min(report.values()) >= 0.95, report
+
+
+@pytest.mark.slow
+def test_no_layer_jumps_to_a_neighbour(sample_run):
+    layers, truth, picks = sample_run
+    all_rows = np.array([truth[lid] for lid, _ in layers])
+    for k, (lid, resolvable) in enumerate(layers):
+        if not resolvable:
+            continue
+        p = picks["global"][lid]
+        own = np.abs(p - truth[lid])
+        others = np.abs(np.delete(all_rows, k, axis=0) - p).min(axis=0)
+        assert not np.any(others < own), f"layer {lid} jumps to a neighbour"
+
+
+@pytest.mark.slow
+def test_alps_mode_follows_the_clean_shallow_layers(sample_run):
+    layers, truth, picks = sample_run
+    for lid in (1, 2):
+        assert np.mean(np.abs(picks["alps"][lid] - truth[lid]) <= 2) >= 0.95

@@ -1,0 +1,224 @@
+"""Model pieces against closed forms and the direct terramechanics solver."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rover_tools.errors import LogFormatError, ParameterError
+from rover_tools.simulation import (
+    BulldozingOptions,
+    DriveCommand,
+    MotorModel,
+    RandomWalkSpec,
+    RoverBody,
+    Scenario,
+    SideCommand,
+    TerrainField,
+    TerrainStep,
+    load_scenario,
+    scenario_names,
+    simulate,
+)
+from rover_tools.simulation.chassis import SinkageModel
+from rover_tools.simulation.engine import build_table, terrain_field
+from rover_tools.simulation.kinematics import G, axle_loads, slip_ratio
+from rover_tools.simulation.wheel_model import DirectWheelTerrain, GridWheelTerrain
+
+
+def test_slip_follows_eq_5_3_for_driving_and_braking():
+    rim = np.array([1.0, 0.5, 2.0, 0.0])
+    ground = np.array([0.75, 1.0, 0.0, 0.5])
+    expected = [(1.0 - 0.75) / 1.0, (0.5 - 1.0) / 1.0, 1.0, -1.0]
+    np.testing.assert_allclose(slip_ratio(rim, ground), expected)
+
+
+def test_axle_loads_sum_to_the_weight_and_split_by_the_lever_arms():
+    rover = RoverBody()
+    front, rear = axle_loads(
+        rover.mass_kg, rover.d_front_m, rover.d_rear_m, rover.com_height_m, 0.0, 0.0
+    )
+    weight = rover.mass_kg * G
+    assert front + rear == pytest.approx(weight)
+    assert front / weight == pytest.approx(rover.d_rear_m / rover.wheelbase_m)
+    # accelerating moves m a h / L from the front to the rear axle (eqs 6.10-6.11)
+    f2, r2 = axle_loads(
+        rover.mass_kg, rover.d_front_m, rover.d_rear_m, rover.com_height_m, 0.0, 1.0
+    )
+    shift = rover.mass_kg * 1.0 * rover.com_height_m / rover.wheelbase_m
+    assert front - f2 == pytest.approx(shift) and r2 - rear == pytest.approx(shift)
+
+
+class FreeWheels:
+    """No terrain resistance: the snow carries any load at 1 cm and the wheels turn freely."""
+
+    def __call__(self, sinkage_m, slip, k, c):
+        z = np.asarray(sinkage_m, dtype=float)
+        return 1e5 * z, np.zeros_like(z), np.zeros_like(z)
+
+    def equilibrium_sinkage(self, load_N, slip, k, c):
+        return np.asarray(load_N, dtype=float) / 1e5
+
+
+class IdealTraction(FreeWheels):
+    """Traction without resistance: the pull grows with slip, the torque is radius x pull."""
+
+    def __init__(self, radius_m: float, stiffness_N: float) -> None:
+        self.radius_m = radius_m
+        self.stiffness = stiffness_N
+
+    def __call__(self, sinkage_m, slip, k, c):
+        normal, _, _ = super().__call__(sinkage_m, slip, k, c)
+        pull = self.stiffness * np.asarray(slip)
+        return normal, pull, self.radius_m * pull
+
+
+def quiet_scenario(**changes) -> Scenario:
+    motor = MotorModel(torque_noise_Nm=0.0)
+    rover = RoverBody(wheel_damping_Nm_per_rad_s=0.0, restoring_moment_Nm_per_rad_s=0.0)
+    base = Scenario(name="test", motor=motor, rover=rover, duration_s=3.0)
+    return base.replace(**changes)
+
+
+def test_open_loop_37_5_percent_spins_free_wheels_at_11_5_rad_s():
+    result = simulate(quiet_scenario(duration_s=4.0), model=FreeWheels())
+    # thesis section 6.3.2: 37.5 % of 48 V is a no-load wheel speed of 11.5 rad/s
+    np.testing.assert_allclose(result.wheel_speed[-1], 11.5, rtol=1e-3)
+    assert np.all(result.v_x == 0.0)
+
+
+def test_free_wheel_kinetic_energy_equals_the_work_of_the_wheel_torques():
+    scenario = quiet_scenario(command=DriveCommand("open-loop", (SideCommand(0.0, 0.2, 0.4),)))
+    r = simulate(scenario, model=FreeWheels())
+    inertia = scenario.rover.wheel_inertia_kg_m2
+    kinetic = 0.5 * inertia * np.sum(r.wheel_speed**2, axis=1)
+    mid_speed = 0.5 * (r.wheel_speed[1:] + r.wheel_speed[:-1])
+    work = np.concatenate(([0.0], np.cumsum(np.sum(r.torque[:-1] * mid_speed, axis=1) * r.dt_s)))
+    np.testing.assert_allclose(kinetic - kinetic[0], work, rtol=1e-9, atol=1e-9)
+
+
+def test_rover_kinetic_energy_follows_torque_work_minus_slip_losses():
+    scenario = quiet_scenario(
+        command=DriveCommand("open-loop", (SideCommand(0.0, 0.3, 0.375),)),
+        sinkage=SinkageModel(chassis="roll-compliant"),
+        initial_speed_m_s=1.0,
+    )
+    model = IdealTraction(scenario.rover.wheel_radius_m, 2000.0)
+    r = simulate(scenario, model=model)
+    rover = scenario.rover
+    half = 0.5 * rover.track_m
+    side = np.stack([r.v_x - r.yaw_rate * half, r.v_x + r.yaw_rate * half], axis=1)[:, [0, 1, 0, 1]]
+    kinetic = (
+        0.5 * rover.mass_kg * r.v_x**2
+        + 0.5 * rover.yaw_inertia_kg_m2 * r.yaw_rate**2
+        + 0.5 * rover.wheel_inertia_kg_m2 * np.sum(r.wheel_speed**2, axis=1)
+    )
+    mid_w = 0.5 * (r.wheel_speed[1:] + r.wheel_speed[:-1])
+    mid_v = 0.5 * (side[1:] + side[:-1])
+    torque_work = np.sum(r.torque[:-1] * mid_w, axis=1) * r.dt_s
+    terrain_work = (
+        np.sum(r.drawbar_N[:-1] * mid_v - r.resistive_torque_Nm[:-1] * mid_w, axis=1) * r.dt_s
+    )
+    np.testing.assert_allclose(
+        kinetic[-1] - kinetic[0], np.sum(torque_work + terrain_work), rtol=1e-9
+    )
+    # traction without resistance only dissipates by slipping
+    terrain_power = np.sum(r.drawbar_N * side - r.resistive_torque_Nm * r.wheel_speed, axis=1)
+    assert np.all(terrain_power <= 1e-9)
+    assert np.all(side > 0)  # no clipping of the side speeds interfered
+    assert r.yaw_rate[-1] > 0.0  # the faster right side turns it towards +y
+
+
+def test_same_seed_gives_identical_runs_and_other_seeds_differ():
+    scenario = load_scenario("fig6_13").replace(duration_s=5.0)
+    a, b = simulate(scenario, seed=7), simulate(scenario, seed=7)
+    c = simulate(scenario, seed=8)
+    np.testing.assert_array_equal(a.v_x, b.v_x)
+    np.testing.assert_array_equal(a.torque, b.torque)
+    np.testing.assert_array_equal(a.k_kPa_per_m, b.k_kPa_per_m)
+    assert not np.array_equal(a.torque, c.torque)
+
+
+def test_random_walk_increments_have_the_thesis_standard_deviation():
+    spec = RandomWalkSpec(k_floor_kPa_per_m=1e-6, c_floor_kPa=1e-6)
+    field = TerrainField.with_random_walk(1e4, 1e4, 1.094, spec, 500.0, np.random.default_rng(1))
+    # eq. 6.15/6.16: increments n dx with n ~ N(0, sigma), dx = 0.01 m
+    assert np.std(np.diff(field.k_walk)) == pytest.approx(50.0 * 0.01, rel=0.03)
+    assert np.std(np.diff(field.c_walk)) == pytest.approx(1.0 * 0.01, rel=0.03)
+    assert field.k_walk[0] == 1e4
+
+
+def test_rear_axle_meets_the_walk_one_wheelbase_after_the_front():
+    spec = RandomWalkSpec()
+    field = TerrainField.with_random_walk(40.0, 1.2, 1.0, spec, 20.0, np.random.default_rng(2))
+    front_k, _ = field.at(10.0, 3.5, 1.0)
+    rear_k, _ = field.at(10.0, 4.5, 1.0)
+    assert front_k[0] == front_k[1] == rear_k[2] == rear_k[3]
+    k_before, _ = field.at(3.0, 0.5, None)
+    np.testing.assert_array_equal(k_before, 40.0)
+
+
+def test_terrain_step_applies_under_the_chosen_wheels_from_its_time():
+    field = TerrainField(40.0, 1.2, 1.0, steps=[TerrainStep("k", 65.0, (0, 3), time_s=4.0)])
+    np.testing.assert_array_equal(field.at(3.99, 0.0, None)[0], [40, 40, 40, 40])
+    np.testing.assert_array_equal(field.at(4.0, 0.0, None)[0], [65, 40, 40, 65])
+
+
+def test_grid_model_matches_the_direct_solver():
+    scenario = load_scenario("fig6_12")
+    field = terrain_field(scenario, np.random.default_rng(0))
+    options = BulldozingOptions(cohesion_scale=0.001)
+    grid = GridWheelTerrain(build_table(scenario, field), scenario.wheel, scenario.terrain, options)
+    direct = DirectWheelTerrain(scenario.wheel, scenario.terrain, options)
+    z = np.array([0.05, 0.08, 0.1, 0.12])
+    i = np.array([0.05, 0.2, 0.5, 0.9])
+    k = np.array([40.0, 65.0, 50.0, 45.0])
+    c = np.array([1.2, 1.2, 1.0, 1.1])
+    for g, d in zip(grid(z, i, k, c), direct(z, i, k, c)):
+        np.testing.assert_allclose(g, d, rtol=0.02, atol=1.0)
+    load = np.array([180.0, 220.0, 260.0, 300.0])
+    np.testing.assert_allclose(
+        grid.equilibrium_sinkage(load, i, k, c),
+        direct.equilibrium_sinkage(load, i, k, c),
+        rtol=0.02,
+    )
+
+
+def test_every_shipped_scenario_loads_and_says_where_it_comes_from(tmp_path):
+    names = scenario_names()
+    for figure in (
+        "fig6_10",
+        "fig6_11",
+        "fig6_12",
+        "fig6_13",
+        "fig7_3",
+        "fig7_4",
+        "fig7_5",
+        "fig7_6",
+    ):
+        assert figure in names
+    for name in names:
+        scenario = load_scenario(name)
+        assert scenario.description.startswith(("Thesis fig.", "Section 6.4"))
+
+
+def test_bad_scenario_files_raise_a_typed_error_naming_the_file(tmp_path):
+    broken = tmp_path / "broken.toml"
+    broken.write_text("name = \n", encoding="utf-8")
+    with pytest.raises(LogFormatError, match="broken.toml"):
+        load_scenario(broken)
+    wrong = tmp_path / "wrong.toml"
+    wrong.write_text('name = "x"\n[rover]\nchassis = "wobbly"\n', encoding="utf-8")
+    with pytest.raises(LogFormatError, match="chassis"):
+        load_scenario(wrong)
+    with pytest.raises(LogFormatError, match="no such scenario"):
+        load_scenario(tmp_path / "missing.toml")
+
+
+def test_invalid_parameters_are_rejected():
+    with pytest.raises(ParameterError):
+        RoverBody(mass_kg=-1.0)
+    with pytest.raises(ParameterError):
+        TerrainStep("k", 65.0, (0,), time_s=1.0, distance_m=2.0)
+    with pytest.raises(ParameterError):
+        DriveCommand("open-loop", (SideCommand(1.0, 0.3, 0.3),))

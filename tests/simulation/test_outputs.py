@@ -1,0 +1,126 @@
+"""Outputs: rover-log conversion, files, plot, CLI, detector reaction and Monte Carlo."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from rover_tools.cli import main
+from rover_tools.logio import read_log
+from rover_tools.logs import WHEELS
+from rover_tools.simulation import load_scenario, run_montecarlo, simulate
+from rover_tools.simulation.montecarlo import SUMMARY_COLUMNS, run_seeds, write_summary_csv
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    return simulate(load_scenario("fig6_12").replace(duration_s=2.0))
+
+
+def test_rover_log_at_10_hz_keeps_every_tenth_sample_and_its_units(short_run):
+    coarse = short_run.at_rate(10.0)
+    assert coarse.n_samples == 21
+    np.testing.assert_allclose(coarse.t, np.arange(21) * 0.1, atol=1e-12)
+    log = coarse.to_rover_log()
+    np.testing.assert_array_equal(log.v_x, short_run.v_x[::10])
+    np.testing.assert_array_equal(log.column("slip_fr"), 100.0 * short_run.slip[::10, 1])
+    np.testing.assert_allclose(log.column("pitch"), np.degrees(short_run.pitch[::10]))
+    for prefix in ("sinkage", "normal_load", "drawbar", "resistive_torque", "k", "c"):
+        for wheel in WHEELS:
+            assert f"{prefix}_{wheel}" in log.channels
+    for name in ("x", "y", "heading", "yaw_rate"):
+        assert name in log.channels
+
+
+def test_rover_log_files_round_trip_through_logio(short_run, tmp_path):
+    log = short_run.at_rate(10.0).to_rover_log()
+    from rover_tools.logio import write_log
+
+    for suffix in (".h5", ".csv"):
+        back = read_log(write_log(tmp_path / f"run{suffix}", log))
+        np.testing.assert_allclose(back.torque, log.torque, rtol=1e-9)
+        np.testing.assert_allclose(back.channels["k_rr"], log.channels["k_rr"], rtol=1e-9)
+
+
+def test_cli_simulate_writes_log_csv_and_png(tmp_path, capsys):
+    out, csv, png = tmp_path / "run.h5", tmp_path / "run.csv", tmp_path / "run.png"
+    scenario = tmp_path / "short.toml"
+    text = (load_scenario_path("fig6_10")).read_text(encoding="utf-8")
+    scenario.write_text(text.replace("duration_s = 12.0", "duration_s = 1.0"), encoding="utf-8")
+    code = main(
+        [
+            "simulate",
+            str(scenario),
+            "--seed",
+            "3",
+            "--out",
+            str(out),
+            "--csv",
+            str(csv),
+            "--plot",
+            str(png),
+        ]
+    )
+    assert code == 0
+    log = read_log(out)
+    assert log.n_samples == 11
+    assert read_log(csv).n_samples == 11
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "fig6_10" in capsys.readouterr().out
+
+
+def test_cli_reports_a_bad_scenario_in_one_line(tmp_path, capsys):
+    code = main(["simulate", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "x.h5")])
+    err = capsys.readouterr().err.strip()
+    assert code == 1
+    assert len(err.splitlines()) == 1 and "nope.toml" in err
+
+
+def load_scenario_path(name: str):
+    from rover_tools.simulation.scenario import scenario_file
+
+    return scenario_file(name)
+
+
+@dataclass
+class Flag:
+    flag: bool
+
+
+class FlagsBelowSpeed:
+    """A stand-in detector that flags once the rover slows below a speed."""
+
+    def __init__(self, speed_m_s: float) -> None:
+        self.speed = speed_m_s
+
+    def update(self, torques, speeds, v):
+        return Flag(bool(v < self.speed))
+
+
+def test_detector_reaction_sends_all_wheels_to_the_reaction_setpoint():
+    scenario = load_scenario("fig7_6").replace(duration_s=9.0, detector=False)
+    turning = simulate(scenario, detector=FlagsBelowSpeed(-1.0))
+    reacting = simulate(scenario, detector=FlagsBelowSpeed(10.0))
+    assert "detect_imm" not in turning.events
+    # the stand-in flags at the first detector sample: every wheel then runs at 3.5 rad/s
+    assert reacting.events["detect_imm"] == 0
+    late = slice(len(reacting.t) - 200, None)
+    right = [WHEELS.index("fr"), WHEELS.index("rr")]
+    assert turning.wheel_speed[late][:, right].mean() > reacting.wheel_speed[late][:, right].mean()
+    assert abs(reacting.yaw_rate[late]).mean() < abs(turning.yaw_rate[late]).mean()
+    assert np.all(reacting.detector_flag == 1.0)
+
+
+def test_monte_carlo_on_a_process_pool_matches_serial_runs(tmp_path):
+    scenario = load_scenario("fig6_13").replace(duration_s=5.0)
+    summaries = run_montecarlo(scenario, 3, seed=11, workers=2, backend="processes")
+    assert [s.run for s in summaries] == [0, 1, 2]
+    assert [s.seed for s in summaries] == run_seeds(11, 3)
+    serial = simulate(scenario, seed=summaries[1].seed)
+    assert summaries[1].min_k_kPa_per_m == pytest.approx(serial.k_kPa_per_m.min())
+    path = write_summary_csv(tmp_path / "summary.csv", summaries)
+    lines = path.read_text(encoding="utf-8").splitlines()
+    assert lines[0].split(",") == list(SUMMARY_COLUMNS)
+    assert len(lines) == 4

@@ -1,0 +1,99 @@
+"""The thesis' immobilization signatures, each from a shipped scenario (thesis section 6.4)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rover_tools.logs import WHEELS
+from rover_tools.simulation import load_scenario, simulate
+
+FL, FR, RL, RR = (WHEELS.index(w) for w in WHEELS)
+
+
+def window(result, start_s: float, end_s: float) -> slice:
+    return slice(int(np.searchsorted(result.t, start_s)), int(np.searchsorted(result.t, end_s)))
+
+
+@pytest.fixture(scope="module")
+def fig6_10():
+    return simulate(load_scenario("fig6_10"))
+
+
+@pytest.fixture(scope="module")
+def fig6_12():
+    return simulate(load_scenario("fig6_12"))
+
+
+def test_fig6_10_k_step_without_excavation_reaches_a_new_steady_state(fig6_10):
+    before, after = window(fig6_10, 3.0, 4.0), window(fig6_10, 9.0, 12.0)
+    assert "stop" not in fig6_10.events
+    # the rover speeds up: the stiffer diagonal sinks less and resists less (section 6.4)
+    assert fig6_10.v_x[after].mean() > fig6_10.v_x[before].mean()
+    # steady: the speed no longer drifts over the last seconds
+    late = fig6_10.v_x[after]
+    assert abs(late[-50:].mean() - late[:50].mean()) < 0.05
+    # weight moves to the stiffer front-left / rear-right diagonal
+    load = fig6_10.normal_load_N[after].mean(axis=0)
+    assert load[FL] > load[FR] and load[RR] > load[RL]
+    assert fig6_10.slip[after].max() < 0.5
+
+
+def test_fig6_11_cohesion_drop_without_excavation_does_not_immobilize():
+    result = simulate(load_scenario("fig6_11"))
+    assert "stop" not in result.events
+    after = window(result, 8.0, 12.0)
+    slip = result.slip[after].mean(axis=0)
+    # the low-cohesion diagonal slips more than the other one
+    assert slip[FR] + slip[RL] > slip[FL] + slip[RR]
+
+
+def test_fig6_12_k_step_with_excavation_immobilizes_the_rigid_rover(fig6_12):
+    scenario = load_scenario("fig6_12")
+    assert "stop" in fig6_12.events
+    stop_t = fig6_12.t[fig6_12.events["stop"]]
+    assert 4.0 < stop_t < scenario.duration_s
+    late = window(fig6_12, stop_t, scenario.duration_s)
+    limit = scenario.motor.torque_limit_Nm
+    torque = fig6_12.torque[late].mean(axis=0)
+    speed = fig6_12.wheel_speed[late].mean(axis=0)
+    slip = fig6_12.slip[late].mean(axis=0)
+    load = fig6_12.normal_load_N[late].mean(axis=0)
+    # front-left and rear-right: torques at the current limit, speeds collapsed
+    assert torque[FL] > 0.9 * limit and torque[RR] > 0.9 * limit
+    assert max(speed[FL], speed[RR]) < 0.5 * min(speed[FR], speed[RL])
+    # front-right and rear-left: lifted, unloaded and spinning at ~100 % slip
+    assert slip[FR] > 0.95 and slip[RL] > 0.95
+    assert load[FR] + load[RL] < 0.2 * load.sum()
+
+
+def test_roll_compliant_rover_keeps_moving_after_the_same_k_step():
+    result = simulate(load_scenario("roll_compliant_k_step"))
+    assert "stop" not in result.events
+    after = window(result, 10.0, 15.0)
+    assert result.v_x[after].min() > 0.5
+    assert result.slip[after].max() < 0.5
+    # each wheel carries half its axle load: no weight transfer across an axle
+    load = result.normal_load_N[after]
+    np.testing.assert_allclose(load[:, FL], load[:, FR], rtol=1e-9)
+    np.testing.assert_allclose(load[:, RL], load[:, RR], rtol=1e-9)
+
+
+def test_fig6_13_random_walk_of_k_immobilizes_only_on_soft_snow():
+    scenario = load_scenario("fig6_13").replace(duration_s=14.0)
+    result = simulate(scenario)
+    assert "stop" in result.events
+    stop = result.events["stop"]
+    # nominal snow is 40 kPa/m; the rover only stops once the front wheels met soft snow
+    assert result.k_kPa_per_m[: stop + 1, FL].min() < 30.0
+    assert np.all(result.c_kPa == scenario.c_nominal_kPa)
+    # all four wheels slip: the mean slip of every wheel after the stop is high
+    after = slice(stop, None)
+    assert np.all(result.slip[after].mean(axis=0) > 0.3)
+
+
+def test_fig6_13_walk_that_stays_stiff_does_not_immobilize():
+    scenario = load_scenario("fig6_13").replace(duration_s=14.0)
+    result = simulate(scenario, seed=3757552657)
+    assert result.k_kPa_per_m.min() > 33.0
+    assert "stop" not in result.events
