@@ -1,4 +1,4 @@
-"""Interactive latency of the ALPS window: seed a layer, box-retrace 1,000 traces.
+"""Interactive latency of the ALPS window: seed a layer, box-retrace 1,000 traces, pan and zoom.
 
 Run with ``QT_QPA_PLATFORM=offscreen python benchmarks/bench_gui_latency.py``.
 
@@ -7,7 +7,8 @@ window. Each measurement is the wall time from delivering the user's input (a cl
 mode; Enter in *modify* mode after a point and a 1,000-trace box were chosen) until control is
 back in the event loop with everything redrawn (``processEvents`` returned). Timings are printed
 with their ratio to an empty event-loop round trip measured in the same run; the target is
-under 100 ms per interaction.
+under 100 ms per interaction. Panning and zooming are timed the same way on a
+4096 x 20,000-trace radargram view (each step: change the view range, repaint).
 """
 
 from __future__ import annotations
@@ -26,6 +27,17 @@ N_TRACES = 5000
 REGION_TRACES = 1000
 REPEATS = 7
 TARGET_MS = 100.0
+BIG_TRACES = 20_000
+VIEW_STEPS = (
+    (0, 20_000),
+    (5_000, 7_000),
+    (6_000, 6_500),
+    (6_200, 6_700),
+    (0, 20_000),
+    (10_000, 14_000),
+    (11_000, 15_000),
+)
+"""Trace ranges shown in turn: zoom in, pan, zoom out, zoom in, pan."""
 
 
 def _elapsed_ms(action, app) -> float:
@@ -33,6 +45,34 @@ def _elapsed_ms(action, app) -> float:
     action()
     app.processEvents()
     return (time.perf_counter() - t0) * 1000.0
+
+
+def _pan_zoom_ms(app) -> list[float]:
+    """Repaint times (ms) of a 4096 x 20,000 view for each range of :data:`VIEW_STEPS`."""
+    import numpy as np
+
+    from alps_app.gui.radargram_view import RadargramView, Section
+    from alps_app.io.radargram import Radargram
+
+    data = np.random.default_rng(1).standard_normal((N_SAMPLES, BIG_TRACES), dtype=np.float32)
+    section = Section(Radargram(data, 800.0 / N_SAMPLES), 0)
+    view = RadargramView()
+    view.resize(1100, 620)
+    view.show()
+    view.set_sections([section], section)
+    view.set_levels(-2.0, 2.0)
+    view.show_current()
+    app.processEvents()
+    times = []
+    for x0, x1 in VIEW_STEPS:
+
+        def step(x0: int = x0, x1: int = x1) -> None:
+            view.getPlotItem().setXRange(x0, x1, padding=0)
+            view.repaint()
+
+        times.append(_elapsed_ms(step, app))
+    view.close()
+    return times
 
 
 def main() -> int:
@@ -104,6 +144,7 @@ def main() -> int:
         assert tab.state.undo.undoText().startswith("Retrace"), "the retrace did not run"
         first_retrace, retraces = retraces[0], retraces[1:]
         window.close()
+    pan_zoom = _pan_zoom_ms(app)
 
     base = statistics.median(empty)
     print(f"radargram {N_SAMPLES} samples x {N_TRACES} traces, retrace box {REGION_TRACES} traces")
@@ -111,7 +152,8 @@ def main() -> int:
     print(f"first seed (includes one-time compilation): {first_seed:.1f} ms")
     print(f"first retrace (includes one-time compilation): {first_retrace:.1f} ms")
     ok = True
-    for name, values in (("seed layer", seeds), ("box retrace", retraces)):
+    steps = (("seed layer", seeds), ("box retrace", retraces), ("pan/zoom 20k", pan_zoom))
+    for name, values in steps:
         med, worst = statistics.median(values), max(values)
         ok &= worst < TARGET_MS
         print(

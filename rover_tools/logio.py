@@ -32,8 +32,6 @@ Writes are atomic: the file is written next to its destination and renamed into 
 from __future__ import annotations
 
 import io
-import os
-import tempfile
 from collections.abc import Callable
 from os import PathLike
 from pathlib import Path
@@ -42,6 +40,7 @@ import h5py
 import numpy as np
 import scipy.io
 
+from alps_app.atomic import atomic_write
 from rover_tools.errors import LogFormatError, ParameterError
 from rover_tools.logs import SLIP_COLUMNS, SPEED_COLUMNS, TORQUE_COLUMNS, RoverLog
 
@@ -113,29 +112,7 @@ def write_log(path: str | PathLike[str], log: RoverLog) -> Path:
         writer = _write_h5
     else:
         raise LogFormatError(path, "unknown log format (write .csv, .h5 or .hdf5)")
-    return write_atomically(path, lambda tmp: writer(tmp, log))
-
-
-def write_atomically(path: str | PathLike[str], write: Callable[[Path], None]) -> Path:
-    """Create ``path`` by calling ``write(tmp)`` on a temporary file next to it, then renaming.
-
-    The destination either keeps its old content or gets the complete new one; the file gets
-    the permissions of a newly created file (as set by the umask).
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    umask = os.umask(0)
-    os.umask(umask)
-    try:
-        write(Path(tmp))
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write(path, lambda tmp: writer(tmp, log))
 
 
 def _reader_for(path: Path) -> Callable[[Path], tuple[dict, dict, str]]:

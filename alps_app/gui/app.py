@@ -6,7 +6,8 @@ Usage::
     alps FILE [FILE ...]       # open the files of a transect, the first one displayed
     alps --demo                # open the bundled sample transect
     alps --demo --screenshot OUT.png [--tab NAME] [--mode MODE]
-                               # render the window offscreen (sample layers picked) and exit
+                               # render the window offscreen (sample layers picked) and exit;
+                               # PNG screenshots use a 256-colour palette to stay small
 """
 
 from __future__ import annotations
@@ -17,11 +18,15 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from alps_app.gui.demo import demo_files
 from alps_app.gui.tabs import TAB_MODULES
 
-SCREENSHOT_SIZE = (1400, 860)
+if TYPE_CHECKING:
+    from PySide6.QtWidgets import QWidget
+
+SCREENSHOT_SIZE = (1400, 900)
 """Window size (pixels) of ``--screenshot`` images."""
 
 
@@ -42,6 +47,55 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def install_error_hook(window: QWidget) -> None:
+    """Show exceptions that escape a Qt slot in an error dialog instead of a console traceback."""
+    from alps_app.gui.common import show_error
+
+    def hook(exc_type, exc, tb) -> None:
+        if issubclass(exc_type, KeyboardInterrupt):
+            sys.__excepthook__(exc_type, exc, tb)
+            return
+        show_error(window, exc.with_traceback(tb))
+
+    sys.excepthook = hook
+
+
+def wait_for_workers(window: QWidget, timeout_s: float = 60.0, settle_ms: int = 300) -> None:
+    """Process events until no :class:`~alps_app.gui.common.TaskPanel` of ``window`` is busy.
+
+    Events keep being processed for ``settle_ms`` after the last busy panel, so results that
+    arrive through timers are drawn too.
+    """
+    from PySide6.QtCore import QElapsedTimer, QEventLoop
+
+    from alps_app.gui.common import TaskPanel
+
+    clock, idle_since = QElapsedTimer(), None
+    clock.start()
+    loop = QEventLoop()
+    while clock.elapsed() < timeout_s * 1000:
+        loop.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 20)
+        if any(panel.busy for panel in window.findChildren(TaskPanel)):
+            idle_since = None
+        elif idle_since is None:
+            idle_since = clock.elapsed()
+        elif clock.elapsed() - idle_since >= settle_ms:
+            return
+
+
+def save_screenshot(widget: QWidget, path: Path) -> bool:
+    """Save an image of ``widget``; PNGs get a 256-colour palette to stay small."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtGui import QImage
+
+    image = widget.grab().toImage()
+    if path.suffix.lower() == ".png":
+        image = image.convertToFormat(
+            QImage.Format.Format_Indexed8, Qt.ImageConversionFlag.ThresholdDither
+        )
+    return image.save(str(path))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the application; returns the exit code."""
     args = build_parser().parse_args(argv)
@@ -58,6 +112,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     app.setOrganizationName("ALPS")
 
     window = MainWindow()
+    install_error_hook(window)
     picking = window.tab("picking")
     files = list(args.files) or (demo_files() if args.demo else [])
     screenshot = args.screenshot is not None
@@ -68,15 +123,20 @@ def main(argv: Sequence[str] | None = None) -> int:
             picking.pick_demo_layers()
         if args.mode != "view":
             picking.set_mode(args.mode)
+            if screenshot and args.demo:
+                picking.stage_demo_selection()
+    if args.demo:
+        for tab in window.loaded:
+            show_demo = getattr(tab.widget, "show_demo", None)
+            if tab.name != "picking" and show_demo is not None:
+                show_demo()
     window.show_tab(args.tab)
 
     if screenshot:
         window.resize(*SCREENSHOT_SIZE)
         window.show()
-        for _ in range(5):
-            app.processEvents()
-        saved = window.grab().save(str(args.screenshot))
-        return 0 if saved else 1
+        wait_for_workers(window)
+        return 0 if save_screenshot(window, args.screenshot) else 1
 
     window.show()
     if picking is not None and not files:

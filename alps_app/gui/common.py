@@ -46,7 +46,11 @@ CancelledCallback = Callable[[], bool]
 
 
 class TaskCancelled(ALPSError):
-    """Raised inside a task function to stop early after the user pressed Cancel."""
+    """Raised inside a task function to stop early after the user pressed Cancel.
+
+    Any exception raised after Cancel was pressed (for example the core's own
+    ``ProcessingCancelled``) counts as a cancellation and is not reported as an error.
+    """
 
 
 class _TaskSignals(QObject):
@@ -71,11 +75,12 @@ class _Task(QRunnable):
     def run(self) -> None:
         try:
             result = self.fn(self.signals.progress.emit, self.cancelled)
-        except TaskCancelled as exc:
-            self.signals.failed.emit(exc)
         except Exception as exc:  # any failure is shown to the user instead of killing the thread
-            exc.__alps_traceback__ = traceback.format_exc()
-            self.signals.failed.emit(exc)
+            if self.cancel_requested or isinstance(exc, TaskCancelled):
+                self.signals.failed.emit(TaskCancelled("cancelled"))
+            else:
+                exc.__alps_traceback__ = traceback.format_exc()
+                self.signals.failed.emit(exc)
         else:
             if self.cancel_requested:
                 self.signals.failed.emit(TaskCancelled("cancelled"))

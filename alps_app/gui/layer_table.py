@@ -10,6 +10,8 @@ from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelInd
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QAbstractItemView, QColorDialog, QHeaderView, QTableView, QWidget
 
+from alps_app.errors import ALPSError
+from alps_app.gui.common import show_error
 from alps_app.picking.commands import SetLayerParams
 from alps_app.picking.layers import LayerSet
 
@@ -31,7 +33,8 @@ class LayerTableModel(QAbstractTableModel):
     """Table model over a :class:`~alps_app.picking.layers.LayerSet`.
 
     Edits become :class:`~alps_app.picking.commands.SetLayerParams` commands handed to
-    ``push(command)``, which records them on the undo stack (and raises on invalid values).
+    ``push(command)``, which records them on the undo stack. An invalid value (N = 0, ...) is
+    refused with an error dialog.
     """
 
     def __init__(self, push: Callable[[Any], None], parent: QWidget | None = None) -> None:
@@ -87,8 +90,10 @@ class LayerTableModel(QAbstractTableModel):
             if col == 6:
                 return int(np.count_nonzero(layer.low_confidence & layer.valid))
             return None
-        if role == Qt.ItemDataRole.BackgroundRole and col == 1:
+        if role == Qt.ItemDataRole.DecorationRole and col == 1:
             return qcolor(layer.colour)
+        if role == Qt.ItemDataRole.ToolTipRole and col == 1:
+            return "Double-click to change the colour"
         if role == Qt.ItemDataRole.CheckStateRole and col == 2:
             return Qt.CheckState.Checked if layer.visible else Qt.CheckState.Unchecked
         if role == Qt.ItemDataRole.ToolTipRole and col == 6:
@@ -109,7 +114,12 @@ class LayerTableModel(QAbstractTableModel):
             new = str(value) if name == "name" else int(value)
             if new == getattr(self.layerset[layer_id], name):
                 return False
-            self._push(SetLayerParams(self.layerset, layer_id, **{name: new}))
+            try:
+                command = SetLayerParams(self.layerset, layer_id, **{name: new})
+            except ALPSError as exc:
+                show_error(None, exc)
+                return False
+            self._push(command)
             return True
         return False
 
@@ -136,7 +146,7 @@ class LayerTable(QTableView):
         if index.column() != 1:
             return
         model: LayerTableModel = self.model()
-        current = model.data(index, Qt.ItemDataRole.BackgroundRole)
+        current = model.data(index, Qt.ItemDataRole.DecorationRole)
         chosen = QColorDialog.getColor(current, self, "Layer colour")
         if chosen.isValid():
             model.set_colour(index.row(), (chosen.redF(), chosen.greenF(), chosen.blueF()))

@@ -17,6 +17,7 @@ from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
+from alps_app.gui.decimated_image import DecimatedImage
 from alps_app.io.radargram import Radargram
 
 COLORMAPS: dict[str, tuple[str, bool]] = {
@@ -195,7 +196,7 @@ class RadargramView(pg.PlotWidget):
             axis.setPen("k")
             axis.setTextPen("k")
         self.sections: list[Section] = []
-        self._images: list[pg.ImageItem] = []
+        self._images: list[DecimatedImage] = []
         self._borders: list[pg.InfiniteLine] = []
         self._curves: dict[object, tuple[pg.PlotDataItem, pg.ScatterPlotItem]] = {}
         self._colormap = colormap("grey")
@@ -214,6 +215,8 @@ class RadargramView(pg.PlotWidget):
         )
         self._marker.setZValue(30)
         self.addItem(self._marker, ignoreBounds=True)
+        self.viewbox.sigRangeChanged.connect(self._update_images)
+        self.viewbox.sigResized.connect(self._update_images)
         self.scene().sigMouseClicked.connect(self._on_click)
         self.scene().sigMouseMoved.connect(self._on_move)
 
@@ -221,21 +224,16 @@ class RadargramView(pg.PlotWidget):
     def set_sections(self, sections: Sequence[Section], current: Section) -> None:
         """Show ``sections`` side by side; axes (time/depth) follow the ``current`` one."""
         for image in self._images:
-            self.removeItem(image)
+            self.removeItem(image.item)
         for line in self._borders:
             self.removeItem(line)
         self._images, self._borders = [], []
         self.sections = list(sections)
         self.current = current
         for section in self.sections:
-            rg = section.radargram
-            image = pg.ImageItem(axisOrder="row-major")
-            image.setAutoDownsample(True)
-            image.setImage(rg.data, autoLevels=False, levels=self._levels)
-            image.setColorMap(self._colormap)
-            image.setRect(QRectF(section.x_offset - 0.5, -0.5, rg.n_traces, rg.n_samples))
-            image.setZValue(-10)
-            self.addItem(image)
+            image = DecimatedImage(section.radargram.data, section.x_offset)
+            image.item.setColorMap(self._colormap)
+            self.addItem(image.item, ignoreBounds=True)
             self._images.append(image)
             if section.x_offset > 0:
                 border = pg.InfiniteLine(
@@ -246,6 +244,14 @@ class RadargramView(pg.PlotWidget):
                 self.addItem(border, ignoreBounds=True)
                 self._borders.append(border)
         self._update_axes()
+        self._update_images()
+
+    def _update_images(self, *_args: object) -> None:
+        """Redraw the visible part of every section at screen resolution."""
+        rect = self.viewbox.viewRect()
+        px_w, px_h = self.pixel_size()
+        for image in self._images:
+            image.update(rect, px_w, px_h, self._levels)
 
     def show_current(self) -> None:
         """Zoom to the full extent of the current section."""
@@ -314,7 +320,7 @@ class RadargramView(pg.PlotWidget):
         """Use colour map ``name`` (see :data:`COLORMAPS`)."""
         self._colormap = colormap(name)
         for image in self._images:
-            image.setColorMap(self._colormap)
+            image.item.setColorMap(self._colormap)
 
     @property
     def levels(self) -> tuple[float, float]:
@@ -324,7 +330,7 @@ class RadargramView(pg.PlotWidget):
     def set_levels(self, low: float, high: float) -> None:
         self._levels = (float(low), float(high))
         for image in self._images:
-            image.setLevels(self._levels)
+            image.item.setLevels(self._levels)
 
     def set_axis_modes(self, x_mode: str, y_mode: str) -> None:
         """Label x as ``"trace"``/``"distance"`` and y as ``"sample"``/``"twtt"``/``"depth"``."""

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError
-from alps_app.io.atomic import atomic_target
 from alps_app.io.matlab import load_mat_variables
 
 

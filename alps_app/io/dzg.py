@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError, ALPSParameterError
-from alps_app.io.atomic import atomic_target
 from alps_app.io.gps_track import GpsTrack, make_track
 
 

@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
+from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError, ALPSParameterError
-from alps_app.io.atomic import atomic_target
 from alps_app.io.dzg import write_dzg
 from alps_app.io.geolocate import TraceGeolocation, geolocate_traces
 from alps_app.io.jsonable import json_safe

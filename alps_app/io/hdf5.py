@@ -22,8 +22,8 @@ from typing import Any
 import h5py
 import numpy as np
 
+from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError
-from alps_app.io.atomic import atomic_target
 from alps_app.io.jsonable import json_safe
 from alps_app.io.radargram import ProcessingStep, Radargram
 

@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError
-from alps_app.io.atomic import atomic_target
 from alps_app.io.radargram import ProcessingStep, Radargram
 
 DATA_NAMES = ("data", "samp", "radargram")

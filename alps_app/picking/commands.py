@@ -277,7 +277,6 @@ class MovePoint(_TraceEdit):
         ):
             return False
         self._new = other._new
-        self._old = other._old
         return True
 
 
@@ -327,6 +326,11 @@ class ImportLayers(Command):
         self.layers: list[Layer] = []
         used = set(layerset.ids)
         for layer in layers:
+            if layer.n_traces != layerset.n_traces:
+                raise ALPSParameterError(
+                    f"cannot import {layer.name or layer.id}: it has {layer.n_traces} traces, "
+                    f"the radargram {layerset.n_traces}"
+                )
             if layer.id in used:
                 layer = layer.copy(id=max(used) + 1)
             used.add(layer.id)

@@ -16,15 +16,14 @@ import csv
 import json
 import os
 import xml.etree.ElementTree as ET
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from alps_app.atomic import atomic_write
 from alps_app.errors import ALPSParameterError
 from alps_app.io.alps_layers import AlpsLayerFile, read_alps_layers, write_alps_layers
-from alps_app.io.atomic import atomic_target
 from alps_app.io.radargram import Radargram
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef
 
@@ -46,19 +45,6 @@ EXPORT_SUFFIXES = (".csv", ".geojson", ".json", ".kml", ".mat")
 """File suffixes understood by :func:`export_layers`."""
 
 KML_NAMESPACE = "http://www.opengis.net/kml/2.2"
-
-
-def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) -> Path:
-    """Call ``write(tmp)`` on a temporary file beside ``path``, fsync it, rename it to ``path``.
-
-    If ``write`` raises, ``path`` is left untouched.
-    """
-    final = Path(path)
-    with atomic_target(final) as tmp:
-        write(tmp)
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-    return final
 
 
 # --- the geolocated table ------------------------------------------------------------------

@@ -77,6 +77,10 @@ def propagate_layerset(
             mode=layer.mode,
             polarity=layer.polarity,
             prepared=prepared,
+            # A reflector is continuous across the file boundary: in global mode the first
+            # trace is pinned at the continuation row instead of snapping to a nearby peak,
+            # which may be noise where a file starts in a noisy section.
+            snap_seeds=layer.mode != "global",
         )
         nxt.insert(
             layer.copy(

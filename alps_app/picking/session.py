@@ -29,10 +29,10 @@ import h5py
 import numpy as np
 
 from alps_app import __version__
+from alps_app.atomic import atomic_write
 from alps_app.errors import ALPSFormatError
 from alps_app.io.hdf5 import read_radargram_group, write_radargram_group
 from alps_app.io.radargram import ProcessingStep
-from alps_app.picking.export import atomic_write
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
 
 SESSION_FORMAT = "ALPS session"

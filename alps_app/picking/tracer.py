@@ -25,6 +25,7 @@ or a :class:`PreparedRadargram`; samples and traces are 0-based rows and columns
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -61,18 +62,20 @@ class TraceResult:
     picks
         int64 ``[n_traces]``: 0-based row of the layer in every trace, -1 where not traced.
     cost
-        float64 ``[n_traces]``: ``alps``: the minimum ASDF cost (data units squared) of the step
-        that predicted the pick; ``global``: the path's cost of the step into the trace
-        (dimensionless). NaN at anchors and untraced traces.
+        float64 ``[n_traces]``: ``alps``: the minimum ASDF cost (data units squared, eq. 2.1) of
+        the step that predicted the pick; ``global``: the path's cost of the step into the trace
+        (dimensionless, see :mod:`alps_app.picking.viterbi`). NaN at seeds and untraced traces.
     margin
-        float64 ``[n_traces]``: ``alps``: ``(c2 - c1) / c2`` with ``c1`` the minimum ASDF cost and
-        ``c2`` the lowest competing local minimum over the shifts (the largest cost if there is
-        none), in [0, 1], 0 for a tie; ``global``: the same ratio for the best other state of the
-        band outside the peak window around the path. NaN where there is no step.
+        float64 ``[n_traces]`` in [0, 1]: ``alps``: ``(c2 - c1) / c2`` with ``c1`` the minimum
+        ASDF cost and ``c2`` the lowest competing local minimum over the shifts (the largest cost
+        if there is none), 0 for a tie; ``global``: how much more the cheapest step into a row
+        more than ``P`` rows from the path costs (clipped), small where another reflector matches
+        as well locally. NaN at seeds and untraced traces.
     confidence
         float64 ``[n_traces]`` in [0, 1]: ``alps``: margin times the waveform similarity of the
         matched windows (``1 - cost / (mean power of both windows)``, clipped); ``global``: the
-        same margin times ``1 - step cost`` (clipped). 1 at anchors, 0 where not traced.
+        step's coherence (best correlation of the compared windows) times ``1 - cost``
+        (clipped). 1 at seeds, 0 where not traced.
     status
         One of :data:`STATUSES`.
     warnings
@@ -317,6 +320,7 @@ def trace_layer(
     extra_seeds: Sequence[tuple[int, int]] = (),
     barriers: np.ndarray | None = None,
     prepared: PreparedRadargram | None = None,
+    snap_seeds: bool = True,
 ) -> TraceResult:
     """Trace one layer from a seed point.
 
@@ -345,6 +349,11 @@ def trace_layer(
         first pick that would touch or cross one.
     prepared
         A cache of ``data`` built earlier (used instead of converting ``data`` again).
+    snap_seeds
+        ``global`` mode: move the seed and extra seeds to the peak of the smoothed trace within
+        ``P/2`` rows (default), or use them as given, e.g. to continue a layer already picked on
+        the previous file of a transect where that file ends in noise. ``alps`` mode always
+        searches the peak, as the original did.
 
     Returns
     -------
@@ -371,10 +380,12 @@ def trace_layer(
         raise ALPSParameterError("extra seeds (pinned points) need mode='global'")
     if any(not first <= t <= last for t, _ in pins):
         raise ALPSParameterError(f"extra seeds must lie in the trace range {first}..{last}")
+    if not snap_seeds and mode != "global":
+        raise ALPSParameterError("snap_seeds=False needs mode='global'")
     lo, hi = _row_bounds(prep, barriers, seed)
     if mode == "alps":
         return _trace_alps(prep, seed, windows, first, last, polarity, lo, hi)
-    return _trace_global(prep, seed, pins, windows, first, last, polarity, lo, hi)
+    return _trace_global(prep, seed, pins, windows, first, last, polarity, lo, hi, snap_seeds)
 
 
 def _trace_global(
@@ -387,11 +398,14 @@ def _trace_global(
     polarity: int,
     lo: np.ndarray,
     hi: np.ndarray,
+    snap: bool,
 ) -> TraceResult:
-    for t, r in pins:
+    for t, r in [seed, *pins]:
         if not lo[t] <= r <= hi[t]:
-            raise ALPSParameterError(f"extra seed (trace {t}, sample {r}) is across a barrier")
-    path = viterbi.trace_path(prep.traces, seed, pins, *windows, first, last, polarity, lo, hi)
+            raise ALPSParameterError(f"seed (trace {t}, sample {r}) is across a barrier")
+    path = viterbi.trace_path(
+        prep.traces, seed, pins, *windows, first, last, polarity, lo, hi, snap
+    )
     traced = path.picks >= 0
     conf = np.where(np.isnan(path.cost), 1.0, path.coherence * np.clip(1.0 - path.cost, 0, 1))
     return TraceResult(
@@ -481,8 +495,6 @@ def trace_layers(
 
 
 def _cpu_count() -> int:
-    import os
-
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 

@@ -1,28 +1,40 @@
 """Jump-free layer path by dynamic programming (Viterbi): the tracer's ``global`` mode.
 
-The ``alps`` tracer follows one greedy path and never recovers once it hops to a neighbouring
-reflector. Here the layer is the cheapest continuous path of rows ``r_t`` through the traces,
-with ``|r_t - r_{t-1}| <= H/2``, minimising the sum over traces of
+The ``alps`` tracer (thesis section 2.3.3) follows one greedy path and never recovers once it
+hops to a neighbouring reflector. Here the layer is the cheapest continuous path of rows ``r_t``
+through the traces, with ``|r_t - r_{t-1}| <= H/2``. The cost of the step from row ``r'`` of
+trace ``t-1`` to row ``r = r' + h`` of trace ``t`` is
 
-* ``dissimilarity``: the normalised squared difference of the ``N``-sample windows centred on
-  ``r_{t-1}`` in trace ``t-1`` and on ``r_t`` in trace ``t``,
-  ``sum (a - b)**2 / sum (a**2 + b**2)`` in [0, 2] (the ASDF of thesis eq. 2.1 made
-  scale-free; 0 for identical windows, about 1 for unrelated ones);
-* ``PEAK_WEIGHT *`` the peak deficit at ``r_t``: how far the smoothed trace (11-sample moving
-  average, window truncated at the data edges) at ``r_t`` lies below its extremum within
-  ``P/2`` rows, divided by the amplitude scale of the seed, clipped to [0, 1]. This is the
-  negative normalised peak strength measured from the local peak, so every reflector's crest
-  costs 0 and a stronger neighbour does not attract the path;
-* ``SHIFT_WEIGHT * (shift / (H/2))**2``, a small preference for flat continuation.
+``c = q * (d + PEAK_WEIGHT * e) + SHIFT_WEIGHT * |h| / (H/2)``
+
+* ``d``, waveform dissimilarity: with ``rho(h)`` the correlation coefficient of the ``N``-sample
+  window centred on ``r'`` in trace ``t-1`` and the window centred on ``r' + h`` in trace ``t``
+  (samples outside a trace count as 0), ``d = max_h rho - rho(h)``. ``1 - rho`` is half the
+  ASDF of eq. 2.1 between the standardised windows; measuring it from the best shift removes
+  the row-dependent noise floor, so that only the choice of shift is priced.
+* ``e``, peak cost at ``r`` on the smoothed trace ``s`` (11-sample moving average, window
+  truncated at the data edges, polarity applied), both in units of the reference amplitude
+  ``a`` (``REFERENCE_FRACTION`` of the smoothed amplitude at the anchor), each clipped to
+  [0, 1]: the deficit below the extremum within ``P/2`` rows, ``(max s - s(r)) / a``, plus the
+  missing strength ``1 - s(r) / a``. It is the negative normalised peak strength saturated at
+  ``a``: every crest at least as strong as ``a`` costs nothing, so a stronger neighbour does
+  not attract the path while noise between reflectors is avoided.
+* ``q = clip(max_h rho, 0, 1)``, the coherence of the step: where adjacent traces do not
+  correlate at any shift (a noise burst) the data terms fade out and the path continues with
+  the least total shift instead of wandering after noise.
+* The linear shift penalty prices the total vertical movement of the path, so drifting across
+  to a neighbouring layer through a stretch without information costs what jumping would.
 
 Band: the states of trace ``t`` are the ``4 H + 1`` rows centred on the cheapest state of trace
-``t - 1`` (a moving band re-centred at every trace, so it follows a layer wandering over the
-whole depth at up to ``H/2`` rows per trace), limited to the rows allowed by barriers. Towards a
+``t - 1``: a moving band re-centred at every trace, so it follows a layer wandering over the
+whole depth at up to ``H/2`` rows per trace, limited to the rows allowed by barriers. Towards a
 pinned point the band centre is kept inside the cone of rows from which the pin can still be
-reached. Anchors (the seed and the pinned points) split the layer into segments: a backward
-segment from the first anchor, pinned segments between anchors and a forward segment from the
-last one. Picks are the extremum of the smoothed trace within ``P/2`` rows of the path, inside
-the barrier limits; anchors are picked exactly at their local peak.
+reached. Horizon: each dynamic-programming chunk looks ``HORIZON`` traces ahead and commits
+``COMMIT`` of them (see :func:`_segment`). Anchors (the seed and the pinned points) split the
+layer into segments: a backward segment from the first anchor, pinned segments between anchors
+and a forward segment from the last one. Picks are the extremum of the smoothed trace within
+``P/2`` rows of the path, inside the barrier limits; anchors are picked exactly at their local
+peak.
 """
 
 from __future__ import annotations
@@ -35,10 +47,17 @@ from numba import njit
 from alps_app.errors import ALPSParameterError
 
 PEAK_WEIGHT = 1.0
-"""Weight of the peak-deficit term (per trace, dimensionless)."""
+"""Weight of the peak cost relative to the waveform dissimilarity (dimensionless)."""
 
 SHIFT_WEIGHT = 1.0
-"""Weight of the squared relative shift (per trace, dimensionless)."""
+"""Cost of a shift of ``H/2`` rows between adjacent traces (dimensionless, linear in shift)."""
+
+JUMP_WEIGHT = 4.0
+"""Cost of a shift of ``H/2 + P/2`` rows on top of the linear penalty (quadratic beyond ``P/2``)."""
+
+SNAP_COHERENCE = 0.5
+"""Below this step coherence the pick stays on the path instead of the nearest smoothed peak
+(where adjacent traces do not correlate, that peak is noise)."""
 
 REFERENCE_FRACTION = 0.5
 """Fraction of the anchor's smoothed amplitude above which a crest counts as fully strong."""
@@ -91,7 +110,7 @@ def _smooth_rows(trace, r0, count, out):
 
 
 @njit(cache=True, nogil=True)
-def local_peak(trace, row, half_p, lo, hi, polarity):
+def _local_peak(trace, row, half_p, lo, hi, polarity):
     """Row of the first extremum of the smoothed trace within ``row +- P/2`` and ``lo..hi``."""
     a = max(row - half_p, lo, 0)
     b = min(row + half_p, hi, trace.size - 1)
@@ -125,8 +144,12 @@ def _peak_cost(trace, offs, band, half_p, polarity, amp, out):
 
 
 @njit(cache=True, nogil=True)
-def _window_moments(x, count, n, mean, std):
-    """Mean and standard deviation of ``x[i : i + n]`` for ``i < count`` (sliding sums)."""
+def _window_moments(x, count, n, mean, inv_std):
+    """Mean and inverse standard deviation of ``x[i : i + n]`` for ``i < count`` (sliding sums).
+
+    The inverse is 0 for windows whose standard deviation is below ``1e-6`` of their RMS (constant
+    windows, where the sliding sums leave only rounding noise).
+    """
     s1 = 0.0
     s2 = 0.0
     for k in range(n):
@@ -134,7 +157,9 @@ def _window_moments(x, count, n, mean, std):
         s2 += x[k] * x[k]
     for i in range(count):
         mean[i] = s1 / n
-        std[i] = np.sqrt(max(s2 / n - mean[i] * mean[i], 0.0))
+        power = max(s2 / n, 0.0)
+        var = power - mean[i] * mean[i]
+        inv_std[i] = 1.0 / np.sqrt(var) if var > 1e-12 * power else 0.0
         if i + n < x.size:
             s1 += x[i + n] - x[i]
             s2 += x[i + n] * x[i + n] - x[i] * x[i]
@@ -175,8 +200,8 @@ def _dissimilarity(prev, cur, offs, band, half_n, half_h, bufs, out, coherence):
     for i in range(band):
         top = -1.0
         for j in range(n_shift):
-            den = sa[i] * sb[i + j]
-            rho = (sab[j] / n - ma[i] * mb[i + j]) / den if den > 0.0 else 0.0
+            rho = (sab[j] / n - ma[i] * mb[i + j]) * sa[i] * sb[i + j]
+            rho = min(max(rho, -1.0), 1.0)
             out[i, j] = rho
             top = max(top, rho)
         for j in range(n_shift):
@@ -189,7 +214,7 @@ def _dissimilarity(prev, cur, offs, band, half_n, half_h, bufs, out, coherence):
 
 
 @njit(cache=True, nogil=True)
-def chunk(
+def _chunk(
     data,
     t0,
     step,
@@ -230,6 +255,9 @@ def chunk(
     dis = np.empty((band, n_shift))
     deficit = np.empty(band)
     coh = np.empty(band)
+    shifts = np.abs(np.arange(n_shift) - half_h)
+    fast = np.maximum(shifts - p // 2, 0) / half_h
+    penalty = SHIFT_WEIGHT * shifts / half_h + JUMP_WEIGHT * fast * fast
     span = band + 2 * half_n
     bufs = (np.empty(span), np.empty(span + h), np.empty(band), np.empty(band),
             np.empty(band + h), np.empty(band + h), np.empty(n_shift))  # fmt: skip
@@ -248,34 +276,32 @@ def chunk(
         delta = offs[k] - offs[k - 1]
         _dissimilarity(data[tp], data[t], offs[k - 1], band, half_n, half_h, bufs, dis, coh)
         _peak_cost(data[t], offs[k], band, p // 2, polarity, amp, deficit)
+        row = acc[k]
+        choice = back[k]
+        for ip in range(band):
+            a = acc[k - 1, ip]
+            if a == _INF:
+                continue
+            first_i = ip - delta - half_h
+            for j in range(max(0, -first_i), min(n_shift, band - first_i)):
+                i = first_i + j
+                v = a + coh[ip] * (dis[ip, j] + PEAK_WEIGHT * deficit[i]) + penalty[j]
+                if v < row[i]:
+                    row[i] = v
+                    choice[i] = j - half_h
         best_now = -1
         for i in range(band):
             r = offs[k] + i
-            if r < lo[t] or r > hi[t]:
-                continue
+            blocked = r < lo[t] or r > hi[t]
             if pin_steps >= 0 and abs(r - pin_row) > reach:
+                blocked = True
+            if blocked or row[i] == _INF:
+                row[i] = _INF
                 continue
-            best = _INF
-            best_j = 0
-            best_ip = 0
-            for j in range(n_shift):
-                ip = i + delta - (j - half_h)
-                if ip < 0 or ip >= band:
-                    continue
-                rel = (j - half_h) / half_h
-                v = acc[k - 1, ip] + coh[ip] * (dis[ip, j] + PEAK_WEIGHT * deficit[i])
-                v += SHIFT_WEIGHT * abs(rel)
-                if v < best:
-                    best = v
-                    best_j = j
-                    best_ip = ip
-            if best == _INF:
-                continue
-            acc[k, i] = best
-            back[k, i] = best_j - half_h
-            local[k, i] = best - acc[k - 1, best_ip]
-            coh_in[k, i] = coh[best_ip]
-            if best_now < 0 or acc[k, i] < acc[k, best_now]:
+            ip = i + delta - choice[i]
+            local[k, i] = row[i] - acc[k - 1, ip]
+            coh_in[k, i] = coh[ip]
+            if best_now < 0 or row[i] < row[best_now]:
                 best_now = i
         if best_now < 0:
             break
@@ -301,13 +327,15 @@ def chunk(
 
 
 def _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp, out) -> int:
-    """Run :func:`chunk` with a receding horizon over one segment.
+    """Run :func:`_chunk` with a receding horizon over one segment.
 
     Each chunk looks ``HORIZON`` traces ahead and commits its first ``COMMIT`` traces, so a noisy
     stretch shorter than the look-ahead is bridged while the noise accumulated along two parallel
     reflectors (which grows without bound along a long free-ended path) never decides between
-    them. ``out`` holds the per-trace ``path``, ``cost``, ``margin`` and ``coherence`` arrays to
-    fill. Returns the number of steps done.
+    them. After each chunk the reference amplitude ``amp`` is re-estimated along the committed
+    path, so that a layer fading slowly along track keeps its own reference instead of losing to
+    a stronger neighbour. ``out`` holds the per-trace ``path``, ``cost``, ``margin`` and
+    ``coherence`` arrays to fill. Returns the number of steps done.
     """
     k0, row = 0, r0
     while True:
@@ -317,13 +345,14 @@ def _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, am
         per_step = [np.full(n_chunk + 1, np.nan) for _ in range(3)]
         pin_steps = todo if end_row >= 0 else -1
         start = t0 + step * k0
-        done = chunk(data, start, step, n_chunk, row, pin_steps, end_row, lo, hi, *windows,
+        done = _chunk(data, start, step, n_chunk, row, pin_steps, end_row, lo, hi, *windows,
                      polarity, amp, rows, *per_step)  # fmt: skip
         keep = done if done < n_chunk or n_chunk == todo else COMMIT
         first = 1 if k0 else 0
         idx = start + step * np.arange(first, keep + 1)
         for target, values in zip(out, [rows, *per_step]):
             target[idx] = values[first : keep + 1]
+        amp = _path_reference(data, idx, rows[first : keep + 1], polarity, amp)
         k0 += keep
         row = int(rows[keep])
         if done < n_chunk or k0 == n_steps:
@@ -331,23 +360,27 @@ def _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, am
 
 
 @njit(cache=True, nogil=True)
-def _path_amplitude(data, traces, rows, polarity, default):
-    """Median of the smoothed amplitude (polarity applied) along a path; ``default`` if not > 0."""
-    vals = np.empty(traces.size)
+def _path_reference(data, traces, rows, polarity, previous):
+    """``REFERENCE_FRACTION`` of the median smoothed amplitude along a path (``previous`` if the
+    median is not above 0)."""
+    values = np.empty(traces.size)
     one = np.empty(1)
     for i in range(traces.size):
         _smooth_rows(data[traces[i]], rows[i], 1, one)
-        vals[i] = polarity * one[0]
-    med = np.median(vals)
-    return med if med > 0.0 else default
+        values[i] = polarity * one[0]
+    median = np.median(values) if values.size else 0.0
+    return REFERENCE_FRACTION * median if median > 0.0 else previous
 
 
-def _anchor_amplitude(data: np.ndarray, trace: int, row: int, polarity: int) -> float:
-    """``REFERENCE_FRACTION`` of an anchor's smoothed amplitude (the trace's RMS if not > 0)."""
-    amp = _path_amplitude(data, np.array([trace]), np.array([row]), polarity, 0.0)
-    if amp > 0.0:
-        return REFERENCE_FRACTION * float(amp)
-    rms = float(np.sqrt(np.mean(data[trace] ** 2)))
+def _anchor_amplitude(data: np.ndarray, trace: int, row: int, half_n: int, polarity: int) -> float:
+    """Reference amplitude ``a`` of the peak cost: ``REFERENCE_FRACTION`` of the anchor's smoothed
+    amplitude, or, where that is not above 0, the RMS of the anchor's search window."""
+    value = np.empty(1)
+    _smooth_rows(data[trace], row, 1, value)
+    if polarity * value[0] > 0.0:
+        return REFERENCE_FRACTION * polarity * float(value[0])
+    window = data[trace, max(row - half_n, 0) : row + half_n]
+    rms = float(np.sqrt(np.mean(window**2)))
     return rms if rms > 0.0 else 1.0
 
 
@@ -363,6 +396,7 @@ def trace_path(
     polarity: int,
     lo: np.ndarray,
     hi: np.ndarray,
+    snap: bool = True,
 ) -> Path:
     """Global path through ``seed`` and ``pins`` over traces ``first..last``.
 
@@ -380,6 +414,9 @@ def trace_path(
         1 for maxima, -1 for minima.
     lo, hi
         int64 ``[n_traces]`` lowest and highest allowed row per trace (barriers).
+    snap
+        Move each anchor to its local peak (else the anchors are used as given; they must lie
+        within ``lo..hi``).
 
     Raises
     ------
@@ -390,7 +427,8 @@ def trace_path(
     n_traces = data.shape[0]
     half_p = p // 2
     anchors = sorted(
-        (t, int(local_peak(data[t], r, half_p, lo[t], hi[t], polarity))) for t, r in [seed, *pins]
+        (t, int(_local_peak(data[t], r, half_p, lo[t], hi[t], polarity) if snap else r))
+        for t, r in [seed, *pins]
     )
     traces = [t for t, _ in anchors]
     if len(set(traces)) != len(traces):
@@ -409,7 +447,7 @@ def trace_path(
     plan.append((anchors[-1], 1, last - anchors[-1][0], -1))
     stopped = []
     for (t0, r0), step, n_steps, end_row in plan:
-        amp = _anchor_amplitude(data, t0, r0, polarity)
+        amp = _anchor_amplitude(data, t0, r0, n // 2, polarity)
         out = (path, cost, margin, coherence)
         done = _segment(data, t0, step, n_steps, r0, end_row, lo, hi, (n, h, p), polarity, amp, out)
         stopped.append(done < n_steps)
@@ -417,6 +455,8 @@ def trace_path(
             end = t0 + step * done
             notes.append(f"barriers close the band after trace {end}: the path stops there")
     picks = _snap(data, path, half_p, lo, hi, polarity)
+    incoherent = coherence < SNAP_COHERENCE
+    picks[incoherent] = path[incoherent]
     for t, r in anchors:
         picks[t], cost[t], margin[t], coherence[t] = r, np.nan, np.nan, np.nan
     return Path(
@@ -434,7 +474,7 @@ def trace_path(
 def _snap_kernel(data, path, half_p, lo, hi, polarity, out):
     for t in range(path.size):
         if path[t] >= 0:
-            out[t] = local_peak(data[t], path[t], half_p, lo[t], hi[t], polarity)
+            out[t] = _local_peak(data[t], path[t], half_p, lo[t], hi[t], polarity)
 
 
 def _snap(data, path, half_p, lo, hi, polarity):

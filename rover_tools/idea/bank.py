@@ -26,9 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
+from alps_app.atomic import atomic_write
 from alps_app.resources import resource_path
 from rover_tools.errors import LogFormatError, ParameterError
-from rover_tools.logio import write_atomically
 
 NOMINAL = "nominal"
 IMMOBILIZATION = "immobilization"
@@ -157,4 +157,4 @@ def save_bank(path: str | PathLike[str], bank: HypothesisBank) -> Path:
             row["fit_percent"] = float(fit)
         rows.append(row)
     text = json.dumps({"name": bank.name, "source": bank.source, "hypotheses": rows}, indent=2)
-    return write_atomically(path, lambda tmp: tmp.write_text(text + "\n", encoding="utf-8"))
+    return atomic_write(path, lambda tmp: tmp.write_text(text + "\n", encoding="utf-8"))

@@ -21,9 +21,9 @@ from collections.abc import Sequence
 from os import PathLike
 from pathlib import Path
 
+from alps_app.atomic import atomic_write
 from rover_tools.idea.metrics import summarize
 from rover_tools.idea.replay import Replay
-from rover_tools.logio import write_atomically
 
 CSV_COLUMNS = (
     "log",
@@ -77,7 +77,7 @@ def metrics_csv(replays: Sequence[Replay], names: Sequence[str] | None = None) -
 
 def write_text(path: str | PathLike[str], text: str) -> Path:
     """Write text to a file atomically and return the path."""
-    return write_atomically(path, lambda tmp: tmp.write_text(text, encoding="utf-8", newline="\n"))
+    return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8", newline="\n"))
 
 
 def document_json(replays: Sequence[Replay], names: Sequence[str] | None = None) -> str:

@@ -22,12 +22,19 @@ class SideCommand:
     """Command values for the left and right wheels from ``time_s`` on.
 
     In open loop the values are fractions of the rated voltage (0.375 = 37.5 %); in closed loop
-    they are wheel-speed setpoints, rad/s.
+    they are wheel-speed setpoints, rad/s. With ``ramp_s`` > 0 the command moves linearly from
+    the previous command's values to these over ``ramp_s`` seconds from ``time_s`` (a commanded
+    stop); otherwise it changes at once.
     """
 
     time_s: float
     left: float
     right: float
+    ramp_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.ramp_s < 0:
+            raise ParameterError(f"command ramp_s must be >= 0, got {self.ramp_s}")
 
 
 @dataclass(frozen=True)
@@ -73,8 +80,13 @@ class DriveCommand:
 
     def values(self, t_s: float) -> np.ndarray:
         """Per-wheel command at time ``t_s``, shape ``(4,)`` (fractions or rad/s)."""
-        current = self.schedule[0]
-        for c in self.schedule:
+        previous = current = self.schedule[0]
+        for c in self.schedule[1:]:
             if c.time_s <= t_s:
-                current = c
-        return np.where(LEFT, current.left, current.right)
+                previous, current = current, c
+        left, right = current.left, current.right
+        if current.ramp_s > 0 and t_s < current.time_s + current.ramp_s:
+            w = (t_s - current.time_s) / current.ramp_s
+            left = previous.left + w * (current.left - previous.left)
+            right = previous.right + w * (current.right - previous.right)
+        return np.where(LEFT, left, right)

@@ -144,6 +144,11 @@ class _Recorder:
             )
         }
 
+    def store(self, step: int, **values: float | np.ndarray) -> None:
+        """Record the values of one step by :class:`SimulationResult` field name."""
+        for name, value in values.items():
+            (self.scalars if name in self.scalars else self.wheels)[name][step] = value
+
     def result(self, n: int, events: dict[str, int], source: str) -> SimulationResult:
         arrays = {k: v[:n] for k, v in (self.scalars | self.wheels).items()}
         return SimulationResult(**arrays, events=events, source=source)
@@ -280,29 +285,28 @@ class _Integrator:
                 if flagged and "detect_imm" not in events:
                     events["detect_imm"] = step
                     react = sc.command.detector_reaction_rad_s is not None
-            self._record(
-                rec,
+            rec.store(
                 step,
-                t,
-                x,
-                y,
-                heading,
-                v,
-                yaw_rate,
-                pitch,
-                accel,
-                distance,
-                omega,
-                torque,
-                resist,
-                pull,
-                contact.load_N,
-                contact.force_sinkage_m,
-                slip,
-                volts,
-                k,
-                c,
-                "detect_imm" in events,
+                t=t,
+                x=x,
+                y=y,
+                heading=heading,
+                v_x=v,
+                yaw_rate=yaw_rate,
+                pitch=pitch,
+                accel=accel,
+                distance=distance,
+                detector_flag=float("detect_imm" in events),
+                wheel_speed=omega,
+                torque=torque,
+                resistive_torque_Nm=resist,
+                drawbar_N=pull,
+                normal_load_N=contact.load_N,
+                sinkage_m=contact.force_sinkage_m,
+                slip=slip,
+                voltage_V=volts,
+                k_kPa_per_m=k,
+                c_kPa=c,
             )
             if "stop" not in events and t > STOP_AFTER_S and v < sc.stop_speed_m_s:
                 events["stop"] = step
@@ -330,59 +334,6 @@ class _Integrator:
         if progress is not None:
             progress(1.0)
         return rec.result(n, events, f"simulated: {sc.name}")
-
-    @staticmethod
-    def _record(
-        rec,
-        step,
-        t,
-        x,
-        y,
-        heading,
-        v,
-        yaw_rate,
-        pitch,
-        accel,
-        distance,
-        omega,
-        torque,
-        resist,
-        pull,
-        load,
-        sinkage,
-        slip,
-        volts,
-        k,
-        c,
-        flagged,
-    ) -> None:
-        s, w = rec.scalars, rec.wheels
-        for name, value in (
-            ("t", t),
-            ("x", x),
-            ("y", y),
-            ("heading", heading),
-            ("v_x", v),
-            ("yaw_rate", yaw_rate),
-            ("pitch", pitch),
-            ("accel", accel),
-            ("distance", distance),
-            ("detector_flag", float(flagged)),
-        ):
-            s[name][step] = value
-        for name, value in (
-            ("wheel_speed", omega),
-            ("torque", torque),
-            ("resistive_torque_Nm", resist),
-            ("drawbar_N", pull),
-            ("normal_load_N", load),
-            ("sinkage_m", sinkage),
-            ("slip", slip),
-            ("voltage_V", volts),
-            ("k_kPa_per_m", k),
-            ("c_kPa", c),
-        ):
-            w[name][step] = value
 
 
 def _forward_sides(v: float, yaw_rate: float, track_m: float) -> tuple[float, float]:

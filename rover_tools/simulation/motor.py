@@ -30,14 +30,19 @@ class MotorModel:
         thesis' 11.5 rad/s no-load wheel speed at 37.5 % of 48 V (section 6.3.2).
     torque_speed_slope_Nm_per_rad_s
         Magnitude of the slope of the torque-speed line at the wheel, Nm/(rad/s). Not printed in
-        the thesis (read off the manufacturer's curve, fig. 6.3); the default of 3.9 corresponds to
-        a 0.5 ohm winding with the back-EMF constant implied by the no-load speed, the 40:1
-        gearbox and 80 % efficiency.
+        the thesis (read off the manufacturer's curve, fig. 6.3). For a winding of resistance
+        ``R`` it is ``torque_per_amp * (rated_voltage_V / no_load_speed_rad_s) / R``; the default
+        of 6.51 is that of a 0.5 ohm winding with the torque per ampere below, and agrees with a
+        least-squares fit of the FrostyBoy events' torque-speed samples on the line through the
+        11.5 rad/s no-load speed (6.56 Nm/(rad/s)).
     current_limit_A
         Motor-controller current limit, A (40 A, thesis sections 3.7 and 5.3).
     torque_per_amp_Nm_per_A
-        Wheel torque per ampere of motor current, Nm/A; 40 A then gives about 40 Nm at the wheel
-        (thesis section 3.7).
+        Wheel torque per ampere of motor current, Nm/A: the motor torque constant through the
+        40:1 gearbox at 80 % efficiency, 2.079 Nm/A for FrostyBoy (thesis section 5.4). The
+        FrostyBoy logs derive their wheel torques from the motor current with this factor, so
+        the IDeA hypotheses identified on them (thesis section 7.2) are in these units; 40 A is
+        then 83 Nm at the wheel (section 3.7 quotes about 40 Nm).
     torque_noise_Nm
         Standard deviation of the zero-mean Gaussian noise added to each wheel torque, Nm (2.26 Nm,
         the residual of the measured torque-speed points, thesis fig. 6.4).
@@ -52,9 +57,9 @@ class MotorModel:
 
     rated_voltage_V: float = 48.0
     no_load_speed_rad_s: float = 11.5 / 0.375
-    torque_speed_slope_Nm_per_rad_s: float = 3.9
+    torque_speed_slope_Nm_per_rad_s: float = 6.51
     current_limit_A: float = 40.0
-    torque_per_amp_Nm_per_A: float = 1.0
+    torque_per_amp_Nm_per_A: float = 2.079
     torque_noise_Nm: float = 2.26
     kp_V_per_rad_s: float = 1.0
     ki_V_per_rad_s: float = 0.01

@@ -7,9 +7,11 @@ noted; keys carry their units::
     description = "..."
     [run]        duration_s = 15.0, dt_s = 0.01, output_rate_Hz = 10.0, seed = 0,
                  stop_speed_m_s = 0.02, initial_speed_m_s = 0.0
-    [rover]      chassis = "rigid" | "roll-compliant", excavation = true, any RoverBody field
-                 (defaults: FrostyBoy, table 6.1; e.g. restoring_moment_Nm_per_rad_s = 100),
-                 wheel_width_m = 0.45, n_grousers = 68, grouser_height_m
+    [rover]      preset = "frostyboy" (a rover preset of resources/rovers or a file: mass,
+                 wheel, table 6.1 chassis values, rated voltage, no-load speed and current
+                 limit), chassis = "rigid" | "roll-compliant", excavation = true, and any
+                 RoverBody field or wheel_width_m, n_grousers, grouser_height_m to override
+                 the preset (e.g. restoring_moment_Nm_per_rad_s = 100 as the thesis' code)
     [terrain]    preset = "simulation-sinkage-ratio" (a snow preset or file),
                  k_kPa_per_m = 40.0, c_kPa = 1.2, slip_sinkage = "modified", S = 1.82,
                  load_slip = "own" | "front-left", any other terrain parameter of the
@@ -20,9 +22,11 @@ noted; keys carry their units::
                        time_s = 4.0 (or distance_m = ...)
     [terrain.random_walk]  k_sigma_kPa_per_m2 = 50, c_sigma_kPa_per_m = 1, step_m = 0.01,
                            start_time_s = 4.0, k_floor_kPa_per_m = 5, c_floor_kPa = 0.05
-    [motor]      mode = "open-loop" | "closed-loop", and any MotorModel field
+    [motor]      mode = "open-loop" | "closed-loop", and any MotorModel field (the wheel
+                 torque per ampere and the torque-speed slope come from the rover preset)
     [[command]]  time_s = 0.0, left = 0.375, right = 0.375   (voltage fractions in open loop,
-                 wheel-speed setpoints in rad/s in closed loop); without [[command]]: 37.5 %
+                 wheel-speed setpoints in rad/s in closed loop), ramp_s = 0.0 (a linear ramp
+                 from the previous command); without [[command]]: 37.5 %
     [detector]   enabled = false, reaction_rad_s = 3.5 (omit for no reaction)
     [table]      n_sinkage = 41, n_slip = 41  (force-table resolution; k and c are exact)
 
@@ -48,6 +52,7 @@ from rover_tools.simulation.rover import RoverBody
 from rover_tools.simulation.terrain_field import RandomWalkSpec, TerrainStep
 from rover_tools.simulation.wheel_model import BulldozingOptions
 from rover_tools.terramechanics import Terrain, Wheel, load_terrain
+from rover_tools.wheel_design.rovers import load_rover
 
 DEFAULT_TERRAIN = "simulation-sinkage-ratio"
 """Snow preset of the simulations: thesis table 6.2 with the wheel sinkage ratio of eq. 6.14."""
@@ -211,27 +216,73 @@ WHEEL_KEYS = {
 }
 """``[rover]`` keys of the wheel (the radius is ``wheel_radius_m`` of :class:`RoverBody`)."""
 
+PRESET_CHASSIS_KEYS = {
+    "track_width_m": "track_m",
+    "front_axle_distance_m": "d_front_m",
+    "rear_axle_distance_m": "d_rear_m",
+    "com_height_m": "com_height_m",
+    "yaw_inertia_kg_m2": "yaw_inertia_kg_m2",
+    "wheel_inertia_kg_m2": "wheel_inertia_kg_m2",
+    "restoring_moment_Nm_per_rad_s": "restoring_moment_Nm_per_rad_s",
+    "drivetrain_damping_Nm_per_rad_s": "wheel_damping_Nm_per_rad_s",
+}
+"""``[chassis]`` keys of a rover preset (``resources/rovers``) -> :class:`RoverBody` fields."""
 
-def _rover_and_wheel(section: dict[str, Any]) -> tuple[RoverBody, Wheel]:
+
+def preset_values(preset: str) -> tuple[dict[str, Any], Wheel, dict[str, float]]:
+    """:class:`RoverBody` and :class:`MotorModel` values and the wheel of a rover preset.
+
+    The wheel torque per ampere is the preset's motor torque constant through its gearbox
+    (ratio and efficiency, thesis section 5.4); with a ``winding_resistance_ohm`` the slope of
+    the torque-speed line follows from it and the back-EMF of the no-load line (V per rad/s).
+    """
+    rover = load_rover(preset)
+    body: dict[str, Any] = {"mass_kg": rover.mass_kg, "wheel_radius_m": rover.wheel.radius_m}
+    chassis = rover.extra.get("chassis", {})
+    body.update({PRESET_CHASSIS_KEYS[k]: v for k, v in chassis.items() if k in PRESET_CHASSIS_KEYS})
+    drive = rover.extra.get("drivetrain", {})
+    motor: dict[str, float] = {}
+    if "rated_voltage_V" in drive:
+        motor["rated_voltage_V"] = float(drive["rated_voltage_V"])
+        if "no_load_wheel_speed_rad_s_per_V" in drive:
+            per_volt = float(drive["no_load_wheel_speed_rad_s_per_V"])
+            motor["no_load_speed_rad_s"] = per_volt * motor["rated_voltage_V"]
+    train = rover.drivetrain
+    if train.current_limit_A is not None:
+        motor["current_limit_A"] = float(train.current_limit_A)
+    if train.torque_constant_Nm_per_A is not None:
+        per_amp = train.torque_constant_Nm_per_A * train.gear_ratio * train.gearbox_efficiency
+        motor["torque_per_amp_Nm_per_A"] = per_amp
+        if "winding_resistance_ohm" in drive and "no_load_speed_rad_s" in motor:
+            back_emf = motor["rated_voltage_V"] / motor["no_load_speed_rad_s"]
+            slope = per_amp * back_emf / float(drive["winding_resistance_ohm"])
+            motor["torque_speed_slope_Nm_per_rad_s"] = slope
+    return body, rover.wheel, motor
+
+
+def _rover_and_wheel(section: dict[str, Any]) -> tuple[RoverBody, Wheel, dict[str, float]]:
     body_fields = {f.name for f in dataclasses.fields(RoverBody)}
-    extra = set(section) - body_fields - set(WHEEL_KEYS) - {"chassis", "excavation"}
+    extra = set(section) - body_fields - set(WHEEL_KEYS) - {"preset", "chassis", "excavation"}
     if extra:
         raise ParameterError(f"unknown [rover] keys {sorted(extra)}")
-    rover = RoverBody(**{k: v for k, v in section.items() if k in body_fields})
+    body, wheel, motor = preset_values(section.get("preset", "frostyboy"))
+    body.update({k: v for k, v in section.items() if k in body_fields})
+    rover = RoverBody(**body)
     wheel_values = {
-        "width_m": 0.45,
-        "n_grousers": 68,
-        "grouser_height_m": 0.05 * rover.wheel_radius_m,
+        "radius_m": rover.wheel_radius_m,
+        "width_m": wheel.width_m,
+        "n_grousers": wheel.n_grousers,
+        "grouser_height_m": wheel.grouser_height_m,
     }
     wheel_values.update({WHEEL_KEYS[k]: v for k, v in section.items() if k in WHEEL_KEYS})
-    return rover, Wheel(radius_m=rover.wheel_radius_m, **wheel_values)
+    return rover, Wheel(**wheel_values), motor
 
 
 def scenario_from_dict(data: dict[str, Any]) -> Scenario:
     """Build a :class:`Scenario` from the parsed TOML tables (see the module docstring)."""
     run = dict(data.get("run", {}))
     rover_section = dict(data.get("rover", {}))
-    rover, wheel = _rover_and_wheel(rover_section)
+    rover, wheel, motor_values = _rover_and_wheel(rover_section)
     terrain_section = dict(data.get("terrain", {}))
     steps = tuple(
         TerrainStep(
@@ -263,10 +314,12 @@ def scenario_from_dict(data: dict[str, Any]) -> Scenario:
     terrain = load_terrain(preset).with_values(**values)
     motor_section = dict(data.get("motor", {}))
     mode = motor_section.pop("mode", "open-loop")
-    motor = MotorModel(**motor_section)
+    motor = MotorModel(**(motor_values | motor_section))
     detector = dict(data.get("detector", {}))
     schedule = tuple(
-        SideCommand(float(c["time_s"]), float(c["left"]), float(c["right"]))
+        SideCommand(
+            float(c["time_s"]), float(c["left"]), float(c["right"]), float(c.get("ramp_s", 0.0))
+        )
         for c in data.get("command", [{"time_s": 0.0, "left": 0.375, "right": 0.375}])
     )
     command = DriveCommand(mode, schedule, detector.get("reaction_rad_s"))

@@ -1,26 +1,26 @@
-"""Generate the synthetic rover logs of this folder (deterministic; run from anywhere).
+"""Generate the rover logs of this folder from truth-model runs (deterministic; run from anywhere).
 
-Synthetic first-order wheel-rover model, sampled at 10 Hz (dt = 0.1 s):
+Each log is a run of :mod:`rover_tools.simulation` (thesis chapter 6: the roll-compliant
+FrostyBoy of thesis section 7.4.2 on the table 6.2 snow) from a shipped scenario of
+``resources/scenarios`` with a fixed seed, decimated to the 10 Hz of the FrostyBoy logs and
+written with :func:`rover_tools.logio.write_log`. Torques are in the units of the FrostyBoy logs
+(2.079 Nm of wheel torque per ampere of motor current), speeds in rad/s and m/s, the simulated
+channels (sinkage, loads, terrain under each wheel, ...) as listed in
+:mod:`rover_tools.simulation.result`.
 
-- every wheel's speed follows its command with a first-order lag,
-  ``omega[s] = omega[s-1] + 0.3 (omega_cmd[s] - omega[s-1])`` [rad/s];
-- the wheel torque [Nm] is a rolling-resistance torque per wheel (22-30 Nm) that, on
-  immobilizing terrain, rises linearly to 80 Nm over 3 s as the wheels dig in;
-- the ground speed [m/s] is a first-order response to the wheels' torque and speed,
-  ``v[s] = phi v[s-1] + mean_w(gamma_T T_w[s] + gamma_w omega_w[s])`` with
-  ``phi = 0.55, gamma = (0.0024 m/s/Nm, 0.10 m/s/(rad/s))`` on firm snow (a steady 1.5 m/s at
-  6 rad/s) and ``phi = 0.99, gamma = (-0.002, 0.012)`` on immobilizing snow, never negative;
-- slip ``1 - v / (r omega)`` with wheel radius ``r = 0.26 m`` (0 when the wheel does not turn),
-  distance the integral of ``v``;
-- Gaussian measurement noise: 0.01 m/s on ``v``, 0.05 rad/s on wheel speeds, 1 Nm on torques.
+Runs written:
 
-Runs written (wheel speed command 6 rad/s after a 3 s ramp from rest):
+- ``nominal_run.csv``: 30 s straight in open loop at 37.5 % of 48 V on uniform nominal snow
+  (scenario ``commanded_stop`` without its stop); no events.
+- ``immobilization_run.csv``: scenario ``fig7_5`` (a closed-loop turn, 3.5 / 5.8 rad/s from
+  4 s, on random walks of ``k`` and ``c``) for 20 s with seed 0. Events: ``stop``, the first
+  sample after 1 s below 0.02 m/s; ``start``, the last sample before ``stop`` at which the
+  speed still rose (from there it falls to rest); ``detect_imm``, the first flag of the
+  immobilization detector run in the loop.
+- ``commanded_stop.h5``: scenario ``commanded_stop`` (the same straight run, the voltage
+  command ramped to 0 over 2 s from 8 s); event ``command_stop``, the start of the ramp.
 
-- ``nominal_run.csv``: 30 s on firm snow;
-- ``immobilization_run.csv``: immobilizing snow from 12 s; events ``start`` (the last sample
-  before the speed declines) and ``stop`` (first sample at zero speed);
-- ``commanded_stop.h5``: firm snow, the command ramps to 0 over 2 s from 15 s; event
-  ``command_stop``.
+``python sample_data/rover_logs/make_sample_logs.py`` rewrites them identically.
 """
 
 from __future__ import annotations
@@ -31,66 +31,59 @@ import numpy as np
 
 from rover_tools.logio import write_log
 from rover_tools.logs import RoverLog
+from rover_tools.simulation import DriveCommand, SideCommand, load_scenario, simulate
 
-DT = 0.1
-WHEEL_RADIUS = 0.26
-FIRM = (0.55, np.array([0.0024, 0.10]))
-IMMOBILIZING = (0.99, np.array([-0.002, 0.012]))
-ROLLING_TORQUE = np.array([26.0, 22.0, 30.0, 24.0])
+LOG_RATE_HZ = 10.0
+IMMOBILIZATION_SEED = 0
 
 
-def simulate(duration_s: float, immobilize_at_s: float | None, stop_at_s: float | None, seed: int):
-    """One run of the synthetic model, as a log with measurement noise and its events."""
-    rng = np.random.default_rng(seed)
-    n = int(round(duration_s / DT))
-    t = np.arange(n) * DT
-    command = 6.0 * np.clip(t / 3.0, 0.0, 1.0)
-    if stop_at_s is not None:
-        command *= np.clip(1.0 - (t - stop_at_s) / 2.0, 0.0, 1.0)
-    dig = np.zeros(n)
-    if immobilize_at_s is not None:
-        dig = np.clip((t - immobilize_at_s) / 3.0, 0.0, 1.0)
-    omega = np.zeros((n, 4))
-    torque = np.zeros((n, 4))
-    v = np.zeros(n)
-    for s in range(1, n):
-        omega[s] = omega[s - 1] + 0.3 * (command[s] - omega[s - 1])
-        moving = np.clip(command[s] / 6.0, 0.0, 1.0)
-        torque[s] = moving * (ROLLING_TORQUE + dig[s] * (80.0 - ROLLING_TORQUE))
-        phi, gamma = IMMOBILIZING if dig[s] > 0 else FIRM
-        drive = (torque[s] * gamma[0] + omega[s] * gamma[1]).mean()
-        v[s] = max(phi * v[s - 1] + drive, 0.0)
-    rim = WHEEL_RADIUS * omega
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slip = np.where(rim > 0.05, np.clip(1.0 - v[:, None] / rim, -1.0, 1.0), 0.0)
-    events = {}
-    if immobilize_at_s is not None:
-        declining = np.flatnonzero((t[:-1] >= immobilize_at_s) & (np.diff(v) < 0))
-        start = int(declining[0])
-        events = {"start": start, "stop": int(np.flatnonzero((v <= 0) & (t > t[start]))[0])}
-    if stop_at_s is not None:
-        events["command_stop"] = int(round(stop_at_s / DT))
-    return RoverLog(
-        t=t,
-        v_x=v + rng.normal(0.0, 0.01, n),
-        wheel_speed=omega + rng.normal(0.0, 0.05, (n, 4)),
-        torque=torque + rng.normal(0.0, 1.0, (n, 4)),
-        slip=slip,
-        distance=np.cumsum(v) * DT,
-        events=events,
+def simulated_log(scenario, seed: int) -> RoverLog:
+    """The scenario run with ``seed``, at the log rate."""
+    return simulate(scenario, seed=seed).at_rate(LOG_RATE_HZ).to_rover_log()
+
+
+def last_rise_before(v_x: np.ndarray, stop: int) -> int:
+    """Index of the last sample before ``stop`` at which the speed rose (0 if it never did)."""
+    rising = np.flatnonzero(np.diff(v_x[: stop + 1]) > 0)
+    return int(rising[-1]) + 1 if rising.size else 0
+
+
+def nominal_run() -> RoverLog:
+    base = load_scenario("commanded_stop")
+    scenario = base.replace(
+        duration_s=30.0, command=DriveCommand("open-loop", (SideCommand(0.0, 0.375, 0.375),))
     )
+    log = simulated_log(scenario, base.seed)
+    log.source = "truth model: 30 s open loop at 37.5 % on uniform nominal snow"
+    return log
+
+
+def immobilization_run() -> RoverLog:
+    scenario = load_scenario("fig7_5").replace(duration_s=20.0)
+    log = simulated_log(scenario, IMMOBILIZATION_SEED)
+    log.events["start"] = last_rise_before(log.v_x, log.events["stop"])
+    log.source = f"truth model: scenario fig7_5, 20 s, seed {IMMOBILIZATION_SEED}"
+    return log
+
+
+def commanded_stop() -> RoverLog:
+    scenario = load_scenario("commanded_stop")
+    log = simulated_log(scenario, scenario.seed)
+    ramp = scenario.command.schedule[-1].time_s
+    log.events = {"command_stop": int(round(ramp * LOG_RATE_HZ))}
+    log.source = "truth model: scenario commanded_stop (command ramped to 0 from 8 s)"
+    return log
 
 
 def main(folder: Path) -> None:
+    """Write the three logs into ``folder``."""
     runs = {
-        "nominal_run.csv": ("nominal run", 30.0, None, None, 1),
-        "immobilization_run.csv": ("immobilization from 12 s", 25.0, 12.0, None, 2),
-        "commanded_stop.h5": ("commanded stop at 15 s", 22.0, None, 15.0, 3),
+        "nominal_run.csv": nominal_run,
+        "immobilization_run.csv": immobilization_run,
+        "commanded_stop.h5": commanded_stop,
     }
-    for name, (source, duration, immobilize, stop, seed) in runs.items():
-        log = simulate(duration, immobilize, stop, seed)
-        log.source = f"synthetic first-order wheel-rover model: {source}"
-        write_log(folder / name, log)
+    for name, make in runs.items():
+        write_log(folder / name, make())
 
 
 if __name__ == "__main__":

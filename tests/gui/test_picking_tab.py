@@ -7,147 +7,27 @@ and against the picking core called directly.
 
 from __future__ import annotations
 
-import csv
-import shutil
-from pathlib import Path
-
 import numpy as np
 import pytest
 import shiboken6
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
-from PySide6.QtWidgets import QMessageBox
 
-from alps_app.gui import dialogs
-from alps_app.gui.main_window import MainWindow
 from alps_app.gui.transect import default_session_path
 from alps_app.picking.commands import MovePoint
 from alps_app.picking.propagation import propagate_layerset
 from alps_app.picking.tracer import retrace, trace_layer
-from alps_app.resources import sample_data_path
-
-SEED_TRACE = 500
-LAYER = 1
-"""Layer L01 of the sample: resolvable, isolated, near the top."""
-
-
-def truth_rows(path: Path, layer_id: int) -> np.ndarray:
-    """True row of ``layer_id`` at every trace, read from the sample's ground-truth table."""
-    with path.with_name(f"{path.stem}_truth.csv").open(newline="") as fh:
-        rows = [
-            (int(r["trace"]), int(r["row"]))
-            for r in csv.DictReader(fh)
-            if int(r["layer_id"]) == layer_id
-        ]
-    return np.array([row for _, row in sorted(rows)])
-
-
-@pytest.fixture
-def transect(tmp_path) -> list[Path]:
-    """A writable copy of the sample transect (sessions are saved next to the radargrams)."""
-    src = sample_data_path()
-    for f in src.glob("transect_*"):
-        shutil.copy(f, tmp_path / f.name)
-    return sorted(tmp_path.glob("transect_*.DZT"))
-
-
-@pytest.fixture
-def answers(monkeypatch):
-    """Answers to the application's questions; tests change them. Records what was asked."""
-    state = {"confirm": True, "next": "propagate", "save": "discard", "restore": True, "asked": []}
-
-    def record(name, value):
-        def answer(*args):
-            state["asked"].append(name)
-            return state[value] if isinstance(value, str) else value
-
-        return answer
-
-    monkeypatch.setattr(dialogs, "confirm", record("confirm", "confirm"))
-    monkeypatch.setattr(dialogs, "ask_next_file_action", record("next", "next"))
-    monkeypatch.setattr(dialogs, "ask_save_changes", record("save", "save"))
-    monkeypatch.setattr(dialogs, "ask_restore", record("restore", "restore"))
-    monkeypatch.setattr(dialogs, "inform", record("inform", None))
-    errors = []
-    monkeypatch.setattr(
-        QMessageBox, "critical", lambda parent, title, text, *a: errors.append(text)
-    )
-    state["errors"] = errors
-    return state
-
-
-@pytest.fixture
-def make_window(qtbot, tmp_path, monkeypatch, answers):
-    """Build main windows (picking tab only) with settings and recovery files under tmp_path."""
-    monkeypatch.setenv("ALPS_CONFIG_DIR", str(tmp_path / "config"))
-    monkeypatch.setenv("ALPS_RECOVERY_DIR", str(tmp_path / "recovery"))
-
-    alive = []
-
-    def make(register: bool = True) -> MainWindow:
-        window = MainWindow(tab_names=("picking",))
-        alive.append(window)
-        if register:
-            qtbot.addWidget(window)
-        window.resize(1400, 900)
-        window.show()
-        qtbot.waitExposed(window)
-        return window
-
-    return make
-
-
-def tab_of(window):
-    return window.tab("picking")
-
-
-def open_first(qtbot, tab, files) -> None:
-    assert tab.open_files(files, wait=True)
-    assert tab.state is not None and tab.state.loaded
-    qtbot.wait(50)  # let the plot lay out its axes before clicking on it
-
-
-def widget_pos(tab, trace: float, row: float) -> QPoint:
-    return tab.view.data_to_widget(trace + tab.current_offset(), row)
-
-
-def click(
-    qtbot, tab, trace, row, button=Qt.MouseButton.LeftButton, mod=Qt.KeyboardModifier.NoModifier
-) -> int:
-    """Click at data point (trace, row); returns the row under the mouse at that moment."""
-    landed = row_at(tab, trace, row)
-    QTest.mouseClick(tab.view.viewport(), button, mod, widget_pos(tab, trace, row))
-    qtbot.wait(5)
-    return landed
-
-
-def drag(qtbot, tab, start, end, steps: int = 6) -> None:
-    """Press at ``start`` (trace, row), move to ``end`` in steps, release: a real mouse drag."""
-    vp = tab.view.viewport()
-    p0, p1 = widget_pos(tab, *start), widget_pos(tab, *end)
-    QTest.mousePress(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, p0)
-    for i in range(1, steps + 1):
-        QTest.mouseMove(vp, p0 + (p1 - p0) * (i / steps))
-        qtbot.wait(5)
-    QTest.mouseRelease(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, p1)
-    qtbot.wait(5)
-
-
-def row_at(tab, trace, row) -> int:
-    """The row a click at (trace, row) lands on, after the round trip through screen pixels."""
-    scene = tab.view.mapToScene(widget_pos(tab, trace, row))
-    return int(round(tab.view.viewbox.mapSceneToView(scene).y()))
-
-
-def seed_by_click(qtbot, tab, files, layer=LAYER, trace=SEED_TRACE):
-    tab.set_mode("add")
-    truth = truth_rows(files[tab.current], layer)
-    clicked = click(qtbot, tab, trace, truth[trace])
-    layerset = tab.current_layerset()
-    assert len(layerset) >= 1
-    new = layerset[layerset.ids[-1]]
-    assert new.seeds == [(trace, clicked)]
-    return new, truth
+from tests.gui.gui_driver import (
+    LAYER,
+    SEED_TRACE,
+    click,
+    drag,
+    open_first,
+    row_at,
+    seed_by_click,
+    tab_of,
+    truth_rows,
+)
 
 
 def test_click_seeds_a_layer_that_follows_the_ground_truth(qtbot, make_window, transect):
@@ -330,3 +210,26 @@ def test_crash_then_recovery_restores_edits(qtbot, make_window, transect, answer
     assert tab.current_layerset().snapshot() == edited
     assert tab.state.modified, "restored edits are unsaved until saved"
     assert not default_session_path(transect[0]).exists()
+
+
+def test_next_file_comes_from_the_folder_on_one_distance_axis(
+    qtbot, make_window, transect, answers
+):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect[:1])
+    answers["next"] = "cancel"
+    tab.next_file()
+    assert tab.current == 0 and not tab.files[-1].loaded
+    answers["next"] = "propagate"
+    tab.next_file()
+    tab.wait_idle()
+    assert tab.current == 1 and tab.state.path == transect[1]
+    tab.display.combo_x.setCurrentIndex(tab.display.combo_x.findData("distance"))
+    first, second = (f.radargram for f in tab.files)
+    km = tab.view.x_axis._forward(np.array([998.0, 999.0, 1000.0, 1001.0]))
+    step_within = km[1] - km[0]
+    assert km[2] > km[1] and km[2] - km[1] == pytest.approx(step_within, rel=0.5)
+    assert km[1] == pytest.approx(first.distance_m()[999] / 1000, rel=1e-9)
+    assert km[3] - km[2] == pytest.approx(
+        (second.distance_m()[1] - second.distance_m()[0]) / 1000, rel=1e-9
+    )

@@ -44,7 +44,7 @@ def good_files(
     tmp_path_factory,
 ) -> dict[str, tuple[bytes, str, Callable]]:
     """Valid file content per format: (bytes, suffix, reader)."""
-    from conftest import make_radargram  # noqa: PLC0415  (tests/io/conftest.py)
+    from tests.io.conftest import make_radargram
 
     folder = tmp_path_factory.mktemp("good")
     rg = make_radargram(n_samples=32, n_traces=6)

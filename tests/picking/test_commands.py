@@ -166,6 +166,10 @@ def test_import_layers_renumbers_clashing_ids(layerset, small_firn):
     assert layerset.ids == (1, 2) and layerset[2].name == "imported"
     stack.undo()
     assert layerset.ids == (1,)
+    wrong = [incoming[0], Layer(id=7, picks=np.zeros(layerset.n_traces + 1))]
+    with pytest.raises(ALPSParameterError):
+        stack.push(ImportLayers(layerset, wrong))
+    assert layerset.ids == (1,) and stack.count == 2
 
 
 def test_stack_clean_state_index_and_limit(layerset, small_firn):

@@ -178,3 +178,15 @@ def test_noisy_section_is_flagged_for_review(mode):
     assert flagged[:190].mean() < 0.05
     assert res.confidence[50] == 1.0
     assert not res.low_confidence[res.picks < 0].any()
+
+
+def test_unsnapped_seed_is_kept_as_given(two_layers):
+    data, upper, _ = two_layers
+    row = int(upper[100]) + 2
+    snapped = trace_layer(data, 100, row, 40, 10, 4, mode="global")
+    given = trace_layer(data, 100, row, 40, 10, 4, mode="global", snap_seeds=False)
+    assert abs(snapped.picks[100] - upper[100]) <= 1
+    assert given.picks[100] == row
+    assert np.abs(given.picks[110:] - upper[110:]).max() <= 1
+    with pytest.raises(ALPSParameterError):
+        trace_layer(data, 100, row, snap_seeds=False)

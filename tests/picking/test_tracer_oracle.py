@@ -18,9 +18,7 @@ from alps_app.picking.tracer import PreparedRadargram, trace_layer, trace_layers
 ORACLE_FAILURES = (ValueError, ZeroDivisionError, IndexError)
 """Exceptions the oracle itself raises in some of the cases where the original crashed."""
 
-SETTINGS = settings(
-    max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow]
-)
+SETTINGS = settings(max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 def layered(n_samples, n_traces, rng, n_layers=6, noise=0.05):

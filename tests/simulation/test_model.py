@@ -222,3 +222,102 @@ def test_invalid_parameters_are_rejected():
         TerrainStep("k", 65.0, (0,), time_s=1.0, distance_m=2.0)
     with pytest.raises(ParameterError):
         DriveCommand("open-loop", (SideCommand(1.0, 0.3, 0.3),))
+
+
+def test_scenarios_take_frostyboy_from_the_rover_preset_with_table_6_1_values():
+    scenario = load_scenario("fig6_12")
+    rover = scenario.rover
+    table_6_1 = (90.0, 0.265, 1.142, 0.579, 0.515, 0.140, 36.05, 0.415, 0.3, 0.327)
+    values = (
+        rover.mass_kg,
+        rover.wheel_radius_m,
+        rover.track_m,
+        rover.d_front_m,
+        rover.d_rear_m,
+        rover.com_height_m,
+        rover.yaw_inertia_kg_m2,
+        rover.wheel_inertia_kg_m2,
+        rover.restoring_moment_Nm_per_rad_s,
+        rover.wheel_damping_Nm_per_rad_s,
+    )
+    np.testing.assert_allclose(values, table_6_1)
+    assert scenario.wheel.width_m == 0.45 and scenario.wheel.n_grousers == 68
+    assert scenario.motor.current_limit_A == 40.0
+
+
+def test_sinkage_grows_no_faster_than_free_fall():
+    from rover_tools.simulation.chassis import rate_limited
+
+    dt, depth, speed = 0.01, np.zeros(4), np.zeros(4)
+    for _ in range(10):
+        depth, speed = rate_limited(depth, speed, np.full(4, 1.0), dt)
+    # discrete free fall from rest: g dt^2 (1 + 2 + ... + 10)
+    np.testing.assert_allclose(depth, G * dt**2 * 55)
+    # and it stops at the target without overshoot
+    depth, speed = rate_limited(np.full(4, 0.1), np.full(4, 5.0), np.full(4, 0.12), dt)
+    np.testing.assert_allclose(depth, 0.12)
+
+
+class RecordingModel(FreeWheels):
+    def __init__(self) -> None:
+        self.slips = []
+
+    def equilibrium_sinkage(self, load_N, slip, k, c):
+        self.slips.append(np.array(slip, dtype=float))
+        return super().equilibrium_sinkage(load_N, slip, k, c)
+
+
+def test_front_left_load_slip_option_reproduces_the_matlab_load_loop():
+    from rover_tools.simulation.chassis import distribute
+
+    slip = np.array([0.1, 0.4, 0.2, 0.3])
+    args = (
+        np.full(4, 400.0),
+        slip,
+        np.full(4, 40.0),
+        np.full(4, 1.2),
+        np.full(4, 0.05),
+        np.zeros(4),
+        0.01,
+    )
+    own, matlab = RecordingModel(), RecordingModel()
+    distribute(own, SinkageModel(load_slip="own"), *args)
+    distribute(matlab, SinkageModel(load_slip="front-left"), *args)
+    np.testing.assert_array_equal(own.slips[0], slip)
+    np.testing.assert_array_equal(matlab.slips[0], np.full(4, 0.1))
+
+
+def test_global_bulldozing_cohesion_ignores_the_wheel_cohesion():
+    from rover_tools.simulation.wheel_model import Bulldozing
+
+    scenario = load_scenario("fig6_12")
+    depth, c = np.full(2, 0.05), np.array([0.6, 1.8])
+    own = Bulldozing(scenario.wheel, scenario.terrain, BulldozingOptions(cohesion="wheel"))
+    shared = Bulldozing(scenario.wheel, scenario.terrain, BulldozingOptions(cohesion="global"))
+    wheel_values = own.resistance_N(depth, c)
+    assert wheel_values[1] > wheel_values[0]
+    np.testing.assert_allclose(shared.resistance_N(depth, c), own.resistance_N(depth, 1.2))
+    # eq. 3.14 is affine in c: the cohesion part scales with cohesion_scale
+    tiny = Bulldozing(scenario.wheel, scenario.terrain, BulldozingOptions(cohesion_scale=0.001))
+    weight_only = Bulldozing(scenario.wheel, scenario.terrain, BulldozingOptions(cohesion_scale=0))
+    expected = weight_only.resistance_N(depth, c) + 0.001 * (
+        wheel_values - weight_only.resistance_N(depth, c)
+    )
+    np.testing.assert_allclose(tiny.resistance_N(depth, c), expected)
+
+
+def test_si_bulldozing_matches_the_terramechanics_drawbar_pull():
+    from rover_tools.terramechanics import wheel_forces
+
+    scenario = load_scenario("fig6_12")
+    direct = DirectWheelTerrain(scenario.wheel, scenario.terrain, BulldozingOptions())
+    z, i = np.array([0.04, 0.09]), np.array([0.1, 0.6])
+    k, c = np.array([40.0, 55.0]), np.array([1.2, 0.8])
+    _, pull, torque = direct(z, i, k, c)
+    for n in range(2):
+        terrain = scenario.terrain.with_values(
+            k_kPa_per_m=k[n], c_kPa=c[n], slip_sinkage="none", bulldozing=True
+        )
+        reference = wheel_forces(scenario.wheel, terrain, z[n], i[n])
+        assert pull[n] == pytest.approx(reference.drawbar_pull_N, rel=1e-9)
+        assert torque[n] == pytest.approx(reference.resistive_torque_Nm, rel=1e-9)

@@ -100,13 +100,14 @@ class FlagsBelowSpeed:
 
 
 def test_detector_reaction_sends_all_wheels_to_the_reaction_setpoint():
-    scenario = load_scenario("fig7_6").replace(duration_s=9.0, detector=False)
+    scenario = load_scenario("fig7_6").replace(duration_s=6.5, detector=False)
     turning = simulate(scenario, detector=FlagsBelowSpeed(-1.0))
     reacting = simulate(scenario, detector=FlagsBelowSpeed(10.0))
     assert "detect_imm" not in turning.events
-    # the stand-in flags at the first detector sample: every wheel then runs at 3.5 rad/s
+    # the stand-in flags at the first detector sample: every wheel then runs at 3.5 rad/s,
+    # so after 4 s the right side does not speed up for the turn and the rover goes straight
     assert reacting.events["detect_imm"] == 0
-    late = slice(len(reacting.t) - 200, None)
+    late = slice(int(np.searchsorted(reacting.t, 4.5)), None)
     right = [WHEELS.index("fr"), WHEELS.index("rr")]
     assert turning.wheel_speed[late][:, right].mean() > reacting.wheel_speed[late][:, right].mean()
     assert abs(reacting.yaw_rate[late]).mean() < abs(turning.yaw_rate[late]).mean()

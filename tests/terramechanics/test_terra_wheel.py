@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import FROSTYBOY_LOAD_N
+from tests.terramechanics.conftest import FROSTYBOY_LOAD_N
 from scipy.integrate import quad
 
 from rover_tools.terramechanics import (

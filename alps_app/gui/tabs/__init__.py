@@ -5,6 +5,11 @@ Each name in :data:`TAB_MODULES` is a module of this package exposing
 * ``TITLE: str``, the text of its tab, and
 * ``create_tab(parent=None) -> QWidget``, which builds the tab's widget.
 
+The widget may also offer ``show_demo()``: ``alps --demo`` calls it to fill the tab with example
+content, and ``--screenshot`` waits for the work it starts in a ``TaskPanel`` before taking the
+picture. Further optional hooks (menus, status messages) are listed in
+:mod:`alps_app.gui.main_window`.
+
 The main window builds its tabs from that list with :func:`load_tabs`. A module that is missing
 or fails to build is logged and skipped, so the window always opens with the tabs that work.
 """

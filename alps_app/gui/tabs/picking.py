@@ -10,49 +10,45 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import Qt, QTimer, Signal
+from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence, QUndoGroup, QUndoStack
 from PySide6.QtWidgets import (
-    QComboBox,
-    QDoubleSpinBox,
-    QFormLayout,
     QGridLayout,
-    QGroupBox,
     QHBoxLayout,
     QLabel,
     QPlainTextEdit,
     QPushButton,
-    QSpinBox,
     QSplitter,
-    QToolButton,
     QVBoxLayout,
     QWidget,
 )
-from superqt import QLabeledDoubleRangeSlider
 
 from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.gui import dialogs
 from alps_app.gui.common import CancelledCallback, ProgressCallback, TaskPanel, show_error
+from alps_app.gui.control_panel import DisplaySettings, TracingSettings
 from alps_app.gui.demo import demo_seeds
 from alps_app.gui.interaction import MODE_TITLES, Mode, PickingInteraction
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
+from alps_app.gui.loading import gps_track, load_file_with_layers
 from alps_app.gui.map_view import TrackMap
-from alps_app.gui.radargram_view import COLORMAPS, LayerCurve, RadargramView, robust_levels
+from alps_app.gui.radargram_view import LayerCurve, RadargramView, Section, robust_levels
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect import FileState, default_session_path, next_in_folder, sections
 from alps_app.gui.undo import push_command
-from alps_app.io import read_gps, read_radargram
+from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import AddLayer, ImportLayers
 from alps_app.picking.export import export_layers, read_alps_mat
 from alps_app.picking.layers import LayerSet
-from alps_app.picking.propagation import propagate_layerset
+from alps_app.picking.propagation import propagate_layerset, propagate_transect
 from alps_app.picking.session import RecoveryStore, load_session, save_session
-from alps_app.processing import apply_recipe, load_recipe, recipe_from_history
+from alps_app.processing import apply_recipe, load_recipe
 
 log = logging.getLogger(__name__)
 
@@ -61,69 +57,10 @@ TITLE = "Layer picking"
 AUTOSAVE_DELAY_MS = 1500
 """Delay after the last edit before the recovery file is written."""
 
-NHP_INFO = (
-    "<b>Search window N</b> (samples): length of the trace segment compared between "
-    "neighbouring traces by the ASDF cost (thesis eq. 2.1). Use a smaller N where layer slopes "
-    "change quickly with depth.<br><br>"
-    "<b>Shift window H</b> (samples): the layer may move by -H/2..H/2 samples from one trace "
-    "to the next. Flat layers need a small H, undulating ones a larger H.<br><br>"
-    "<b>Peak window P</b> (samples): the pick is the strongest return within P samples around "
-    "the predicted position. Keep P small when layers are close together, so the tracer does "
-    "not jump to a neighbour.<br><br>All three are even numbers and are kept per layer."
-)
-
 
 def _layer_colour(colour: tuple[float, float, float]) -> tuple[int, int, int]:
     r, g, b = (int(round(255 * c)) for c in colour)
     return r, g, b
-
-
-def _reprocess(rg: Radargram, layerset: LayerSet) -> Radargram:
-    """Re-apply the processing recorded in a saved session to freshly read data."""
-    recipe = recipe_from_history(layerset.ref.history[len(rg.history) :])
-    return apply_recipe(rg, recipe) if len(recipe) else rg
-
-
-def load_file_with_layers(
-    path: Path, layerset: LayerSet | None = None
-) -> tuple[Radargram, LayerSet, Path | None]:
-    """Read a radargram and its layers (worker-thread function).
-
-    The layers are, in order of preference: ``layerset`` (a recovered one), the session saved
-    next to the file (its processing is re-applied), or a new empty set. The tracer's cache
-    is built here so the first click traces at once.
-
-    Returns
-    -------
-    radargram, layerset, session_path
-        ``session_path`` is the session file the layers came from (None otherwise).
-    """
-    rg = read_radargram(path)
-    session = default_session_path(path)
-    source: Path | None = None
-    if layerset is None and session.is_file():
-        layerset, source = load_session(session), session
-    if layerset is None:
-        layerset = LayerSet(radargram=rg)
-    else:
-        rg = _reprocess(rg, layerset)
-        layerset.attach(rg)
-    layerset.prepared()
-    return rg, layerset, source
-
-
-def gps_track(path: Path) -> tuple[np.ndarray, np.ndarray] | None:
-    """``(lat, lon)`` of the GPS record (.DZG, else .KML) beside a radargram, for the map."""
-    for suffix in (".DZG", ".dzg", ".KML", ".kml"):
-        gps = path.with_suffix(suffix)
-        if gps.is_file():
-            try:
-                _, lat, lon, _ = read_gps(gps)
-            except ALPSError as exc:
-                log.warning("no track for the map: %s", exc)
-                return None
-            return lat, lon
-    return None
 
 
 class PickingTab(QWidget):
@@ -190,6 +127,11 @@ class PickingTab(QWidget):
         self.act_export = a("&Export Layers...", self.export_dialog, "Ctrl+E")
         self.act_prev = a("&Previous File", self.prev_file, "Ctrl+PgUp")
         self.act_next = a("&Next File", self.next_file, "Ctrl+PgDown")
+        self.act_propagate_all = a(
+            "Propagate to All Following Files",
+            self.propagate_all,
+            tip="Trace the layers through every following file of the transect",
+        )
         self.act_process = a("Apply &Default Recipe", lambda: self.process("default"))
         self.act_process_file = a("Apply Recipe &File...", self.choose_recipe)
         self.act_undo = self.undo_group.createUndoAction(self, "&Undo")
@@ -222,6 +164,7 @@ class PickingTab(QWidget):
                     None,
                     self.act_prev,
                     self.act_next,
+                    self.act_propagate_all,
                 ],
             ),
             ("&Edit", [self.act_undo, self.act_redo, None, *self.mode_actions.values()]),
@@ -262,26 +205,14 @@ class PickingTab(QWidget):
                 if key is not None:
                     grid.addWidget(self.btn[key], row, col)
 
-        n, h, p = self.settings.default_nhp
-        self.spin_n = self._even_spin(n, 2, 4000, "Search window N (samples)")
-        self.spin_h = self._even_spin(h, 2, 400, "Shift window H (samples)")
-        self.spin_p = self._even_spin(p, 2, 400, "Peak window P (samples)")
-        self.combo_mode = QComboBox(self)
-        self.combo_mode.addItems(["alps", "global"])
-        self.combo_mode.setToolTip("alps: the original greedy tracer; global: jump-free path")
-        info = QToolButton(self)
-        info.setText("?")
-        info.setToolTip("What are N, H and P?")
-        info.clicked.connect(lambda: dialogs.inform(self, "Tracing parameters", NHP_INFO))
-        settings_box = QGroupBox("Settings", self)
-        form = QFormLayout(settings_box)
-        form.addRow("Search window N", self.spin_n)
-        form.addRow("Shift window H", self.spin_h)
-        form.addRow("Peak window P", self.spin_p)
-        tracer_row = QHBoxLayout()
-        tracer_row.addWidget(self.combo_mode, 1)
-        tracer_row.addWidget(info)
-        form.addRow("Tracer", tracer_row)
+        self.tracing = TracingSettings(self.settings.default_nhp, self)
+        self.tracing.changed.connect(self._on_nhp)
+        self.display = DisplaySettings(self.settings.colormap, self)
+        self.display.colormapChanged.connect(self._on_colormap)
+        self.display.axesChanged.connect(self._on_axes)
+        self.display.permittivityChanged.connect(self._on_permittivity)
+        self.display.levelsChanged.connect(self.view.set_levels)
+        self.view.set_colormap(self.display.combo_cmap.currentText())
 
         self.mode_label = QLabel(self)
         self.mode_label.setStyleSheet("font-weight: bold; font-size: 13pt;")
@@ -289,40 +220,6 @@ class PickingTab(QWidget):
         self.instructions.setWordWrap(True)
         self.instructions.setMinimumHeight(70)
         self.instructions.setAlignment(Qt.AlignmentFlag.AlignTop)
-
-        display_box = QGroupBox("Display", self)
-        dform = QFormLayout(display_box)
-        self.combo_cmap = QComboBox(self)
-        self.combo_cmap.addItems(list(COLORMAPS))
-        cmap = self.settings.colormap
-        self.combo_cmap.setCurrentText(cmap if cmap in COLORMAPS else "grey")
-        self.combo_cmap.currentTextChanged.connect(self._on_colormap)
-        self.view.set_colormap(self.combo_cmap.currentText())
-        self.combo_x = QComboBox(self)
-        self.combo_x.addItem("Trace number", "trace")
-        self.combo_x.addItem("Distance (km)", "distance")
-        self.combo_y = QComboBox(self)
-        self.combo_y.addItem("Sample", "sample")
-        self.combo_y.addItem("Two-way time (ns)", "twtt")
-        self.combo_y.addItem("Depth (m)", "depth")
-        self.combo_x.currentIndexChanged.connect(self._on_axes)
-        self.combo_y.currentIndexChanged.connect(self._on_axes)
-        self.spin_eps = QDoubleSpinBox(self)
-        self.spin_eps.setRange(1.0, 10.0)
-        self.spin_eps.setDecimals(2)
-        self.spin_eps.setSingleStep(0.05)
-        self.spin_eps.setToolTip("Relative permittivity used to convert two-way time to depth")
-        self.spin_eps.valueChanged.connect(self._on_permittivity)
-        self.contrast = QLabeledDoubleRangeSlider(Qt.Orientation.Horizontal, self)
-        self.contrast.setEdgeLabelMode(QLabeledDoubleRangeSlider.EdgeLabelMode.NoLabel)
-        self.contrast.setToolTip("Amplitudes shown as black and white")
-        self.contrast.valueChanged.connect(self._on_contrast)
-        dform.addRow("Colour map", self.combo_cmap)
-        dform.addRow("Horizontal", self.combo_x)
-        dform.addRow("Vertical", self.combo_y)
-        dform.addRow("Permittivity", self.spin_eps)
-        dform.addRow(QLabel("Contrast (amplitude range shown)", self))
-        dform.addRow(self.contrast)
 
         self.history = QPlainTextEdit(self)
         self.history.setReadOnly(True)
@@ -338,10 +235,10 @@ class PickingTab(QWidget):
         self.file_label.setWordWrap(True)
         pv.addWidget(self.file_label)
         pv.addLayout(grid)
-        pv.addWidget(settings_box)
+        pv.addWidget(self.tracing)
         pv.addWidget(self.mode_label)
         pv.addWidget(self.instructions)
-        pv.addWidget(display_box)
+        pv.addWidget(self.display)
         pv.addWidget(QLabel("Processing", self))
         pv.addLayout(process_row)
         pv.addWidget(self.history)
@@ -360,16 +257,6 @@ class PickingTab(QWidget):
         outer.setContentsMargins(4, 4, 4, 4)
         outer.addWidget(panel)
         outer.addWidget(right, 1)
-        for spin in (self.spin_n, self.spin_h, self.spin_p):
-            spin.valueChanged.connect(self._on_nhp)
-
-    def _even_spin(self, value: int, lo: int, hi: int, tip: str) -> QSpinBox:
-        spin = QSpinBox(self)
-        spin.setRange(lo, hi)
-        spin.setSingleStep(2)
-        spin.setValue(value + value % 2)
-        spin.setToolTip(tip)
-        return spin
 
     # --- PickingHost (used by the interaction) ---------------------------------------------
     @property
@@ -386,12 +273,7 @@ class PickingTab(QWidget):
 
     def tracing_parameters(self) -> dict[str, Any]:
         """N, H, P (samples) and tracer mode for a new layer, from the Settings group."""
-        return {
-            "N": self.spin_n.value(),
-            "H": self.spin_h.value(),
-            "P": self.spin_p.value(),
-            "mode": self.combo_mode.currentText(),
-        }
+        return self.tracing.parameters()
 
     def push(self, command: Any) -> bool:
         """Do a core command and record it on the current file's undo stack.
@@ -418,6 +300,9 @@ class PickingTab(QWidget):
     def set_highlight(self, layer_id: int | None) -> None:
         self._highlight = layer_id
         self._draw_layers()
+        layerset = self.current_layerset()
+        if layer_id is not None and layerset is not None and layer_id in layerset:
+            self.table.selectRow(layerset.index_of(layer_id))
 
     def say(self, message: str) -> None:
         self.statusMessage.emit(message)
@@ -447,6 +332,28 @@ class PickingTab(QWidget):
         seeds = demo_seeds(state.path, state.layerset.n_traces // 2)
         params = self.tracing_parameters()
         return sum(self.push(AddLayer(state.layerset, seed, **params)) for seed in seeds)
+
+    def stage_demo_selection(self) -> None:
+        """Show the current mode in action on the first layer (for documentation screenshots).
+
+        *modify*: the layer's point at the middle trace is chosen and a box drawn around it;
+        *move*: that point is picked up; *delete* and *smooth*: the layer is highlighted as
+        while the confirmation is asked.
+        """
+        layerset = self.current_layerset()
+        if layerset is None or not len(layerset):
+            return
+        layer = next(iter(layerset))
+        mid = layerset.n_traces // 2
+        x, y = mid + self.current_offset(), float(layer.picks[mid])
+        mode = self.interaction.mode
+        if mode in (Mode.MODIFY, Mode.MOVE):
+            self.interaction.on_click(x, y, Qt.MouseButton.LeftButton, Qt.KeyboardModifier(0))
+        if mode == Mode.MODIFY:
+            width = max(layerset.n_traces // 8, 1)
+            self.interaction.select_region(int(x) - width, int(x) + width)
+        elif mode in (Mode.DELETE, Mode.SMOOTH):
+            self.set_highlight(layer.id)
 
     # --- opening files -------------------------------------------------------------------
     def choose_files(self) -> None:
@@ -509,13 +416,9 @@ class PickingTab(QWidget):
             rg, layerset, session, tracks = result
             for i, track in enumerate(tracks):
                 self._tracks[i] = track
-            state.set_data(rg, layerset)
+            self._attach_loaded(state, rg, layerset)
             state.session_path = session
             state.recovered = recovered is not None
-            self.undo_group.addStack(state.undo)
-            state.undo.cleanChanged.connect(self._update_title)
-            state.undo.indexChanged.connect(self._edited)
-            self._tracks[index] = (rg.lat, rg.lon) if rg.has_gps else None
             on_loaded()
             if session is not None:
                 self.say(f"Layers loaded from {session.name}")
@@ -524,8 +427,6 @@ class PickingTab(QWidget):
 
     def wait_idle(self, timeout_s: float = 120.0) -> None:
         """Process events until the running task (if any) has finished."""
-        from PySide6.QtCore import QDeadlineTimer, QEventLoop
-
         deadline = QDeadlineTimer(int(timeout_s * 1000))
         loop = QEventLoop()
         while self.task_panel.busy and not deadline.hasExpired():
@@ -542,12 +443,10 @@ class PickingTab(QWidget):
         layerset.layer_removed.connect(self._on_layers_changed)
         layerset.layer_changed.connect(self._on_layers_changed)
         self._watched = layerset
-        self.interaction.set_mode(self.interaction.mode)
         rg = state.radargram
-        self.spin_eps.blockSignals(True)
-        self.spin_eps.setValue(rg.permittivity)
-        self.spin_eps.blockSignals(False)
+        self.display.show_permittivity(rg.permittivity)
         self._show_sections()
+        self.interaction.set_mode(self.interaction.mode)
         self._init_contrast(rg)
         self.view.show_current()
         self.table_model.set_layerset(layerset)
@@ -567,7 +466,7 @@ class PickingTab(QWidget):
         self.view.set_sections([by_index[i] for i in shown], by_index[self.current])
         self._draw_layers()
 
-    def _section_of(self, index: int):
+    def _section_of(self, index: int) -> Section:
         loaded = [i for i, f in enumerate(self.files) if f.loaded]
         return sections(self.files)[loaded.index(index)]
 
@@ -582,17 +481,12 @@ class PickingTab(QWidget):
         self._watched = None
 
     def _init_contrast(self, rg: Radargram) -> None:
-        lo, hi = robust_levels(rg)
-        finite = rg.data[np.isfinite(rg.data)]
-        vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
-        span = max(vmax - vmin, 1e-12)
-        self.contrast.blockSignals(True)
-        self.contrast.setDecimals(int(np.clip(3 - np.floor(np.log10(span)), 0, 6)))
-        self.contrast.setRange(min(vmin, lo), max(vmax, hi))
-        self.contrast.setSingleStep(span / 500)
-        self.contrast.setValue((lo, hi))
-        self.contrast.blockSignals(False)
-        self.view.set_levels(lo, hi)
+        levels = robust_levels(rg)
+        vmin, vmax = float(np.nanmin(rg.data)), float(np.nanmax(rg.data))
+        if not (np.isfinite(vmin) and np.isfinite(vmax)):
+            vmin, vmax = levels
+        self.display.reset_contrast((vmin, vmax), levels)
+        self.view.set_levels(*levels)
 
     # --- layers on screen ----------------------------------------------------------------
     def _on_layers_changed(self, *_args: Any) -> None:
@@ -601,8 +495,11 @@ class PickingTab(QWidget):
 
     def _draw_layers(self) -> None:
         curves = []
+        index_of = {id(f.radargram): i for i, f in enumerate(self.files) if f.loaded}
         for section in self.view.sections:
-            index = next(i for i, f in enumerate(self.files) if f.radargram is section.radargram)
+            index = index_of.get(id(section.radargram))
+            if index is None:
+                continue
             layerset = self.files[index].layerset
             x = np.arange(layerset.n_traces) + section.x_offset
             for layer in layerset:
@@ -687,20 +584,67 @@ class PickingTab(QWidget):
 
         def done(result: tuple[Radargram, LayerSet, LayerSet | None]) -> None:
             rg, layerset, propagated = result
-            target.set_data(rg, layerset)
-            self.undo_group.addStack(target.undo)
-            target.undo.cleanChanged.connect(self._update_title)
-            target.undo.indexChanged.connect(self._edited)
-            self._tracks[index] = (rg.lat, rg.lon) if rg.has_gps else None
-            self.show_file(index)
+            self._attach_loaded(target, rg, layerset)
             if propagated is not None and len(propagated):
-                command = ImportLayers(layerset, propagated.snapshot())
-                command.text = f"Propagate {len(propagated)} layer(s)"
-                self.push(command)
+                self._push_on(target, propagated)
+            self.show_file(index)
             if then_import:
                 self.choose_layer_file()
 
         self.task_panel.run(work, done, label=f"Opening {target.path.name}")
+
+    def _attach_loaded(self, target: FileState, rg: Radargram, layerset: LayerSet) -> None:
+        target.set_data(rg, layerset)
+        self.undo_group.addStack(target.undo)
+        target.undo.cleanChanged.connect(self._update_title)
+        target.undo.indexChanged.connect(self._edited)
+        self._tracks[self.files.index(target)] = (rg.lat, rg.lon) if rg.has_gps else None
+
+    def _push_on(self, target: FileState, propagated: LayerSet) -> None:
+        command = ImportLayers(target.layerset, propagated.snapshot())
+        command.text = f"Propagate {len(propagated)} layer(s)"
+        push_command(target.undo, command)
+
+    def propagate_all(self) -> bool:
+        """Propagate the layers through every following file not opened yet (worker thread).
+
+        Files are taken from the transect list, then from the folder (next names). Each file
+        gets its propagation as one undoable step; the current file stays displayed.
+        """
+        state = self.state
+        if state is None or self.task_panel.busy or not len(state.layerset):
+            return False
+        while self.files[-1].loaded and (nxt := next_in_folder(self.files[-1].path)) is not None:
+            self.files.append(FileState(nxt, QUndoStack(self)))
+            self._tracks.append(None)
+        targets = []
+        for f in self.files[self.current + 1 :]:
+            if f.loaded:
+                break
+            targets.append(f)
+        if not targets:
+            self.say("There is no unopened file after this one.")
+            return False
+        first = state.layerset
+
+        def work(progress: ProgressCallback, cancelled: CancelledCallback):
+            def report(done: int, total: int) -> None:
+                progress(done / total, f"Propagated {done} of {total} files")
+
+            return propagate_transect(
+                first, [t.path for t in targets], progress=report, cancel=cancelled
+            )
+
+        def done(results: list[LayerSet]) -> None:
+            for target, propagated in zip(targets, results):
+                rg = propagated.radargram
+                self._attach_loaded(target, rg, LayerSet(radargram=rg, link=propagated.link))
+                self._push_on(target, propagated)
+            self.map.set_tracks(self._tracks, self.current)
+            self._update_title()
+            self.say(f"Layers propagated through {len(results)} file(s); use Next File to review.")
+
+        return self.task_panel.run(work, done, label="Propagating")
 
     # --- layers in and out ---------------------------------------------------------------
     def choose_layer_file(self) -> None:
@@ -890,8 +834,7 @@ class PickingTab(QWidget):
         self.view.set_colormap(name)
         self.settings.colormap = name
 
-    def _on_axes(self) -> None:
-        x_mode, y_mode = self.combo_x.currentData(), self.combo_y.currentData()
+    def _on_axes(self, x_mode: str, y_mode: str) -> None:
         if x_mode == "distance" and self.state is not None and not self.view.has_distance():
             self.say("No GPS positions in this file: the distance axis is not available.")
             x_mode = "trace"
@@ -901,18 +844,13 @@ class PickingTab(QWidget):
         state = self.state
         if state is None or value == state.radargram.permittivity:
             return
-        from dataclasses import replace
-
         rg = replace(state.radargram, permittivity=float(value))
         state.radargram = rg
         state.layerset.attach(rg)
         self._show_sections()
 
-    def _on_contrast(self, value: tuple[float, float]) -> None:
-        self.view.set_levels(*value)
-
     def _on_nhp(self) -> None:
-        self.settings.default_nhp = (self.spin_n.value(), self.spin_h.value(), self.spin_p.value())
+        self.settings.default_nhp = self.tracing.nhp()
 
     def _on_mode(self, mode: str, title: str, text: str) -> None:
         self.mode_label.setText(f"Mode: {title}")
@@ -932,6 +870,7 @@ class PickingTab(QWidget):
             self.act_export,
             self.act_prev,
             self.act_next,
+            self.act_propagate_all,
             self.act_process,
             self.act_process_file,
             *self.mode_actions.values(),

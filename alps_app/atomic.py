@@ -1,4 +1,8 @@
-"""Atomic file replacement: a writer never leaves a half-written file under the final name."""
+"""Atomic file replacement: a writer never leaves a half-written file under the final name.
+
+Every writer of the project (radargrams, layer exports, sessions, rover logs, hypothesis banks,
+plots) goes through :func:`atomic_target` or :func:`atomic_write`.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +10,7 @@ import contextlib
 import os
 import stat
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 
@@ -26,10 +30,12 @@ def atomic_target(path: str | os.PathLike[str]) -> Iterator[Path]:
     The temporary file lives in the destination folder (so :func:`os.replace` is an atomic
     rename on the same file system) and keeps the destination's suffix (some writers choose
     the format from it). The result gets the permissions of the file it replaces, or those of
-    a newly created file (the temporary file itself is private). If the block raises, the
-    temporary file is removed and ``path`` is left untouched.
+    a newly created file (the temporary file itself is private), and is flushed to disk
+    (fsync) before the rename. If the block raises, the temporary file is removed and ``path``
+    is left untouched.
     """
     final = Path(path)
+    final.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(
         dir=final.parent if str(final.parent) else ".",
         prefix=f".{final.name}.",
@@ -39,8 +45,21 @@ def atomic_target(path: str | os.PathLike[str]) -> Iterator[Path]:
     tmp = Path(tmp_name)
     try:
         yield tmp
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
         os.chmod(tmp, _permissions(final))
         os.replace(tmp, final)
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it onto ``path``.
+
+    Returns the final path. If ``write`` raises, ``path`` keeps its old content.
+    """
+    final = Path(path)
+    with atomic_target(final) as tmp:
+        write(tmp)
+    return final

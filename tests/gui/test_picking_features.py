@@ -1,0 +1,241 @@
+"""The rest of the picking workflow: processing, export, table edits, settings, closing, modes."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QImage
+from PySide6.QtTest import QTest
+
+from alps_app.gui import dialogs
+from alps_app.gui.app import SCREENSHOT_SIZE, main
+from alps_app.gui.layer_table import COLUMNS
+from alps_app.gui.transect import default_session_path
+from alps_app.io import read_radargram
+from alps_app.picking.export import CSV_COLUMNS
+from alps_app.picking.propagation import propagate_transect
+from alps_app.processing import apply_recipe, load_recipe
+from tests.gui.gui_driver import click, open_first, seed_by_click, tab_of, truth_rows
+
+
+def test_processing_runs_in_a_worker_and_records_history(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+    assert tab.process("default")
+    assert tab.task_panel.busy and tab.task_panel.isVisible()
+    tab.wait_idle()
+    recipe = load_recipe("default")
+    expected = apply_recipe(read_radargram(transect[0]), recipe)
+    rg = tab.state.radargram
+    np.testing.assert_array_equal(rg.data, expected.data)
+    assert [s.name for s in rg.history] == [s.name for s in expected.history]
+    for step in recipe.steps:
+        assert step.name in tab.history.toPlainText()
+    assert len(tab.current_layerset()) == 0, "layers of the raw traces were dropped"
+    assert tab.current_layerset().ref.history == rg.history, "the history goes into the session"
+
+
+def test_processing_cancel_leaves_the_data_unchanged(qtbot, make_window, transect, answers):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    before = tab.state.radargram
+    assert tab.process("default")
+    tab.task_panel.cancel()
+    tab.wait_idle()
+    assert tab.state.radargram is before
+    assert answers["errors"] == []
+
+
+def test_export_writes_the_geolocated_table(qtbot, make_window, transect, monkeypatch, tmp_path):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    out = tmp_path / "layers.csv"
+    monkeypatch.setattr(dialogs, "save_file_name", lambda *a: str(out))
+    QTest.mouseClick(tab.btn["export"], Qt.MouseButton.LeftButton)
+    with out.open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert tuple(rows[0]) == CSV_COLUMNS
+    valid = np.flatnonzero(layer.picks >= 0)
+    assert [int(r["trace"]) for r in rows] == valid.tolist()
+    assert [int(r["sample"]) for r in rows] == layer.picks[valid].tolist()
+    rg = tab.state.radargram
+    assert float(rows[0]["lat"]) == rg.lat[valid[0]]
+
+
+def test_layer_table_edits_are_undoable_commands(qtbot, make_window, transect, answers):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    model = tab.table_model
+    n_col, vis_col, low_col = (
+        COLUMNS.index("N"),
+        COLUMNS.index("Visible"),
+        COLUMNS.index("Low conf."),
+    )
+    assert model.data(model.index(0, low_col)) == int(np.count_nonzero(layer.low_confidence))
+    assert model.setData(model.index(0, n_col), 120)
+    assert tab.current_layerset()[layer.id].N == 120
+    model.setData(
+        model.index(0, vis_col), Qt.CheckState.Unchecked.value, Qt.ItemDataRole.CheckStateRole
+    )
+    assert not tab.current_layerset()[layer.id].visible
+    assert not tab.view.curve_item((0, layer.id)).isVisible()
+    assert not model.setData(model.index(0, n_col), 0)
+    assert len(answers["errors"]) == 1
+    assert tab.current_layerset()[layer.id].N == 120, "an invalid N is refused"
+    tab.state.undo.undo()
+    tab.state.undo.undo()
+    assert tab.current_layerset()[layer.id].N == 200
+    assert tab.view.curve_item((0, layer.id)).isVisible()
+
+
+def test_settings_persist_between_runs(qtbot, make_window):
+    tab = tab_of(make_window())
+    tab.display.combo_cmap.setCurrentText("viridis")
+    tab.tracing.spin_n.setValue(300)
+    tab.settings.sync()
+    again = tab_of(make_window())
+    assert again.display.combo_cmap.currentText() == "viridis"
+    assert again.tracing.spin_n.value() == 300
+
+
+def test_closing_with_unsaved_edits_asks_to_save(qtbot, make_window, transect, answers):
+    window = make_window()
+    tab = tab_of(window)
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+    answers["save"] = "cancel"
+    window.close()
+    assert window.isVisible() and answers["asked"].count("save") == 1
+    answers["save"] = "save"
+    window.close()
+    assert not window.isVisible()
+    assert default_session_path(transect[0]).is_file()
+
+
+def test_escape_right_click_and_modes(qtbot, make_window, transect, answers):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    tab.set_mode("modify")
+    assert "Modify" in tab.mode_label.text()
+    click(qtbot, tab, 400, layer.picks[400])
+    assert tab.interaction.sel.layer_id == layer.id
+    QTest.keyClick(tab.view, Qt.Key.Key_Escape)
+    assert tab.interaction.sel.layer_id is None and tab.interaction.mode == "modify"
+    QTest.keyClick(tab.view, Qt.Key.Key_Escape)
+    assert tab.interaction.mode == "view"
+    answers["confirm"] = False
+    click(qtbot, tab, 450, layer.picks[450], button=Qt.MouseButton.RightButton)
+    assert len(tab.current_layerset()) == 1, "deletion not confirmed"
+    answers["confirm"] = True
+    click(qtbot, tab, 450, layer.picks[450], button=Qt.MouseButton.RightButton)
+    assert len(tab.current_layerset()) == 0
+
+
+def test_import_layers_from_a_saved_session(qtbot, make_window, transect, monkeypatch, tmp_path):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+    saved = tab.current_layerset().snapshot()
+    elsewhere = tmp_path / "elsewhere.h5"
+    monkeypatch.setattr(dialogs, "save_file_name", lambda *a: str(elsewhere))
+    assert tab.save_layers_as() and elsewhere.is_file()
+    tab.state.undo.undo()
+    assert len(tab.current_layerset()) == 0
+    monkeypatch.setattr(dialogs, "open_file_name", lambda *a: str(elsewhere))
+    QTest.mouseClick(tab.btn["import"], Qt.MouseButton.LeftButton)
+    assert tab.current_layerset().snapshot() == saved
+
+
+def test_propagate_through_the_whole_transect(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    assert tab.propagate_all()
+    tab.wait_idle()
+    assert [f.loaded for f in tab.files] == [True, True, True]
+    expected = propagate_transect(tab.files[0].layerset, transect[1:])
+    for state, reference in zip(tab.files[1:], expected):
+        np.testing.assert_array_equal(state.layerset[layer.id].picks, reference[layer.id].picks)
+        assert state.modified
+    second = tab.files[1].layerset[layer.id].picks
+    assert np.mean(np.abs(second - truth_rows(transect[1], 1)) <= 3) >= 0.75
+
+
+def test_demo_screenshot_renders_and_exits(qtbot, tmp_path, monkeypatch):
+    monkeypatch.setenv("ALPS_CONFIG_DIR", str(tmp_path / "config"))
+    monkeypatch.setenv("ALPS_RECOVERY_DIR", str(tmp_path / "recovery"))
+    out = tmp_path / "shot.png"
+    assert main(["--demo", "--screenshot", str(out), "--mode", "add"]) == 0
+    image = QImage(str(out))
+    assert (image.width(), image.height()) == SCREENSHOT_SIZE
+    assert not any((tmp_path / "recovery").glob("*")), "a screenshot leaves nothing behind"
+
+
+def test_axes_label_distance_and_depth_from_the_radargram(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    rg = tab.state.radargram
+    tab.display.combo_x.setCurrentIndex(tab.display.combo_x.findData("distance"))
+    tab.display.combo_y.setCurrentIndex(tab.display.combo_y.findData("depth"))
+    traces = np.array([0.0, 250.0, 999.0])
+    km = tab.view.x_axis._forward(traces)
+    np.testing.assert_allclose(km, rg.distance_m()[traces.astype(int)] / 1000.0, rtol=1e-9)
+    rows = np.array([0.0, 500.0, 2000.0])
+    np.testing.assert_allclose(tab.view.y_axis._forward(rows), rg.depth_m(rows), rtol=1e-9)
+    tab.display.spin_eps.setValue(3.0)
+    assert tab.state.radargram.permittivity == 3.0
+    np.testing.assert_allclose(
+        tab.view.y_axis._forward(rows), tab.state.radargram.depth_m(rows), rtol=1e-9
+    )
+    assert "Depth" in tab.view.getPlotItem().getAxis("left").labelText
+
+
+def test_cursor_readout_names_trace_sample_time_and_position(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    rg = tab.state.radargram
+    with qtbot.waitSignal(tab.statusMessage, timeout=2000) as blocker:
+        QTest.mouseMove(tab.view.viewport(), tab.view.data_to_widget(321, 654))
+    text = blocker.args[0]
+    scene = tab.view.mapToScene(tab.view.data_to_widget(321, 654))
+    p = tab.view.viewbox.mapSceneToView(scene)
+    trace, row = int(round(p.x())), int(round(p.y()))
+    assert f"trace {trace}" in text and f"sample {row}" in text
+    assert f"{float(rg.twtt_ns(row)):.1f} ns" in text
+    assert f"{rg.lat[trace]:.5f}" in text and f"{rg.data[row, trace]:.4g}" in text
+
+
+def test_delete_key_deletes_the_selected_layer(qtbot, make_window, transect, answers):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    tab.set_mode("modify")
+    click(qtbot, tab, 400, layer.picks[400])
+    QTest.keyClick(tab.view, Qt.Key.Key_Delete)
+    assert len(tab.current_layerset()) == 0 and "confirm" in answers["asked"]
+
+
+def test_processed_session_reopens_on_the_same_processed_data(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    assert tab.process("default")
+    tab.wait_idle()
+    processed = tab.state.radargram
+    tab.set_mode("add")
+    trace = processed.n_traces // 2
+    click(qtbot, tab, trace, 150 + int(np.argmax(processed.data[150:, trace])))
+    assert len(tab.current_layerset()) == 1
+    assert tab.save_layers()
+    saved = tab.current_layerset().snapshot()
+
+    again = tab_of(make_window())
+    open_first(qtbot, again, transect)
+    np.testing.assert_array_equal(again.state.radargram.data, processed.data)
+    assert again.state.radargram.history == processed.history
+    assert again.current_layerset().snapshot() == saved
