@@ -149,8 +149,8 @@ def main() -> int:
     base = statistics.median(empty)
     print(f"radargram {N_SAMPLES} samples x {N_TRACES} traces, retrace box {REGION_TRACES} traces")
     print(f"empty event-loop round trip: median {base:.3f} ms")
-    print(f"first seed (includes one-time compilation): {first_seed:.1f} ms")
-    print(f"first retrace (includes one-time compilation): {first_retrace:.1f} ms")
+    print(f"first seed after loading (tracer warmed up by the loader): {first_seed:.1f} ms")
+    print(f"first retrace: {first_retrace:.1f} ms")
     ok = True
     steps = (("seed layer", seeds), ("box retrace", retraces), ("pan/zoom 20k", pan_zoom))
     for name, values in steps:

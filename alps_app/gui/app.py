@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from alps_app.gui.demo import demo_files
+from alps_app.gui.interaction import Mode
 from alps_app.gui.tabs import TAB_MODULES
 
 if TYPE_CHECKING:
@@ -40,9 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--tab", choices=TAB_MODULES, default="picking", help="tab to show")
     parser.add_argument(
-        "--mode",
-        default="view",
-        help="picking mode to show: view, add, delete, modify, move, smooth",
+        "--mode", choices=[m.value for m in Mode], default="view", help="picking mode to show"
     )
     return parser
 

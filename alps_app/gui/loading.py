@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import functools
 import logging
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -10,18 +12,40 @@ import numpy as np
 from alps_app.errors import ALPSError
 from alps_app.gui.transect import default_session_path
 from alps_app.io import read_gps, read_radargram
-from alps_app.io.radargram import Radargram
-from alps_app.picking.layers import LayerSet
+from alps_app.io.radargram import ProcessingStep, Radargram
+from alps_app.picking.layers import MODES, LayerSet
 from alps_app.picking.session import load_session
+from alps_app.picking.tracer import trace_layer
 from alps_app.processing import apply_recipe, recipe_from_history
 
 log = logging.getLogger(__name__)
 
 
-def reprocess_like(rg: Radargram, layerset: LayerSet) -> Radargram:
-    """Re-apply the processing recorded in a saved session to freshly read data."""
-    recipe = recipe_from_history(layerset.ref.history[len(rg.history) :])
+@functools.cache
+def warm_up_tracer() -> None:
+    """Trace a tiny random radargram once in every mode (per process).
+
+    The tracer's compiled kernels load (or compile) on their first call; doing that here, on the
+    worker thread that loads a file, keeps the user's first click from stalling the window.
+    """
+    data = np.random.default_rng(0).standard_normal((64, 32))
+    for mode in MODES:
+        trace_layer(data, 16, 32, N=8, H=4, P=2, mode=mode)
+
+
+def process_like(rg: Radargram, history: Sequence[ProcessingStep]) -> Radargram:
+    """Apply to freshly read data the processing steps of ``history`` it has not had yet.
+
+    Used so that a reopened session, and the next files of a transect, show the same processed
+    data the layers were picked on. ``history`` starts with the reading steps of ``rg``.
+    """
+    recipe = recipe_from_history(tuple(history)[len(rg.history) :])
     return apply_recipe(rg, recipe) if len(recipe) else rg
+
+
+def read_processed_like(path: Path, history: Sequence[ProcessingStep]) -> Radargram:
+    """Read ``path`` and process it as the radargram whose history is ``history``."""
+    return process_like(read_radargram(path), history)
 
 
 def load_file_with_layers(
@@ -31,7 +55,7 @@ def load_file_with_layers(
 
     The layers are, in order of preference: ``layerset`` (a recovered one), the session saved
     next to the file (its processing is re-applied), or a new empty set. The tracer's cache
-    is built here so the first click traces at once.
+    is built here, and the tracer warmed up, so the first click traces at once.
 
     Returns
     -------
@@ -46,9 +70,10 @@ def load_file_with_layers(
     if layerset is None:
         layerset = LayerSet(radargram=rg)
     else:
-        rg = reprocess_like(rg, layerset)
+        rg = process_like(rg, layerset.ref.history)
         layerset.attach(rg)
     layerset.prepared()
+    warm_up_tracer()
     return rg, layerset, source
 
 

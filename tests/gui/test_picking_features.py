@@ -239,3 +239,21 @@ def test_processed_session_reopens_on_the_same_processed_data(qtbot, make_window
     np.testing.assert_array_equal(again.state.radargram.data, processed.data)
     assert again.state.radargram.history == processed.history
     assert again.current_layerset().snapshot() == saved
+
+
+def test_next_file_gets_the_processing_of_the_current_one(qtbot, make_window, transect, answers):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    assert tab.process("default")
+    tab.wait_idle()
+    processed = tab.state.radargram
+    trace = processed.n_traces // 2
+    tab.set_mode("add")
+    click(qtbot, tab, trace, 150 + int(np.argmax(processed.data[150:, trace])))
+    tab.next_file()
+    tab.wait_idle()
+    nxt = tab.state.radargram
+    expected = apply_recipe(read_radargram(transect[1]), load_recipe("default"))
+    np.testing.assert_array_equal(nxt.data, expected.data)
+    assert nxt.history == expected.history
+    assert len(tab.current_layerset()) == 1

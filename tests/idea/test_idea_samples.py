@@ -1,4 +1,4 @@
-"""The shipped synthetic logs: immobilization detected in time, no false alarm otherwise."""
+"""The shipped simulated logs: immobilization detected in time, no false alarm otherwise."""
 
 from __future__ import annotations
 

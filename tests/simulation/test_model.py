@@ -199,7 +199,7 @@ def test_every_shipped_scenario_loads_and_says_where_it_comes_from(tmp_path):
         assert figure in names
     for name in names:
         scenario = load_scenario(name)
-        assert scenario.description.startswith(("Thesis fig.", "Section 6.4"))
+        assert scenario.description.startswith(("Thesis fig.", "Section 6.4", "Section 7.4.2"))
 
 
 def test_bad_scenario_files_raise_a_typed_error_naming_the_file(tmp_path):

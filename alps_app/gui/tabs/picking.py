@@ -35,13 +35,12 @@ from alps_app.gui.control_panel import DisplaySettings, TracingSettings
 from alps_app.gui.demo import demo_seeds
 from alps_app.gui.interaction import MODE_TITLES, Mode, PickingInteraction
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
-from alps_app.gui.loading import gps_track, load_file_with_layers
+from alps_app.gui.loading import gps_track, load_file_with_layers, read_processed_like
 from alps_app.gui.map_view import TrackMap
 from alps_app.gui.radargram_view import LayerCurve, RadargramView, Section, robust_levels
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect import FileState, default_session_path, next_in_folder, sections
 from alps_app.gui.undo import push_command
-from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import AddLayer, ImportLayers
 from alps_app.picking.export import export_layers, read_alps_mat
@@ -539,7 +538,11 @@ class PickingTab(QWidget):
             self.show_file(self.current - 1)
 
     def next_file(self) -> None:
-        """Open the next file of the transect, propagating or importing layers onto it."""
+        """Open the next file of the transect, propagating or importing layers onto it.
+
+        The next file gets the processing of the current one, so layers continue on the same
+        kind of data.
+        """
         state = self.state
         if state is None or self.task_panel.busy:
             return
@@ -569,10 +572,11 @@ class PickingTab(QWidget):
 
     def _open_next(self, index: int, previous: LayerSet | None, then_import: bool) -> None:
         target = self.files[index]
+        history = self.state.radargram.history
 
         def work(progress: ProgressCallback, cancelled: CancelledCallback):
             progress(0.0, f"Loading {target.path.name}")
-            rg = read_radargram(target.path)
+            rg = read_processed_like(target.path, history)
             layerset = LayerSet(radargram=rg)
             layerset.prepared()
             propagated = None
@@ -625,14 +629,18 @@ class PickingTab(QWidget):
         if not targets:
             self.say("There is no unopened file after this one.")
             return False
-        first = state.layerset
+        first, history = state.layerset, state.radargram.history
 
         def work(progress: ProgressCallback, cancelled: CancelledCallback):
             def report(done: int, total: int) -> None:
                 progress(done / total, f"Propagated {done} of {total} files")
 
             return propagate_transect(
-                first, [t.path for t in targets], progress=report, cancel=cancelled
+                first,
+                [t.path for t in targets],
+                progress=report,
+                cancel=cancelled,
+                loader=lambda path: read_processed_like(path, history),
             )
 
         def done(results: list[LayerSet]) -> None:
