@@ -53,9 +53,7 @@ def run_simulate(args: argparse.Namespace) -> int:
         written.append(write_log(args.csv, log))
     if args.plot:
         written.append(plot_result(result, args.plot, title=scenario.description))
-    stop = result.events.get("stop")
-    outcome = f"immobilized at t = {result.t[stop]:.1f} s" if stop is not None else "kept moving"
-    print(f"{scenario.name}: {outcome}; wrote {', '.join(str(p) for p in written)}")
+    print(f"{scenario.name}: {result.outcome()}; wrote {', '.join(str(p) for p in written)}")
     return 0
 
 
@@ -78,5 +76,9 @@ def run_monte_carlo(args: argparse.Namespace) -> int:
     print(file=sys.stderr)
     write_summary_csv(args.out, summaries)
     stuck = sum(s.immobilized for s in summaries)
-    print(f"{scenario.name}: {stuck} of {len(summaries)} runs immobilized; wrote {args.out}")
+    halted = sum(s.stopped_on_command for s in summaries)
+    print(
+        f"{scenario.name}: {stuck} of {len(summaries)} runs immobilized, {halted} stopped on "
+        f"command; wrote {args.out}"
+    )
     return 0

@@ -78,12 +78,22 @@ class DriveCommand:
             values.append(self.detector_reaction_rad_s)
         return min(values) >= 0
 
-    def values(self, t_s: float) -> np.ndarray:
-        """Per-wheel command at time ``t_s``, shape ``(4,)`` (fractions or rad/s)."""
+    def _in_force(self, t_s: float) -> tuple[SideCommand, SideCommand]:
+        """The command in force at ``t_s`` and the one before it."""
         previous = current = self.schedule[0]
         for c in self.schedule[1:]:
             if c.time_s <= t_s:
                 previous, current = current, c
+        return previous, current
+
+    def target_values(self, t_s: float) -> np.ndarray:
+        """Per-wheel command in force at ``t_s``, shape ``(4,)``: the end value of a ramp."""
+        current = self._in_force(t_s)[1]
+        return np.where(LEFT, current.left, current.right)
+
+    def values(self, t_s: float) -> np.ndarray:
+        """Per-wheel command at time ``t_s``, shape ``(4,)`` (fractions or rad/s)."""
+        previous, current = self._in_force(t_s)
         left, right = current.left, current.right
         if current.ramp_s > 0 and t_s < current.time_s + current.ramp_s:
             w = (t_s - current.time_s) / current.ramp_s

@@ -12,6 +12,11 @@ Each step of ``dt``:
 6. rigid-body dynamics (eqs 6.1-6.6), integrated by semi-implicit Euler: the speeds are updated
    first and the positions with the new speeds.
 
+A run records when the speed first falls below the scenario's stop speed after
+:data:`STOP_AFTER_S`: as an immobilization (:data:`STOP`) while the command drives the wheels,
+as a commanded stop (:data:`COMMANDED_STOP`) while the command in force asks for a speed below
+the stop speed (:meth:`_Integrator.stop_commanded`).
+
 The terrain's compaction and bulldozing resistance can stop the rover and a wheel, but not drive
 them backwards: when every command drives forwards, the wheel speeds and the ground speeds of
 both sides of the rover are kept >= 0 (so a stopped rover neither backs up nor spins on its
@@ -44,6 +49,12 @@ SLIP_SPEED_FLOOR_M_S = 0.05
 
 STOP_AFTER_S = 1.0
 """Time before which a low speed (a start from rest) does not count as immobilization, s."""
+
+STOP = "stop"
+"""Event of an immobilization: the rover's speed below the stop speed while it is driven."""
+
+COMMANDED_STOP = "commanded_stop"
+"""Event of a commanded stop: the speed below the stop speed when the command asks for it."""
 
 ProgressCallback = Callable[[float], bool | None]
 """Called with the fraction of the run done; returning ``True`` cancels the run."""
@@ -245,6 +256,23 @@ class _Integrator:
             torque = torque + self.rng.normal(0.0, motor.torque_noise_Nm, 4)
         return np.clip(torque, -motor.torque_limit_Nm, motor.torque_limit_Nm), volts
 
+    def stop_commanded(self, t: float, react: bool) -> bool:
+        """Whether the command in force at ``t`` asks for a ground speed below the stop speed.
+
+        The command in force is the end value of a ramp (a stop being ramped down counts from
+        its start) or the detector reaction; an open-loop voltage fraction asks for the no-load
+        speed of that voltage.
+        """
+        sc = self.sc
+        if react:
+            wheel_speed = np.full(4, sc.command.detector_reaction_rad_s)
+        elif sc.command.mode == "closed-loop":
+            wheel_speed = sc.command.target_values(t)
+        else:
+            wheel_speed = sc.command.target_values(t) * sc.motor.no_load_speed_rad_s
+        ground_speed = np.max(np.abs(wheel_speed)) * sc.rover.wheel_radius_m
+        return bool(ground_speed < sc.stop_speed_m_s)
+
     def run(self, progress: ProgressCallback | None) -> SimulationResult:
         sc, rover = self.sc, self.sc.rover
         dt = sc.dt_s
@@ -308,8 +336,8 @@ class _Integrator:
                 k_kPa_per_m=k,
                 c_kPa=c,
             )
-            if "stop" not in events and t > STOP_AFTER_S and v < sc.stop_speed_m_s:
-                events["stop"] = step
+            if t > STOP_AFTER_S and v < sc.stop_speed_m_s:
+                events.setdefault(COMMANDED_STOP if self.stop_commanded(t, react) else STOP, step)
             if progress is not None and step % progress_stride == 0 and progress(step / n):
                 raise SimulationCancelled(f"simulation of {sc.name} cancelled at t = {t:.2f} s")
             force_accel = float(np.sum(pull)) / rover.mass_kg

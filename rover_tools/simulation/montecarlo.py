@@ -38,9 +38,13 @@ class RunSummary:
     seed
         Seed of the run's random generator.
     immobilized
-        Whether the rover's speed fell below the scenario's stop speed.
+        Whether the rover's speed fell below the scenario's stop speed while its wheels were
+        driven (the ``stop`` event).
+    stopped_on_command
+        Whether it fell below the stop speed because the command asked for a stop (the
+        ``commanded_stop`` event), without an immobilization before.
     stop_time_s, stop_distance_m
-        Time and distance travelled when it did (NaN otherwise), s and m.
+        Time and distance travelled at the immobilization (NaN otherwise), s and m.
     min_k_kPa_per_m, min_c_kPa
         Smallest stiffness and cohesion met under any wheel.
     detection_time_s, detection_distance_m
@@ -52,6 +56,7 @@ class RunSummary:
     run: int
     seed: int
     immobilized: bool
+    stopped_on_command: bool
     stop_time_s: float
     stop_distance_m: float
     min_k_kPa_per_m: float
@@ -75,6 +80,7 @@ def summarize(result: SimulationResult, run: int = 0, seed: int = 0) -> RunSumma
         run=run,
         seed=seed,
         immobilized=stop is not None,
+        stopped_on_command=stop is None and "commanded_stop" in result.events,
         stop_time_s=stop_t,
         stop_distance_m=stop_d,
         min_k_kPa_per_m=float(np.min(result.k_kPa_per_m)),
@@ -191,7 +197,7 @@ SUMMARY_COLUMNS = tuple(f.name for f in dataclasses.fields(RunSummary))
 
 
 def write_summary_csv(path: str | PathLike[str], summaries: Sequence[RunSummary]) -> Path:
-    """Write one row per run (:data:`SUMMARY_COLUMNS`; ``immobilized`` as 0/1)."""
+    """Write one row per run (:data:`SUMMARY_COLUMNS`; the booleans as 0/1)."""
     path = Path(path)
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)

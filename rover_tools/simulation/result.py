@@ -79,7 +79,9 @@ class SimulationResult:
     detector_flag
         1.0 from the first detection of the immobilization detector on (0 without detector).
     events
-        Sample indices: ``detect_imm`` (first detection), ``stop`` (immobilization).
+        Sample indices: ``detect_imm`` (first detection), ``stop`` (immobilization: the speed
+        below the scenario's stop speed while the wheels are driven), ``commanded_stop`` (the
+        speed below it while the command asks for a stop).
     source
         A description of the scenario and seed.
     """
@@ -110,6 +112,19 @@ class SimulationResult:
     @property
     def n_samples(self) -> int:
         return int(self.t.shape[0])
+
+    @property
+    def immobilized(self) -> bool:
+        """Whether the rover stopped while its wheels were driven (the ``stop`` event)."""
+        return "stop" in self.events
+
+    def outcome(self) -> str:
+        """One line on how the run ended: immobilized, stopped on command, or kept moving."""
+        if self.immobilized:
+            return f"immobilized at t = {self.t[self.events['stop']]:.1f} s"
+        if "commanded_stop" in self.events:
+            return f"stopped on command at t = {self.t[self.events['commanded_stop']]:.1f} s"
+        return "kept moving"
 
     @property
     def dt_s(self) -> float:

@@ -12,9 +12,8 @@ from alps_app.io import read_radargram, write_dzt
 
 
 @pytest.fixture
-def run(monkeypatch, capsys):
-    """Run the real dispatcher restricted to the I/O sub-commands; return (code, out, err)."""
-    monkeypatch.setattr(cli, "_COMMAND_MODULES", ("info", "convert"))
+def run(capsys):
+    """Run the real ``alps-cli`` dispatcher in-process; return (code, out, err)."""
 
     def _run(*argv: str) -> tuple[int, str, str]:
         code = cli.main(list(argv))

@@ -119,6 +119,29 @@ def test_commanded_stop_is_not_flagged():
     assert not replay(log).flags.any()
 
 
+def test_commanded_stop_is_reported_as_a_stop_on_command_not_an_immobilization():
+    result = run("commanded_stop")
+    assert not result.immobilized and "stop" not in result.events
+    halt = result.events["commanded_stop"]
+    ramp_start = load_scenario("commanded_stop").command.schedule[-1].time_s
+    assert result.t[halt] >= ramp_start
+    assert result.outcome() == f"stopped on command at t = {result.t[halt]:.1f} s"
+
+
+def test_closed_loop_setpoints_ramped_to_zero_are_a_commanded_stop():
+    scenario = load_scenario("fig7_4").replace(
+        random_walk=None,
+        detector=False,
+        duration_s=8.0,
+        command=DriveCommand(
+            "closed-loop", (SideCommand(0.0, 5.0, 5.0), SideCommand(1.5, 0.0, 0.0, ramp_s=0.5))
+        ),
+    )
+    result = simulate(scenario)
+    assert "commanded_stop" in result.events and not result.immobilized
+    assert result.t[result.events["commanded_stop"]] >= 1.5
+
+
 def test_detector_in_the_loop_matches_the_replay_of_the_10_hz_log():
     result = run("fig7_4")
     log = result.at_rate(10.0).to_rover_log()

@@ -11,7 +11,12 @@ from rover_tools.cli import main
 from rover_tools.logio import read_log
 from rover_tools.logs import WHEELS
 from rover_tools.simulation import load_scenario, run_montecarlo, simulate
-from rover_tools.simulation.montecarlo import SUMMARY_COLUMNS, run_seeds, write_summary_csv
+from rover_tools.simulation.montecarlo import (
+    SUMMARY_COLUMNS,
+    run_seeds,
+    summarize,
+    write_summary_csv,
+)
 
 
 @pytest.fixture(scope="module")
@@ -125,3 +130,15 @@ def test_monte_carlo_on_a_process_pool_matches_serial_runs(tmp_path):
     lines = path.read_text(encoding="utf-8").splitlines()
     assert lines[0].split(",") == list(SUMMARY_COLUMNS)
     assert len(lines) == 4
+
+
+def test_cli_and_summary_tell_a_commanded_stop_from_an_immobilization(tmp_path, capsys):
+    code = main(["simulate", "commanded_stop", "--out", str(tmp_path / "stop.h5")])
+    assert code == 0
+    line = capsys.readouterr().out
+    assert "stopped on command at t = " in line and "immobilized" not in line
+    log = read_log(tmp_path / "stop.h5")
+    assert "commanded_stop" in log.events and "stop" not in log.events
+    summary = summarize(simulate(load_scenario("commanded_stop")))
+    assert summary.stopped_on_command and not summary.immobilized
+    assert np.isnan(summary.stop_time_s) and np.isnan(summary.lead_time_s)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rover_tools.logs import WHEELS
-from rover_tools.simulation import load_scenario, simulate
+from rover_tools.simulation import load_scenario, scenario_names, simulate
 
 FL, FR, RL, RR = (WHEELS.index(w) for w in WHEELS)
 
@@ -51,20 +51,43 @@ def test_fig6_11_cohesion_drop_without_excavation_does_not_immobilize():
 def test_fig6_12_k_step_with_excavation_immobilizes_the_rigid_rover(fig6_12):
     scenario = load_scenario("fig6_12")
     assert "stop" in fig6_12.events
-    stop_t = fig6_12.t[fig6_12.events["stop"]]
+    stop = fig6_12.events["stop"]
+    stop_t = fig6_12.t[stop]
     assert 4.0 < stop_t < scenario.duration_s
+    # weight transfer (eq. 6.12 with excavation): from 0.5 s after the step to 1 s before the
+    # stop the stiffer FL/RR diagonal carries most of the weight, the lifted FR/RL slip more
+    transfer = window(fig6_12, 4.5, stop_t - 1.0)
+    load = fig6_12.normal_load_N[transfer]
+    assert np.all(load[:, FL] + load[:, RR] > 0.75 * load.sum(axis=1))
+    slip = fig6_12.slip[transfer].mean(axis=0)
+    assert min(slip[FR], slip[RL]) > max(slip[FL], slip[RR])
+    # after the stop: FL/RR stalled at the most torque the drive gives at the command (the
+    # 18 V torque-speed line at zero speed, capped by the current limit), FR/RL at 100 % slip
     late = window(fig6_12, stop_t, scenario.duration_s)
-    limit = scenario.motor.torque_limit_Nm
+    most = scenario.motor.line_torque(0.375 * scenario.motor.rated_voltage_V, 0.0)
     torque = fig6_12.torque[late].mean(axis=0)
     speed = fig6_12.wheel_speed[late].mean(axis=0)
-    slip = fig6_12.slip[late].mean(axis=0)
-    load = fig6_12.normal_load_N[late].mean(axis=0)
-    # front-left and rear-right: torques at the current limit, speeds collapsed
-    assert torque[FL] > 0.9 * limit and torque[RR] > 0.9 * limit
-    assert max(speed[FL], speed[RR]) < 0.5 * min(speed[FR], speed[RL])
-    # front-right and rear-left: lifted, unloaded and spinning at ~100 % slip
-    assert slip[FR] > 0.95 and slip[RL] > 0.95
-    assert load[FR] + load[RL] < 0.2 * load.sum()
+    assert torque[FL] > 0.9 * most and torque[RR] > 0.9 * most
+    assert max(speed[FL], speed[RR]) < 0.2 * min(speed[FR], speed[RL])
+    late_slip = fig6_12.slip[late].mean(axis=0)
+    assert late_slip[FR] > 0.95 and late_slip[RL] > 0.95
+
+
+def test_fig6_12_rover_without_the_k_step_keeps_moving():
+    """The immobilization of fig. 6.12 is caused by the k step, not by the torque noise."""
+    scenario = load_scenario("fig6_12")
+    result = simulate(scenario.replace(steps=()))
+    assert "stop" not in result.events
+    assert result.v_x[-100:].mean() > 0.5
+
+
+def test_every_scenario_simulates_the_same_frostyboy_drive():
+    motors = {name: load_scenario(name).motor for name in scenario_names()}
+    reference = motors["fig7_3"]
+    for name, motor in motors.items():
+        assert motor.torque_per_amp_Nm_per_A == reference.torque_per_amp_Nm_per_A, name
+        assert motor.torque_speed_slope_Nm_per_rad_s == reference.torque_speed_slope_Nm_per_rad_s
+        assert motor.current_limit_A == reference.current_limit_A, name
 
 
 def test_roll_compliant_rover_keeps_moving_after_the_same_k_step():

@@ -8,7 +8,6 @@ from pathlib import Path
 
 import pytest
 
-import rover_tools.cli
 from rover_tools.cli import main
 from rover_tools.terramechanics import Terrain, Wheel, solve_wheel
 from rover_tools.wheel_design import Drivetrain, design_point
@@ -29,12 +28,6 @@ JSON_KEYS = {
     "traction_coefficient",
     "motor_torque_Nm",
 }
-
-
-@pytest.fixture(autouse=True)
-def only_wheel_commands(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Run the dispatcher with the wheel commands alone, whatever state the other groups are in."""
-    monkeypatch.setattr(rover_tools.cli, "_COMMAND_MODULES", ("wheel",))
 
 
 def test_design_point_derived_quantities(frostyboy_wheel: Wheel, poorly_bonded: Terrain) -> None:
