@@ -116,6 +116,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     files = list(args.files) or (demo_files() if args.demo else [])
     screenshot = args.screenshot is not None
     if picking is not None:
+        picking.set_autosave(not screenshot)
         if files:
             picking.open_files(files, wait=screenshot)
         if screenshot and args.demo:

@@ -5,7 +5,9 @@
 * :func:`show_error` turns any exception (or message) into an error dialog; the app keeps running.
 * :func:`export_plot_png` and :func:`export_curves_csv` save what a plot shows.
 * :class:`FloatLineEdit` is a line edit for a bounded float that turns red on invalid input.
-* :func:`make_plot_widget` creates a plot with the project's look (white background, labelled axes).
+* :func:`make_plot_widget` creates a plot with the project's look (white background, labelled axes)
+  and :func:`add_legend` gives it a legend that stays readable over the curves;
+  :func:`colour_key` is one legend, outside the plots, for curves that share colours across plots.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.errors import ALPSError, ALPSFormatError
+from rover_tools.errors import LogFormatError, RoverToolsError
 
 log = logging.getLogger(__name__)
 
@@ -183,9 +186,9 @@ def error_text(exc_or_message: BaseException | str) -> tuple[str, str]:
     if isinstance(exc_or_message, str):
         return exc_or_message, ""
     exc = exc_or_message
-    if isinstance(exc, ALPSFormatError):
+    if isinstance(exc, (ALPSFormatError, LogFormatError)):
         return f"Cannot read {Path(exc.path).name}:\n{exc.reason}\n\n({exc.path})", ""
-    if isinstance(exc, ALPSError):
+    if isinstance(exc, (ALPSError, RoverToolsError)):
         return str(exc), ""
     if isinstance(exc, OSError):
         name = f" {exc.filename}" if exc.filename else ""
@@ -201,8 +204,10 @@ def show_error(
 ) -> None:
     """Show an error in a dialog (with the traceback under "Details" for unexpected errors).
 
-    Errors raised on purpose by the core (:class:`~alps_app.errors.ALPSError`) show only their
-    message; a malformed file shows its name and what is wrong with it.
+    Errors raised on purpose by the core (:class:`~alps_app.errors.ALPSError`,
+    :class:`~rover_tools.errors.RoverToolsError`) show only their message; a malformed file
+    (:class:`~alps_app.errors.ALPSFormatError`, :class:`~rover_tools.errors.LogFormatError`)
+    shows its name and what is wrong with it.
     """
     text, detail = error_text(exc_or_message)
     log.error("%s%s", text, f"\n{detail}" if detail else "")
@@ -382,3 +387,45 @@ def make_plot_widget(
             item.setLabel(side, label, units=unit or None, color="k")
     item.showGrid(x=True, y=True, alpha=0.2)
     return plot
+
+
+def add_legend(
+    plot: pg.PlotWidget | pg.PlotItem,
+    columns: int = 1,
+    offset: tuple[float, float] = (-10, 10),
+) -> pg.LegendItem:
+    """A legend with black text on a translucent white box, so it stays readable over curves.
+
+    Parameters
+    ----------
+    plot
+        The plot to add the legend to; curves plotted afterwards with a ``name`` are listed.
+    columns
+        Number of columns of entries (a single row for the four wheels takes ``columns=4``).
+    offset
+        Position in pixels from the plot's top-left (positive) or bottom-right (negative) corner.
+    """
+    item = plot.getPlotItem() if isinstance(plot, pg.PlotWidget) else plot
+    return item.addLegend(
+        offset=offset,
+        colCount=columns,
+        labelTextColor="k",
+        brush=pg.mkBrush(255, 255, 255, 210),
+        pen=pg.mkPen("#b0b0b0"),
+    )
+
+
+def colour_key(
+    entries: Iterable[tuple[str, str]], title: str = "", parent: QWidget | None = None
+) -> QLabel:
+    """A one-line colour key: a coloured line and the name of each ``(name, colour)`` entry.
+
+    Used instead of one legend per plot when several plots draw the same curves (one per wheel)
+    in the same colours, so no legend box hides data.
+    """
+    parts = [f"<b>{title}</b>"] if title else []
+    parts += [
+        f'<span style="color:{colour}; font-weight:bold">&#9473;&#9473;</span>&nbsp;{name}'
+        for name, colour in entries
+    ]
+    return QLabel("&nbsp;&nbsp;&nbsp;".join(parts), parent)

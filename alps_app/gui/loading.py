@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import logging
 from collections.abc import Sequence
 from pathlib import Path
@@ -13,24 +12,12 @@ from alps_app.errors import ALPSError
 from alps_app.gui.transect import default_session_path
 from alps_app.io import read_gps, read_radargram
 from alps_app.io.radargram import ProcessingStep, Radargram
-from alps_app.picking.layers import MODES, LayerSet
+from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import load_session
-from alps_app.picking.tracer import trace_layer
+from alps_app.picking.tracer import warm_up
 from alps_app.processing import apply_recipe, recipe_from_history
 
 log = logging.getLogger(__name__)
-
-
-@functools.cache
-def warm_up_tracer() -> None:
-    """Trace a tiny random radargram once in every mode (per process).
-
-    The tracer's compiled kernels load (or compile) on their first call; doing that here, on the
-    worker thread that loads a file, keeps the user's first click from stalling the window.
-    """
-    data = np.random.default_rng(0).standard_normal((64, 32))
-    for mode in MODES:
-        trace_layer(data, 16, 32, N=8, H=4, P=2, mode=mode)
 
 
 def process_like(rg: Radargram, history: Sequence[ProcessingStep]) -> Radargram:
@@ -73,7 +60,7 @@ def load_file_with_layers(
         rg = process_like(rg, layerset.ref.history)
         layerset.attach(rg)
     layerset.prepared()
-    warm_up_tracer()
+    warm_up()
     return rg, layerset, source
 
 

@@ -4,9 +4,13 @@ Tabs come from :mod:`alps_app.gui.tabs`. A tab widget may offer, optionally:
 
 * ``menu_actions() -> list[tuple[str, list[QAction | None]]]``: menus (title, actions; None is a
   separator) merged into the menu bar;
-* a ``statusMessage(str)`` signal, shown in the permanent status-bar field;
+* a ``statusMessage(str)`` signal, shown in the permanent status-bar field while the tab is in
+  front (each tab keeps its own last message);
 * ``task_panel``: a :class:`~alps_app.gui.common.TaskPanel` shown in the status bar;
 * ``confirm_close() -> bool``: asked before the window closes (unsaved edits).
+
+Tabs are also wired to each other: a run the "Truth model" tab sends (``sendToReplay``) is added
+to the "IDeA replay" tab (``add_log``), which is then brought to the front.
 """
 
 from __future__ import annotations
@@ -16,7 +20,10 @@ import logging
 from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
 from PySide6.QtWidgets import QLabel, QMainWindow, QMenu, QMessageBox, QTabWidget, QWidget
 
+from alps_app.gui.common import show_error
 from alps_app.gui.tabs import TAB_MODULES, LoadedTab, load_tabs
+from rover_tools.errors import RoverToolsError
+from rover_tools.logs import RoverLog
 
 log = logging.getLogger(__name__)
 
@@ -33,9 +40,12 @@ class MainWindow(QMainWindow):
         self._status = QLabel(self)
         self.statusBar().addPermanentWidget(self._status, 1)
         self._menus: dict[str, QMenu] = {}
+        self._messages: dict[QWidget, str] = {}
+        self.tabs.currentChanged.connect(self._show_tab_status)
         self.loaded: list[LoadedTab] = load_tabs(self, tab_names)
         for tab in self.loaded:
             self._add_tab(tab)
+        self._connect_tabs()
         self._add_standard_menus()
         self.resize(1400, 880)
 
@@ -67,10 +77,32 @@ class MainWindow(QMainWindow):
                 else:
                     menu.addAction(action)
         if hasattr(widget, "statusMessage"):
-            widget.statusMessage.connect(self._status.setText)
+            widget.statusMessage.connect(self._tab_status)
         panel = getattr(widget, "task_panel", None)
         if panel is not None:
             self.statusBar().addPermanentWidget(panel)
+
+    def _tab_status(self, text: str) -> None:
+        widget = self.sender()
+        self._messages[widget] = text
+        if widget is self.tabs.currentWidget():
+            self._status.setText(text)
+
+    def _show_tab_status(self, _index: int) -> None:
+        self._status.setText(self._messages.get(self.tabs.currentWidget(), ""))
+
+    def _connect_tabs(self) -> None:
+        simulator, replay = self.tab("truth_model"), self.tab("idea_replay")
+        if simulator is not None and replay is not None:
+            simulator.sendToReplay.connect(self._send_to_replay)
+
+    def _send_to_replay(self, rover_log: RoverLog) -> None:
+        try:
+            self.tab("idea_replay").add_log(rover_log)
+        except RoverToolsError as exc:
+            show_error(self, exc)
+            return
+        self.show_tab("idea_replay")
 
     def _add_standard_menus(self) -> None:
         file_menu = self._menu("&File")

@@ -56,7 +56,7 @@ class TrackMap(pg.PlotWidget):
             curve.setZValue(2 if is_current else 1)
             self.addItem(curve)
             self._tracks.append(curve)
-        self.getPlotItem().autoRange()
+        self.getPlotItem().autoRange(padding=0.08)
 
     def set_cursor(self, lat: float, lon: float) -> None:
         """Mark the position under the radargram cursor (NaN hides the mark)."""

@@ -26,6 +26,7 @@ import io
 import math
 import os
 import struct
+import threading
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -131,6 +132,9 @@ def _tolerant(reader: Callable[..., Any], empty: Any) -> Callable[..., Any]:
     return read
 
 
+_READGSSI_LOCK = threading.Lock()
+
+
 @contextlib.contextmanager
 def _guarded_readgssi() -> Iterator[Any]:
     """readgssi's ``dzt`` module with its sidecar parsing made safe and its output silenced.
@@ -138,11 +142,17 @@ def _guarded_readgssi() -> Iterator[Any]:
     readgssi 0.0.22 parses a sibling ``.DZG`` on its own and crashes on real files (an empty
     altitude field), so that step is disabled (GPS is read by :mod:`alps_app.io.dzg`); a
     damaged ``.DZX`` (user marks) is ignored with a warning instead of failing the read. The
-    module attributes are swapped for the duration of the call (not thread-safe).
+    module attributes are swapped for the duration of the call, under a lock so that reads
+    from several threads (the GUI loads files in workers) never see each other's patches.
     """
     import pandas
     import readgssi.dzt as rdzt
 
+    with _READGSSI_LOCK:
+        yield from _patched(rdzt, pandas)
+
+
+def _patched(rdzt: Any, pandas: Any) -> Iterator[Any]:
     originals = {name: getattr(rdzt, name) for name in ("readdzg", "get_user_marks", "get_picks")}
     rdzt.readdzg = lambda *args, **kwargs: pandas.DataFrame()
     rdzt.get_user_marks = _tolerant(originals["get_user_marks"], [])

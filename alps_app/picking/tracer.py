@@ -25,6 +25,7 @@ or a :class:`PreparedRadargram`; samples and traces are 0-based rows and columns
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -569,3 +570,16 @@ def retrace(
         status=new.status,
         warnings=new.warnings,
     )
+
+
+@functools.cache
+def warm_up() -> None:
+    """Trace a tiny random radargram once in every mode, once per process.
+
+    The compiled kernels of the tracer are loaded (or compiled) on their first call, which
+    takes seconds. An application calls this on a worker thread before the user's first pick
+    so that pick returns at once; later calls do nothing.
+    """
+    data = np.random.default_rng(0).standard_normal((64, 32))
+    for mode in MODES:
+        trace_layer(data, 16, 32, N=8, H=4, P=2, mode=mode)

@@ -13,9 +13,9 @@ Each step of ``dt``:
    first and the positions with the new speeds.
 
 A run records when the speed first falls below the scenario's stop speed after
-:data:`STOP_AFTER_S`: as an immobilization (:data:`STOP`) while the command drives the wheels,
-as a commanded stop (:data:`COMMANDED_STOP`) while the command in force asks for a speed below
-the stop speed (:meth:`_Integrator.stop_commanded`).
+:data:`STOP_AFTER_S`: as a commanded stop (:data:`COMMANDED_STOP`) while the command in force
+(the end value of a ramp, or the detector reaction) asks for a ground speed below the stop
+speed, and as an immobilization (:data:`STOP`) otherwise, i.e. while the wheels are driven.
 
 The terrain's compaction and bulldozing resistance can stop the rover and a wheel, but not drive
 them backwards: when every command drives forwards, the wheel speeds and the ground speeds of

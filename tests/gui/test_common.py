@@ -17,11 +17,14 @@ from alps_app.gui import common, tabs
 from alps_app.gui.common import (
     FloatLineEdit,
     TaskPanel,
+    add_legend,
+    colour_key,
     export_curves_csv,
     export_plot_png,
     make_plot_widget,
     show_error,
 )
+from rover_tools.errors import LogFormatError, ParameterError
 
 
 def test_task_runs_off_the_gui_thread_and_reports_progress(qtbot):
@@ -83,6 +86,19 @@ def test_show_error_names_file_and_reason(qtbot, monkeypatch):
     show_error(None, ALPSFormatError("/data/line7.DZT", "header is 12 bytes, expected 1024"))
     assert len(shown) == 1
     assert "line7.DZT" in shown[0] and "header is 12 bytes" in shown[0]
+
+
+def test_rover_tools_errors_are_clean_messages(qtbot, monkeypatch):
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: shown.append(text))
+    show_error(None, LogFormatError("/logs/run3.csv", "missing column 'v_x'"))
+    show_error(None, ParameterError("wheel width must be positive, got -0.1 m"))
+    assert len(shown) == 2
+    assert "run3.csv" in shown[0] and "missing column 'v_x'" in shown[0]
+    assert shown[1] == "wheel width must be positive, got -0.1 m"
+    for exc in (LogFormatError("a.h5", "truncated"), ParameterError("k < 0")):
+        text, detail = common.error_text(exc)
+        assert detail == "" and "Unexpected" not in text
 
 
 def test_unexpected_error_text_has_traceback_detail():
@@ -157,3 +173,15 @@ def test_missing_or_broken_tab_is_skipped(qtbot, monkeypatch):
     loaded = tabs.load_tabs(None, ("_absent", "_broken", "_good"))
     assert [(t.name, t.title) for t in loaded] == [("_good", "Good")]
     qtbot.addWidget(loaded[0].widget)
+
+
+def test_colour_key_and_legend_name_each_curve(qtbot):
+    key = colour_key([("fl", "#1f77b4"), ("rr", "#d62728")], "Wheels:")
+    qtbot.addWidget(key)
+    text = key.text()
+    assert text.index("Wheels:") < text.index("#1f77b4") < text.index("fl") < text.index("#d62728")
+    plot = make_plot_widget("t", "x", "", "y", "")
+    qtbot.addWidget(plot)
+    legend = add_legend(plot, columns=2)
+    plot.plot([0.0, 1.0], [1.0, 2.0], name="front")
+    assert [label.text for _, label in legend.items] == ["front"]

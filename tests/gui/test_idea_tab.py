@@ -6,10 +6,11 @@ import csv
 
 import pytest
 from PySide6.QtGui import QImage
+from PySide6.QtWidgets import QMessageBox
 
 from alps_app.gui.tabs import idea_replay
 from alps_app.resources import sample_data_path
-from rover_tools.idea import load_log, replay
+from rover_tools.idea import default_bank, load_log, replay
 
 IMMOBILIZATION = sample_data_path("rover_logs", "immobilization_run.csv")
 
@@ -74,4 +75,28 @@ def test_bad_files_show_one_error_and_keep_the_rest(qtbot, tab, tmp_path, monkey
     bank = tmp_path / "bank.json"
     bank.write_text("{}")
     assert not tab.set_bank_file(bank)
+    assert len(shown) == 2
+
+
+def test_malformed_log_and_bank_show_the_dialog_and_the_tab_keeps_working(
+    qtbot, tab, tmp_path, monkeypatch
+):
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: shown.append(text))
+    garbage = tmp_path / "garbage_log.h5"
+    garbage.write_bytes(b"this is not an HDF5 file" * 10)
+    _open(qtbot, tab, [garbage])
+    assert len(shown) == 1 and "garbage_log.h5" in shown[0]
+    assert "Unexpected error" not in shown[0] and tab.replays == {}
+
+    bank = tmp_path / "broken_bank.json"
+    bank.write_text('{"hypotheses": [')
+    assert not tab.set_bank_file(bank)
+    assert len(shown) == 2 and "broken_bank.json" in shown[1]
+    assert "Unexpected error" not in shown[1]
+    assert tab.bank.name == default_bank().name
+
+    _open(qtbot, tab, [IMMOBILIZATION])
+    expected = replay(load_log(IMMOBILIZATION))
+    assert tab.detection_times() == pytest.approx([d.t_s for d in expected.detections])
     assert len(shown) == 2

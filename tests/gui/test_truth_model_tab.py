@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from PySide6.QtWidgets import QMessageBox
 
 pytest.importorskip("pytestqt")
 
@@ -44,3 +45,25 @@ def test_bad_scenario_text_does_not_start_a_run(qtbot, monkeypatch):
     tab.editor.setPlainText("name = \n")
     assert not tab.run()
     assert shown and "TOML" in str(shown[0])
+
+
+def test_malformed_scenario_file_shows_the_dialog_and_the_tab_still_runs(
+    qtbot, tmp_path, monkeypatch
+):
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: shown.append(text))
+    tab = create_tab()
+    qtbot.addWidget(tab)
+    bad = tmp_path / "broken_scenario.toml"
+    bad.write_text('name = "x"\n[run]\nduration_s = [1, \n')
+    tab.load_preset(str(bad))
+    assert not tab.run()
+    assert len(shown) == 1
+    assert "broken_scenario.toml" in shown[0] and "TOML" in shown[0]
+    assert tab.result is None and tab.run_button.isEnabled()
+
+    tab.presets.setCurrentText("fig6_11")
+    tab.editor.setPlainText(shorten(tab.editor.toPlainText()))
+    with qtbot.waitSignal(tab.resultReady, timeout=60000):
+        assert tab.run()
+    assert tab.result is not None and len(shown) == 1

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from PySide6.QtWidgets import QMessageBox
 
 from alps_app.gui.tabs import wheel_design
 from rover_tools.terramechanics import Wheel, load_terrain
@@ -56,3 +57,20 @@ def test_snow_preset_fills_the_form_and_draws_curves(tab, qtbot) -> None:
     assert tab.pressure_combo.currentText() == "bekker"
     assert tab.fields["Kw_m"].value() == pytest.approx(0.022)
     qtbot.waitUntil(lambda: len(tab.slip_plot.getPlotItem().listDataItems()) == 2, timeout=10000)
+
+
+def test_malformed_terrain_file_shows_the_dialog_and_the_form_keeps_working(
+    tab, qtbot, tmp_path, monkeypatch
+) -> None:
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda parent, title, text: shown.append(text))
+    before = {key: field.text() for key, field in tab.fields.items()}
+    bad = tmp_path / "broken_terrain.toml"
+    bad.write_text("[pressure\nmodel = 'bekker'\n")
+    assert not tab.open_terrain(bad)
+    assert len(shown) == 1 and "broken_terrain.toml" in shown[0]
+    assert "Unexpected error" not in shown[0]
+    assert {key: field.text() for key, field in tab.fields.items()} == before
+    with qtbot.waitSignal(tab.resultsUpdated, timeout=5000):
+        tab.fields["width_m"].setText("0.3")
+    assert tab.point is not None and tab.result_labels["sinkage_m"].text() != "-"

@@ -23,6 +23,7 @@ from rover_tools.simulation import (
 from rover_tools.simulation.chassis import SinkageModel
 from rover_tools.simulation.engine import build_table, terrain_field
 from rover_tools.simulation.kinematics import G, axle_loads, slip_ratio
+from rover_tools.simulation.scenario import scenario_file
 from rover_tools.simulation.wheel_model import DirectWheelTerrain, GridWheelTerrain
 
 
@@ -200,6 +201,9 @@ def test_every_shipped_scenario_loads_and_says_where_it_comes_from(tmp_path):
     for name in names:
         scenario = load_scenario(name)
         assert scenario.description.startswith(("Thesis fig.", "Section 6.4", "Section 7.4.2"))
+        header = scenario_file(name).read_text(encoding="utf-8").split("\nname = ")[0]
+        assert header.startswith("# Reproduces "), name
+        assert "# Departures" in header, name
 
 
 def test_bad_scenario_files_raise_a_typed_error_naming_the_file(tmp_path):

@@ -39,6 +39,7 @@ from alps_app.gui.common import (
     FloatLineEdit,
     ProgressCallback,
     TaskPanel,
+    colour_key,
     export_plot_png,
     show_error,
 )
@@ -77,9 +78,20 @@ _PANELS = (
 )
 
 
-def _message(exc: BaseException) -> BaseException | str:
-    """Errors raised on purpose by the rover tools are shown as their one-line message."""
-    return str(exc) if isinstance(exc, RoverToolsError) else exc
+def event_window(replayed: Replay, margin_s: float = 2.0) -> tuple[float, float] | None:
+    """Time span [s] around a log's event bounds and detections, None when it has neither.
+
+    The span reaches past the first and last mark by the larger of ``margin_s`` and the time
+    between them, clipped to the log, so a long run opens on its immobilization (thesis fig 7.2).
+    """
+    lg = replayed.log
+    marks = [float(lg.t[lg.events[e]]) for e in ("start", "stop") if e in lg.events]
+    marks += [d.t_s for d in replayed.detections]
+    if not marks:
+        return None
+    first, last = min(marks), max(marks)
+    margin = max(margin_s, last - first)
+    return max(float(lg.t[0]), first - margin), min(float(lg.t[-1]), last + margin)
 
 
 def _cell(value: float | bool | None) -> str:
@@ -181,6 +193,7 @@ class IdeaReplayTab(QWidget):
             item = self.plots.addPlot(row=row, col=0)
             item.setLabel("left", name, units=unit or None, color="k")
             item.showGrid(x=True, y=True, alpha=0.2)
+            item.setAutoVisible(y=True)
             for side in ("left", "bottom"):
                 axis = item.getAxis(side)
                 axis.setPen("k")
@@ -188,8 +201,6 @@ class IdeaReplayTab(QWidget):
                 axis.enableAutoSIPrefix(False)
             item.getAxis("left").setWidth(70)
             item.showAxis("bottom", row == len(_PANELS) - 1)
-            if row in (1, 5):
-                item.addLegend(offset=(-10, 5), colCount=4 if row == 1 else 2, labelTextColor="k")
             if self.panels:
                 item.setXLink(self.panels[0])
             self.panels.append(item)
@@ -202,8 +213,21 @@ class IdeaReplayTab(QWidget):
         self.table.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.table.itemSelectionChanged.connect(self._on_selection)
 
+        key = QWidget(self)
+        key_row = QHBoxLayout(key)
+        key_row.setContentsMargins(0, 0, 0, 0)
+        key_row.addWidget(colour_key(zip(WHEELS, _WHEEL_PENS), "Wheels (rows 2-5):", key))
+        key_row.addWidget(colour_key(zip(PAIRS, _WHEEL_PENS), "Pairs (Xi):", key))
+        key_row.addWidget(colour_key([("bounds", "black"), ("detections", "red")], "", key))
+        key_row.addStretch(1)
+        timeline = QWidget(self)
+        column = QVBoxLayout(timeline)
+        column.setContentsMargins(0, 0, 0, 0)
+        column.addWidget(key)
+        column.addWidget(self.plots, 1)
+
         right = QSplitter(Qt.Orientation.Vertical, self)
-        right.addWidget(self.plots)
+        right.addWidget(timeline)
         right.addWidget(self.table)
         right.setStretchFactor(0, 5)
         right.setStretchFactor(1, 1)
@@ -233,6 +257,10 @@ class IdeaReplayTab(QWidget):
         """Replay the shipped sample logs."""
         return self.open_paths([sample_data_path("rover_logs", name) for name in SAMPLE_LOGS])
 
+    def show_demo(self) -> bool:
+        """Replay the sample logs, the immobilization run shown (for ``alps --demo``)."""
+        return self.open_sample_logs()
+
     def open_paths(self, paths: Sequence[Path]) -> bool:
         """Load and replay logs in a worker thread; False when another task is running."""
         paths = [Path(p) for p in paths]
@@ -241,9 +269,7 @@ class IdeaReplayTab(QWidget):
         def work(progress: ProgressCallback, cancelled: CancelledCallback):
             return _load_and_replay(paths, bank, settings, progress, cancelled)
 
-        return self.task_panel.run(
-            work, self._on_replayed, label="Replaying", on_error=self._on_error
-        )
+        return self.task_panel.run(work, self._on_replayed, label="Replaying")
 
     def add_log(self, rover_log: RoverLog, name: str | None = None) -> Replay:
         """Replay a log held in memory (a simulated run) and show it."""
@@ -260,7 +286,7 @@ class IdeaReplayTab(QWidget):
                 for name, r in self.replays.items()
             }
         except RoverToolsError as exc:
-            show_error(self, str(exc))
+            show_error(self.window(), exc)
             return
         self._refresh(self.current)
 
@@ -275,7 +301,7 @@ class IdeaReplayTab(QWidget):
         try:
             self.bank = load_bank(path)
         except RoverToolsError as exc:
-            show_error(self, str(exc))
+            show_error(self.window(), exc)
             return False
         self._show_bank()
         self.replay_again()
@@ -312,9 +338,6 @@ class IdeaReplayTab(QWidget):
             f"{b.n_immobilization} immobilization)"
         )
 
-    def _on_error(self, exc: BaseException) -> None:
-        show_error(self.window(), _message(exc))
-
     def _on_replayed(self, result: tuple[list[tuple[str, Replay]], list[str]]) -> None:
         done, errors = result
         for name, r in done:
@@ -340,10 +363,7 @@ class IdeaReplayTab(QWidget):
                 elif key == "n":
                     text = str(len(r.detections))
                 else:
-                    value = metrics[key]
-                    text = (
-                        "" if value is None else (str(value) if key == "early" else f"{value:.2f}")
-                    )
+                    text = _cell(metrics[key])
                 item = QTableWidgetItem(text)
                 item.setToolTip(name)
                 self.table.setItem(row, col, item)
@@ -385,6 +405,11 @@ class IdeaReplayTab(QWidget):
                 panel.addItem(line)
                 self.detection_lines.append(line)
         self.panels[0].setTitle(Path(name).name, color="k")
+        window = event_window(r)
+        if window is None:
+            self.panels[0].enableAutoRange(x=True)
+        else:
+            self.panels[0].setXRange(*window, padding=0.02)
 
     def detection_times(self) -> list[float]:
         """Times [s] of the detection markers drawn in the top panel."""

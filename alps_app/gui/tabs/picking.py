@@ -96,6 +96,7 @@ class PickingTab(QWidget):
         self._autosave.setSingleShot(True)
         self._autosave.setInterval(AUTOSAVE_DELAY_MS)
         self._autosave.timeout.connect(self.autosave)
+        self._autosave_enabled = True
         self._make_actions()
         self._build_ui()
         self.view.cursorMoved.connect(self._on_cursor)
@@ -788,7 +789,14 @@ class PickingTab(QWidget):
     # --- data safety ---------------------------------------------------------------------
     def _edited(self, *_args: Any) -> None:
         self._update_title()
-        self._autosave.start()
+        if self._autosave_enabled:
+            self._autosave.start()
+
+    def set_autosave(self, enabled: bool) -> None:
+        """Turn the recovery-file autosave on or off (off for throwaway runs: screenshots)."""
+        self._autosave_enabled = enabled
+        if not enabled:
+            self._autosave.stop()
 
     def autosave(self) -> None:
         """Write the recovery file of every file with unsaved edits."""

@@ -34,6 +34,7 @@ from alps_app.gui.common import (
     ProgressCallback,
     TaskCancelled,
     TaskPanel,
+    colour_key,
     make_plot_widget,
     show_error,
 )
@@ -51,6 +52,9 @@ from rover_tools.simulation import (
 from rover_tools.simulation.scenario import scenario_file, scenario_from_dict
 
 TITLE = "Truth model"
+
+DEFAULT_SCENARIO = "fig6_12"
+"""Scenario selected when the tab opens: thesis fig. 6.12, an immobilization by excavation."""
 
 WHEEL_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
 """Curve colour of each wheel, in ``fl, fr, rl, rr`` order."""
@@ -102,6 +106,8 @@ class TruthModelTab(QWidget):
 
         self.presets = QComboBox(self)
         self.presets.addItems(scenario_names())
+        if DEFAULT_SCENARIO in scenario_names():
+            self.presets.setCurrentText(DEFAULT_SCENARIO)
         self.presets.currentTextChanged.connect(self.load_preset)
         open_button = QPushButton("Open...", self)
         open_button.clicked.connect(self._open_file)
@@ -145,16 +151,16 @@ class TruthModelTab(QWidget):
 
         plots = QWidget(self)
         grid = QGridLayout(plots)
+        key = colour_key(zip(WHEELS, WHEEL_COLOURS), "Wheels:", plots)
+        grid.addWidget(key, 0, 0, 1, 2)
         self.plots = {}
-        for n, (key, title, label, unit, _, _) in enumerate(PLOTS):
+        for n, (name, title, label, unit, _, _) in enumerate(PLOTS):
             plot = make_plot_widget(title, "t", "s", label, unit, parent=plots)
-            if key != "velocity":
-                plot.addLegend(offset=(-10, 10))
-            grid.addWidget(plot, n // 2, n % 2)
-            self.plots[key] = plot
+            grid.addWidget(plot, 1 + n // 2, n % 2)
+            self.plots[name] = plot
         track = make_plot_widget("x-y track", "x", "m", "y", "m", parent=plots)
         track.setAspectLocked(True)
-        grid.addWidget(track, len(PLOTS) // 2, len(PLOTS) % 2)
+        grid.addWidget(track, 1 + len(PLOTS) // 2, len(PLOTS) % 2)
         self.plots["track"] = track
 
         splitter = QSplitter(self)
@@ -175,6 +181,12 @@ class TruthModelTab(QWidget):
             show_error(self, exc)
             return
         self._source = str(path)
+
+    def show_demo(self) -> bool:
+        """Run the default thesis scenario (for ``alps --demo``); False if a run is going on."""
+        if DEFAULT_SCENARIO in scenario_names():
+            self.presets.setCurrentText(DEFAULT_SCENARIO)
+        return self.run()
 
     def _open_file(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Open scenario", "", "Scenarios (*.toml)")

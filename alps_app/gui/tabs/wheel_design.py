@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QTimer, Signal
+from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -37,6 +37,7 @@ from alps_app.gui.common import (
     FloatLineEdit,
     ProgressCallback,
     TaskPanel,
+    add_legend,
     export_curves_csv,
     export_plot_png,
     make_plot_widget,
@@ -216,13 +217,16 @@ class WheelDesignTab(QWidget):
         scroll = QScrollArea()
         scroll.setWidget(form_widget)
         scroll.setWidgetResizable(True)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        bar = scroll.verticalScrollBar().sizeHint().width()
+        scroll.setMinimumWidth(form_widget.sizeHint().width() + bar + 2 * scroll.frameWidth())
 
         self.slip_plot = make_plot_widget("Force-slip (fig. 3.4)", "slip", "", "force", "N")
-        self.slip_plot.getPlotItem().addLegend()
+        add_legend(self.slip_plot, offset=(-10, 90))
         self.torque_plot = make_plot_widget(
             "Design paths (fig. 3.7)", "sinkage", "m", "resistive torque", "Nm"
         )
-        self.torque_plot.getPlotItem().addLegend()
+        add_legend(self.torque_plot)
         self.torque_plot.getPlotItem().invertX(True)
         plots = QVBoxLayout()
         plots.addWidget(self.slip_plot)
@@ -335,13 +339,20 @@ class WheelDesignTab(QWidget):
             self.set_terrain(load_terrain(name))
 
     def open_terrain_file(self) -> None:
+        """Ask for a terrain TOML file and show its values."""
         path, _ = QFileDialog.getOpenFileName(self, "Open terrain", "", "Terrain (*.toml)")
-        if not path:
-            return
+        if path:
+            self.open_terrain(Path(path))
+
+    def open_terrain(self, path: Path) -> bool:
+        """Show the terrain of a TOML file; False (after an error dialog) when it is unreadable."""
         try:
-            self.set_terrain(load_terrain(path))
+            terrain = load_terrain(path)
         except RoverToolsError as exc:
-            show_error(self.window(), str(exc))
+            show_error(self.window(), exc)
+            return False
+        self.set_terrain(terrain)
+        return True
 
     def set_terrain(self, terrain: Terrain) -> None:
         """Show a terrain's values in the form."""
@@ -493,7 +504,16 @@ class WheelDesignTab(QWidget):
         ):
             ok = paths.status[index] == "ok"
             x, y = paths.sinkage_m[index][ok], paths.resistive_torque_Nm[index][ok]
-            self.torque_plot.plot(x, y, pen=pg.mkPen(color, width=2), symbol="o", name=name)
+            self.torque_plot.plot(
+                x,
+                y,
+                pen=pg.mkPen(color, width=2),
+                symbol="o",
+                symbolSize=7,
+                symbolPen=color,
+                symbolBrush=color,
+                name=name,
+            )
             self._curves[f"{name}: torque [Nm] vs sinkage [m]"] = (x, y)
 
     def export_png(self) -> None:
