@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from tests.terramechanics.conftest import FROSTYBOY_LOAD_N
 from scipy.integrate import quad
 
 from rover_tools.terramechanics import (
@@ -17,6 +16,7 @@ from rover_tools.terramechanics import (
     solve_wheel,
     wheel_forces,
 )
+from tests.terramechanics.conftest import FROSTYBOY_LOAD_N
 
 
 def reference_forces(r, b, z, slip, k_kPa, zm, c_kPa, phi_deg, ks, theta2_deg, c1=0.18, c2=0.32):

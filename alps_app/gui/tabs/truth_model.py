@@ -229,9 +229,7 @@ class TruthModelTab(QWidget):
                     plot.plot(result.t, values[:, j], pen=WHEEL_COLOURS[j], name=wheel)
         self.plots["track"].clear()
         self.plots["track"].plot(result.x, result.y, pen="k", name="track")
-        stop = result.events.get("stop")
-        text = f"immobilized at t = {result.t[stop]:.1f} s" if stop is not None else "kept moving"
-        self.status.setText(text)
+        self.status.setText(result.outcome())
         for button in (self.png_button, self.log_button, self.replay_button):
             button.setEnabled(True)
         self.resultReady.emit(result)
