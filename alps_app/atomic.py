@@ -14,13 +14,39 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 
+def _umask_by_setting() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
+_UMASK_AT_IMPORT = _umask_by_setting()
+"""The process umask when this module was imported (used where the OS cannot report it)."""
+
+
+def _process_umask() -> int:
+    """The file-creation mask of the process, read without changing it.
+
+    ``os.umask`` can only be read by setting it, and the umask is shared by all threads: a
+    writer on a worker thread that set it to 0, even briefly, would let files and folders
+    created meanwhile by other threads be world-writable. The mask is read from
+    ``/proc/self/status`` where it exists (Linux), else the mask at import time is used.
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            for line in status:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    return _UMASK_AT_IMPORT
+
+
 def _permissions(final: Path) -> int:
     """Mode of the file being replaced, else the default for new files (0o666 minus umask)."""
     if final.exists():
         return stat.S_IMODE(final.stat().st_mode)
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
+    return 0o666 & ~_process_umask()
 
 
 @contextlib.contextmanager

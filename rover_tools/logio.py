@@ -13,8 +13,8 @@ CSV (``.csv``)
         # event stop=40
 
     Event indices are 0-based sample indices. Other comment lines are ignored. The columns
-    ``t``, ``v_X`` and the four wheel speeds and torques are required; ``dist`` and the slips
-    may be absent (read as NaN).
+    ``t``, ``v_X`` and the four wheel speeds and torques are required and must be finite;
+    ``dist`` and the slips may be absent or NaN.
 
 HDF5 (``.h5``, ``.hdf5``)
     One 1-D dataset per column at the root, named as in the CSV header (slips in percent), a
@@ -69,7 +69,8 @@ def read_log(path: str | PathLike[str]) -> RoverLog:
     Raises
     ------
     LogFormatError
-        When the file is missing, unreadable, or lacks required columns.
+        When the file is missing, unreadable, lacks required columns, or holds a non-finite
+        value in one of them.
     """
     path = Path(path)
     reader = _reader_for(path)
@@ -140,6 +141,11 @@ def _assemble(
             raise LogFormatError(path, f"column {name!r} has shape {values.shape}, expected ({n},)")
     if not np.all(np.isfinite(columns["t"])):
         raise LogFormatError(path, "column 't' holds non-finite times")
+    for name in REQUIRED_COLUMNS[1:]:
+        bad = np.flatnonzero(~np.isfinite(columns[name]))
+        if bad.size:
+            reason = f"column {name!r} holds a non-finite value at sample {bad[0]} (0-based)"
+            raise LogFormatError(path, reason)
     for name, index in events.items():
         if not 0 <= index < n:
             raise LogFormatError(path, f"event {name!r} at sample {index} is outside 0..{n - 1}")

@@ -29,8 +29,10 @@ def test_core_is_free_of_qt() -> None:
 
 def test_core_import_does_not_load_qt() -> None:
     code = (
-        "import sys, alps_app.io, alps_app.processing, alps_app.picking,"
+        "import sys, alps_app.io, alps_app.processing, alps_app.picking, alps_app.cli,"
+        " alps_app.synthetic, alps_app.atomic, alps_app.resources,"
         " rover_tools.terramechanics, rover_tools.simulation, rover_tools.idea;"
+        " alps_app.cli.build_parser();"
         " bad=[m for m in ('PySide6','pyqtgraph','superqt') if m in sys.modules];"
         " print(bad); sys.exit(1 if bad else 0)"
     )

@@ -95,13 +95,24 @@ def sample_files(folder: Path) -> list[Path]:
     return files
 
 
+def _layer_errors(layerset: LayerSet, name: str, truth: np.ndarray) -> np.ndarray:
+    """:func:`pick_errors` of the layer called ``name`` (all infinite when it is missing)."""
+    for layer in layerset:
+        if layer.name == name:
+            return pick_errors(layer.picks, truth)
+    return np.full(truth.shape, np.inf)
+
+
 def load_demo_radargram(path: Path) -> Radargram:
     """A sample file read and processed with :data:`DEMO_RECIPE`."""
     return apply_recipe(read_radargram(path), recipe_from_dict(DEMO_RECIPE, name="demo"))
 
 
 def run_mode(
-    radargrams: list[Radargram], truth_layers: list[TruthLayer], first_truth, mode: str
+    radargrams: list[Radargram],
+    truth_layers: list[TruthLayer],
+    first_truth: dict[int, np.ndarray],
+    mode: str,
 ) -> list[LayerSet]:
     """Seed every truth layer on file 1 (trace 0, true row) and propagate; one set per file."""
     first = LayerSet(radargram=radargrams[0])
@@ -114,11 +125,15 @@ def run_mode(
 def accuracy_rows(
     layersets: list[LayerSet], truths: list[dict[int, np.ndarray]], truth_layers: list[TruthLayer]
 ) -> list[tuple[TruthLayer, float, float]]:
-    """Per truth layer: mean absolute error (samples) and fraction within the tolerance."""
+    """Per truth layer: mean absolute error (samples) and fraction within the tolerance.
+
+    Picked layers are matched to the truth by name (propagation leaves out a layer that has
+    nothing to continue from; all its traces of that file then count as misses).
+    """
     out = []
-    for k, layer in enumerate(truth_layers):
+    for layer in truth_layers:
         errors = np.concatenate(
-            [pick_errors(list(ls)[k].picks, t[layer.id]) for ls, t in zip(layersets, truths)]
+            [_layer_errors(ls, layer.name, t[layer.id]) for ls, t in zip(layersets, truths)]
         )
         finite = errors[np.isfinite(errors)]
         mae = float(finite.mean()) if finite.size else float("nan")

@@ -87,7 +87,8 @@ def read_radargram_group(group: h5py.Group) -> Radargram:
     Raises
     ------
     ALPSFormatError
-        The group is not an ALPS radargram, has a newer format version, or is damaged.
+        The group is not an ALPS radargram, has a newer format version, holds non-finite
+        amplitudes, or is damaged.
     """
     where = f"{group.file.filename}:{group.name}"
     try:
@@ -99,6 +100,8 @@ def read_radargram_group(group: h5py.Group) -> Radargram:
                 where, f"format version {version} is newer than supported ({FORMAT_VERSION})"
             )
         data = group["data"][()]
+        if not np.isfinite(data).all():
+            raise ALPSFormatError(where, "the radargram data hold non-finite values")
         per_trace = {n: group[n][()] for n in PER_TRACE if n in group}
         return Radargram(
             data=data,

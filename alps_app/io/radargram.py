@@ -61,6 +61,28 @@ def along_track_distance_m(lat: np.ndarray, lon: np.ndarray) -> np.ndarray:
     return out
 
 
+def twtt_from_rows(
+    rows: np.ndarray | float, sample_interval_ns: float, time_zero_sample: float
+) -> np.ndarray:
+    """Two-way travel time (ns) of 0-based ``rows``: ``(row - time_zero) * dt``."""
+    return (np.asarray(rows, dtype=float) - time_zero_sample) * sample_interval_ns
+
+
+def depth_from_twtt(twtt_ns: np.ndarray | float, permittivity: float) -> np.ndarray:
+    """Depth (m) reached at two-way time ``twtt_ns`` (ns): ``twtt c / (2 sqrt(eps_r))``."""
+    return np.asarray(twtt_ns, dtype=float) * SPEED_OF_LIGHT_M_PER_NS / np.sqrt(permittivity) / 2.0
+
+
+def row_from_alps_index(k: np.ndarray | int, first_sample: int) -> np.ndarray:
+    """0-based rows of 1-based full-trace sample indices ``k`` (the ALPS layer-file convention)."""
+    return np.asarray(k, dtype=np.int64) - 1 - first_sample
+
+
+def alps_index_from_row(row: np.ndarray | int, first_sample: int) -> np.ndarray:
+    """1-based full-trace sample indices (the ALPS layer-file convention) of 0-based ``row``."""
+    return np.asarray(row, dtype=np.int64) + 1 + first_sample
+
+
 @dataclass(frozen=True)
 class ProcessingStep:
     """One entry of a radargram's processing history: a step name and its parameters."""
@@ -181,12 +203,12 @@ class Radargram:
 
     def twtt_ns(self, rows: np.ndarray | float | None = None) -> np.ndarray:
         """Two-way travel time (ns) of the given rows (all rows when None)."""
-        r = np.arange(self.n_samples, dtype=float) if rows is None else np.asarray(rows, float)
-        return (r - self.time_zero_sample) * self.sample_interval_ns
+        r = np.arange(self.n_samples, dtype=float) if rows is None else rows
+        return twtt_from_rows(r, self.sample_interval_ns, self.time_zero_sample)
 
     def depth_m(self, rows: np.ndarray | float | None = None) -> np.ndarray:
         """Depth (m) of the given rows below the time-zero surface (all rows when None)."""
-        return self.twtt_ns(rows) * self.velocity_m_per_ns / 2.0
+        return depth_from_twtt(self.twtt_ns(rows), self.permittivity)
 
     @property
     def has_gps(self) -> bool:
@@ -216,11 +238,11 @@ class Radargram:
     # --- ALPS index convention ----------------------------------------------------------
     def row_from_alps_index(self, k: np.ndarray | int) -> np.ndarray:
         """Convert 1-based full-trace sample indices (ALPS layer files) to 0-based rows."""
-        return np.asarray(k, dtype=np.int64) - 1 - self.first_sample
+        return row_from_alps_index(k, self.first_sample)
 
     def alps_index_from_row(self, row: np.ndarray | int) -> np.ndarray:
         """Convert 0-based rows to 1-based full-trace sample indices (ALPS layer files)."""
-        return np.asarray(row, dtype=np.int64) + 1 + self.first_sample
+        return alps_index_from_row(row, self.first_sample)
 
     # --- derivation helpers used by processing steps ----------------------------------------
     def with_step(self, name: str, data: np.ndarray | None = None, **changes: Any) -> Radargram:

@@ -22,9 +22,9 @@ from typing import Any
 import numpy as np
 
 from alps_app.atomic import atomic_write
-from alps_app.errors import ALPSParameterError
+from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.alps_layers import AlpsLayerFile, read_alps_layers, write_alps_layers
-from alps_app.io.radargram import Radargram
+from alps_app.io.radargram import Radargram, alps_index_from_row, row_from_alps_index
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef
 
 CSV_COLUMNS = (
@@ -203,7 +203,7 @@ def to_alps_layer_file(layerset: LayerSet) -> AlpsLayerFile:
     layers = list(layerset)
     final = np.zeros((len(layers), ref.n_traces), dtype=np.uint16)
     for i, layer in enumerate(layers):
-        alps = layer.picks + 1 + ref.first_sample
+        alps = alps_index_from_row(layer.picks, ref.first_sample)
         if layer.valid.any() and alps[layer.valid].max() > np.iinfo(np.uint16).max:
             raise ALPSParameterError(f"{layer.name}: sample index too large for an ALPS file")
         final[i, layer.valid] = alps[layer.valid]
@@ -248,7 +248,7 @@ def from_alps_layer_file(
     vsp = np.asarray(alf.vsp_p).reshape(3, n_layers)
     colours = np.asarray(alf.co_p, dtype=float).reshape(3, n_layers)
     for i in range(n_layers):
-        picks = np.where(final[i] > 0, final[i] - 1 - layerset.ref.first_sample, -1)
+        picks = np.where(final[i] > 0, row_from_alps_index(final[i], layerset.ref.first_sample), -1)
         layerset.insert(
             Layer(
                 id=i + 1,
@@ -264,16 +264,27 @@ def from_alps_layer_file(
 
 
 def write_alps_mat(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
-    """Write ``layerset`` in the ALPS ``*_layers.mat`` layout."""
-    alf = to_alps_layer_file(layerset)
-    return atomic_write(path, lambda tmp: write_alps_layers(tmp, alf))
+    """Write ``layerset`` in the ALPS ``*_layers.mat`` layout (atomically)."""
+    write_alps_layers(path, to_alps_layer_file(layerset))
+    return Path(path)
 
 
 def read_alps_mat(
     path: str | os.PathLike[str], radargram: Radargram | None = None, *, first_sample: int = 1
 ) -> LayerSet:
-    """Read an ALPS ``*_layers.mat`` file into a LayerSet (see :func:`from_alps_layer_file`)."""
-    return from_alps_layer_file(read_alps_layers(path), radargram, first_sample=first_sample)
+    """Read an ALPS ``*_layers.mat`` file into a LayerSet (see :func:`from_alps_layer_file`).
+
+    Raises
+    ------
+    ALPSFormatError
+        The file is unreadable, or its layers are unusable (window sizes that are not positive
+        even integers, a trace count that differs from ``radargram``'s).
+    """
+    alf = read_alps_layers(path)
+    try:
+        return from_alps_layer_file(alf, radargram, first_sample=first_sample)
+    except ALPSParameterError as exc:
+        raise ALPSFormatError(path, str(exc)) from exc
 
 
 _WRITERS = {

@@ -22,15 +22,13 @@ from psygnal import Signal
 
 from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import (
-    SPEED_OF_LIGHT_M_PER_NS,
     ProcessingStep,
     Radargram,
     along_track_distance_m,
+    depth_from_twtt,
+    twtt_from_rows,
 )
-from alps_app.picking.tracer import PreparedRadargram
-
-MODES = ("alps", "global")
-"""Tracing modes understood by :func:`alps_app.picking.tracer.trace_layer`."""
+from alps_app.picking.tracer import MODES, PreparedRadargram, validate_window_sizes
 
 DEFAULT_COLOURS: tuple[tuple[float, float, float], ...] = (
     (0.0, 0.447, 0.741),
@@ -60,27 +58,6 @@ def _as_seeds(seeds: Iterable[Iterable[int]]) -> list[tuple[int, int]]:
         trace, sample = (int(v) for v in seed)
         out.append((trace, sample))
     return out
-
-
-def validate_window_sizes(N: int, H: int, P: int) -> tuple[int, int, int]:
-    """Check the search, shift and peak window sizes (samples) and return them as ints.
-
-    The tracer centres its windows with ``N/2``, ``H/2`` and ``P/2`` (thesis eq. 2.1), so each
-    size must be a positive even integer.
-
-    Raises
-    ------
-    ALPSParameterError
-        When a size is not a positive even integer.
-    """
-    out = []
-    for name, value in (("N", N), ("H", H), ("P", P)):
-        if isinstance(value, bool) or int(value) != value or int(value) < 2 or int(value) % 2:
-            raise ALPSParameterError(
-                f"window size {name} must be a positive even number of samples, got {value!r}"
-            )
-        out.append(int(value))
-    return out[0], out[1], out[2]
 
 
 @dataclass(eq=False)
@@ -247,11 +224,11 @@ class RadargramRef:
         rows = np.asarray(rows, float)
         if self.sample_interval_ns is None:
             return np.full(rows.shape, np.nan)
-        return (rows - self.time_zero_sample) * self.sample_interval_ns
+        return twtt_from_rows(rows, self.sample_interval_ns, self.time_zero_sample)
 
     def depth_m(self, rows: np.ndarray) -> np.ndarray:
         """Depth (m) of ``rows`` below the time-zero surface, ``twtt c / (2 sqrt(eps_r))``."""
-        return self.twtt_ns(rows) * SPEED_OF_LIGHT_M_PER_NS / np.sqrt(self.permittivity) / 2.0
+        return depth_from_twtt(self.twtt_ns(rows), self.permittivity)
 
     def latitudes(self) -> np.ndarray:
         """Per-trace latitude (decimal degrees), NaN where unknown."""

@@ -3,7 +3,9 @@
 Each layer's pick at the last trace of file k seeds the first trace of file k+1 and is traced
 there with the layer's own N, H, P, mode and polarity (thesis section 2.3.3). A layer that
 ended (-1) before the last trace of file k is seeded from its last valid pick's row; a layer
-without any pick is not propagated. Seed rows outside the next file's data are clipped into it.
+without any pick is not propagated. The seed keeps the two-way time of that pick (files of a
+transect may be cropped by different time-zero corrections, so the same reflector can sit at
+different rows); seed rows outside the next file's data are clipped into it.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.editing import clip_rows
-from alps_app.picking.layers import Layer, LayerSet, TransectLink
+from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
 from alps_app.picking.tracer import PreparedRadargram, trace_layer
 
 RadargramSource = Radargram | str | PathLike[str]
@@ -38,6 +40,20 @@ def continuation_row(layer: Layer) -> int | None:
     return None if valid.size == 0 else int(layer.picks[valid[-1]])
 
 
+def next_file_row(row: int, previous: RadargramRef, radargram: Radargram) -> int:
+    """Row of ``radargram`` at the two-way time of ``row`` of the previous file, clipped into it.
+
+    Rows are matched by two-way travel time (ns); when the previous file's sample interval is
+    unknown (an imported ALPS layer file) by the index in the full recorded trace instead.
+    """
+    if previous.sample_interval_ns is None:
+        position = row + previous.first_sample - radargram.first_sample
+    else:
+        twtt_ns = float(previous.twtt_ns(np.asarray(row)))
+        position = twtt_ns / radargram.sample_interval_ns + radargram.time_zero_sample
+    return int(clip_rows(int(np.floor(position + 0.5)), radargram.n_samples))
+
+
 def propagate_layerset(
     previous: LayerSet, radargram: Radargram, *, keep_radargram: bool = True
 ) -> LayerSet:
@@ -46,7 +62,7 @@ def propagate_layerset(
     Parameters
     ----------
     previous
-        Layer set of file k (only its picks are needed, not its data).
+        Layer set of file k (its picks and radargram reference; its data are not needed).
     radargram
         File k+1.
     keep_radargram
@@ -57,7 +73,7 @@ def propagate_layerset(
     -------
     LayerSet
         Layer set of file k+1 with the same layer ids, names, colours and tracing parameters,
-        seeded at trace 0, and linked to ``previous``.
+        seeded at trace 0 (row from :func:`next_file_row`), and linked to ``previous``.
     """
     nxt = LayerSet(radargram=radargram)
     prepared = PreparedRadargram(radargram.data)
@@ -66,7 +82,7 @@ def propagate_layerset(
         row = continuation_row(layer)
         if row is None:
             continue
-        row = int(clip_rows(row, radargram.n_samples))
+        row = next_file_row(row, previous.ref, radargram)
         result = trace_layer(
             radargram.data,
             0,

@@ -26,6 +26,7 @@ or a :class:`PreparedRadargram`; samples and traces are 0-based rows and columns
 from __future__ import annotations
 
 import functools
+import numbers
 import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -144,7 +145,11 @@ class PreparedRadargram:
 
 
 def _even_window(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not float(value).is_integer():
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, numbers.Real)
+        or not float(value).is_integer()
+    ):
         raise ALPSParameterError(f"{name} must be an integer number of samples, got {value!r}")
     v = int(value)
     if v <= 0 or v % 2:
@@ -154,8 +159,17 @@ def _even_window(name: str, value: Any) -> int:
     return v
 
 
-def _windows(N: Any, H: Any, P: Any) -> tuple[int, int, int]:
-    """Validated search, shift and peak windows (samples)."""
+def validate_window_sizes(N: Any, H: Any, P: Any) -> tuple[int, int, int]:
+    """Check the search, shift and peak window sizes (samples) and return them as ints.
+
+    The tracer centres its windows with ``N/2``, ``H/2`` and ``P/2`` (thesis eq. 2.1), so each
+    size must be a positive even integer.
+
+    Raises
+    ------
+    ALPSParameterError
+        When a size is not a positive even integer.
+    """
     return _even_window("N", N), _even_window("H", H), _even_window("P", P)
 
 
@@ -367,7 +381,7 @@ def trace_layer(
         outside the data, or a seed lying on a barrier.
     """
     prep = prepared if prepared is not None else PreparedRadargram.of(data)
-    windows = _windows(N, H, P)
+    windows = validate_window_sizes(N, H, P)
     if mode not in MODES:
         raise ALPSParameterError(f"mode must be one of {MODES}, got {mode!r}")
     if polarity not in (1, -1):
@@ -469,7 +483,7 @@ def trace_layers(
         for name, value in (("N", N), ("H", H), ("P", P), ("mode", mode), ("polarity", polarity))
     }
     for i in range(k):
-        _windows(per["N"][i], per["H"][i], per["P"][i])
+        validate_window_sizes(per["N"][i], per["H"][i], per["P"][i])
 
     def one(i: int) -> TraceResult:
         return trace_layer(

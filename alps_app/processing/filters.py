@@ -66,9 +66,13 @@ def bandpass(
 
 
 def window_rows(rg: Radargram, window_ns: float) -> int:
-    """Number of rows (at least 1) spanned by a time window of ``window_ns`` ns."""
+    """Number of rows spanned by a time window of ``window_ns`` ns, from 1 to the trace length.
+
+    A window longer than the trace is cut to the trace (a longer running mean only repeats
+    the edge values).
+    """
     window_ns = positive("window_ns", window_ns)
-    return max(1, int(round(window_ns / rg.sample_interval_ns)))
+    return int(np.clip(round(window_ns / rg.sample_interval_ns), 1, rg.n_samples))
 
 
 def dewow(rg: Radargram, window_ns: float = 5.0) -> Radargram:

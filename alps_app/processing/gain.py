@@ -99,7 +99,7 @@ def point_gain(
         params["n_points"] = n_points
         params["derived_gains_db"] = [float(g) for g in gains]
     else:
-        if isinstance(gains_db, str | bytes) or len(gains_db) < 2:
+        if isinstance(gains_db, str | bytes) or np.ndim(gains_db) != 1 or len(gains_db) < 2:
             raise ALPSParameterError(
                 f"gains_db must be a list of at least 2 dB values, got {gains_db!r}"
             )

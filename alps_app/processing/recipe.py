@@ -29,6 +29,7 @@ from typing import Any
 
 import tomli_w
 
+from alps_app.atomic import atomic_write
 from alps_app.errors import ALPSError, ALPSFormatError, ALPSParameterError
 from alps_app.io.radargram import ProcessingStep, Radargram
 from alps_app.processing.background import background_removal
@@ -162,14 +163,15 @@ def load_recipe(path_or_name: str | PathLike[str]) -> Recipe:
 
 
 def save_recipe(recipe: Recipe, path: str | PathLike[str]) -> Path:
-    """Write ``recipe`` as TOML (or JSON when ``path`` ends in ``.json``); return the path."""
+    """Write ``recipe`` as TOML (or JSON when ``path`` ends in ``.json``), atomically; return the
+    path."""
     path = Path(path)
     mapping = recipe.to_dict()
     if path.suffix.lower() == ".json":
-        path.write_text(json.dumps(mapping, indent=2) + "\n", encoding="utf-8")
+        text = json.dumps(mapping, indent=2) + "\n"
     else:
-        path.write_text(tomli_w.dumps(mapping), encoding="utf-8")
-    return path
+        text = tomli_w.dumps(mapping)
+    return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
 def recipe_from_history(history: Iterable[ProcessingStep], name: str = "") -> Recipe:

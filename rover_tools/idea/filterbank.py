@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import HypothesisBank
 
 
@@ -144,10 +145,17 @@ def run_filter_bank(
     -------
     FilterBankResult
         Log-likelihoods, posterior probabilities and ``xi`` of every sample.
+
+    Raises
+    ------
+    ParameterError
+        When the shapes disagree or a sample is not finite (a NaN would stay in the filter
+        estimates for good); ``state`` is then left unchanged.
     """
     torque = np.ascontiguousarray(torque, dtype=float)
     wheel_speed = np.ascontiguousarray(wheel_speed, dtype=float)
     v_x = np.ascontiguousarray(v_x, dtype=float)
+    _check_inputs(torque, wheel_speed, v_x)
     n = v_x.shape[0]
     loglik = np.empty((n, 4, bank.size))
     prob = np.empty((n, 4, bank.size))
@@ -168,3 +176,20 @@ def run_filter_bank(
         xi,
     )
     return FilterBankResult(log_likelihood=loglik, probability=prob, xi=xi)
+
+
+def _check_inputs(torque: np.ndarray, wheel_speed: np.ndarray, v_x: np.ndarray) -> None:
+    """Raise :class:`ParameterError` unless the inputs are finite ``(n, 4), (n, 4), (n,)``."""
+    n = v_x.shape[0] if v_x.ndim == 1 else -1
+    if v_x.ndim != 1 or torque.shape != (n, 4) or wheel_speed.shape != (n, 4):
+        raise ParameterError(
+            f"the filter bank needs torques and wheel speeds of shape (n, 4) and speeds of shape "
+            f"(n,), got {torque.shape}, {wheel_speed.shape} and {v_x.shape}"
+        )
+    finite = np.isfinite(v_x) & np.isfinite(torque).all(axis=1) & np.isfinite(wheel_speed).all(1)
+    if not finite.all():
+        first = int(np.argmin(finite))
+        raise ParameterError(
+            f"torques, wheel speeds and ground speed must be finite; sample {first} (0-based) "
+            "is not"
+        )

@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from alps_app.atomic import atomic_write
 from rover_tools.idea.bank import HypothesisBank
 from rover_tools.idea.detector import PAIRS
 from rover_tools.idea.replay import Replay
@@ -78,8 +79,5 @@ def replay_figure(result: Replay) -> Figure:
 
 
 def save_figure(fig: Figure, path: str | PathLike[str], dpi: int = 110) -> Path:
-    """Write a figure as PNG and return the path."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
-    return path
+    """Write a figure as PNG (atomically, creating the folder) and return the path."""
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi))

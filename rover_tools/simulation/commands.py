@@ -33,6 +33,11 @@ class SideCommand:
     ramp_s: float = 0.0
 
     def __post_init__(self) -> None:
+        if not np.all(np.isfinite([self.time_s, self.left, self.right, self.ramp_s])):
+            raise ParameterError(
+                f"command time_s, left, right and ramp_s must be finite, got {self.time_s}, "
+                f"{self.left}, {self.right}, {self.ramp_s}"
+            )
         if self.ramp_s < 0:
             raise ParameterError(f"command ramp_s must be >= 0, got {self.ramp_s}")
 

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from alps_app.atomic import atomic_write
 from rover_tools.errors import ParameterError
 from rover_tools.simulation.engine import simulate
 from rover_tools.simulation.result import SimulationResult
@@ -142,6 +143,12 @@ def run_montecarlo(
     -------
     list of RunSummary
         In run order.
+
+    Raises
+    ------
+    ParameterError
+        For ``runs`` or ``workers`` below 1, an unknown backend, or a dask backend or
+        scheduler address without ``dask.distributed`` installed.
     """
     if runs < 1:
         raise ParameterError(f"runs must be >= 1, got {runs}")
@@ -149,6 +156,8 @@ def run_montecarlo(
         raise ParameterError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if workers is not None and workers < 1:
         raise ParameterError(f"workers must be >= 1, got {workers}")
+    if backend == "dask" and not _dask_available():
+        raise ParameterError("the dask backend needs dask.distributed, which is not installed")
     use_dask = backend == "dask" or (backend == "auto" and _dask_available())
     if scheduler is not None and not use_dask:
         raise ParameterError("a scheduler address needs dask.distributed")
@@ -198,11 +207,13 @@ SUMMARY_COLUMNS = tuple(f.name for f in dataclasses.fields(RunSummary))
 
 def write_summary_csv(path: str | PathLike[str], summaries: Sequence[RunSummary]) -> Path:
     """Write one row per run (:data:`SUMMARY_COLUMNS`; the booleans as 0/1)."""
-    path = Path(path)
-    with path.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(SUMMARY_COLUMNS)
-        for s in summaries:
-            row = dataclasses.astuple(s)
-            writer.writerow(int(v) if isinstance(v, bool) else v for v in row)
-    return path
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(SUMMARY_COLUMNS)
+            for s in summaries:
+                row = dataclasses.astuple(s)
+                writer.writerow(int(v) if isinstance(v, bool) else v for v in row)
+
+    return atomic_write(path, write)

@@ -75,10 +75,13 @@ class MotorModel:
         ):
             if not getattr(self, name) > 0:
                 raise ParameterError(f"MotorModel.{name} must be > 0, got {getattr(self, name)}")
-        if self.torque_noise_Nm < 0:
+        if not self.torque_noise_Nm >= 0:
             raise ParameterError(
                 f"MotorModel.torque_noise_Nm must be >= 0, got {self.torque_noise_Nm}"
             )
+        for name in ("kp_V_per_rad_s", "ki_V_per_rad_s", "closed_loop_base_voltage_V"):
+            if not np.isfinite(getattr(self, name)):
+                raise ParameterError(f"MotorModel.{name} must be finite, got {getattr(self, name)}")
 
     @property
     def torque_limit_Nm(self) -> float:

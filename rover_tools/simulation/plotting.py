@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from alps_app.atomic import atomic_write
 from rover_tools.logs import WHEELS
 from rover_tools.simulation.result import SimulationResult
 
@@ -25,9 +26,7 @@ PANELS = (
 
 def plot_result(result: SimulationResult, path: str | PathLike[str], title: str = "") -> Path:
     """Save the time series of ``result`` (one panel per quantity, plus the x-y track) as PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(10, 14), constrained_layout=True)
@@ -50,6 +49,5 @@ def plot_result(result: SimulationResult, path: str | PathLike[str], title: str 
     axes[-1].set_aspect("equal", adjustable="datalim")
     if title:
         fig.suptitle(title)
-    path = Path(path)
-    fig.savefig(path, dpi=80)
-    return path
+    FigureCanvasAgg(fig)
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=80))

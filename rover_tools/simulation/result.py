@@ -111,6 +111,7 @@ class SimulationResult:
 
     @property
     def n_samples(self) -> int:
+        """Number of time samples."""
         return int(self.t.shape[0])
 
     @property

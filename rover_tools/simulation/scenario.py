@@ -31,11 +31,13 @@ noted; keys carry their units::
     [table]      n_sinkage = 41, n_slip = 41  (force-table resolution; k and c are exact)
 
 Scenarios are found by file path or by preset name (the file stem in ``resources/scenarios``).
+A key that is not listed here is an error naming it, never silently ignored.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import tomllib
 from dataclasses import dataclass, field
 from os import PathLike
@@ -141,17 +143,30 @@ class Scenario:
     def __post_init__(self) -> None:
         if self.terrain is None:
             object.__setattr__(self, "terrain", default_terrain())
+        for name in ("duration_s", "dt_s", "initial_speed_m_s", "stop_speed_m_s"):
+            if not math.isfinite(getattr(self, name)):
+                raise ParameterError(f"scenario {name} must be finite, got {getattr(self, name)}")
         if not (self.duration_s > 0 and self.dt_s > 0 and self.dt_s < self.duration_s):
             raise ParameterError("scenario needs 0 < dt_s < duration_s")
         if not self.output_rate_Hz > 0:
             raise ParameterError("scenario output_rate_Hz must be > 0")
+        stride = round(1.0 / (self.output_rate_Hz * self.dt_s))
+        if stride < 1 or not math.isclose(
+            stride * self.output_rate_Hz * self.dt_s, 1.0, rel_tol=1e-6
+        ):
+            raise ParameterError(
+                f"scenario output_rate_Hz {self.output_rate_Hz} must divide the integration "
+                f"rate 1 / dt_s = {1.0 / self.dt_s:g} Hz"
+            )
 
     @property
     def k_nominal_kPa_per_m(self) -> float:
+        """Nominal Preston-Thomas stiffness of the run's snow, kPa/m."""
         return float(self.terrain.pressure.k_kPa_per_m)
 
     @property
     def c_nominal_kPa(self) -> float:
+        """Nominal cohesion of the run's snow, kPa."""
         return float(self.terrain.shear.c_kPa)
 
     def replace(self, **changes: Any) -> Scenario:
@@ -193,13 +208,51 @@ def load_scenario(name_or_path: str | PathLike[str]) -> Scenario:
         known = ", ".join(scenario_names())
         raise LogFormatError(path, f"no such scenario file or preset (presets: {known})")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
         raise LogFormatError(path, f"not a readable TOML file: {exc}") from None
+    return parse_scenario_text(text, path)
+
+
+def parse_scenario_text(text: str, origin: str | PathLike[str] = "scenario") -> Scenario:
+    """A scenario from the text of a TOML scenario file (an editor's content, a file's).
+
+    Raises
+    ------
+    LogFormatError
+        Naming ``origin`` (the file, or the editor) when the text is not TOML or holds invalid
+        or unknown keys or values.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise LogFormatError(origin, f"not a readable TOML file: {exc}") from None
     try:
         return scenario_from_dict(data)
-    except (RoverToolsError, KeyError, TypeError, ValueError) as exc:
-        raise LogFormatError(path, f"invalid scenario: {exc}") from None
+    except KeyError as exc:
+        raise LogFormatError(origin, f"invalid scenario: missing key {exc}") from None
+    except (RoverToolsError, TypeError, ValueError) as exc:
+        raise LogFormatError(origin, f"invalid scenario: {exc}") from None
+
+
+TOP_LEVEL_KEYS = frozenset(
+    ("name", "description", "run", "rover", "terrain", "motor", "command", "detector", "table")
+)
+RUN_KEYS = frozenset(
+    ("duration_s", "dt_s", "output_rate_Hz", "seed", "stop_speed_m_s", "initial_speed_m_s")
+)
+DETECTOR_KEYS = frozenset(("enabled", "reaction_rad_s"))
+COMMAND_KEYS = frozenset(("time_s", "left", "right", "ramp_s"))
+STEP_KEYS = frozenset(("parameter", "value", "wheels", "time_s", "distance_m"))
+
+
+def _check_keys(table: str, section: dict[str, Any], allowed: frozenset[str]) -> None:
+    """Raise :class:`ParameterError` naming the keys of ``section`` that are not ``allowed``."""
+    extra = sorted(set(section) - allowed)
+    if extra:
+        raise ParameterError(
+            f"unknown {table} key(s) {extra} (known: {', '.join(sorted(allowed))})"
+        )
 
 
 def _wheel_indices(names: list[str]) -> tuple[int, ...]:
@@ -279,11 +332,25 @@ def _rover_and_wheel(section: dict[str, Any]) -> tuple[RoverBody, Wheel, dict[st
 
 
 def scenario_from_dict(data: dict[str, Any]) -> Scenario:
-    """Build a :class:`Scenario` from the parsed TOML tables (see the module docstring)."""
+    """Build a :class:`Scenario` from the parsed TOML tables (see the module docstring).
+
+    Raises
+    ------
+    ParameterError
+        When the name is missing, a key of the top level, ``[run]``, ``[detector]``,
+        ``[[command]]`` or ``[[terrain.steps]]`` is unknown (a misspelt key is never ignored),
+        or a value is out of range; other tables are checked by the types they build.
+    """
+    _check_keys("top-level", data, TOP_LEVEL_KEYS)
+    if "name" not in data:
+        raise ParameterError("a scenario needs a name (top-level key 'name')")
     run = dict(data.get("run", {}))
+    _check_keys("[run]", run, RUN_KEYS)
     rover_section = dict(data.get("rover", {}))
     rover, wheel, motor_values = _rover_and_wheel(rover_section)
     terrain_section = dict(data.get("terrain", {}))
+    for step in terrain_section.get("steps", []):
+        _check_keys("[[terrain.steps]]", step, STEP_KEYS)
     steps = tuple(
         TerrainStep(
             parameter=s["parameter"],
@@ -316,11 +383,15 @@ def scenario_from_dict(data: dict[str, Any]) -> Scenario:
     mode = motor_section.pop("mode", "open-loop")
     motor = MotorModel(**(motor_values | motor_section))
     detector = dict(data.get("detector", {}))
+    _check_keys("[detector]", detector, DETECTOR_KEYS)
+    commands = data.get("command", [{"time_s": 0.0, "left": 0.375, "right": 0.375}])
+    for c in commands:
+        _check_keys("[[command]]", c, COMMAND_KEYS)
     schedule = tuple(
         SideCommand(
             float(c["time_s"]), float(c["left"]), float(c["right"]), float(c.get("ramp_s", 0.0))
         )
-        for c in data.get("command", [{"time_s": 0.0, "left": 0.375, "right": 0.375}])
+        for c in commands
     )
     command = DriveCommand(mode, schedule, detector.get("reaction_rad_s"))
     return Scenario(

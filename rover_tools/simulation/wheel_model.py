@@ -24,6 +24,7 @@ from rover_tools.terramechanics import (
     WheelForceTable,
     bulldozing_coefficients,
     contact_angles,
+    first_crossing_sinkage,
     solve_wheel,
     wheel_forces,
 )
@@ -144,6 +145,7 @@ class DirectWheelTerrain:
     def equilibrium_sinkage(
         self, load_N: np.ndarray, slip: np.ndarray, k: np.ndarray, c: np.ndarray
     ) -> np.ndarray:
+        """Static sinkage (m) of :func:`~rover_tools.terramechanics.solve_wheel`; 0 unloaded."""
         load, i, k, c = np.broadcast_arrays(np.maximum(load_N, 0.0), slip, k, c)
         out = np.zeros(load.shape)
         for n in np.ndindex(load.shape):
@@ -229,12 +231,4 @@ class GridWheelTerrain:
         g = self._coef[0]
         column = g[:, :, ia] * (1 - iw) + g[:, :, ia + 1] * iw
         column = np.sum(column * self._basis(k, c)[:, None, :], axis=0)
-        load = np.asarray(load_N, dtype=float)
-        above = column >= load
-        upper = np.where(above.any(axis=0), np.argmax(above, axis=0), self.z.size - 1)
-        upper = np.maximum(upper, 1)
-        cols = np.arange(load.shape[0])
-        n_hi, n_lo = column[upper, cols], column[upper - 1, cols]
-        step = np.where(n_hi > n_lo, n_hi - n_lo, 1.0)
-        fraction = np.minimum(np.maximum((load - n_lo) / step, 0.0), 1.0)
-        return self.z[upper - 1] + fraction * (self.z[upper] - self.z[upper - 1])
+        return first_crossing_sinkage(self.z, column.T, np.asarray(load_N, dtype=float))

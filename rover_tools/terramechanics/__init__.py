@@ -64,7 +64,7 @@ from rover_tools.terramechanics.solver import (
     WheelState,
     solve_wheel,
 )
-from rover_tools.terramechanics.tables import WheelForceTable
+from rover_tools.terramechanics.tables import WheelForceTable, first_crossing_sinkage
 from rover_tools.terramechanics.terrain import (
     Bekker,
     PoorlyBonded,
@@ -95,6 +95,7 @@ __all__ = [
     "bulldozing_coefficients",
     "bulldozing_resistance_N",
     "contact_angles",
+    "first_crossing_sinkage",
     "list_presets",
     "load_terrain",
     "minimum_grousers",

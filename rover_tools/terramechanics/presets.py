@@ -40,6 +40,7 @@ from typing import Any
 
 import tomli_w
 
+from alps_app.atomic import atomic_write
 from alps_app.resources import resource_path
 from rover_tools.errors import LogFormatError, ParameterError
 from rover_tools.terramechanics.terrain import (
@@ -88,7 +89,7 @@ def load_terrain(name_or_path: str | PathLike[str]) -> Terrain:
     try:
         with path.open("rb") as handle:
             document = tomllib.load(handle)
-    except (OSError, tomllib.TOMLDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise LogFormatError(path, f"cannot read terrain file: {exc}") from exc
     try:
         terrain = terrain_from_mapping(document)
@@ -156,7 +157,6 @@ def terrain_to_mapping(terrain: Terrain) -> dict[str, Any]:
 
 
 def save_terrain(terrain: Terrain, path: str | PathLike[str]) -> Path:
-    """Write a terrain as a TOML file that :func:`load_terrain` reads back."""
-    path = Path(path)
-    path.write_text(tomli_w.dumps(terrain_to_mapping(terrain)), encoding="utf-8")
-    return path
+    """Write a terrain as a TOML file that :func:`load_terrain` reads back (atomically)."""
+    text = tomli_w.dumps(terrain_to_mapping(terrain))
+    return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))

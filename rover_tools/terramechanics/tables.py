@@ -143,12 +143,35 @@ class WheelForceTable:
         load = np.asarray(load_N, dtype=float)
         load = np.broadcast_to(load, np.broadcast_shapes(shape, load.shape))
         normal = np.broadcast_to(normal, (*load.shape, self.sinkage_m.size))
-        above = normal >= load[..., None]
-        upper = np.where(above.any(axis=-1), np.argmax(above, axis=-1), self.sinkage_m.size - 1)
-        upper = np.maximum(upper, 1)
-        n_hi = np.take_along_axis(normal, upper[..., None], axis=-1)[..., 0]
-        n_lo = np.take_along_axis(normal, (upper - 1)[..., None], axis=-1)[..., 0]
-        z_hi, z_lo = self.sinkage_m[upper], self.sinkage_m[upper - 1]
-        step = np.where(n_hi > n_lo, n_hi - n_lo, 1.0)
-        fraction = np.clip((load - n_lo) / step, 0.0, 1.0)
-        return z_lo + fraction * (z_hi - z_lo)
+        return first_crossing_sinkage(self.sinkage_m, normal, load)
+
+
+def first_crossing_sinkage(
+    sinkage_m: np.ndarray, normal_N: np.ndarray, load_N: np.ndarray
+) -> np.ndarray:
+    """Sinkage, m, where a tabulated normal force first reaches the load (eq. 3.11 inverted).
+
+    Parameters
+    ----------
+    sinkage_m
+        Increasing sinkage axis, m, shape ``(nz,)``.
+    normal_N
+        Normal force along that axis, N, shape ``(..., nz)``.
+    load_N
+        Loads, N, shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(...)``: the exact inverse of the piecewise-linear force between the two axis
+        points around the first crossing; the deepest sinkage where the load is never reached.
+    """
+    above = normal_N >= load_N[..., None]
+    upper = np.where(above.any(axis=-1), np.argmax(above, axis=-1), sinkage_m.size - 1)
+    upper = np.maximum(upper, 1)
+    n_hi = np.take_along_axis(normal_N, upper[..., None], axis=-1)[..., 0]
+    n_lo = np.take_along_axis(normal_N, (upper - 1)[..., None], axis=-1)[..., 0]
+    z_hi, z_lo = sinkage_m[upper], sinkage_m[upper - 1]
+    step = np.where(n_hi > n_lo, n_hi - n_lo, 1.0)
+    fraction = np.clip((load_N - n_lo) / step, 0.0, 1.0)
+    return z_lo + fraction * (z_hi - z_lo)

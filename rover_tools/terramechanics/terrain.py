@@ -30,7 +30,13 @@ def _require(condition: Any, message: str) -> None:
 
 def _finite(**values: Any) -> None:
     for name, value in values.items():
-        _require(np.isfinite(value), f"{name} must be a finite number, got {value!r}")
+        try:
+            if isinstance(value, str | bytes):
+                raise TypeError(name)
+            number = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError(f"{name} must be a number, got {value!r}") from None
+        _require(np.isfinite(number), f"{name} must be a finite number, got {value!r}")
 
 
 class PressureModel:

@@ -132,7 +132,9 @@ def design_point(
     )
 
 
-def mobility_efficiency(drawbar_pull_N: np.ndarray, torque_Nm: np.ndarray) -> np.ndarray:
+def mobility_efficiency(
+    drawbar_pull_N: np.ndarray | float, torque_Nm: np.ndarray | float
+) -> np.ndarray | float:
     """Drawbar pull per resistive torque, N/Nm (thesis section 3.7); 0 where the torque is 0."""
     torque = np.asarray(torque_Nm, dtype=float)
     safe = np.where(torque != 0, torque, 1.0)

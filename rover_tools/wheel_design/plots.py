@@ -10,15 +10,14 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from alps_app.atomic import atomic_write
 from rover_tools.wheel_design.sweeps import SlipCurve, SweepResult
 
 
 def _save(figure: Figure, path: str | PathLike[str]) -> Path:
     FigureCanvasAgg(figure)
     figure.tight_layout()
-    path = Path(path)
-    figure.savefig(path, dpi=120)
-    return path
+    return atomic_write(path, lambda tmp: figure.savefig(tmp, dpi=120))
 
 
 def design_lines(result: SweepResult) -> dict[str, tuple[int | slice, int | slice]]:

@@ -111,7 +111,7 @@ def load_rover(name_or_path: str | PathLike[str]) -> Rover:
     try:
         with path.open("rb") as handle:
             document = tomllib.load(handle)
-    except (OSError, tomllib.TOMLDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise LogFormatError(path, f"cannot read rover file: {exc}") from exc
     drive_table = dict(document.get("drivetrain", {}))
     drive_keys = Drivetrain.__dataclass_fields__

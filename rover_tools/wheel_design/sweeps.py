@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from alps_app.atomic import atomic_write
 from rover_tools.errors import ParameterError
 from rover_tools.terramechanics import Terrain, Wheel, solve_wheel
 from rover_tools.wheel_design.calculator import STANDARD_GRAVITY, mobility_efficiency
@@ -79,14 +80,16 @@ class SweepResult:
             self.resistive_torque_Nm,
             self.mobility_efficiency,
         ]
-        path = Path(path)
-        with path.open("w", newline="", encoding="utf-8") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(SWEEP_COLUMNS)
-            for index in np.ndindex(self.sinkage_m.shape):
-                row = [f"{float(c[index]):.6g}" for c in columns]
-                writer.writerow([*row, str(self.status[index])])
-        return path
+
+        def write(tmp: Path) -> None:
+            with tmp.open("w", newline="", encoding="utf-8") as handle:
+                writer = csv.writer(handle)
+                writer.writerow(SWEEP_COLUMNS)
+                for index in np.ndindex(self.sinkage_m.shape):
+                    row = [f"{float(c[index]):.6g}" for c in columns]
+                    writer.writerow([*row, str(self.status[index])])
+
+        return atomic_write(path, write)
 
 
 def sweep(
@@ -171,19 +174,21 @@ def slip_curve(
 
 def slip_curves_to_csv(curves: Sequence[SlipCurve], path: str | PathLike[str]) -> Path:
     """Write the curves one row per slip, with the columns of :data:`SLIP_COLUMNS`."""
-    path = Path(path)
-    with path.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(SLIP_COLUMNS)
-        for curve in curves:
-            for n in range(curve.slip.size):
-                values = (
-                    curve.slip[n],
-                    curve.sinkage_m[n],
-                    curve.thrust_N[n],
-                    curve.drawbar_pull_N[n],
-                    curve.resistive_torque_Nm[n],
-                )
-                row = [f"{float(v):.6g}" for v in values]
-                writer.writerow([curve.terrain_name, *row, str(curve.status[n])])
-    return path
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(SLIP_COLUMNS)
+            for curve in curves:
+                for n in range(curve.slip.size):
+                    values = (
+                        curve.slip[n],
+                        curve.sinkage_m[n],
+                        curve.thrust_N[n],
+                        curve.drawbar_pull_N[n],
+                        curve.resistive_torque_Nm[n],
+                    )
+                    row = [f"{float(v):.6g}" for v in values]
+                    writer.writerow([curve.terrain_name, *row, str(curve.status[n])])
+
+    return atomic_write(path, write)

@@ -108,3 +108,31 @@ def test_streaming_equals_batch_on_random_signals(n, seed, average, threshold):
     batch = replay(log, average=average, threshold=threshold)
     np.testing.assert_array_equal([o.flag for o in outs], batch.flags)
     assert [i for i, o in enumerate(outs) if o.detection] == batch.detection_indices
+
+
+def test_a_missing_measurement_is_refused_and_leaves_the_filters_as_they_were(sample_logs):
+    """A NaN would poison every filter estimate for good and silence the detector."""
+    log = sample_logs["immobilization_run.csv"]
+    det, clean = Detector(), Detector()
+    for s in range(10):
+        det.update(log.torque[s], log.wheel_speed[s], log.v_x[s])
+        clean.update(log.torque[s], log.wheel_speed[s], log.v_x[s])
+    bad_torque = log.torque[10].copy()
+    bad_torque[2] = np.nan
+    with pytest.raises(ParameterError, match="finite"):
+        det.update(bad_torque, log.wheel_speed[10], log.v_x[10])
+    with pytest.raises(ParameterError, match="finite"):
+        det.update(log.torque[10], log.wheel_speed[10], float("nan"))
+    for s in range(10, log.n_samples):
+        a = det.update(log.torque[s], log.wheel_speed[s], log.v_x[s])
+        b = clean.update(log.torque[s], log.wheel_speed[s], log.v_x[s])
+        np.testing.assert_array_equal(a.xi, b.xi)
+
+
+def test_batch_replay_refuses_non_finite_samples(sample_logs):
+    log = sample_logs["immobilization_run.csv"]
+    speeds = log.wheel_speed.copy()
+    speeds[5, 1] = np.inf
+    broken = RoverLog(t=log.t, v_x=log.v_x, wheel_speed=speeds, torque=log.torque)
+    with pytest.raises(ParameterError, match="sample 5"):
+        replay(broken)

@@ -113,6 +113,9 @@ ROW = "0,0.5,1,2,3,4,10,20,30,40\n"
         (HEADER, "no samples"),
         ("t,t,v_X\n", "duplicate"),
         (HEADER + "nan,0.5,1,2,3,4,10,20,30,40\n", "non-finite"),
+        (HEADER + ROW + "0.1,nan,1,2,3,4,10,20,30,40\n", "'v_X' .*sample 1"),
+        (HEADER + ROW + "0.1,0.5,1,2,inf,4,10,20,30,40\n", "'wrl' .*sample 1"),
+        (HEADER + "0,0.5,1,2,3,4,nan,20,30,40\n", "'T_fl' .*sample 0"),
     ],
 )
 def test_malformed_csv(tmp_path, text, reason):

@@ -75,6 +75,17 @@ def test_newer_version_and_damage_are_format_errors(tmp_path, radargram):
         read_radargram_h5(path)
 
 
+def test_non_finite_amplitudes_are_a_format_error_naming_the_file(tmp_path, radargram):
+    # as for MATLAB files: a NaN in a stored radargram is damage, not data to trace or filter
+    path = tmp_path / "nan.h5"
+    write_radargram_h5(path, radargram)
+    with h5py.File(path, "a") as f:
+        f["data"][3, 2] = np.nan
+    with pytest.raises(ALPSFormatError, match="non-finite") as info:
+        read_radargram_h5(path)
+    assert info.value.path.startswith(str(path))
+
+
 def test_atomic_writes_get_normal_permissions_and_leave_no_temporary(tmp_path, radargram):
     import os
     import stat

@@ -111,3 +111,21 @@ def test_demo_writes_outputs_and_accuracy_table(tmp_path, capsys):
         assert (tmp_path / f"{stem}.csv").is_file()
         assert json.loads((tmp_path / f"{stem}.geojson").read_text())["type"] == "FeatureCollection"
         assert len(load_session(tmp_path / f"{stem}_session.h5")) == n_layers
+
+
+def test_demo_accuracy_follows_layers_by_identity_when_one_is_dropped():
+    from alps_app.cli.demo import TruthLayer, accuracy_rows
+    from alps_app.io.radargram import Radargram
+    from alps_app.picking.layers import Layer, LayerSet
+
+    rg = Radargram(np.zeros((100, 4), np.float32), sample_interval_ns=1.0)
+    truth_layers = [TruthLayer(1, "L01", True), TruthLayer(2, "L02", True)]
+    truth = {1: np.full(4, 10), 2: np.full(4, 50)}
+    first = LayerSet(radargram=rg)
+    first.insert(Layer(id=1, picks=np.full(4, 10), name="L01"))
+    first.insert(Layer(id=2, picks=np.full(4, 50), name="L02"))
+    second = LayerSet(radargram=rg)  # L01 had nothing to propagate, L02 continued exactly
+    second.insert(Layer(id=2, picks=np.full(4, 50), name="L02"))
+    (l1, mae1, ok1), (l2, mae2, ok2) = accuracy_rows([first, second], [truth, truth], truth_layers)
+    assert (l1.name, mae1, ok1) == ("L01", 0.0, 0.5)  # file 2 untraced: misses count
+    assert (l2.name, mae2, ok2) == ("L02", 0.0, 1.0)

@@ -5,12 +5,13 @@ from __future__ import annotations
 import csv
 import json
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import numpy as np
 import pytest
 import scipy.io
 
-from alps_app.errors import ALPSParameterError
+from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.radargram import SPEED_OF_LIGHT_M_PER_NS, Radargram
 from alps_app.picking.export import (
     CSV_COLUMNS,
@@ -170,3 +171,43 @@ def test_alps_mat_gaps_round_trip(tmp_path, layerset):
     np.testing.assert_allclose(m["co_p"][:, 0], [1.0, 0.5, 0.0])
     back = read_alps_mat(out, first_sample=0)
     np.testing.assert_array_equal(back[1].picks, layerset[1].picks)
+
+
+def test_failed_mat_export_leaves_previous_file(tmp_path, layerset, monkeypatch):
+    path = write_alps_mat(tmp_path / "keep_layers.mat", layerset)
+    before = path.read_bytes()
+
+    def crash(tmp, variables, **kwargs):
+        Path(tmp).write_bytes(b"MATLAB 5.0 half a file")
+        raise OSError("disk full")
+
+    monkeypatch.setattr("scipy.io.savemat", crash)
+    with pytest.raises(OSError, match="disk full"):
+        write_alps_mat(path, layerset)
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep_layers.mat"]
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        ({"vsp_p": [[201], [20], [4]]}, "N must be a positive even"),
+        ({"n_samples": 10}, "3 traces, the layers 2"),
+    ],
+)
+def test_unusable_alps_layer_file_is_a_format_error_naming_it(tmp_path, change, match):
+    variables = {
+        "final_layers": np.array([[12.0, 13.0]]),
+        "latlon": np.full((2, 2), np.nan),
+        "vsp_p": np.array(change.get("vsp_p", [[200], [20], [4]]), float),
+        "co_p": np.array([[0.0], [0.5], [1.0]]),
+        "filename_radargram": "GPR.DZT",
+    }
+    path = tmp_path / "odd_layers.mat"
+    scipy.io.savemat(path, variables)
+    radargram = None
+    if "n_samples" in change:  # a radargram with another trace count than the layers
+        radargram = Radargram(np.zeros((change["n_samples"], 3)), sample_interval_ns=1.0)
+    with pytest.raises(ALPSFormatError, match=match) as info:
+        read_alps_mat(path, radargram)
+    assert info.value.path == str(path)

@@ -19,7 +19,8 @@ def make_rg(n_samples=64, n_traces=20, first_sample=0, **kw) -> Radargram:
 @pytest.mark.parametrize(
     "bad",
     [{"N": 7}, {"H": 0}, {"P": -2}, {"N": 2.5}, {"mode": "x"}, {"polarity": 0},
-     {"colour": (1, 1)}, {"colour": (0, 0, 1.5)}, {"confidence": np.zeros(3)}],
+     {"colour": (1, 1)}, {"colour": (0, 0, 1.5)}, {"confidence": np.zeros(3)},
+     {"N": "200"}, {"H": None}, {"P": float("nan")}],
 )  # fmt: skip
 def test_layer_validation(bad):
     with pytest.raises(ALPSParameterError):

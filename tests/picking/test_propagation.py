@@ -10,15 +10,16 @@ import pytest
 from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.picking.commands import AddLayer
-from alps_app.picking.layers import Layer, LayerSet
+from alps_app.picking.layers import Layer, LayerSet, RadargramRef
 from alps_app.picking.propagation import (
     PropagationCancelled,
     continuation_row,
+    next_file_row,
     propagate_layerset,
     propagate_transect,
 )
 from alps_app.picking.tracer import trace_layer
-from alps_app.processing import envelope
+from alps_app.processing import crop_time, envelope
 from alps_app.resources import sample_data_path
 
 
@@ -64,6 +65,21 @@ def test_seed_row_is_clipped_into_the_next_file(transect):
     (layer,) = propagate_layerset(first, files[1])
     assert layer.seeds == [(0, files[1].n_samples - 1)]
     assert layer.picks.max() < files[1].n_samples
+
+
+@pytest.mark.parametrize("mode", ["alps", "global"])
+def test_continuation_keeps_two_way_time_when_the_next_file_is_cropped(transect, mode):
+    # Per-file time-zero correction crops each file by its own number of rows; the reflector
+    # is continuous in two-way time (the row index alone would seed the next file off it).
+    files, truths = transect
+    first = LayerSet(radargram=files[0])
+    AddLayer(first, (0, int(round(truths[0][2, 0]))), N=60, H=8, P=4, mode=mode).do()
+    cut = 7
+    cropped = crop_time(files[1], start_row=cut)
+    (uncut,) = propagate_layerset(first, files[1])
+    (layer,) = propagate_layerset(first, cropped)
+    assert layer.seeds == [(0, uncut.seeds[0][1] - cut)]
+    np.testing.assert_array_equal(cropped.twtt_ns(layer.picks), files[1].twtt_ns(uncut.picks))
 
 
 def test_propagate_transect_progress_cancel_and_paths(transect, tmp_path):
@@ -156,3 +172,11 @@ def test_alps_mode_follows_the_clean_shallow_layers(sample_run):
     layers, truth, picks = sample_run
     for lid in (1, 2):
         assert np.mean(np.abs(picks["alps"][lid] - truth[lid]) <= 2) >= 0.95
+
+
+def test_without_a_time_axis_the_full_trace_index_is_kept(transect):
+    files, _ = transect
+    imported = RadargramRef(source="old_layers.mat", n_traces=10, first_sample=1)
+    assert files[1].first_sample == 0
+    assert next_file_row(40, imported, files[1]) == 41  # same 1-based ALPS index, 42
+    assert next_file_row(-5, imported, files[1]) == 0

@@ -62,3 +62,11 @@ def test_bad_input_raises_a_typed_error(dzt, tmp_path, argv):
     with pytest.raises(ALPSError):
         run_process(*(a.format(**names) for a in argv))
     assert not (tmp_path / "o.h5").exists()
+
+
+@pytest.mark.parametrize("name", ["o.mat", "o.DZT", "o"])
+def test_an_output_that_is_not_hdf5_is_refused_before_processing(dzt, tmp_path, name):
+    out = tmp_path / name
+    with pytest.raises(ALPSError, match="--out"):
+        run_process(str(dzt), "--recipe", "none", "--out", str(out))
+    assert not out.exists()

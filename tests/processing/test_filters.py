@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from alps_app.errors import ALPSParameterError
-from alps_app.processing import bandpass, dewow
+from alps_app.processing import agc, bandpass, dewow
 
 DT_NS = 0.125  # 8 GHz sampling
 N = 4000  # 500 ns
@@ -90,3 +90,11 @@ def test_history_records_parameters(make_radargram):
 def test_too_short_traces_raise(make_radargram):
     with pytest.raises(ALPSParameterError, match="longer than"):
         bandpass(make_radargram(sinusoid(400.0, n=20), DT_NS))
+
+
+@pytest.mark.parametrize("step", [dewow, agc])
+def test_time_window_longer_than_the_trace_is_cut_to_the_trace(make_radargram, step):
+    rng = np.random.default_rng(3)
+    rg = make_radargram(rng.normal(size=(64, 3)), DT_NS)  # 64 rows: 8 ns
+    whole = step(rg, window_ns=64 * DT_NS).data
+    np.testing.assert_array_equal(step(rg, window_ns=1e9).data, whole)

@@ -59,7 +59,7 @@ def test_auto_gain_equalises_the_points(make_radargram):
     np.testing.assert_allclose(np.abs(rg.data[::100]), 1.0, rtol=1e-5)
 
 
-@pytest.mark.parametrize("gains", [[3.0], "0 10", [0.0, float("nan")]])
+@pytest.mark.parametrize("gains", [[3.0], "0 10", [0.0, float("nan")], 3.0, 6, True])
 def test_bad_gain_curve_raises(make_radargram, gains):
     with pytest.raises(ALPSParameterError, match="gains_db"):
         point_gain(make_radargram(np.ones(10)), gains_db=gains)

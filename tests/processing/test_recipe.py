@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -155,3 +156,19 @@ def test_every_step_is_pure_and_records_itself(raw, name):
     assert np.isfinite(out.data).all()
     for attribute in ("lat", "lon", "trace_time"):
         assert getattr(out, attribute).shape == (out.n_traces,)
+
+
+def test_a_save_that_fails_mid_write_keeps_the_previous_recipe_file(tmp_path, monkeypatch):
+    path = save_recipe(load_recipe("default"), tmp_path / "mine.toml")
+    before = path.read_bytes()
+
+    def half_then_crash(self, text, *args, **kwargs):
+        with open(self, "w", encoding="utf-8") as fh:
+            fh.write(text[: len(text) // 2])
+        raise OSError("disk full")
+
+    monkeypatch.setattr(Path, "write_text", half_then_crash)
+    with pytest.raises(OSError, match="disk full"):
+        save_recipe(load_recipe("none"), path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["mine.toml"]

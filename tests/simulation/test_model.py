@@ -325,3 +325,37 @@ def test_si_bulldozing_matches_the_terramechanics_drawbar_pull():
         reference = wheel_forces(scenario.wheel, terrain, z[n], i[n])
         assert pull[n] == pytest.approx(reference.drawbar_pull_N, rel=1e-9)
         assert torque[n] == pytest.approx(reference.resistive_torque_Nm, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "field",
+    ["torque_noise_Nm", "kp_V_per_rad_s", "ki_V_per_rad_s", "closed_loop_base_voltage_V"],
+)
+def test_a_nan_motor_parameter_is_refused(field):
+    """NaN passes every ``x < 0`` check and would turn every torque of a run into NaN."""
+    with pytest.raises(ParameterError, match=field):
+        MotorModel(**{field: float("nan")})
+
+
+@pytest.mark.parametrize(
+    ("changes", "reason"),
+    [
+        ({"duration_s": float("inf")}, "duration_s"),
+        ({"initial_speed_m_s": float("nan")}, "initial_speed_m_s"),
+        ({"stop_speed_m_s": float("nan")}, "stop_speed_m_s"),
+        ({"output_rate_Hz": 30.0}, "divide"),
+    ],
+)
+def test_scenario_run_settings_are_checked_before_a_run(changes, reason):
+    """An infinite duration, a NaN speed or an output rate that does not divide the 100 Hz
+    integration rate must fail when the scenario is built, not during or after the run."""
+    with pytest.raises(ParameterError, match=reason):
+        load_scenario("fig6_10").replace(**changes)
+
+
+@pytest.mark.parametrize(
+    "values", [(0.0, float("nan"), 1.0), (0.0, 1.0, float("inf")), (float("nan"), 1.0, 1.0)]
+)
+def test_a_non_finite_drive_command_is_refused(values):
+    with pytest.raises(ParameterError, match="finite"):
+        SideCommand(*values)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from rover_tools.cli import main
+from rover_tools.errors import LogFormatError
 from rover_tools.logio import read_log
 from rover_tools.logs import WHEELS
 from rover_tools.simulation import load_scenario, run_montecarlo, simulate
@@ -142,3 +143,52 @@ def test_cli_and_summary_tell_a_commanded_stop_from_an_immobilization(tmp_path, 
     summary = summarize(simulate(load_scenario("commanded_stop")))
     assert summary.stopped_on_command and not summary.immobilized
     assert np.isnan(summary.stop_time_s) and np.isnan(summary.lead_time_s)
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"),
+    [
+        ('description = "no name"\n', "needs a name"),
+        ('name = "x"\nduration_s = 3.0\n', r"unknown top-level key.*duration_s"),
+        ('name = "x"\n[run]\nduraton_s = 3.0\n', r"unknown \[run\] key.*duraton_s"),
+        ('name = "x"\n[detector]\nenable = true\n', r"unknown \[detector\] key.*enable"),
+        (
+            'name = "x"\n[[command]]\ntime_s = 0.0\nleft = 1.0\nright = 1.0\nramp = 2.0\n',
+            r"unknown \[\[command\]\] key.*ramp",
+        ),
+        (
+            'name = "x"\n[[terrain.steps]]\nparameter = "k"\nvalue = 65.0\nwheels = ["fl"]\n'
+            "time = 4.0\n",
+            r"unknown \[\[terrain.steps\]\] key.*time",
+        ),
+    ],
+)
+def test_a_misspelt_or_missing_scenario_key_is_named_not_ignored(tmp_path, text, reason):
+    """A typo in a key would otherwise silently run the default (10 s instead of 3 s...)."""
+    path = tmp_path / "typo.toml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(LogFormatError, match=reason) as info:
+        load_scenario(path)
+    assert info.value.path == str(path)
+
+
+def test_asking_for_dask_without_distributed_is_a_parameter_error(monkeypatch):
+    from rover_tools.errors import ParameterError
+    from rover_tools.simulation import montecarlo
+
+    monkeypatch.setattr(montecarlo, "_dask_available", lambda: False)
+    with pytest.raises(ParameterError, match="distributed"):
+        run_montecarlo(load_scenario("fig6_13"), 2, backend="dask")
+
+
+def test_scenario_text_from_an_editor_is_checked_like_a_file():
+    from rover_tools.simulation.scenario import parse_scenario_text
+
+    text = load_scenario_path("fig6_10").read_text(encoding="utf-8")
+    assert parse_scenario_text(text, "editor") == load_scenario("fig6_10")
+    with pytest.raises(LogFormatError, match=r"unknown \[run\] key") as info:
+        parse_scenario_text(text.replace("duration_s", "duraton_s"), "editor")
+    assert info.value.path == "editor"
+    with pytest.raises(LogFormatError, match="not a readable TOML") as info:
+        parse_scenario_text("[run", "editor")
+    assert info.value.path == "editor"

@@ -120,3 +120,25 @@ def test_fig6_13_walk_that_stays_stiff_does_not_immobilize():
     result = simulate(scenario, seed=3757552657)
     assert result.k_kPa_per_m.min() > 33.0
     assert "stop" not in result.events
+
+
+def test_straight_driving_steady_state_sits_on_the_open_loop_torque_speed_line():
+    """Issue signature: on uniform snow in open loop each wheel settles where the 18 V line
+    (37.5 % of 48 V) meets the snow's resistive torque plus the drivetrain damping, and the
+    drawbar pulls of the four wheels cancel (constant speed)."""
+    scenario = load_scenario("fig6_10")
+    result = simulate(scenario.replace(duration_s=4.0))
+    steady = window(result, 3.0, 4.0)
+    speed = result.wheel_speed[steady].mean(axis=0)
+    torque = result.torque[steady].mean(axis=0)
+    line = scenario.motor.line_torque(0.375 * scenario.motor.rated_voltage_V, speed)
+    # 100 samples of the 2.26 Nm torque noise: the mean is within 1 Nm of the line
+    np.testing.assert_allclose(torque, line, atol=1.0)
+    # loaded: well below the 11.5 rad/s no-load speed of that line (thesis section 6.3.2)
+    assert np.all(speed < 0.9 * 0.375 * scenario.motor.no_load_speed_rad_s)
+    load = result.resistive_torque_Nm[steady] + (
+        scenario.rover.wheel_damping_Nm_per_rad_s * result.wheel_speed[steady]
+    )
+    np.testing.assert_allclose(torque, load.mean(axis=0), rtol=0.01)
+    weight = scenario.rover.mass_kg * 9.81
+    assert abs(result.drawbar_N[steady].sum(axis=1).mean()) < 0.01 * weight

@@ -17,6 +17,7 @@ from rover_tools.terramechanics import (
     solve_wheel,
     wheel_forces,
 )
+from rover_tools.wheel_design import load_rover
 
 
 @pytest.mark.parametrize(
@@ -95,4 +96,26 @@ def test_out_of_range_value_in_a_file_names_the_file(tmp_path: Path) -> None:
         encoding="utf-8",
     )
     with pytest.raises(ParameterError, match="soft.toml.*zm"):
+        load_terrain(path)
+
+
+def test_a_terrain_or_rover_file_that_is_not_utf8_names_the_file(tmp_path: Path) -> None:
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(b"name = '\xe9t\xe9'\n")
+    with pytest.raises(LogFormatError, match="cannot read") as error:
+        load_terrain(path)
+    assert error.value.path == str(path)
+    with pytest.raises(LogFormatError, match="cannot read") as error:
+        load_rover(path)
+    assert error.value.path == str(path)
+
+
+def test_a_text_where_a_number_belongs_is_named(tmp_path: Path) -> None:
+    path = tmp_path / "typo.toml"
+    path.write_text(
+        '[pressure]\nmodel = "preston-thomas"\nk_kPa_per_m = "20"\nzm_m = 0.54\n'
+        '[shear]\nmodel = "poorly-bonded"\nc_kPa = 1\nphi_deg = 9\nKs_m = 0.03\n',
+        encoding="utf-8",
+    )
+    with pytest.raises(ParameterError, match=r"typo.toml.*k_kPa_per_m must be a number"):
         load_terrain(path)
