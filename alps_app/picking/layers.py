@@ -339,6 +339,9 @@ class LayerSet:
     def attach(self, radargram: Radargram, ref: RadargramRef | None = None) -> None:
         """Attach the loaded radargram (same number of traces) and refresh the reference.
 
+        Raises :class:`ALPSParameterError` when the trace counts differ or a pick lies below
+        the last sample of the radargram.
+
         Positions already known (e.g. from an imported ALPS file) are kept when the radargram
         has none. When the radargram's ``first_sample`` convention differs from the one the
         picks were made in, picks and seeds are re-based so they keep pointing at the same
@@ -354,6 +357,11 @@ class LayerSet:
         if not new.source:
             new.source = self.ref.source
         shift = self.ref.first_sample - new.first_sample
+        deepest = max((int(layer.picks.max()) for layer in self._layers), default=-1) + shift
+        if deepest >= radargram.n_samples:
+            raise ALPSParameterError(
+                f"the layers reach sample {deepest}, the radargram has {radargram.n_samples}"
+            )
         self.ref = new
         self.radargram = radargram
         self._prepared = None

@@ -7,10 +7,11 @@ import pytest
 
 from alps_app.gui.main_window import MainWindow
 from alps_app.gui.tabs.idea_replay import event_window
-from alps_app.gui.tabs.truth_model import DEFAULT_SCENARIO, parse_scenario
+from alps_app.gui.tabs.truth_model import DEFAULT_SCENARIO
 from alps_app.resources import sample_data_path
 from rover_tools.idea import load_log, replay
 from rover_tools.simulation import simulate
+from rover_tools.simulation.scenario import parse_scenario_text
 
 IMMOBILIZATION = sample_data_path("rover_logs", "immobilization_run.csv")
 
@@ -34,7 +35,7 @@ def test_send_to_replay_adds_the_run_to_idea_and_shows_that_tab(qtbot, window):
         simulator.replay_button.click()
     assert window.tabs.currentWidget() is idea
 
-    scenario = parse_scenario(simulator.editor.toPlainText())
+    scenario = parse_scenario_text(simulator.editor.toPlainText())
     expected_log = simulate(scenario).at_rate(scenario.output_rate_Hz).to_rover_log()
     assert len(idea.replays) == 1
     held = next(iter(idea.replays.values()))

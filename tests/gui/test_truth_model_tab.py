@@ -8,8 +8,9 @@ from PySide6.QtWidgets import QMessageBox
 
 pytest.importorskip("pytestqt")
 
-from alps_app.gui.tabs.truth_model import TITLE, create_tab, parse_scenario  # noqa: E402
+from alps_app.gui.tabs.truth_model import TITLE, create_tab  # noqa: E402
 from rover_tools.simulation import simulate  # noqa: E402
+from rover_tools.simulation.scenario import parse_scenario_text  # noqa: E402
 
 
 def shorten(text: str) -> str:
@@ -25,7 +26,7 @@ def test_tab_plots_the_core_velocity_and_sends_a_rover_log(qtbot):
     tab.seed.setValue(5)
     with qtbot.waitSignal(tab.resultReady, timeout=60000):
         assert tab.run()
-    expected = simulate(parse_scenario(tab.editor.toPlainText()), seed=5)
+    expected = simulate(parse_scenario_text(tab.editor.toPlainText()), seed=5)
     curve = tab.plots["velocity"].getPlotItem().listDataItems()[0]
     x, y = curve.getData()
     np.testing.assert_array_equal(x, expected.t)

@@ -108,3 +108,12 @@ def test_layerset_needs_data_to_trace():
         ls.require_radargram()
     with pytest.raises(ALPSParameterError):
         LayerSet()
+
+
+def test_attach_refuses_a_radargram_shallower_than_the_picks():
+    ref = RadargramRef("deep.DZT", n_traces=20, first_sample=1)
+    ls = LayerSet(ref, layers=[Layer(id=1, picks=np.full(20, 30), seeds=[(0, 30)])])
+    shallow = make_rg(n_samples=25, first_sample=1)
+    with pytest.raises(ALPSParameterError, match="reach sample 30"):
+        ls.attach(shallow)
+    assert ls.radargram is None and ls.ref.source == "deep.DZT"

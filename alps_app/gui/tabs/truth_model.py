@@ -9,7 +9,6 @@ replay tab. Every number comes from :mod:`rover_tools.simulation`; the tab compu
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +37,7 @@ from alps_app.gui.common import (
     make_plot_widget,
     show_error,
 )
-from rover_tools.errors import LogFormatError, RoverToolsError
+from rover_tools.errors import RoverToolsError
 from rover_tools.logio import write_log
 from rover_tools.logs import WHEELS, RoverLog
 from rover_tools.simulation import (
@@ -49,7 +48,7 @@ from rover_tools.simulation import (
     scenario_names,
     simulate,
 )
-from rover_tools.simulation.scenario import scenario_file, scenario_from_dict
+from rover_tools.simulation.scenario import parse_scenario_text, scenario_file
 
 TITLE = "Truth model"
 
@@ -69,18 +68,6 @@ PLOTS = (
     ("terrain", "Terrain stiffness under each wheel", "k", "kPa/m", "k_kPa_per_m", 1.0),
 )
 """(key, title, y label, y unit, result attribute, scale) of each time-series plot."""
-
-
-def parse_scenario(text: str, origin: str = "editor") -> Scenario:
-    """A scenario from TOML text (the editor's content); errors name ``origin``."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise LogFormatError(origin, f"not valid TOML: {exc}") from None
-    try:
-        return scenario_from_dict(data)
-    except (RoverToolsError, KeyError, TypeError, ValueError) as exc:
-        raise LogFormatError(origin, f"invalid scenario: {exc}") from None
 
 
 class TruthModelTab(QWidget):
@@ -196,7 +183,7 @@ class TruthModelTab(QWidget):
     def run(self) -> bool:
         """Parse the editor's scenario and simulate it on a worker thread."""
         try:
-            scenario = parse_scenario(self.editor.toPlainText(), self._source)
+            scenario = parse_scenario_text(self.editor.toPlainText(), self._source)
         except RoverToolsError as exc:
             show_error(self, exc)
             return False
