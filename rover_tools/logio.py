@@ -41,6 +41,7 @@ import numpy as np
 import scipy.io
 
 from alps_app.atomic import atomic_write
+from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from rover_tools.errors import LogFormatError, ParameterError
 from rover_tools.logs import SLIP_COLUMNS, SPEED_COLUMNS, TORQUE_COLUMNS, RoverLog
 
@@ -231,7 +232,7 @@ def _write_csv(path: Path, log: RoverLog) -> None:
 
 
 def _read_h5(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
-    with h5py.File(path, "r") as fh:
+    with open_file(path) as fh:
         order = [str(c) for c in fh.attrs.get("columns", [])]
         names = order + sorted(k for k in fh if k not in order)
         columns = {
@@ -249,11 +250,11 @@ def _read_h5(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
 
 
 def _write_h5(path: Path, log: RoverLog) -> None:
-    with h5py.File(path, "w") as fh:
+    with create_file(path) as fh:
         fh.attrs["source"] = log.source
         fh.attrs["columns"] = log.column_names()
         for name in log.column_names():
-            fh.create_dataset(name, data=log.column(name))
+            create_dataset(fh, name, log.column(name))
         group = fh.create_group("events")
         for name, index in log.events.items():
             group.attrs[name] = int(index)

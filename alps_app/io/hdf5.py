@@ -23,6 +23,7 @@ import h5py
 import numpy as np
 
 from alps_app.atomic import atomic_target
+from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from alps_app.errors import ALPSFormatError
 from alps_app.io.jsonable import json_safe
 from alps_app.io.radargram import ProcessingStep, Radargram
@@ -55,9 +56,10 @@ def write_radargram_group(group: h5py.Group, rg: Radargram) -> None:
     a["header"] = json.dumps(json_safe(rg.header))
     a["history"] = json.dumps([json_safe(s.to_dict()) for s in rg.history])
     chunks = tuple(min(c, n) for c, n in zip(_CHUNK, rg.data.shape)) if rg.data.size else None
-    group.create_dataset(
+    create_dataset(
+        group,
         "data",
-        data=rg.data,
+        rg.data,
         chunks=chunks,
         compression="gzip" if chunks else None,
         compression_opts=1 if chunks else None,
@@ -66,7 +68,7 @@ def write_radargram_group(group: h5py.Group, rg: Radargram) -> None:
     for name in PER_TRACE:
         value = getattr(rg, name)
         if value is not None:
-            group.create_dataset(name, data=np.asarray(value, dtype=float))
+            create_dataset(group, name, np.asarray(value, dtype=float))
 
 
 def _attr(group: h5py.Group, name: str) -> Any:
@@ -128,7 +130,7 @@ def read_radargram_group(group: h5py.Group) -> Radargram:
 
 def write_radargram_h5(path: str | os.PathLike[str], rg: Radargram) -> None:
     """Write ``rg`` as an HDF5 radargram file (root group layout), replacing ``path`` atomically."""
-    with atomic_target(path) as tmp, h5py.File(tmp, "w") as f:
+    with atomic_target(path) as tmp, create_file(tmp) as f:
         write_radargram_group(f, rg)
 
 
@@ -141,7 +143,7 @@ def read_radargram_h5(path: str | os.PathLike[str]) -> Radargram:
         Not an HDF5 file, truncated or corrupted, or not an ALPS radargram.
     """
     try:
-        f = h5py.File(path, "r")
+        f = open_file(path)
     except OSError as exc:
         raise ALPSFormatError(path, f"not a readable HDF5 file ({exc})") from exc
     with f:

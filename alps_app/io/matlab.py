@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from alps_app.atomic import atomic_target
+from alps_app.checked_hdf5 import open_file
 from alps_app.errors import ALPSFormatError
 from alps_app.io.radargram import ProcessingStep, Radargram
 
@@ -30,7 +31,7 @@ def _load_v73(path: Path) -> dict[str, Any]:
     import h5py
 
     out: dict[str, Any] = {}
-    with h5py.File(path, "r") as f:
+    with open_file(path) as f:
         for name, item in f.items():
             if not isinstance(item, h5py.Dataset) or name.startswith("#"):
                 continue

@@ -30,6 +30,7 @@ import numpy as np
 
 from alps_app import __version__
 from alps_app.atomic import atomic_write
+from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from alps_app.errors import ALPSFormatError
 from alps_app.io.hdf5 import read_radargram_group, write_radargram_group
 from alps_app.io.radargram import ProcessingStep
@@ -61,7 +62,7 @@ def _write_ref(group: h5py.Group, ref: RadargramRef, content_hash: str) -> None:
     for name in _PER_TRACE:
         values = getattr(ref, name)
         if values is not None:
-            group.create_dataset(name, data=np.asarray(values, float))
+            create_dataset(group, name, np.asarray(values, float))
 
 
 def _write_layer(group: h5py.Group, layer: Layer) -> None:
@@ -79,10 +80,10 @@ def _write_layer(group: h5py.Group, layer: Layer) -> None:
             "notes": layer.notes,
         }
     )
-    group.create_dataset("picks", data=layer.picks)
-    group.create_dataset("confidence", data=layer.confidence)
-    group.create_dataset("low_confidence", data=layer.low_confidence)
-    group.create_dataset("seeds", data=np.asarray(layer.seeds, np.int64).reshape(-1, 2))
+    create_dataset(group, "picks", layer.picks)
+    create_dataset(group, "confidence", layer.confidence)
+    create_dataset(group, "low_confidence", layer.low_confidence)
+    create_dataset(group, "seeds", np.asarray(layer.seeds, np.int64).reshape(-1, 2))
 
 
 def write_session(h5: h5py.File, layerset: LayerSet, *, include_data: bool = False) -> None:
@@ -108,7 +109,7 @@ def write_session(h5: h5py.File, layerset: LayerSet, *, include_data: bool = Fal
         link.attrs["previous_source"] = layerset.link.previous_source
         link.attrs["previous_uid"] = layerset.link.previous_uid
         pairs = np.array(sorted(layerset.link.layer_map.items()), np.int64).reshape(-1, 2)
-        link.create_dataset("layer_map", data=pairs)
+        create_dataset(link, "layer_map", pairs)
 
 
 def save_session(
@@ -127,7 +128,7 @@ def save_session(
     """
 
     def write(tmp: Path) -> None:
-        with h5py.File(tmp, "w") as h5:
+        with create_file(tmp) as h5:
             write_session(h5, layerset, include_data=include_data)
 
     return atomic_write(path, write)
@@ -213,7 +214,7 @@ def load_session(path: str | os.PathLike[str]) -> LayerSet:
         When the file is missing, not HDF5, not a session, or inconsistent.
     """
     try:
-        with h5py.File(path, "r") as h5:
+        with open_file(path) as h5:
             return read_session(h5)
     except FileNotFoundError as exc:
         raise ALPSFormatError(path, "no such session file") from exc
@@ -280,7 +281,7 @@ class RecoveryStore:
         found = []
         for path in self.directory.glob(f"*{RECOVERY_SUFFIX}"):
             try:
-                with h5py.File(path, "r") as h5:
+                with open_file(path) as h5:
                     entry = RecoveryEntry(
                         path=path,
                         uid=_text(h5.attrs["uid"]),

@@ -77,9 +77,10 @@ def test_newer_version_and_damage_are_format_errors(tmp_path, radargram):
 
 def test_non_finite_amplitudes_are_a_format_error_naming_the_file(tmp_path, radargram):
     # as for MATLAB files: a NaN in a stored radargram is damage, not data to trace or filter
+    # written by another program (plain h5py, no seal), so only the content check can catch it
     path = tmp_path / "nan.h5"
-    write_radargram_h5(path, radargram)
-    with h5py.File(path, "a") as f:
+    with h5py.File(path, "w") as f:
+        write_radargram_group(f, radargram)
         f["data"][3, 2] = np.nan
     with pytest.raises(ALPSFormatError, match="non-finite") as info:
         read_radargram_h5(path)
