@@ -98,6 +98,11 @@ class RoverLog:
     def n_samples(self) -> int:
         return int(self.t.shape[0])
 
+    @property
+    def sample_interval_s(self) -> float:
+        """Median time between samples, s (NaN for fewer than two samples)."""
+        return float(np.median(np.diff(self.t))) if self.n_samples > 1 else float("nan")
+
     def column(self, name: str) -> np.ndarray:
         """One column by its file name (``t``, ``v_X``, ``wfl``, ``T_rr``, ``slip_fl`` in %...)."""
         if name == "t":

@@ -53,6 +53,9 @@ class HypothesisBank:
         Human-readable name and provenance.
     fit_percent
         Identification fit of each hypothesis (normalised RMSE fit, %), NaN when unknown.
+    sample_interval_s
+        Sample interval the hypotheses were identified at, s (the published bank: 0.1 s,
+        10 Hz); None when unknown. A first-order model only holds at its own rate.
     """
 
     phi: np.ndarray
@@ -61,6 +64,7 @@ class HypothesisBank:
     name: str = ""
     source: str = ""
     fit_percent: np.ndarray | None = None
+    sample_interval_s: float | None = None
 
     def __post_init__(self) -> None:
         phi = np.asarray(self.phi, dtype=float).reshape(-1)
@@ -81,6 +85,8 @@ class HypothesisBank:
         object.__setattr__(self, "phi", phi)
         object.__setattr__(self, "gamma", gamma)
         object.__setattr__(self, "fit_percent", fit)
+        if self.sample_interval_s is not None and not self.sample_interval_s > 0:
+            raise ParameterError(f"sample interval must be > 0 s, got {self.sample_interval_s}")
 
     @property
     def size(self) -> int:
@@ -124,6 +130,8 @@ def load_bank(path: str | PathLike[str]) -> HypothesisBank:
         phi = [float(h["phi"]) for h in rows]
         gamma = [[float(g) for g in h["gamma"]] for h in rows]
         fit = [float(h.get("fit_percent", np.nan)) for h in rows]
+        dt = data.get("sample_interval_s")
+        dt = None if dt is None else float(dt)
     except (KeyError, TypeError, ValueError) as exc:
         raise LogFormatError(path, f"malformed hypothesis entry ({exc!r})") from None
     unknown = sorted(set(groups) - {NOMINAL, IMMOBILIZATION})
@@ -142,6 +150,7 @@ def load_bank(path: str | PathLike[str]) -> HypothesisBank:
             name=str(data.get("name", "")),
             source=str(data.get("source", path)),
             fit_percent=np.array(fit),
+            sample_interval_s=dt,
         )
     except ParameterError as exc:
         raise LogFormatError(path, str(exc)) from None
@@ -156,5 +165,8 @@ def save_bank(path: str | PathLike[str], bank: HypothesisBank) -> Path:
         if np.isfinite(fit):
             row["fit_percent"] = float(fit)
         rows.append(row)
-    text = json.dumps({"name": bank.name, "source": bank.source, "hypotheses": rows}, indent=2)
+    data = {"name": bank.name, "source": bank.source}
+    if bank.sample_interval_s is not None:
+        data["sample_interval_s"] = bank.sample_interval_s
+    text = json.dumps({**data, "hypotheses": rows}, indent=2)
     return atomic_write(path, lambda tmp: tmp.write_text(text + "\n", encoding="utf-8"))

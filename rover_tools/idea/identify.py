@@ -224,6 +224,7 @@ def identify_bank(
         kept.append(table[remove_duplicates(table[:, :3], tolerance)])
     table = np.vstack(kept)
     sources = ", ".join(log.source or "(memory)" for log in logs)
+    intervals = [log.sample_interval_s for log in logs if log.n_samples > 1]
     return HypothesisBank(
         phi=table[:, 0],
         gamma=table[:, 1:3],
@@ -231,4 +232,5 @@ def identify_bank(
         name=name,
         source=f"identified from {sources}",
         fit_percent=table[:, 3],
+        sample_interval_s=float(np.median(intervals)) if intervals else None,
     )

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import HypothesisBank, default_bank
 from rover_tools.idea.detector import (
     PAIRS,
@@ -107,6 +108,30 @@ class Replay:
         }
 
 
+SAMPLE_RATE_TOLERANCE = 0.05
+"""Largest relative difference between a log's and a bank's sample interval."""
+
+
+def check_sample_rate(log: RoverLog, bank: HypothesisBank) -> None:
+    """Refuse a log sampled at another rate than the bank's hypotheses were identified at.
+
+    Raises
+    ------
+    ParameterError
+        When the median sample interval of ``log`` differs from ``bank.sample_interval_s`` by
+        more than :data:`SAMPLE_RATE_TOLERANCE` (banks without a recorded interval pass).
+    """
+    expected, actual = bank.sample_interval_s, log.sample_interval_s
+    if expected is None or not np.isfinite(actual):
+        return
+    if abs(actual - expected) > SAMPLE_RATE_TOLERANCE * expected:
+        raise ParameterError(
+            f"{log.source or 'log'} is sampled every {actual:g} s but the hypothesis bank "
+            f"{bank.name or ''} was identified at {expected:g} s; resample the log to "
+            f"{1 / expected:g} Hz"
+        )
+
+
 def replay(log: RoverLog, bank: HypothesisBank | None = None, **settings: float) -> Replay:
     """Run the detector over a whole log.
 
@@ -125,6 +150,7 @@ def replay(log: RoverLog, bank: HypothesisBank | None = None, **settings: float)
         Probabilities, ``xi``, pair values, flags, detections and table 7.1 metrics.
     """
     bank = default_bank() if bank is None else bank
+    check_sample_rate(log, bank)
     s = DetectorSettings.from_kwargs(**settings)
     state = FilterBankState.initial(bank.size, s.x0, s.p0)
     result = run_filter_bank(

@@ -136,3 +136,20 @@ def test_batch_replay_refuses_non_finite_samples(sample_logs):
     broken = RoverLog(t=log.t, v_x=log.v_x, wheel_speed=speeds, torque=log.torque)
     with pytest.raises(ParameterError, match="sample 5"):
         replay(broken)
+
+
+def test_replay_refuses_a_log_sampled_at_another_rate_than_the_bank():
+    # the published first-order hypotheses were identified at 10 Hz (thesis section 7.2): at
+    # 100 Hz Phi and Gamma describe a different system, so replay must not run silently
+    from rover_tools.idea import default_bank
+
+    assert default_bank().sample_interval_s == pytest.approx(0.1)
+    n = 50
+
+    def log_at(dt: float) -> RoverLog:
+        t = np.arange(n) * dt
+        return RoverLog(t, np.full(n, 0.8), np.full((n, 4), 5.0), np.full((n, 4), 30.0))
+
+    assert replay(log_at(0.1)).flags.shape == (n,)
+    with pytest.raises(ParameterError, match="identified at 0.1 s"):
+        replay(log_at(0.01))
