@@ -65,21 +65,34 @@ def wait_for_workers(window: QWidget, timeout_s: float = 60.0, settle_ms: int = 
     Events keep being processed for ``settle_ms`` after the last busy panel, so results that
     arrive through timers are drawn too.
     """
-    from PySide6.QtCore import QElapsedTimer, QEventLoop
+    from PySide6.QtCore import QElapsedTimer, QEventLoop, QThreadPool
 
     from alps_app.gui.common import TaskPanel
 
     clock, idle_since = QElapsedTimer(), None
     clock.start()
     loop = QEventLoop()
+    pool = QThreadPool.globalInstance()
     while clock.elapsed() < timeout_s * 1000:
         loop.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 20)
-        if any(panel.busy for panel in window.findChildren(TaskPanel)):
+        panels = window.findChildren(TaskPanel)
+        if pool.activeThreadCount() or any(panel.busy for panel in panels):
             idle_since = None
         elif idle_since is None:
             idle_since = clock.elapsed()
         elif clock.elapsed() - idle_since >= settle_ms:
             return
+
+
+def stop_workers(window: QWidget, timeout_s: float = 10.0) -> None:
+    """Ask every running task of ``window`` to cancel and wait for the worker threads to end."""
+    from PySide6.QtCore import QThreadPool
+
+    from alps_app.gui.common import TaskPanel
+
+    for panel in window.findChildren(TaskPanel):
+        panel.cancel()
+    QThreadPool.globalInstance().waitForDone(int(timeout_s * 1000))
 
 
 def save_screenshot(widget: QWidget, path: Path) -> bool:
@@ -136,12 +149,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         window.resize(*SCREENSHOT_SIZE)
         window.show()
         wait_for_workers(window)
-        return 0 if save_screenshot(window, args.screenshot) else 1
+        saved = save_screenshot(window, args.screenshot)
+        stop_workers(window)
+        return 0 if saved else 1
 
     window.show()
     if picking is not None and not files:
         picking.offer_recovery()
-    return app.exec()
+    code = app.exec()
+    stop_workers(window)
+    return code
 
 
 if __name__ == "__main__":

@@ -75,22 +75,33 @@ class _Task(QRunnable):
     def cancelled(self) -> bool:
         return self.cancel_requested
 
+    def _emit(self, signal_name: str, *args: Any) -> None:
+        """Emit one of the task's signals; a receiver already destroyed (the window was closed
+        while the task ran) cancels the task instead of raising on the pool thread."""
+        try:
+            getattr(self.signals, signal_name).emit(*args)
+        except RuntimeError:
+            self.cancel_requested = True
+
+    def _progress(self, fraction: float, message: str = "") -> None:
+        self._emit("progress", fraction, message)
+
     def run(self) -> None:
         try:
-            result = self.fn(self.signals.progress.emit, self.cancelled)
+            result = self.fn(self._progress, self.cancelled)
         except Exception as exc:  # any failure is shown to the user instead of killing the thread
             if self.cancel_requested or isinstance(exc, TaskCancelled):
-                self.signals.failed.emit(TaskCancelled("cancelled"))
+                self._emit("failed", TaskCancelled("cancelled"))
             else:
                 exc.__alps_traceback__ = traceback.format_exc()
-                self.signals.failed.emit(exc)
+                self._emit("failed", exc)
         else:
             if self.cancel_requested:
-                self.signals.failed.emit(TaskCancelled("cancelled"))
+                self._emit("failed", TaskCancelled("cancelled"))
             else:
-                self.signals.succeeded.emit(result)
+                self._emit("succeeded", result)
         finally:
-            self.signals.finished.emit()
+            self._emit("finished")
 
 
 class TaskPanel(QWidget):
