@@ -2,15 +2,32 @@
 
 from __future__ import annotations
 
+import gc
 import shutil
 from pathlib import Path
 
 import pytest
-from PySide6.QtWidgets import QMessageBox
+from PySide6.QtCore import QThreadPool
+from PySide6.QtWidgets import QApplication, QMessageBox
 
 from alps_app.gui import dialogs
 from alps_app.gui.main_window import MainWindow
 from alps_app.resources import sample_data_path
+
+
+@pytest.fixture(autouse=True)
+def collect_qt_objects_in_the_main_thread(qapp):
+    """After each GUI test: let its workers finish, then free its widgets here, now.
+
+    Otherwise Python's garbage collector may free them later from a worker thread of another
+    test, and PySide defers that deletion to the main thread while the worker waits, which can
+    deadlock the two threads.
+    """
+    yield
+    QThreadPool.globalInstance().waitForDone(30_000)
+    QApplication.processEvents()
+    gc.collect()
+    QApplication.processEvents()
 
 
 @pytest.fixture
