@@ -5,18 +5,21 @@ of an axle are partners (``fl``-``fr``, ``rl``-``rr``).
 
 Rigid chassis
     Both wheels of an axle sit at the same depth. Each wheel's *target* sinkage is its static
-    sinkage under half the axle load plus its slip-sinkage (modified eq. 6.13). The wheel with
-    the larger target is *held* above it by its partner (the *supporting* wheel); the held
-    wheel carries what the snow gives at that depth (eq. 6.12), the supporting wheel the rest
-    of the axle load, and the axle sinks towards the supporting wheel's target.
+    sinkage under half the axle load plus its slip-sinkage (modified eq. 6.13). A wheel whose
+    target is deeper than its partner's by more than the chassis' *hold margin* is *held*
+    above it by its partner (the *supporting* wheel): the held wheel carries what the snow
+    gives at the axle depth (eq. 6.12), the supporting wheel the rest of the axle load, and the
+    axle sinks towards the supporting wheel's target. Within the margin (frame, wheel and snow
+    compliance absorb the difference) both wheels carry half the axle load and the axle sinks
+    towards the shallower target.
 Rigid chassis with excavation
-    The held wheel works at its *excavation sinkage* ``z0 - dz`` instead of ``z0 + dz``
-    (section 6.4), where ``z0 = depth / (1 + f)`` is the static part of its depth and
-    ``dz = f z0`` its slip-sinkage term (``f`` from eq. 6.13); its load and forces are
-    evaluated there. The excavated share of ``dz`` grows with the depth by which the chassis
-    holds the wheel above its own target, up to all of it when that deficit reaches ``dz``
-    (with no deficit the load is evaluated at ``z0`` and the forces at the depth), so that
-    the load and forces stay continuous when the wheels swap roles.
+    A held wheel digs out the snow that would carry it (section 6.4): it bears on the snow at
+    its *excavation sinkage* ``z0 - dz`` instead of ``z0 + dz``, with ``z0`` its static
+    sinkage under the load it carried in the previous step (at most the static part of the
+    axle depth) and ``dz = f z0`` its slip-sinkage term (``f`` from eq. 6.13). Its load, drawbar
+    pull and resistive torque are evaluated there. As it slips, its load falls, so does its
+    ``z0``, and the load moves onto its partner: the positive feedback between slip and weight
+    transfer the thesis describes, which lifts the wheel clear of the snow.
 Roll-compliant chassis
     Each wheel carries half its axle load and sinks towards its own target.
 
@@ -61,6 +64,14 @@ class SinkageModel:
         Slip used for ``theta_m`` when solving the static sinkages: ``"own"`` (each wheel's, as
         the text says) or ``"front-left"`` (the front-left wheel's for all, as the MATLAB code
         does in two of its load loops).
+    hold_margin_m
+        How much deeper than its partner's a wheel's target sinkage must be for the rigid
+        chassis to hold it up, m. Not in the thesis, whose chassis holds a wheel up at any
+        difference: with excavation and a margin of 3 mm or less the torque noise alone
+        immobilizes FrostyBoy on uniform snow within about 1 s of the start (fig6_12.toml
+        without its step, seeds 0-3). 1 cm: on uniform snow the noise moves the targets of an
+        axle's wheels apart by at most 4 mm (99 % of the steps under 2.6 mm), the k step of
+        fig. 6.12 (40 to 65 kPa/m) by 5-8 cm.
     """
 
     chassis: str = "rigid"
@@ -68,12 +79,15 @@ class SinkageModel:
     slip_sinkage: str = "modified"
     S: float = 1.82
     load_slip: str = "own"
+    hold_margin_m: float = 0.01
 
     def __post_init__(self) -> None:
         if self.chassis not in CHASSIS_MODELS:
             raise ParameterError(f"chassis must be one of {CHASSIS_MODELS}, got {self.chassis!r}")
         if self.load_slip not in LOAD_SLIP_CHOICES:
             raise ParameterError(f"load_slip must be one of {LOAD_SLIP_CHOICES}")
+        if not self.hold_margin_m >= 0:
+            raise ParameterError(f"hold_margin_m must be >= 0, got {self.hold_margin_m}")
         slip_sinkage(1.0, 0.5, self.S, self.slip_sinkage)
 
     def factor(self, slip: np.ndarray) -> np.ndarray:
@@ -130,6 +144,7 @@ def distribute(
     depth_m: np.ndarray,
     speed_m_s: np.ndarray,
     dt_s: float,
+    previous_load_N: np.ndarray | None = None,
 ) -> Contact:
     """Loads and sinkages of the four wheels for one integration step.
 
@@ -149,6 +164,9 @@ def distribute(
         Depth and sinking speed of each wheel at the start of the step.
     dt_s
         Integration step, s.
+    previous_load_N
+        Load of each wheel in the previous step, N (half the axle load when ``None``); the
+        static sinkage of an excavating wheel follows it.
     """
     factor = sinkage.factor(slip)
     load_slip = slip if sinkage.load_slip == "own" else np.full(4, slip[0])
@@ -158,20 +176,18 @@ def distribute(
         depth, speed = rate_limited(depth_m, speed_m_s, target_half, dt_s)
         return Contact(depth, speed, half, depth, np.zeros(4, dtype=bool))
 
-    held = target_half > target_half[PARTNER]
+    held = target_half > target_half[PARTNER] + sinkage.hold_margin_m
     excavating = held & sinkage.excavation
+    carried = half if previous_load_N is None else previous_load_N
+    own_static = model.equilibrium_sinkage(carried, load_slip, k, c)
 
-    def held_sinkages(depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Sinkages of the load and of the forces (the depth unless excavating)."""
-        static = depth / (1.0 + factor)
-        slip_part = factor * static
-        deficit = np.maximum(target_half - depth, 0.0)
-        share = np.minimum(deficit / np.maximum(slip_part, 1e-12), 1.0)
-        load_at = np.where(excavating, static - share * slip_part, depth)
-        forces_at = np.where(excavating, depth - 2.0 * share * slip_part, depth)
-        return load_at, forces_at
+    def held_sinkage(depth: np.ndarray) -> np.ndarray:
+        """Sinkage at which each wheel bears on the snow: the excavation sinkage of an
+        excavating held wheel, the axle depth otherwise."""
+        static = np.minimum(own_static, depth / (1.0 + factor))
+        return np.where(excavating, np.maximum(static * (1.0 - factor), 0.0), depth)
 
-    held_load = np.clip(model(held_sinkages(depth_m)[0], slip, k, c)[0], 0.0, axle_load_N)
+    held_load = np.clip(model(held_sinkage(depth_m), slip, k, c)[0], 0.0, axle_load_N)
     load = np.where(
         held, held_load, np.where(held[PARTNER], axle_load_N - held_load[PARTNER], half)
     )
@@ -180,5 +196,5 @@ def distribute(
         held, target[PARTNER], np.where(held[PARTNER], target, np.minimum(target, target[PARTNER]))
     )
     depth, speed = rate_limited(depth_m, speed_m_s, axle_target, dt_s)
-    force_sinkage = held_sinkages(depth)[1]
+    force_sinkage = held_sinkage(depth)
     return Contact(depth, speed, load, force_sinkage, held)

@@ -286,6 +286,7 @@ class _Integrator:
         omega = np.full(4, v / r_w)
         depth = self.initial_depth()
         sink_speed = np.zeros(4)
+        load: np.ndarray | None = None
         walk_start: float | None = None
         forward = sc.command.drives_forward()
         react = False
@@ -304,7 +305,10 @@ class _Integrator:
                 rover.mass_kg, rover.d_front_m, rover.d_rear_m, rover.com_height_m, pitch, accel
             )
             axle = np.array([front, front, rear, rear])
-            contact = distribute(self.model, sc.sinkage, axle, slip, k, c, depth, sink_speed, dt)
+            contact = distribute(
+                self.model, sc.sinkage, axle, slip, k, c, depth, sink_speed, dt, load
+            )
+            load = contact.load_N
             depth, sink_speed = contact.depth_m, contact.sinking_speed_m_s
             _, pull, resist = self.model(contact.force_sinkage_m, slip, k, c)
             torque, volts = self.motor_torque(t, omega, react)

@@ -32,9 +32,10 @@ class MotorModel:
         Magnitude of the slope of the torque-speed line at the wheel, Nm/(rad/s). Not printed in
         the thesis (read off the manufacturer's curve, fig. 6.3). For a winding of resistance
         ``R`` it is ``torque_per_amp * (rated_voltage_V / no_load_speed_rad_s) / R``; the default
-        of 6.51 is that of a 0.5 ohm winding with the torque per ampere below, and agrees with a
-        least-squares fit of the FrostyBoy events' torque-speed samples on the line through the
-        11.5 rad/s no-load speed (6.56 Nm/(rad/s)).
+        of 7.46 is the median of ``T / (11.5 - omega)`` over the FrostyBoy events' samples before
+        their immobilizations with the wheel turning at 3-11 rad/s (a 0.436 ohm winding). With it
+        the 18 V line reaches the current limit near standstill, where the logs' stalled wheels
+        sit (thesis section 5.3).
     current_limit_A
         Motor-controller current limit, A (40 A, thesis sections 3.7 and 5.3).
     torque_per_amp_Nm_per_A
@@ -57,7 +58,7 @@ class MotorModel:
 
     rated_voltage_V: float = 48.0
     no_load_speed_rad_s: float = 11.5 / 0.375
-    torque_speed_slope_Nm_per_rad_s: float = 6.51
+    torque_speed_slope_Nm_per_rad_s: float = 7.46
     current_limit_A: float = 40.0
     torque_per_amp_Nm_per_A: float = 2.079
     torque_noise_Nm: float = 2.26

@@ -9,7 +9,8 @@ noted; keys carry their units::
                  stop_speed_m_s = 0.02, initial_speed_m_s = 0.0
     [rover]      preset = "frostyboy" (a rover preset of resources/rovers or a file: mass,
                  wheel, table 6.1 chassis values, rated voltage, no-load speed and current
-                 limit), chassis = "rigid" | "roll-compliant", excavation = true, and any
+                 limit), chassis = "rigid" | "roll-compliant", excavation = true,
+                 hold_margin_m = 0.01 (rigid chassis, see chassis.SinkageModel), and any
                  RoverBody field or wheel_width_m, n_grousers, grouser_height_m to override
                  the preset (e.g. restoring_moment_Nm_per_rad_s = 100 as the thesis' code)
     [terrain]    preset = "simulation-sinkage-ratio" (a snow preset or file),
@@ -315,7 +316,8 @@ def preset_values(preset: str) -> tuple[dict[str, Any], Wheel, dict[str, float]]
 
 def _rover_and_wheel(section: dict[str, Any]) -> tuple[RoverBody, Wheel, dict[str, float]]:
     body_fields = {f.name for f in dataclasses.fields(RoverBody)}
-    extra = set(section) - body_fields - set(WHEEL_KEYS) - {"preset", "chassis", "excavation"}
+    chassis_keys = {"preset", "chassis", "excavation", "hold_margin_m"}
+    extra = set(section) - body_fields - set(WHEEL_KEYS) - chassis_keys
     if extra:
         raise ParameterError(f"unknown [rover] keys {sorted(extra)}")
     body, wheel, motor = preset_values(section.get("preset", "frostyboy"))
@@ -369,6 +371,7 @@ def scenario_from_dict(data: dict[str, Any]) -> Scenario:
         slip_sinkage=terrain_section.pop("slip_sinkage", "modified"),
         S=float(terrain_section.pop("S", 1.82)),
         load_slip=terrain_section.pop("load_slip", "own"),
+        hold_margin_m=float(rover_section.get("hold_margin_m", 0.01)),
     )
     bulldozing = BulldozingOptions(
         enabled=bool(terrain_section.pop("bulldozing", True)),

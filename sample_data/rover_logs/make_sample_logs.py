@@ -12,9 +12,9 @@ Runs written:
 
 - ``nominal_run.csv``: 30 s straight in open loop at 37.5 % of 48 V on uniform nominal snow
   (scenario ``commanded_stop`` without its stop); no events.
-- ``immobilization_run.csv``: scenario ``fig7_5`` (a closed-loop turn, 3.5 / 5.8 rad/s from
-  4 s, on random walks of ``k`` and ``c``) for 20 s with seed 0. Events: ``stop``, the first
-  sample after 1 s below 0.02 m/s; ``start``, the last sample before ``stop`` at which the
+- ``immobilization_run.csv``: scenario ``fig7_5`` as shipped (a closed-loop turn, 3.5 / 5.8
+  rad/s from 4 s, on random walks of ``k`` and ``c``; 25 s, seed 21). Events: ``stop``, the
+  first sample after 1 s below 0.02 m/s; ``start``, the last sample before ``stop`` at which the
   speed still rose (from there it falls to rest); ``detect_imm``, the first flag of the
   immobilization detector run in the loop.
 - ``commanded_stop.h5``: scenario ``commanded_stop`` (the same straight run, the voltage
@@ -34,7 +34,6 @@ from rover_tools.logs import RoverLog
 from rover_tools.simulation import DriveCommand, SideCommand, load_scenario, simulate
 
 LOG_RATE_HZ = 10.0
-IMMOBILIZATION_SEED = 0
 
 
 def simulated_log(scenario, seed: int) -> RoverLog:
@@ -59,10 +58,10 @@ def nominal_run() -> RoverLog:
 
 
 def immobilization_run() -> RoverLog:
-    scenario = load_scenario("fig7_5").replace(duration_s=20.0)
-    log = simulated_log(scenario, IMMOBILIZATION_SEED)
+    scenario = load_scenario("fig7_5")
+    log = simulated_log(scenario, scenario.seed)
     log.events["start"] = last_rise_before(log.v_x, log.events["stop"])
-    log.source = f"truth model: scenario fig7_5, 20 s, seed {IMMOBILIZATION_SEED}"
+    log.source = f"truth model: scenario fig7_5, {scenario.duration_s:.0f} s, seed {scenario.seed}"
     return log
 
 

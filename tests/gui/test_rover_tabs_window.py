@@ -71,11 +71,13 @@ def test_demo_runs_a_thesis_scenario_and_replays_the_sample_immobilization(qtbot
 def test_event_window_spans_the_marks_with_a_margin_inside_the_log():
     r = replay(load_log(IMMOBILIZATION))
     log = r.log
-    start, stop = log.t[log.events["start"]], log.t[log.events["stop"]]
+    marks = [log.t[log.events["start"]], log.t[log.events["stop"]]]
+    marks += [d.t_s for d in r.detections]
+    first, last = min(marks), max(marks)
     lo, hi = event_window(r, margin_s=0.5)
-    span = stop - start
-    assert lo == pytest.approx(max(log.t[0], start - max(0.5, span)))
-    assert hi == pytest.approx(min(log.t[-1], stop + max(0.5, span)))
+    span = last - first
+    assert lo == pytest.approx(max(log.t[0], first - max(0.5, span)))
+    assert hi == pytest.approx(min(log.t[-1], last + max(0.5, span)))
     lo, hi = event_window(r, margin_s=1e3)
     assert (lo, hi) == (pytest.approx(log.t[0]), pytest.approx(log.t[-1]))
 

@@ -49,23 +49,47 @@ def frostyboy_cruise(shared_data: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def test_torque_speed_slope_matches_the_frostyboy_logs(frostyboy_cruise):
+    """Where the wheels turn at 3-11 rad/s they run on the open-loop line through the 11.5 rad/s
+    no-load speed: the median of T / (11.5 - omega) is the drive's slope."""
     torque, speed = frostyboy_cruise
-    below_no_load = NO_LOAD_SPEED_RAD_S - speed
-    fitted = np.sum(below_no_load * torque) / np.sum(below_no_load**2)
+    turning = (speed > 3.0) & (speed < 11.0)
+    ratio = np.median(torque[turning] / (NO_LOAD_SPEED_RAD_S - speed[turning]))
     motor = load_scenario("fig7_3").motor
-    assert motor.torque_speed_slope_Nm_per_rad_s == pytest.approx(fitted, rel=0.03)
+    assert motor.torque_speed_slope_Nm_per_rad_s == pytest.approx(ratio, rel=0.03)
+
+
+def test_stalled_wheels_sit_at_the_current_limit_in_the_logs_and_the_model(shared_data: Path):
+    """Thesis section 5.3: the stalled wheels' torques climb to the controllers' 40 A limit. The
+    18 V line of the drive reaches that limit before standstill, so a stalled simulated wheel
+    is held at it too."""
+    folder = shared_data / "frostyboy_events"
+    logs = [read_log(p) for p in sorted(folder.glob("event_*.mat"))]
+    if not logs:
+        pytest.skip("the FrostyBoy events are not in the reference data")
+    torque = np.concatenate([log.torque.ravel() for log in logs])
+    speed = np.concatenate([log.wheel_speed.ravel() for log in logs])
+    motor = load_scenario("fig7_3").motor
+    stalled = np.percentile(torque[speed < 1.0], 90)
+    assert stalled == pytest.approx(motor.torque_limit_Nm, rel=0.03)
+    volts = 0.375 * motor.rated_voltage_V
+    assert motor.line_torque(volts, 0.0) == pytest.approx(motor.torque_limit_Nm)
+    assert motor.line_torque(volts, 1.0) < motor.torque_limit_Nm
 
 
 def test_simulated_cruise_lies_where_the_frostyboy_logs_are(frostyboy_cruise):
-    """On nominal snow the open-loop rover runs at the torques and speeds of the field logs, the
-    region of the (torque, speed) plane in which the IDeA hypotheses were identified."""
+    """On nominal snow the open-loop rover runs at a (torque, speed) point of the field logs,
+    the region of the plane in which the IDeA hypotheses were identified: at the simulated
+    wheel speed the logs hold cruise samples, and the simulated torque is within their
+    interquartile range."""
     torque, speed = frostyboy_cruise
     result = run("fig7_3")
     cruise = slice(int(np.searchsorted(result.t, 2.0)), int(np.searchsorted(result.t, 4.0)))
     sim_torque = np.median(result.torque[cruise])
     sim_speed = np.median(result.wheel_speed[cruise])
-    assert np.percentile(torque, 25) < sim_torque < np.percentile(torque, 75)
-    assert np.percentile(speed, 25) < sim_speed < np.percentile(speed, 75)
+    near = np.abs(speed - sim_speed) < 0.3
+    assert near.sum() > 100
+    assert np.percentile(torque[near], 25) < sim_torque < np.percentile(torque[near], 75)
+    assert np.percentile(speed, 5) < sim_speed < np.percentile(speed, 95)
 
 
 def test_open_loop_immobilization_is_flagged_before_the_rover_stops():

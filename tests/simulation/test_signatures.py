@@ -7,6 +7,7 @@ import pytest
 
 from rover_tools.logs import WHEELS
 from rover_tools.simulation import load_scenario, scenario_names, simulate
+from rover_tools.simulation.montecarlo import run_seeds
 
 FL, FR, RL, RR = (WHEELS.index(w) for w in WHEELS)
 
@@ -54,29 +55,34 @@ def test_fig6_12_k_step_with_excavation_immobilizes_the_rigid_rover(fig6_12):
     stop = fig6_12.events["stop"]
     stop_t = fig6_12.t[stop]
     assert 4.0 < stop_t < scenario.duration_s
-    # weight transfer (eq. 6.12 with excavation): from 0.5 s after the step to 1 s before the
-    # stop the stiffer FL/RR diagonal carries most of the weight, the lifted FR/RL slip more
-    transfer = window(fig6_12, 4.5, stop_t - 1.0)
+    weight = scenario.rover.mass_kg * 9.81
+    # weight transfer (eq. 6.12 with excavation): from 0.5 s after the step to the stop the
+    # stiffer FL/RR diagonal carries nearly all the weight, the lifted FR/RL slip more
+    transfer = window(fig6_12, 4.5, stop_t)
     load = fig6_12.normal_load_N[transfer]
-    assert np.all(load[:, FL] + load[:, RR] > 0.75 * load.sum(axis=1))
+    assert np.all(load[:, FL] + load[:, RR] > 0.9 * load.sum(axis=1))
     slip = fig6_12.slip[transfer].mean(axis=0)
     assert min(slip[FR], slip[RL]) > max(slip[FL], slip[RR])
-    # after the stop: FL/RR stalled at the most torque the drive gives at the command (the
-    # 18 V torque-speed line at zero speed, capped by the current limit), FR/RL at 100 % slip
-    late = window(fig6_12, stop_t, scenario.duration_s)
-    most = scenario.motor.line_torque(0.375 * scenario.motor.rated_voltage_V, 0.0)
+    # after the stop: FL/RR stalled at the controllers' current limit, FR/RL spinning freely
+    # (near the 11.5 rad/s no-load speed of the 18 V command, no load, 100 % slip)
+    late = window(fig6_12, stop_t + 0.5, scenario.duration_s)
     torque = fig6_12.torque[late].mean(axis=0)
     speed = fig6_12.wheel_speed[late].mean(axis=0)
-    assert torque[FL] > 0.9 * most and torque[RR] > 0.9 * most
-    assert max(speed[FL], speed[RR]) < 0.2 * min(speed[FR], speed[RL])
+    limit = scenario.motor.torque_limit_Nm
+    assert torque[FL] > 0.9 * limit and torque[RR] > 0.9 * limit
+    assert speed[FL] < 1.0 and speed[RR] < 1.0
+    no_load = 0.375 * scenario.motor.no_load_speed_rad_s
+    assert speed[FR] > 0.9 * no_load and speed[RL] > 0.9 * no_load
+    late_load = fig6_12.normal_load_N[late].mean(axis=0)
+    assert late_load[FR] + late_load[RL] < 0.01 * weight
     late_slip = fig6_12.slip[late].mean(axis=0)
     assert late_slip[FR] > 0.95 and late_slip[RL] > 0.95
 
 
 def test_fig6_12_rover_without_the_k_step_keeps_moving():
     """The immobilization of fig. 6.12 is caused by the k step, not by the torque noise."""
-    scenario = load_scenario("fig6_12")
-    result = simulate(scenario.replace(steps=()))
+    scenario = load_scenario("fig6_12").replace(steps=(), duration_s=30.0)
+    result = simulate(scenario)
     assert "stop" not in result.events
     assert result.v_x[-100:].mean() > 0.5
 
@@ -102,22 +108,40 @@ def test_roll_compliant_rover_keeps_moving_after_the_same_k_step():
     np.testing.assert_allclose(load[:, RL], load[:, RR], rtol=1e-9)
 
 
-def test_fig6_13_random_walk_of_k_immobilizes_only_on_soft_snow():
-    scenario = load_scenario("fig6_13").replace(duration_s=14.0)
+def test_fig6_13_random_walk_of_k_immobilizes_by_high_slip_without_stall():
+    scenario = load_scenario("fig6_13")
     result = simulate(scenario)
     assert "stop" in result.events
     stop = result.events["stop"]
-    # nominal snow is 40 kPa/m; the rover only stops once the front wheels met soft snow
-    assert result.k_kPa_per_m[: stop + 1, FL].min() < 30.0
+    # nominal snow is 40 kPa/m; the rover stops once the front wheels met snow softer than about
+    # the 19.2 kPa/m the thesis names
+    assert result.k_kPa_per_m[: stop + 1, FL].min() < 21.0
     assert np.all(result.c_kPa == scenario.c_nominal_kPa)
-    # all four wheels slip: the mean slip of every wheel after the stop is high
-    after = slice(stop, None)
-    assert np.all(result.slip[after].mean(axis=0) > 0.3)
+    # after the stop every wheel keeps turning (100 % slip) below the current limit: no stall
+    after = window(result, result.t[stop] + 0.5, result.t[stop] + 1.5)
+    assert np.all(result.wheel_speed[after].mean(axis=0) > 1.0)
+    assert np.all(result.torque[after].mean(axis=0) < 0.95 * scenario.motor.torque_limit_Nm)
+    assert np.all(result.slip[after].mean(axis=0) > 0.95)
+
+
+def test_fig6_13_walks_immobilize_only_where_k_falls_low():
+    """Thesis section 6.4: with k alone varying, the roll-compliant rover was immobilized only
+    where k fell below about 19 kPa/m; walks that stay stiffer do not stop it."""
+    scenario = load_scenario("fig6_13")
+    outcomes = []
+    for seed in run_seeds(0, 8):
+        result = simulate(scenario, seed=seed)
+        stop = result.events.get("stop", result.n_samples - 1)
+        outcomes.append(("stop" in result.events, result.k_kPa_per_m[: stop + 1, :2].min()))
+    assert any(stopped for stopped, _ in outcomes) and not all(s for s, _ in outcomes)
+    for stopped, k_min in outcomes:
+        if stopped:
+            assert k_min < 21.0, outcomes
 
 
 def test_fig6_13_walk_that_stays_stiff_does_not_immobilize():
-    scenario = load_scenario("fig6_13").replace(duration_s=14.0)
-    result = simulate(scenario, seed=3757552657)
+    scenario = load_scenario("fig6_13")
+    result = simulate(scenario, seed=4118645239)
     assert result.k_kPa_per_m.min() > 33.0
     assert "stop" not in result.events
 
