@@ -59,6 +59,21 @@ def test_detection_above_the_gate_is_reproduced_at_the_gate(frostyboy_logs):
 
 
 @pytest.mark.shared
+@pytest.mark.parametrize("gate", [1.13, 1.16, 1.2])
+def test_no_higher_gate_reproduces_every_published_detection(frostyboy_logs, gate):
+    """The detection above the 1 m/s gate is not a gate set too low: a gate high enough to let
+    it through flags other events (1-7, 1-8 or 1-9) more than 2 samples before their published
+    detections, where the rover still ran faster than 1 m/s."""
+    missed = []
+    for name, log in frostyboy_logs.items():
+        found = replay(log, gate_speed=gate).detection_indices
+        for label, index in _published(log).items():
+            if min(abs(d - index) for d in found) > 2:
+                missed.append((name, label))
+    assert set(missed) - GATED_LATE
+
+
+@pytest.mark.shared
 @pytest.mark.parametrize("name", sorted(TABLE_7_1))
 def test_table_7_1_rows(frostyboy_logs, name):
     stop_d, stop_t, speed, to_stop_d, to_stop_t = TABLE_7_1[name]
