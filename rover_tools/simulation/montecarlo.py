@@ -27,6 +27,9 @@ from rover_tools.simulation.scenario import Scenario
 
 BACKENDS = ("auto", "dask", "processes")
 
+TRIM = 128 * 1024 * 1024
+"""glibc's ``MALLOC_TRIM_THRESHOLD_`` of the local Dask workers, bytes (dask's default: 64 kB)."""
+
 
 @dataclass(frozen=True)
 class RunSummary:
@@ -180,13 +183,17 @@ def _run_pool(scenario, seeds, n_workers, progress) -> list[RunSummary]:
 
 
 def _run_dask(scenario, seeds, n_workers, scheduler, progress) -> list[RunSummary]:
+    import dask
     from distributed import Client, LocalCluster, as_completed
 
     cluster = None
     if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
-        )
+        # dask asks glibc to return freed memory above 64 kB to the system at once; the
+        # integrator's many short-lived arrays then cost page faults (about 8 % of a run).
+        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": TRIM}):
+            cluster = LocalCluster(
+                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
+            )
     client = Client(cluster if cluster is not None else scheduler)
     try:
         scattered = client.scatter(scenario, broadcast=True)
