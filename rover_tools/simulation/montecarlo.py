@@ -27,7 +27,7 @@ from rover_tools.simulation.scenario import Scenario
 
 BACKENDS = ("auto", "dask", "processes")
 
-TRIM = 128 * 1024 * 1024
+WORKER_MALLOC_TRIM_BYTES = 128 * 1024 * 1024
 """glibc's ``MALLOC_TRIM_THRESHOLD_`` of the local Dask workers, bytes (dask's default: 64 kB)."""
 
 
@@ -190,7 +190,9 @@ def _run_dask(scenario, seeds, n_workers, scheduler, progress) -> list[RunSummar
     if scheduler is None:
         # dask asks glibc to return freed memory above 64 kB to the system at once; the
         # integrator's many short-lived arrays then cost page faults (about 8 % of a run).
-        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": TRIM}):
+        with dask.config.set(
+            {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": WORKER_MALLOC_TRIM_BYTES}
+        ):
             cluster = LocalCluster(
                 n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
             )
