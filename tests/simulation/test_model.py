@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -226,6 +228,21 @@ def test_invalid_parameters_are_rejected():
         TerrainStep("k", 65.0, (0,), time_s=1.0, distance_m=2.0)
     with pytest.raises(ParameterError):
         DriveCommand("open-loop", (SideCommand(1.0, 0.3, 0.3),))
+    with pytest.raises(ParameterError):
+        SinkageModel(hold_margin_m=-0.01)
+
+
+def test_hold_margin_keeps_the_torque_noise_from_lifting_a_wheel_on_uniform_snow():
+    """Without a margin the rigid chassis holds up whichever wheel the noise made sink a little
+    deeper; with excavation that wheel loses its load and the rover digs in within seconds.
+    With the 1 cm margin the same run on uniform snow keeps moving, while the 5 cm k step of
+    fig. 6.12 still lifts FR/RL (see test_signatures)."""
+    scenario = load_scenario("fig6_12").replace(steps=(), duration_s=6.0)
+    assert scenario.sinkage.hold_margin_m == 0.01
+    assert "stop" not in simulate(scenario).events
+    rigid = dataclasses.replace(scenario.sinkage, hold_margin_m=0.0)
+    result = simulate(scenario.replace(sinkage=rigid))
+    assert "stop" in result.events and result.t[result.events["stop"]] < 3.0
 
 
 def test_scenarios_take_frostyboy_from_the_rover_preset_with_table_6_1_values():
