@@ -18,6 +18,11 @@ Extra channels of the rover log (:attr:`RoverLog.channels`), per wheel ``W`` in
 ``c_W``                      terrain cohesion under the wheel, kPa
 ``detector_flag``            1 from the first detection of the immobilization detector on
 ===========================  =============================================================
+
+Events of the log (0-based sample indices): those of the run (``stop``, ``commanded_stop``,
+``detect_imm``) and, for an immobilization, ``start``: the last sample before ``stop`` at which
+the speed still rose, from where it falls to rest (the first bound of thesis fig. 7.2, so that
+the metrics of table 7.1 can be computed).
 """
 
 from __future__ import annotations
@@ -177,6 +182,18 @@ class SimulationResult:
             slip=self.slip,
             distance=self.distance,
             channels=channels,
-            events=dict(self.events),
+            events=self._log_events(),
             source=self.source,
         )
+
+    def _log_events(self) -> dict[str, int]:
+        events = dict(self.events)
+        if "stop" in events and "start" not in events:
+            events["start"] = decline_start(self.v_x, events["stop"])
+        return events
+
+
+def decline_start(v_x: np.ndarray, stop: int) -> int:
+    """Index of the last sample before ``stop`` at which the speed ``v_x`` rose (0 if none)."""
+    rising = np.flatnonzero(np.diff(np.asarray(v_x)[: stop + 1]) > 0)
+    return int(rising[-1]) + 1 if rising.size else 0

@@ -27,8 +27,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from rover_tools.logio import write_log
 from rover_tools.logs import RoverLog
 from rover_tools.simulation import DriveCommand, SideCommand, load_scenario, simulate
@@ -39,12 +37,6 @@ LOG_RATE_HZ = 10.0
 def simulated_log(scenario, seed: int) -> RoverLog:
     """The scenario run with ``seed``, at the log rate."""
     return simulate(scenario, seed=seed).at_rate(LOG_RATE_HZ).to_rover_log()
-
-
-def last_rise_before(v_x: np.ndarray, stop: int) -> int:
-    """Index of the last sample before ``stop`` at which the speed rose (0 if it never did)."""
-    rising = np.flatnonzero(np.diff(v_x[: stop + 1]) > 0)
-    return int(rising[-1]) + 1 if rising.size else 0
 
 
 def nominal_run() -> RoverLog:
@@ -60,7 +52,6 @@ def nominal_run() -> RoverLog:
 def immobilization_run() -> RoverLog:
     scenario = load_scenario("fig7_5")
     log = simulated_log(scenario, scenario.seed)
-    log.events["start"] = last_rise_before(log.v_x, log.events["stop"])
     log.source = f"truth model: scenario fig7_5, {scenario.duration_s:.0f} s, seed {scenario.seed}"
     return log
 

@@ -9,6 +9,7 @@ import pytest
 
 from rover_tools.cli import main
 from rover_tools.errors import LogFormatError
+from rover_tools.idea import replay
 from rover_tools.logio import read_log
 from rover_tools.logs import WHEELS
 from rover_tools.simulation import load_scenario, run_montecarlo, simulate
@@ -48,6 +49,19 @@ def test_rover_log_files_round_trip_through_logio(short_run, tmp_path):
         back = read_log(write_log(tmp_path / f"run{suffix}", log))
         np.testing.assert_allclose(back.torque, log.torque, rtol=1e-9)
         np.testing.assert_allclose(back.channels["k_rr"], log.channels["k_rr"], rtol=1e-9)
+
+
+def test_simulated_immobilization_log_carries_event_bounds_for_the_metrics():
+    """The log of an immobilized run marks where the speed began its last fall (thesis fig. 7.2)
+    so that the replay computes the table 7.1 metrics of the run."""
+    log = simulate(load_scenario("fig6_13")).at_rate(10.0).to_rover_log()
+    start, stop = log.events["start"], log.events["stop"]
+    assert 0 < start < stop
+    assert log.v_x[start] == log.v_x[: stop + 1][start:].max()
+    assert np.all(np.diff(log.v_x[start : stop + 1]) <= 0)
+    metrics = replay(log).metrics
+    assert metrics.stop_time_s == pytest.approx(log.t[stop] - log.t[start])
+    assert metrics.stop_distance_m == pytest.approx(log.distance[stop] - log.distance[start])
 
 
 def test_cli_simulate_writes_log_csv_and_png(tmp_path, capsys):
