@@ -25,6 +25,10 @@ Roll-compliant chassis
 
 In both, the depth (the part of the sinkage that includes slip-sinkage) changes by at most what
 gravity allows in one step: each wheel's sinking speed changes by at most ``g dt`` per step.
+A rover at rest keeps its wheels in their ruts: no fresh snow comes under them and compacted
+snow does not spring back, so their depth can grow but not shrink until the rover moves again
+(without this a stalled wheel rises and sinks by a centimetre as its slip flips between 0 and
+1, and its speed chatters).
 """
 
 from __future__ import annotations
@@ -145,6 +149,7 @@ def distribute(
     speed_m_s: np.ndarray,
     dt_s: float,
     previous_load_N: np.ndarray | None = None,
+    at_rest: bool = False,
 ) -> Contact:
     """Loads and sinkages of the four wheels for one integration step.
 
@@ -167,13 +172,17 @@ def distribute(
     previous_load_N
         Load of each wheel in the previous step, N (half the axle load when ``None``); the
         static sinkage of an excavating wheel follows it.
+    at_rest
+        Whether the rover stands still: the wheels then stay in their ruts (depth cannot
+        shrink).
     """
     factor = sinkage.factor(slip)
     load_slip = slip if sinkage.load_slip == "own" else np.full(4, slip[0])
     half = 0.5 * axle_load_N
     target_half = model.equilibrium_sinkage(half, load_slip, k, c) * (1.0 + factor)
+    floor = depth_m if at_rest else 0.0
     if sinkage.chassis == "roll-compliant":
-        depth, speed = rate_limited(depth_m, speed_m_s, target_half, dt_s)
+        depth, speed = rate_limited(depth_m, speed_m_s, np.maximum(target_half, floor), dt_s)
         return Contact(depth, speed, half, depth, np.zeros(4, dtype=bool))
 
     held = target_half > target_half[PARTNER] + sinkage.hold_margin_m
@@ -195,6 +204,6 @@ def distribute(
     axle_target = np.where(
         held, target[PARTNER], np.where(held[PARTNER], target, np.minimum(target, target[PARTNER]))
     )
-    depth, speed = rate_limited(depth_m, speed_m_s, axle_target, dt_s)
+    depth, speed = rate_limited(depth_m, speed_m_s, np.maximum(axle_target, floor), dt_s)
     force_sinkage = held_sinkage(depth)
     return Contact(depth, speed, load, force_sinkage, held)

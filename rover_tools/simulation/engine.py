@@ -305,8 +305,9 @@ class _Integrator:
                 rover.mass_kg, rover.d_front_m, rover.d_rear_m, rover.com_height_m, pitch, accel
             )
             axle = np.array([front, front, rear, rear])
+            at_rest = v < sc.stop_speed_m_s
             contact = distribute(
-                self.model, sc.sinkage, axle, slip, k, c, depth, sink_speed, dt, load
+                self.model, sc.sinkage, axle, slip, k, c, depth, sink_speed, dt, load, at_rest
             )
             load = contact.load_N
             depth, sink_speed = contact.depth_m, contact.sinking_speed_m_s
