@@ -79,6 +79,16 @@ def test_fig6_12_k_step_with_excavation_immobilizes_the_rigid_rover(fig6_12):
     assert late_slip[FR] > 0.95 and late_slip[RL] > 0.95
 
 
+def test_wheels_of_the_stopped_rover_stay_in_their_ruts(fig6_12):
+    """At rest no fresh snow comes under the wheels: their sinkage may grow but not shrink, and
+    a stalled wheel does not chatter between rest and full slip."""
+    rest = slice(fig6_12.events["stop"], None)
+    assert np.all(np.diff(fig6_12.sinkage_m[rest], axis=0) >= -1e-12)
+    settled = window(fig6_12, fig6_12.t[fig6_12.events["stop"]] + 0.5, fig6_12.t[-1])
+    jumps = np.abs(np.diff(fig6_12.slip[settled], axis=0)) > 0.5
+    assert not jumps.any()
+
+
 def test_fig6_12_rover_without_the_k_step_keeps_moving():
     """The immobilization of fig. 6.12 is caused by the k step, not by the torque noise."""
     scenario = load_scenario("fig6_12").replace(steps=(), duration_s=30.0)
