@@ -6,8 +6,15 @@ HDF5 file the project writes (radargrams, picking sessions, rover logs) therefor
 512-byte user block (which HDF5 readers skip, so h5py, MATLAB ``h5read`` and HDFView read the
 files as usual) and, once the file is complete, stores in it a SHA-256 digest of everything
 after it. :func:`open_file` checks the digest before HDF5 sees the file and raises
-:class:`DamagedFileError` when it does not match. Files without the seal (written by other
-programs) are opened as they are.
+:class:`DamagedFileError` when it does not match.
+
+Files without the seal (written by other programs: MATLAB v7.3, other radar software) cannot be
+checked that way. :func:`open_file` first walks them in a child process (:func:`probe`): every
+group, attribute and dataset is read there, and a child that does not finish in time or
+crashes means a damaged file, reported as :class:`DamagedFileError`, while the application
+itself never enters the loop. About 2 in 400 random byte flips of a small foreign file make
+the HDF5 library loop forever (tests/io/data/damaged_foreign.h5 is one of them). The walk
+costs a process start (about half a second) and a second read of the file.
 
 Metadata use the HDF5 1.8 format family (checksummed object headers and B-trees) and every
 non-empty dataset carries a Fletcher-32 checksum, so damage is also reported by HDF5 itself
@@ -18,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import multiprocessing
 import os
 from collections.abc import Iterator
 from pathlib import Path
@@ -38,8 +46,16 @@ SEAL_MAGIC = b"ALPS-HDF5-SEAL v1 sha256="
 _CHUNK_BYTES = 1 << 22
 
 
+PROBE_BASE_TIMEOUT_S = 15.0
+"""Time a child process gets to walk an unsealed file, s, plus :data:`PROBE_BYTES_PER_S`."""
+
+PROBE_BYTES_PER_S = 20e6
+"""Slowest read rate allowed for the walk of an unsealed file, bytes/s."""
+
+
 class DamagedFileError(OSError):
-    """A sealed HDF5 file whose content no longer matches its digest (damaged or truncated)."""
+    """An HDF5 file found damaged: a sealed file that no longer matches its digest, or an
+    unsealed one whose walk hangs or crashes the HDF5 library."""
 
 
 def _digest(path: Path) -> bytes:
@@ -85,17 +101,75 @@ def create_file(path: str | os.PathLike[str]) -> Iterator[h5py.File]:
     _seal(Path(path))
 
 
-def open_file(path: str | os.PathLike[str]) -> h5py.File:
-    """Open an HDF5 file for reading after checking its seal (:func:`verify`).
+def _walk(path: str) -> None:
+    """Read every attribute and dataset of ``path``; errors of single objects are skipped (the
+    reader reports them), only a hang or a crash matters."""
+
+    def visit(_name: str, obj: Any) -> None:
+        with contextlib.suppress(Exception):
+            for key in obj.attrs:
+                with contextlib.suppress(Exception):
+                    obj.attrs[key]
+            if isinstance(obj, h5py.Dataset):
+                obj[()]
+
+    with h5py.File(path, "r") as f:
+        visit("/", f)
+        f.visititems(visit)
+
+
+def probe(path: str | os.PathLike[str], timeout_s: float | None = None) -> None:
+    """Walk an HDF5 file in a child process to check that the HDF5 library can read it.
+
+    Parameters
+    ----------
+    path
+        The file.
+    timeout_s
+        Time allowed, s; by default :data:`PROBE_BASE_TIMEOUT_S` plus the file size at
+        :data:`PROBE_BYTES_PER_S`.
 
     Raises
     ------
     DamagedFileError
-        A sealed file that is damaged.
+        The walk did not finish in time (the child is killed) or crashed the library.
+    """
+    path = Path(path)
+    if timeout_s is None:
+        timeout_s = PROBE_BASE_TIMEOUT_S + path.stat().st_size / PROBE_BYTES_PER_S
+    child = multiprocessing.get_context("spawn").Process(
+        target=_walk, args=(str(path),), daemon=True
+    )
+    child.start()
+    child.join(timeout_s)
+    if child.is_alive():
+        child.kill()
+        child.join()
+        raise DamagedFileError(
+            f"{path}: the HDF5 library did not finish reading the file in {timeout_s:.0f} s; "
+            "the file looks damaged"
+        )
+    if child.exitcode is not None and child.exitcode < 0:
+        raise DamagedFileError(
+            f"{path}: the HDF5 library crashed reading the file (signal {-child.exitcode}); "
+            "the file is damaged"
+        )
+
+
+def open_file(path: str | os.PathLike[str]) -> h5py.File:
+    """Open an HDF5 file for reading after checking its seal (:func:`verify`), or, when it has
+    none, after a walk of it in a child process (:func:`probe`).
+
+    Raises
+    ------
+    DamagedFileError
+        A sealed file that is damaged, or an unsealed one that hangs or crashes the HDF5
+        library.
     OSError
         A file that HDF5 cannot open.
     """
-    verify(path)
+    if not verify(path):
+        probe(path)
     return h5py.File(path, "r")
 
 
