@@ -6,8 +6,9 @@ import csv
 
 import numpy as np
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QImage
+from PySide6.QtGui import QColor, QImage
 from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QColorDialog
 
 from alps_app.gui import dialogs
 from alps_app.gui.app import SCREENSHOT_SIZE, main
@@ -91,6 +92,36 @@ def test_layer_table_edits_are_undoable_commands(qtbot, make_window, transect, a
     tab.state.undo.undo()
     assert tab.current_layerset()[layer.id].N == 200
     assert tab.view.curve_item((0, layer.id)).isVisible()
+
+
+def test_double_click_on_the_colour_cell_recolours_the_layer_undoably(
+    qtbot, make_window, transect, monkeypatch
+):
+    """The colour column opens Qt's colour dialog (answered here, it is modal); the choice
+    reaches the layer model, the drawn curve and the undo stack."""
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    before = tuple(layer.colour)
+    asked = []
+
+    def choose(current, parent, title):
+        asked.append(title)
+        return QColor(255, 0, 0)
+
+    monkeypatch.setattr(QColorDialog, "getColor", staticmethod(choose))
+    cell = tab.table_model.index(0, COLUMNS.index("Colour"))
+    centre = tab.table.visualRect(cell).center()
+    assert tab.table.viewport().rect().contains(centre)
+    # a double click is a press and release followed by a double-click event
+    QTest.mouseClick(tab.table.viewport(), Qt.MouseButton.LeftButton, pos=centre)
+    QTest.mouseDClick(tab.table.viewport(), Qt.MouseButton.LeftButton, pos=centre)
+    assert asked == ["Layer colour"]
+    assert tuple(tab.current_layerset()[layer.id].colour) == (1.0, 0.0, 0.0)
+    pen = tab.view.curve_item((0, layer.id)).opts["pen"]
+    assert pen.color().getRgb()[:3] == (255, 0, 0)
+    tab.state.undo.undo()
+    assert tuple(tab.current_layerset()[layer.id].colour) == before
 
 
 def test_settings_persist_between_runs(qtbot, make_window):
