@@ -122,7 +122,7 @@ def main() -> int:
         first_seed = _elapsed_ms(seed, app)
         seeds = []
         for _ in range(REPEATS):
-            tab.state.undo.undo()
+            tab.state.stack.undo()
             app.processEvents()
             seeds.append(_elapsed_ms(seed, app))
         layer_id = layerset.ids[-1]
@@ -141,7 +141,7 @@ def main() -> int:
             tab.interaction.select_region(t0, t1)
             app.processEvents()
             retraces.append(_elapsed_ms(lambda: QTest.keyClick(tab.view, Qt.Key.Key_Return), app))
-        assert tab.state.undo.undoText().startswith("Retrace"), "the retrace did not run"
+        assert tab.state.stack.undo_text().startswith("Retrace"), "the retrace did not run"
         first_retrace, retraces = retraces[0], retraces[1:]
         window.close()
     pan_zoom = _pan_zoom_ms(app)

@@ -1,4 +1,5 @@
-"""The core packages never import Qt (import-linter contracts in pyproject.toml)."""
+"""The core packages never import Qt, and the ALPS packages are layered (import-linter
+contracts in pyproject.toml)."""
 
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ def test_core_is_free_of_qt() -> None:
         check=False,
     )
     assert result.returncode == 0, result.stdout + result.stderr
-    assert "Contracts: 2 kept, 0 broken" in result.stdout
+    assert "Contracts: 3 kept, 0 broken" in result.stdout
 
 
 def test_core_import_does_not_load_qt() -> None:

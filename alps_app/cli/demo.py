@@ -5,31 +5,27 @@ Every ground-truth layer is seeded once, on its true row at the first trace of t
 as a user would click it; the layers are then propagated through all files (ALPS' Next File).
 The files are traced after an envelope (Hilbert magnitude) step, which keeps the rows of the
 data, so the ground-truth rows of the sample files stay valid. Per file and mode, a CSV, a
-GeoJSON and a session file are written to ``DIR``, and a per-layer accuracy table is printed:
-mean absolute error (samples) and the fraction of traces within
+GeoJSON and a session file are written to ``DIR/<mode>``, and a per-layer accuracy table is
+printed: mean absolute error (samples) and the fraction of traces within
 :data:`TOLERANCE_SAMPLES` of the truth.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from alps_app.errors import ALPSFormatError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.export import write_csv, write_geojson
 from alps_app.picking.layers import MODES, LayerSet
-from alps_app.picking.propagation import propagate_transect
-from alps_app.picking.session import save_session
+from alps_app.picking.transect import Transect, session_path
 from alps_app.processing import apply_recipe, recipe_from_dict
-from alps_app.resources import sample_data_path
+from alps_app.sample_truth import TruthLayer, read_truth, read_truth_layers, sample_files
 
 TOLERANCE_SAMPLES = 2
 """A pick within this many samples of the true row counts as correct."""
@@ -37,62 +33,10 @@ TOLERANCE_SAMPLES = 2
 DEMO_RECIPE = {"step": [{"name": "envelope"}]}
 """Processing of the sample files before tracing (keeps every row and trace)."""
 
-LAYER_TABLE = "transect_layers.csv"
-FILE_PATTERN = "transect_*.DZT"
-
-
-@dataclass(frozen=True)
-class TruthLayer:
-    """A ground-truth layer of the sample transect (``transect_layers.csv``)."""
-
-    id: int
-    name: str
-    resolvable: bool
-
-
-def _read_csv(path: Path) -> list[dict[str, str]]:
-    try:
-        with path.open(newline="") as fh:
-            return list(csv.DictReader(fh))
-    except OSError as exc:
-        raise ALPSFormatError(path, f"cannot read ({exc.strerror})") from exc
-
-
-def read_truth_layers(folder: Path) -> list[TruthLayer]:
-    """The layers listed in ``transect_layers.csv`` of the sample folder."""
-    path = folder / LAYER_TABLE
-    try:
-        return [
-            TruthLayer(int(r["layer_id"]), r["name"], r["resolvable"] == "1")
-            for r in _read_csv(path)
-        ]
-    except (KeyError, ValueError) as exc:
-        raise ALPSFormatError(path, f"malformed layer table ({exc})") from exc
-
-
-def read_truth_rows(path: Path, n_traces: int) -> dict[int, np.ndarray]:
-    """True rows ``{layer id: int64 [n_traces]}`` of one file's ``*_truth.csv``."""
-    rows: dict[int, np.ndarray] = {}
-    try:
-        for r in _read_csv(path):
-            layer = rows.setdefault(int(r["layer_id"]), np.full(n_traces, -1, np.int64))
-            layer[int(r["trace"])] = int(r["row"])
-    except (KeyError, ValueError, IndexError) as exc:
-        raise ALPSFormatError(path, f"malformed truth table ({exc})") from exc
-    return rows
-
 
 def pick_errors(picks: np.ndarray, truth: np.ndarray) -> np.ndarray:
     """Absolute error (samples) per trace; a missing pick counts as an infinite error."""
     return np.where(picks >= 0, np.abs(picks - truth).astype(float), np.inf)
-
-
-def sample_files(folder: Path) -> list[Path]:
-    """The DZT files of the sample transect, in order."""
-    files = sorted(folder.glob(FILE_PATTERN))
-    if not files:
-        raise ALPSFormatError(folder, "no sample transect files found")
-    return files
 
 
 def _layer_errors(layerset: LayerSet, name: str, truth: np.ndarray) -> np.ndarray:
@@ -109,17 +53,24 @@ def load_demo_radargram(path: Path) -> Radargram:
 
 
 def run_mode(
-    radargrams: list[Radargram],
+    files: list[Path],
     truth_layers: list[TruthLayer],
     first_truth: dict[int, np.ndarray],
     mode: str,
-) -> list[LayerSet]:
-    """Seed every truth layer on file 1 (trace 0, true row) and propagate; one set per file."""
-    first = LayerSet(radargram=radargrams[0])
+) -> Transect:
+    """Seed every truth layer on file 1 (trace 0, true row) and propagate through the others.
+
+    The files are a :class:`~alps_app.picking.transect.Transect` read with
+    :func:`load_demo_radargram`, so the run is the app's Load GPR File, Add Layer and
+    Propagate to All Following Files.
+    """
+    transect = Transect(reader=load_demo_radargram, use_sessions=False)
+    transect.open(files)
     for layer in truth_layers:
         row = int(first_truth[layer.id][0])
-        AddLayer(first, (0, row), mode=mode, name=layer.name).do()
-    return [first, *propagate_transect(first, radargrams[1:])]
+        transect.push(AddLayer(transect.layerset, (0, row), mode=mode, name=layer.name))
+    transect.attach_propagated(transect.propagate_following(range(1, len(files))))
+    return transect
 
 
 def accuracy_rows(
@@ -141,34 +92,30 @@ def accuracy_rows(
     return out
 
 
-def write_outputs(out_dir: Path, files: list[Path], layersets: list[LayerSet], mode: str) -> None:
-    """CSV, GeoJSON and session of every file, named ``<file stem>_<mode>.*``."""
-    for path, ls in zip(files, layersets):
-        stem = out_dir / f"{path.stem}_{mode}"
-        write_csv(stem.with_suffix(".csv"), ls)
-        write_geojson(stem.with_suffix(".geojson"), ls)
-        save_session(out_dir / f"{path.stem}_{mode}_session.h5", ls)
+def write_outputs(out_dir: Path, transect: Transect) -> None:
+    """CSV, GeoJSON and session of every file in ``out_dir``: ``<file stem>.csv``,
+    ``<file stem>.geojson`` and the session where the app finds it (``<file stem>_layers.h5``)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for index, f in enumerate(transect.files):
+        write_csv(out_dir / f"{f.path.stem}.csv", f.layerset)
+        write_geojson(out_dir / f"{f.path.stem}.geojson", f.layerset)
+        transect.save(index, session_path(f.path, out_dir))
 
 
 def run(args: argparse.Namespace) -> int:
-    folder = sample_data_path()
-    files = sample_files(folder)
-    truth_layers = read_truth_layers(folder)
-    radargrams = [load_demo_radargram(p) for p in files]
-    truths = [
-        read_truth_rows(p.with_name(f"{p.stem}_truth.csv"), rg.n_traces)
-        for p, rg in zip(files, radargrams)
-    ]
+    files = sample_files()
+    truth_layers = read_truth_layers(files[0].parent)
+    truths = [read_truth(p).rows for p in files]
     out_dir = Path(args.out_dir or tempfile.mkdtemp(prefix="alps-demo-"))
-    out_dir.mkdir(parents=True, exist_ok=True)
     modes = MODES if args.mode == "both" else (args.mode,)
-    n_traces = sum(rg.n_traces for rg in radargrams)
-    print(f"sample transect: {len(files)} files, {n_traces} traces; outputs in {out_dir}")
+    n_traces = sum(len(next(iter(t.values()))) for t in truths)
+    print(f"sample transect: {len(files)} files, {n_traces} traces; outputs in {out_dir}/<mode>")
     print(f"{'layer':<7}{'resolvable':>11}" + "".join(f"{m + ' MAE':>13}{'<=2':>8}" for m in modes))
     table = {}
     for mode in modes:
-        layersets = run_mode(radargrams, truth_layers, truths[0], mode)
-        write_outputs(out_dir, files, layersets, mode)
+        transect = run_mode(files, truth_layers, truths[0], mode)
+        write_outputs(out_dir / mode, transect)
+        layersets = [f.layerset for f in transect.files]
         table[mode] = accuracy_rows(layersets, truths, truth_layers)
     for k, layer in enumerate(truth_layers):
         cells = "".join(f"{table[m][k][1]:>13.2f}{table[m][k][2]:>8.1%}" for m in modes)

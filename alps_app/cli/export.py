@@ -1,5 +1,8 @@
-"""``alps-cli export SESSION.h5 --out F``: write a session's layers as CSV, GeoJSON, KML, ALPS
-``.mat`` or another session file, the format given by the suffix of ``F``."""
+"""``alps-cli export SESSION.h5|RADARGRAM --out F``: write a session's layers as CSV, GeoJSON,
+KML, ALPS ``.mat`` or another session file, the format given by the suffix of ``F``.
+
+Given a radargram, the session is the one the app saves beside it
+(:func:`~alps_app.picking.transect.find_session`)."""
 
 from __future__ import annotations
 
@@ -9,7 +12,8 @@ from pathlib import Path
 
 from alps_app.picking.export import EXPORT_SUFFIXES, export_layers
 from alps_app.picking.layers import LayerSet
-from alps_app.picking.session import load_session, save_session
+from alps_app.picking.session import save_session
+from alps_app.picking.transect import find_session
 
 SESSION_SUFFIXES = (".h5", ".hdf5")
 OUTPUT_SUFFIXES = (*EXPORT_SUFFIXES, *SESSION_SUFFIXES)
@@ -24,7 +28,7 @@ def write_output(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    layerset = load_session(args.session)
+    layerset = find_session(args.session)
     out = write_output(args.out, layerset)
     print(f"wrote {len(layerset)} layer(s) of {args.session} to {out}")
     return 0
@@ -36,7 +40,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="export the layers of a session file",
         description="Write the layers of a session as " + ", ".join(OUTPUT_SUFFIXES) + " file.",
     )
-    parser.add_argument("session", metavar="SESSION.h5", help="session file")
+    parser.add_argument(
+        "session",
+        metavar="SESSION.h5|RADARGRAM",
+        help="session file, or a radargram whose session (<stem>_layers.h5) is beside it",
+    )
     parser.add_argument(
         "--out", required=True, metavar="F", help="output file; the format follows its suffix"
     )

@@ -15,13 +15,20 @@ from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.hdf5 import write_radargram_h5
 from alps_app.processing import apply_recipe, list_presets, load_recipe
+from alps_app.progress import Task
 
 HDF5_SUFFIXES = (".h5", ".hdf5")
 """Suffixes accepted for the output (lower case)."""
 
 
-def _progress(i: int, n: int, name: str) -> None:
-    print(f"[{i + 1}/{n}] {name}", file=sys.stderr, flush=True)
+def _step_printer(n: int) -> Task:
+    """A task printing ``[i/n] step`` on standard error before each of the ``n`` steps."""
+
+    def show(fraction: float, name: str) -> None:
+        if fraction < 1.0:
+            print(f"[{round(fraction * n) + 1}/{n}] {name}", file=sys.stderr, flush=True)
+
+    return Task(show)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -30,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
         raise ALPSParameterError(f"--out must be an HDF5 file ({', '.join(HDF5_SUFFIXES)})")
     recipe = load_recipe(args.recipe)
     rg = read_radargram(args.input, channel=args.channel)
-    out = apply_recipe(rg, recipe, progress=_progress)
+    out = apply_recipe(rg, recipe, task=_step_printer(len(recipe)))
     write_radargram_h5(args.out, out)
     print(
         f"wrote {args.out}: {out.n_samples} samples x {out.n_traces} traces, "

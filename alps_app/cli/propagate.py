@@ -1,55 +1,46 @@
-"""``alps-cli propagate SESSION.h5 NEXT_FILE... --out-dir DIR``: ALPS' Next File, headless.
+"""``alps-cli propagate SESSION.h5 NEXT_FILE... [--out-dir DIR]``: ALPS' Next File, headless.
 
 The layers of the session are propagated file after file through the next radargrams of the
-transect; one session per file is written to ``DIR`` as ``<file stem>_session.h5``. By default
-each next file is processed with the recipe that reproduces the session's processing history.
+transect (:meth:`~alps_app.picking.transect.Transect.propagate_following`). Each file's session
+is written where the app looks for it (:func:`~alps_app.picking.transect.session_path`:
+``<file stem>_layers.h5`` beside the radargram, or in ``DIR``), so opening a propagated file in
+``alps`` shows its layers. By default each next file is processed like the session's data.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
-from alps_app.io import read_radargram
-from alps_app.io.radargram import Radargram
-from alps_app.picking.layers import LayerSet
-from alps_app.picking.propagation import Loader, propagate_transect
 from alps_app.picking.session import load_session, save_session
-from alps_app.processing import apply_recipe, recipe_from_history
+from alps_app.picking.transect import Transect, session_path
+from alps_app.progress import Task
 
 from .trace import layer_summary, read_processed
 
 SESSION_RECIPE = "session"
 
 
-def session_path(out_dir: Path, radargram_path: str | Path) -> Path:
-    """Where the session of a propagated file is written."""
-    return out_dir / f"{Path(radargram_path).stem}_session.h5"
-
-
-def _loader(layerset: LayerSet, recipe: str) -> Loader:
-    if recipe != SESSION_RECIPE:
-        return lambda path: read_processed(path, recipe)
-    replay = recipe_from_history(layerset.ref.history)
-
-    def load(path: Path) -> Radargram:
-        rg = read_radargram(path)
-        return apply_recipe(rg, replay) if len(replay) else rg
-
-    return load
+def _print_progress(fraction: float, message: str) -> None:
+    print(f"[{fraction:4.0%}] {message}", file=sys.stderr, flush=True)
 
 
 def run(args: argparse.Namespace) -> int:
     first = load_session(args.session)
-    out_dir = Path(args.out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    results = propagate_transect(
-        first, args.next_files, loader=_loader(first, args.recipe), keep_radargrams=False
+    paths = [Path(p) for p in args.next_files]
+    out_dir = Path(args.out_dir) if args.out_dir else None
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    transect = Transect.continuing(first, paths, use_sessions=False)
+    reader = None if args.recipe == SESSION_RECIPE else lambda p: read_processed(p, args.recipe)
+    results = transect.propagate_following(
+        range(1, len(transect.files)), Task(_print_progress), keep_radargrams=False, reader=reader
     )
-    for path, layerset in zip(args.next_files, results):
-        written = save_session(session_path(out_dir, path), layerset)
-        print(f"{path}: {len(layerset)} layer(s) -> {written}")
-        for layer in layerset:
+    for path, result in zip(paths, results):
+        written = save_session(session_path(path, out_dir), result.layerset)
+        print(f"{path}: {len(result.layerset)} layer(s) -> {written}")
+        for layer in result.layerset:
             print(layer_summary(layer))
     return 0
 
@@ -59,11 +50,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "propagate",
         help="propagate a session's layers through the next files of a transect",
         description="Seed every layer at the first trace of each next file from the last pick "
-        "of the previous one, trace it with its own N/H/P, and write one session per file.",
+        "of the previous one, trace it with its own N/H/P, and write one session per file "
+        "(<file stem>_layers.h5, where the app finds it).",
     )
     parser.add_argument("session", metavar="SESSION.h5", help="session of the first file")
     parser.add_argument("next_files", nargs="+", metavar="NEXT_FILE", help="next radargrams")
-    parser.add_argument("--out-dir", required=True, metavar="DIR", help="folder of the sessions")
+    parser.add_argument(
+        "--out-dir", metavar="DIR", help="folder of the sessions (default: beside each file)"
+    )
     parser.add_argument(
         "--recipe",
         default=SESSION_RECIPE,

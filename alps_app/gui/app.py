@@ -20,9 +20,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from alps_app.gui.demo import demo_files
 from alps_app.gui.interaction import Mode
 from alps_app.gui.tabs import TAB_MODULES
+from alps_app.sample_truth import sample_files
 
 if TYPE_CHECKING:
     from PySide6.QtWidgets import QWidget
@@ -126,7 +126,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     window = MainWindow()
     install_error_hook(window)
     picking = window.tab("picking")
-    files = list(args.files) or (demo_files() if args.demo else [])
+    files = list(args.files) or (sample_files() if args.demo else [])
     screenshot = args.screenshot is not None
     if picking is not None:
         picking.set_autosave(not screenshot)

@@ -37,23 +37,10 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.errors import ALPSError, ALPSFormatError
+from alps_app.progress import Cancelled, Task
 from rover_tools.errors import LogFormatError, RoverToolsError
 
 log = logging.getLogger(__name__)
-
-ProgressCallback = Callable[[float, str], None]
-"""``progress(fraction, message)``: fraction of the work done in [0, 1] and a short status text."""
-
-CancelledCallback = Callable[[], bool]
-"""``cancelled() -> bool``: True once the user asked to stop; the work should return early."""
-
-
-class TaskCancelled(ALPSError):
-    """Raised inside a task function to stop early after the user pressed Cancel.
-
-    Any exception raised after Cancel was pressed (for example the core's own
-    ``ProcessingCancelled``) counts as a cancellation and is not reported as an error.
-    """
 
 
 class _TaskSignals(QObject):
@@ -63,41 +50,38 @@ class _TaskSignals(QObject):
     finished = Signal()
 
 
-class _Task(QRunnable):
-    """One call of ``fn(progress, cancelled)`` on a pool thread, reporting through signals."""
+class _Worker(QRunnable):
+    """One call of ``fn(task)`` on a pool thread; ``task`` reports through Qt signals."""
 
-    def __init__(self, fn: Callable[[ProgressCallback, CancelledCallback], Any]) -> None:
+    def __init__(self, fn: Callable[[Task], Any]) -> None:
         super().__init__()
         self.fn = fn
         self.signals = _TaskSignals()
-        self.cancel_requested = False
-
-    def cancelled(self) -> bool:
-        return self.cancel_requested
+        self.task = Task(self._progress)
 
     def _emit(self, signal_name: str, *args: Any) -> None:
-        """Emit one of the task's signals; a receiver already destroyed (the window was closed
+        """Emit one of the worker's signals; a receiver already destroyed (the window was closed
         while the task ran) cancels the task instead of raising on the pool thread."""
         try:
             getattr(self.signals, signal_name).emit(*args)
         except RuntimeError:
-            self.cancel_requested = True
+            self.task.cancel()
 
-    def _progress(self, fraction: float, message: str = "") -> None:
+    def _progress(self, fraction: float, message: str) -> None:
         self._emit("progress", fraction, message)
 
     def run(self) -> None:
         try:
-            result = self.fn(self._progress, self.cancelled)
+            result = self.fn(self.task)
         except Exception as exc:  # any failure is shown to the user instead of killing the thread
-            if self.cancel_requested or isinstance(exc, TaskCancelled):
-                self._emit("failed", TaskCancelled("cancelled"))
+            if self.task.cancelled or isinstance(exc, Cancelled):
+                self._emit("failed", Cancelled("cancelled"))
             else:
                 exc.__alps_traceback__ = traceback.format_exc()
                 self._emit("failed", exc)
         else:
-            if self.cancel_requested:
-                self._emit("failed", TaskCancelled("cancelled"))
+            if self.task.cancelled:
+                self._emit("failed", Cancelled("cancelled"))
             else:
                 self._emit("succeeded", result)
         finally:
@@ -108,10 +92,12 @@ class TaskPanel(QWidget):
     """A progress bar, a status text and a Cancel button for work running in a worker thread.
 
     The panel hides itself while idle. One task runs at a time: :meth:`run` refuses a second one
-    until the first has finished (``busy`` tells). The task function receives two callables,
-    ``progress(fraction, message)`` and ``cancelled() -> bool`` (see :data:`ProgressCallback`,
-    :data:`CancelledCallback`); its return value is handed to ``on_success`` on the GUI thread.
-    Errors go to ``on_error`` (by default :func:`show_error`); a cancelled task calls neither.
+    until the first has finished (``busy`` tells). The task function receives the
+    :class:`alps_app.progress.Task` of the run (the one progress/cancel protocol of the core, so
+    it can be handed on to any long core function): its ``progress(fraction, message)`` moves
+    the bar, the Cancel button calls its ``cancel()``. The return value goes to ``on_success``
+    on the GUI thread, errors to ``on_error`` (by default :func:`show_error`); a cancelled task
+    (or one that raised :class:`~alps_app.progress.Cancelled`) calls neither.
 
     Signals
     -------
@@ -135,7 +121,7 @@ class TaskPanel(QWidget):
         layout.addWidget(self._label)
         layout.addWidget(self._bar)
         layout.addWidget(self._cancel)
-        self._task: _Task | None = None
+        self._task: _Worker | None = None
         self.setVisible(False)
 
     @property
@@ -145,23 +131,23 @@ class TaskPanel(QWidget):
 
     def run(
         self,
-        fn: Callable[[ProgressCallback, CancelledCallback], Any],
+        fn: Callable[[Task], Any],
         on_success: Callable[[Any], None],
         *,
         label: str = "Working",
         on_error: Callable[[BaseException], None] | None = None,
         cancellable: bool = True,
     ) -> bool:
-        """Start ``fn(progress, cancelled)`` on a worker thread; return False if already busy."""
+        """Start ``fn(task)`` on a worker thread; return False if already busy."""
         if self._task is not None:
             return False
-        task = _Task(fn)
+        task = _Worker(fn)
         task.setAutoDelete(False)
         task.signals.progress.connect(self._on_progress)
         task.signals.succeeded.connect(on_success)
         error_handler = on_error or (lambda exc: show_error(self.window(), exc))
         task.signals.failed.connect(
-            lambda exc: None if isinstance(exc, TaskCancelled) else error_handler(exc)
+            lambda exc: None if isinstance(exc, Cancelled) else error_handler(exc)
         )
         task.signals.finished.connect(self._on_finished)
         self._task = task
@@ -175,9 +161,9 @@ class TaskPanel(QWidget):
         return True
 
     def cancel(self) -> None:
-        """Ask the running task to stop (it checks ``cancelled()`` between steps)."""
+        """Ask the running task to stop (it checks ``task.cancelled`` between steps)."""
         if self._task is not None:
-            self._task.cancel_requested = True
+            self._task.task.cancel()
             self._label.setText("Cancelling")
 
     def _on_progress(self, fraction: float, message: str) -> None:

@@ -16,19 +16,20 @@ from pathlib import Path
 
 import numpy as np
 
-from alps_app.errors import ALPSError, ALPSParameterError
+from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.editing import clip_rows
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
 from alps_app.picking.tracer import PreparedRadargram, trace_layer
+from alps_app.progress import Cancelled, Task, ensure_task
 
 RadargramSource = Radargram | str | PathLike[str]
 Loader = Callable[[Path], Radargram]
 
 
-class PropagationCancelled(ALPSError):
-    """Raised by :func:`propagate_transect` when its ``cancel`` callback returns True."""
+class PropagationCancelled(Cancelled):
+    """Raised by :func:`propagate_transect` when its task was cancelled."""
 
 
 def continuation_row(layer: Layer) -> int | None:
@@ -122,8 +123,7 @@ def _load(item: RadargramSource, loader: Loader | None) -> Radargram:
 def propagate_transect(
     first: LayerSet,
     radargrams_or_paths: Sequence[RadargramSource],
-    progress: Callable[[int, int], None] | None = None,
-    cancel: Callable[[], bool] | None = None,
+    task: Task | None = None,
     *,
     loader: Loader | None = None,
     keep_radargrams: bool = True,
@@ -136,10 +136,9 @@ def propagate_transect(
         Layer set of the first file.
     radargrams_or_paths
         The next files, in transect order, as radargrams or paths.
-    progress
-        Called as ``progress(done, total)`` after each file.
-    cancel
-        Polled before each file; returning True raises :class:`PropagationCancelled`.
+    task
+        Progress and cancellation (:mod:`alps_app.progress`): ``progress(done / total, ...)``
+        after each file; a cancelled task raises :class:`PropagationCancelled` before the next.
     loader
         Reads a path into a radargram (default :func:`alps_app.io.read_radargram`); pass one
         that also applies a processing recipe to trace processed data.
@@ -153,14 +152,14 @@ def propagate_transect(
     """
     if len(first) == 0:
         raise ALPSParameterError("there are no layers to propagate")
+    task = ensure_task(task)
     total = len(radargrams_or_paths)
     out: list[LayerSet] = []
     previous = first
     for done, item in enumerate(radargrams_or_paths):
-        if cancel is not None and cancel():
+        if task.cancelled:
             raise PropagationCancelled(f"propagation cancelled after {done} of {total} files")
         previous = propagate_layerset(previous, _load(item, loader), keep_radargram=keep_radargrams)
         out.append(previous)
-        if progress is not None:
-            progress(done + 1, total)
+        task.progress((done + 1) / total, f"propagated {done + 1} of {total} files")
     return out

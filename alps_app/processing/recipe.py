@@ -30,7 +30,7 @@ from typing import Any
 import tomli_w
 
 from alps_app.atomic import atomic_write
-from alps_app.errors import ALPSError, ALPSFormatError, ALPSParameterError
+from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.radargram import ProcessingStep, Radargram
 from alps_app.processing.background import background_removal
 from alps_app.processing.crop import crop_distance, crop_time
@@ -40,6 +40,7 @@ from alps_app.processing.filters import bandpass, dewow
 from alps_app.processing.gain import agc, point_gain
 from alps_app.processing.stacking import stack
 from alps_app.processing.timezero import time_zero
+from alps_app.progress import Cancelled, Task, ensure_task
 from alps_app.resources import resource_path
 
 StepFunction = Callable[..., Radargram]
@@ -63,8 +64,8 @@ DERIVED_PREFIX = "derived_"
 """History parameters with this prefix were computed from the data, not given by the user."""
 
 
-class ProcessingCancelled(ALPSError):
-    """:func:`apply_recipe` was stopped by its ``cancel`` callback."""
+class ProcessingCancelled(Cancelled):
+    """:func:`apply_recipe` was stopped because its task was cancelled."""
 
 
 @dataclass(frozen=True)
@@ -193,8 +194,7 @@ def recipe_from_history(history: Iterable[ProcessingStep], name: str = "") -> Re
 def apply_recipe(
     rg: Radargram,
     recipe: Recipe,
-    progress: Callable[[int, int, str], object] | None = None,
-    cancel: Callable[[], bool] | None = None,
+    task: Task | None = None,
 ) -> Radargram:
     """Run the steps of ``recipe`` on ``rg`` in order and return the processed radargram.
 
@@ -204,19 +204,19 @@ def apply_recipe(
         Input radargram (not modified).
     recipe
         Steps to apply.
-    progress
-        Called as ``progress(i, n, name)`` before step ``i`` (0-based) of ``n`` runs.
-    cancel
-        Polled before every step; when it returns True the run stops with
-        :class:`ProcessingCancelled`.
+    task
+        Progress and cancellation (:mod:`alps_app.progress`): ``progress(i / n, name)`` before
+        step ``i`` (0-based) of ``n`` runs; a cancelled task stops the run before the next step
+        with :class:`ProcessingCancelled`.
     """
+    task = ensure_task(task)
     n = len(recipe.steps)
     for i, step in enumerate(recipe.steps):
-        if cancel is not None and cancel():
+        if task.cancelled:
             raise ProcessingCancelled(f"processing cancelled before step {i + 1}/{n} ({step.name})")
-        if progress is not None:
-            progress(i, n, step.name)
+        task.progress(i / n, step.name)
         rg = _run_step(rg, step)
+    task.progress(1.0, "processed")
     return rg
 
 

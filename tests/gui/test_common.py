@@ -32,10 +32,10 @@ def test_task_runs_off_the_gui_thread_and_reports_progress(qtbot):
     qtbot.addWidget(panel)
     seen = {}
 
-    def work(progress, cancelled):
+    def work(task):
         seen["thread"] = threading.current_thread()
         for i in range(5):
-            progress(i / 4, f"step {i}")
+            task.progress(i / 4, f"step {i}")
         return 42
 
     with qtbot.waitSignal(panel.busyChanged, timeout=5000, check_params_cb=lambda b: not b):
@@ -52,9 +52,9 @@ def test_task_cancel_stops_work_and_skips_success(qtbot):
     started = threading.Event()
     results, errors = [], []
 
-    def work(progress, cancelled):
+    def work(task):
         started.set()
-        while not cancelled():
+        while not task.cancelled:
             threading.Event().wait(0.005)
         return "finished anyway"
 
@@ -72,7 +72,7 @@ def test_task_error_goes_to_handler(qtbot):
     qtbot.addWidget(panel)
     errors = []
 
-    def work(progress, cancelled):
+    def work(task):
         raise ALPSFormatError("x.DZT", "truncated")
 
     panel.run(work, lambda r: None, on_error=errors.append)

@@ -13,10 +13,10 @@ from PySide6.QtWidgets import QColorDialog
 from alps_app.gui import dialogs
 from alps_app.gui.app import SCREENSHOT_SIZE, main
 from alps_app.gui.layer_table import COLUMNS
-from alps_app.gui.transect import default_session_path
 from alps_app.io import read_radargram
 from alps_app.picking.export import CSV_COLUMNS
 from alps_app.picking.propagation import propagate_transect
+from alps_app.picking.transect import session_path
 from alps_app.processing import apply_recipe, load_recipe
 from tests.gui.gui_driver import click, open_first, seed_by_click, tab_of, truth_rows
 
@@ -88,8 +88,8 @@ def test_layer_table_edits_are_undoable_commands(qtbot, make_window, transect, a
     assert not model.setData(model.index(0, n_col), 0)
     assert len(answers["errors"]) == 1
     assert tab.current_layerset()[layer.id].N == 120, "an invalid N is refused"
-    tab.state.undo.undo()
-    tab.state.undo.undo()
+    tab.state.stack.undo()
+    tab.state.stack.undo()
     assert tab.current_layerset()[layer.id].N == 200
     assert tab.view.curve_item((0, layer.id)).isVisible()
 
@@ -120,7 +120,7 @@ def test_double_click_on_the_colour_cell_recolours_the_layer_undoably(
     assert tuple(tab.current_layerset()[layer.id].colour) == (1.0, 0.0, 0.0)
     pen = tab.view.curve_item((0, layer.id)).opts["pen"]
     assert pen.color().getRgb()[:3] == (255, 0, 0)
-    tab.state.undo.undo()
+    tab.state.stack.undo()
     assert tuple(tab.current_layerset()[layer.id].colour) == before
 
 
@@ -145,7 +145,7 @@ def test_closing_with_unsaved_edits_asks_to_save(qtbot, make_window, transect, a
     answers["save"] = "save"
     window.close()
     assert not window.isVisible()
-    assert default_session_path(transect[0]).is_file()
+    assert session_path(transect[0]).is_file()
 
 
 def test_escape_right_click_and_modes(qtbot, make_window, transect, answers):
@@ -176,7 +176,7 @@ def test_import_layers_from_a_saved_session(qtbot, make_window, transect, monkey
     elsewhere = tmp_path / "elsewhere.h5"
     monkeypatch.setattr(dialogs, "save_file_name", lambda *a: str(elsewhere))
     assert tab.save_layers_as() and elsewhere.is_file()
-    tab.state.undo.undo()
+    tab.state.stack.undo()
     assert len(tab.current_layerset()) == 0
     monkeypatch.setattr(dialogs, "open_file_name", lambda *a: str(elsewhere))
     QTest.mouseClick(tab.btn["import"], Qt.MouseButton.LeftButton)

@@ -11,12 +11,14 @@ import numpy as np
 import pytest
 import shiboken6
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QUndoStack
 from PySide6.QtTest import QTest
 
-from alps_app.gui.transect import default_session_path
+from alps_app.picking.autosave import AutosavePolicy
 from alps_app.picking.commands import MovePoint
 from alps_app.picking.propagation import propagate_layerset
 from alps_app.picking.tracer import retrace, trace_layer
+from alps_app.picking.transect import session_path
 from tests.gui.gui_driver import (
     LAYER,
     SEED_TRACE,
@@ -41,7 +43,7 @@ def test_click_seeds_a_layer_that_follows_the_ground_truth(qtbot, make_window, t
     near = slice(SEED_TRACE - 150, SEED_TRACE + 150)
     assert np.all(err[near] <= 3), "around the seed the layer must sit on the reflector"
     assert np.mean(err <= 3) >= 0.75
-    assert tab.state.modified and not tab.state.undo.isClean()
+    assert tab.state.modified and not tab.state.stack.is_clean()
 
 
 def test_box_retrace_repairs_a_displaced_region(qtbot, make_window, transect):
@@ -91,11 +93,11 @@ def test_move_a_point_by_clicks_and_by_drag(qtbot, make_window, transect):
     np.testing.assert_array_equal(changed, [600])
 
     tab.set_mode("move")
-    n_commands = tab.state.undo.count()
+    n_commands = tab.state.stack.count
     landed = row_at(tab, 700, before[700] - 50)
     drag(qtbot, tab, (700, before[700]), (700, before[700] - 50))
     assert layerset[layer.id].picks[700] == landed
-    assert tab.state.undo.count() == n_commands + 1, "a drag is one undo step"
+    assert tab.state.stack.count == n_commands + 1, "a drag is one undo step"
 
 
 def test_undo_redo_restore_exact_states(qtbot, make_window, transect, answers):
@@ -122,7 +124,7 @@ def test_undo_redo_restore_exact_states(qtbot, make_window, transect, answers):
     for expected in reversed(states[:-1]):
         QTest.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
         assert layerset.snapshot() == expected
-    assert tab.state.undo.isClean()
+    assert tab.state.stack.is_clean()
     redo_keys = [
         (Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier),
         (Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier),
@@ -155,7 +157,7 @@ def test_next_file_propagates_and_prev_file_keeps_edits(qtbot, make_window, tran
     assert tab.current == 0 and tab.current_layerset().snapshot() == first_state
     QTest.mouseClick(tab.btn["next"], Qt.MouseButton.LeftButton)
     assert tab.current == 1 and tab.current_layerset() is second
-    tab.state.undo.undo()
+    tab.state.stack.undo()
     assert len(second) == 0, "propagation is one undoable step"
 
 
@@ -168,7 +170,7 @@ def test_save_and_reopen_gives_identical_layers(qtbot, make_window, transect):
     saved = tab.current_layerset().snapshot()
     window.activateWindow()
     QTest.keyClick(window, Qt.Key.Key_S, Qt.KeyboardModifier.ControlModifier)
-    session = default_session_path(transect[0])
+    session = session_path(transect[0])
     assert session.is_file() and not tab.state.modified
 
     other = tab_of(make_window())
@@ -209,7 +211,7 @@ def test_crash_then_recovery_restores_edits(qtbot, make_window, transect, answer
     assert "restore" in answers["asked"]
     assert tab.current_layerset().snapshot() == edited
     assert tab.state.modified, "restored edits are unsaved until saved"
-    assert not default_session_path(transect[0]).exists()
+    assert not session_path(transect[0]).exists()
 
 
 def test_next_file_comes_from_the_folder_on_one_distance_axis(
@@ -233,3 +235,52 @@ def test_next_file_comes_from_the_folder_on_one_distance_axis(
     assert km[3] - km[2] == pytest.approx(
         (second.distance_m()[1] - second.distance_m()[0]) / 1000, rel=1e-9
     )
+
+
+def test_ctrl_z_and_ctrl_y_run_the_files_command_stack(qtbot, make_window, transect):
+    window = make_window()
+    tab = tab_of(window)
+    open_first(qtbot, tab, transect)
+    assert window.findChildren(QUndoStack) == [], "one undo history: the core CommandStack"
+    stack = tab.state.stack
+    assert not tab.act_undo.isEnabled() and not tab.act_redo.isEnabled()
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    assert (stack.index, stack.count) == (1, 1) and stack.undo_text() == f"Add {layer.name}"
+    assert tab.act_undo.isEnabled() and layer.name in tab.act_undo.text()
+
+    window.activateWindow()
+    QTest.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert (stack.index, stack.count) == (0, 1) and len(tab.current_layerset()) == 0
+    assert stack.is_clean() and not tab.state.modified
+    assert not tab.act_undo.isEnabled() and tab.act_redo.isEnabled()
+    QTest.keyClick(window, Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier)
+    assert stack.index == 1 and tab.current_layerset()[layer.id] == layer
+    assert tab.state.modified
+
+
+def test_steady_edits_are_autosaved_within_the_maximum_wait(qtbot, make_window, transect, tmp_path):
+    tab = tab_of(make_window())
+    tab.autosave_timer.policy = AutosavePolicy(delay_s=0.6, max_wait_s=1.5)
+    open_first(qtbot, tab, transect)
+    layer, truth = seed_by_click(qtbot, tab, transect)
+    recovery = tmp_path / "recovery"
+    for k in range(8):  # an edit every 0.3 s for 2.4 s: never a 0.6 s pause
+        tab.push(MovePoint(tab.current_layerset(), layer.id, 100 + k, truth[100 + k] + 2))
+        qtbot.wait(300)
+    assert list(recovery.glob("*")), "no recovery file although edits went on for 2.4 s"
+
+
+def test_failed_autosave_says_so_and_keeps_the_edits(
+    qtbot, make_window, transect, tmp_path, monkeypatch
+):
+    blocker = tmp_path / "blocked"
+    blocker.write_text("a file where the recovery folder should be")
+    monkeypatch.setenv("ALPS_RECOVERY_DIR", str(blocker))
+    tab = tab_of(make_window())
+    tab.autosave_timer.policy = AutosavePolicy(delay_s=0.1, max_wait_s=0.2)
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+    edited = tab.current_layerset().snapshot()
+    qtbot.waitUntil(lambda: "Autosave failed" in tab.file_label.text(), timeout=5000)
+    assert "kept in memory" in tab.file_label.text()
+    assert tab.current_layerset().snapshot() == edited and tab.state.modified

@@ -65,13 +65,13 @@ def test_propagate_and_export(first_session, sample_files, tmp_path, capsys):
     assert main(args) == 0
     printed = capsys.readouterr().out
     assert printed.count("layer(s) ->") == 2
-    second = load_session(out_dir / f"{sample_files[1].stem}_session.h5")
-    third = load_session(out_dir / f"{sample_files[2].stem}_session.h5")
+    second = load_session(out_dir / f"{sample_files[1].stem}_layers.h5")
+    third = load_session(out_dir / f"{sample_files[2].stem}_layers.h5")
     assert second.link.previous_uid == first.uid and third.link.previous_uid == second.uid
     for a, b in zip(first, second):
         assert b.seeds == [(0, int(a.picks[-1]))]
     csv_out = tmp_path / "third.csv"
-    assert main(["export", str(out_dir / f"{sample_files[2].stem}_session.h5"),
+    assert main(["export", str(out_dir / f"{sample_files[2].stem}_layers.h5"),
                  "--out", str(csv_out)]) == 0  # fmt: skip
     with open(csv_out, newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -107,10 +107,11 @@ def test_demo_writes_outputs_and_accuracy_table(tmp_path, capsys):
     assert "alps MAE" in lines[1] and len(lines) == 2 + n_layers
     first = lines[2].split()
     assert first[0] == "L01" and float(first[2]) < 1.0  # the clean top layer is followed
-    for stem in ("transect_001_alps", "transect_003_alps"):
-        assert (tmp_path / f"{stem}.csv").is_file()
-        assert json.loads((tmp_path / f"{stem}.geojson").read_text())["type"] == "FeatureCollection"
-        assert len(load_session(tmp_path / f"{stem}_session.h5")) == n_layers
+    for stem in ("transect_001", "transect_003"):
+        out = tmp_path / "alps"
+        assert (out / f"{stem}.csv").is_file()
+        assert json.loads((out / f"{stem}.geojson").read_text())["type"] == "FeatureCollection"
+        assert len(load_session(out / f"{stem}_layers.h5")) == n_layers
 
 
 def test_demo_accuracy_follows_layers_by_identity_when_one_is_dropped():

@@ -20,6 +20,7 @@ from alps_app.picking.propagation import (
 )
 from alps_app.picking.tracer import trace_layer
 from alps_app.processing import crop_time, envelope
+from alps_app.progress import Task
 from alps_app.resources import sample_data_path
 
 
@@ -87,15 +88,17 @@ def test_propagate_transect_progress_cancel_and_paths(transect, tmp_path):
     first = LayerSet(radargram=files[0])
     AddLayer(first, (0, int(round(truths[0][0, 0]))), N=60, H=8, P=4).do()
     calls = []
-    out = propagate_transect(first, files[1:], progress=lambda d, n: calls.append((d, n)))
-    assert calls == [(1, 2), (2, 2)] and len(out) == 2
+    out = propagate_transect(first, files[1:], task=Task(lambda f, _msg: calls.append(f)))
+    assert calls == [0.5, 1.0] and len(out) == 2
     assert out[1].link.previous_uid == out[0].uid
     assert out[0].radargram is files[1]
     light = propagate_transect(first, files[1:], keep_radargrams=False)
     assert [ls.radargram for ls in light] == [None, None]
     assert [ls.snapshot() for ls in light] == [ls.snapshot() for ls in out]
     with pytest.raises(PropagationCancelled):
-        propagate_transect(first, files[1:], cancel=lambda: True)
+        cancelled = Task()
+        cancelled.cancel()
+        propagate_transect(first, files[1:], task=cancelled)
     with pytest.raises(ALPSParameterError):
         propagate_transect(LayerSet(radargram=files[0]), files[1:])
     loaded = propagate_transect(first, ["f2", "f3"], loader=lambda p: files[1 + int(p.name[1]) - 2])

@@ -22,6 +22,7 @@ from alps_app.processing import (
     recipe_from_history,
     save_recipe,
 )
+from alps_app.progress import Task
 from alps_app.synthetic import synthetic_firn
 
 
@@ -118,18 +119,22 @@ def test_history_turns_back_into_a_recipe_that_reproduces_the_output(raw, tmp_pa
 def test_progress_is_reported_per_step(raw):
     calls = []
     recipe = load_recipe("default")
-    apply_recipe(raw, recipe, progress=lambda i, n, name: calls.append((i, n, name)))
-    assert calls == [(i, len(recipe), s.name) for i, s in enumerate(recipe.steps)]
+    apply_recipe(raw, recipe, task=Task(lambda f, name: calls.append((f, name))))
+    n = len(recipe)
+    assert calls == [(i / n, s.name) for i, s in enumerate(recipe.steps)] + [(1.0, "processed")]
 
 
 def test_cancel_stops_between_steps(raw):
     done = []
 
-    def cancel() -> bool:
-        return len(done) >= 2
+    def step(fraction: float, name: str) -> None:
+        done.append(name)
+        if len(done) == 2:
+            task.cancel()
 
+    task = Task(step)
     with pytest.raises(ProcessingCancelled, match="3/7"):
-        apply_recipe(raw, load_recipe("default"), progress=lambda *a: done.append(a), cancel=cancel)
+        apply_recipe(raw, load_recipe("default"), task=task)
     assert len(done) == 2
 
 

@@ -35,14 +35,13 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.common import (
-    CancelledCallback,
     FloatLineEdit,
-    ProgressCallback,
     TaskPanel,
     colour_key,
     export_plot_png,
     show_error,
 )
+from alps_app.progress import Task
 from alps_app.resources import sample_data_path
 from rover_tools.errors import RoverToolsError
 from rover_tools.idea import PAIRS, Replay, default_bank, load_bank, load_log, replay
@@ -104,14 +103,13 @@ def _load_and_replay(
     paths: Sequence[Path],
     bank: HypothesisBank,
     settings: dict,
-    progress: ProgressCallback,
-    cancelled: CancelledCallback,
+    task: Task,
 ) -> tuple[list[tuple[str, Replay]], list[str]]:
     done, errors = [], []
     for i, path in enumerate(paths):
-        if cancelled():
+        if task.cancelled:
             break
-        progress(i / max(len(paths), 1), f"Replaying {Path(path).name}")
+        task.progress(i / max(len(paths), 1), f"Replaying {Path(path).name}")
         try:
             done.append((str(path), replay(load_log(path), bank, **settings)))
         except RoverToolsError as exc:
@@ -266,8 +264,8 @@ class IdeaReplayTab(QWidget):
         paths = [Path(p) for p in paths]
         bank, settings = self.bank, self.settings()
 
-        def work(progress: ProgressCallback, cancelled: CancelledCallback):
-            return _load_and_replay(paths, bank, settings, progress, cancelled)
+        def work(task: Task):
+            return _load_and_replay(paths, bank, settings, task)
 
         return self.task_panel.run(work, self._on_replayed, label="Replaying")
 

@@ -2,68 +2,72 @@
 
 Load a GPR file, trace layers by clicking near reflectors, fix them (retrace a region, move or
 drag points, smooth, delete), go to the next file with the layers propagated, save the session
-and export geolocated layers. Every edit is a core command on the file's undo stack; the tab
-itself computes nothing about layers.
+and export geolocated layers. The tab is a view of the Qt-free
+:class:`~alps_app.picking.transect.Transect`: every edit is a core command on the current
+file's :class:`~alps_app.picking.commands.CommandStack` (Ctrl+Z/Ctrl+Y run that stack), the
+file workflows live in :mod:`alps_app.gui.file_workflow`, the widgets are built by
+:mod:`alps_app.gui.picking_layout`.
 """
 
 from __future__ import annotations
 
-import logging
-from collections.abc import Callable, Sequence
-from dataclasses import replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, QTimer, Signal
-from PySide6.QtGui import QAction, QKeySequence, QUndoGroup, QUndoStack
-from PySide6.QtWidgets import (
-    QGridLayout,
-    QHBoxLayout,
-    QLabel,
-    QPlainTextEdit,
-    QPushButton,
-    QSplitter,
-    QVBoxLayout,
-    QWidget,
-)
+from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, Signal
+from PySide6.QtWidgets import QWidget
 
-from alps_app.errors import ALPSError, ALPSParameterError
+from alps_app.errors import ALPSError
 from alps_app.gui import dialogs
-from alps_app.gui.common import CancelledCallback, ProgressCallback, TaskPanel, show_error
-from alps_app.gui.control_panel import DisplaySettings, TracingSettings
-from alps_app.gui.demo import demo_seeds
-from alps_app.gui.interaction import MODE_TITLES, Mode, PickingInteraction
+from alps_app.gui.autosave_timer import AutosaveTimer
+from alps_app.gui.common import TaskPanel, show_error
+from alps_app.gui.file_workflow import FileWorkflow
+from alps_app.gui.interaction import Mode, PickingInteraction
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
-from alps_app.gui.loading import gps_track, load_file_with_layers, read_processed_like
 from alps_app.gui.map_view import TrackMap
-from alps_app.gui.radargram_view import LayerCurve, RadargramView, Section, robust_levels
+from alps_app.gui.picking_layout import build_actions, build_layout, file_actions
+from alps_app.gui.radargram_view import RadargramView, robust_levels
 from alps_app.gui.settings import AppSettings, recovery_dir
-from alps_app.gui.transect import FileState, default_session_path, next_in_folder, sections
-from alps_app.gui.undo import push_command
+from alps_app.gui.transect_view import cursor_readout, layer_curves, sections
+from alps_app.gui.undo_actions import UndoActions
 from alps_app.io.radargram import Radargram
-from alps_app.picking.commands import AddLayer, ImportLayers
-from alps_app.picking.export import export_layers, read_alps_mat
+from alps_app.picking.commands import AddLayer, Command
 from alps_app.picking.layers import LayerSet
-from alps_app.picking.propagation import propagate_layerset, propagate_transect
-from alps_app.picking.session import RecoveryStore, load_session, save_session
-from alps_app.processing import apply_recipe, load_recipe
-
-log = logging.getLogger(__name__)
+from alps_app.picking.session import RecoveryStore
+from alps_app.picking.transect import FileState, Transect
+from alps_app.sample_truth import truth_seeds
 
 TITLE = "Layer picking"
 
-AUTOSAVE_DELAY_MS = 1500
-"""Delay after the last edit before the recovery file is written."""
-
-
-def _layer_colour(colour: tuple[float, float, float]) -> tuple[int, int, int]:
-    r, g, b = (int(round(255 * c)) for c in colour)
-    return r, g, b
+_WORKFLOW = (
+    "choose_files",
+    "prev_file",
+    "next_file",
+    "propagate_all",
+    "choose_layer_file",
+    "import_layers",
+    "save_layers",
+    "save_layers_as",
+    "export_dialog",
+    "export",
+    "choose_recipe",
+    "process",
+    "autosave",
+    "offer_recovery",
+    "confirm_close",
+)
+"""Methods of :class:`FileWorkflow` the tab offers as its own (menus, app start-up, tests)."""
 
 
 class PickingTab(QWidget):
     """The layer-picking workspace: control panel, radargram, layer table and track map.
+
+    Attributes
+    ----------
+    transect
+        The model shown.
+    workflow
+        Its file workflows (open, next, save, ...), also offered as methods of the tab.
 
     Signals
     -------
@@ -76,216 +80,85 @@ class PickingTab(QWidget):
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.settings = AppSettings()
-        self.recovery = RecoveryStore(recovery_dir())
-        self.files: list[FileState] = []
-        self.current = -1
-        self.undo_group = QUndoGroup(self)
+        self.transect = Transect(RecoveryStore(recovery_dir()))
         self.task_panel = TaskPanel(self)
-        self.task_panel.busyChanged.connect(self._on_busy)
+        self.task_panel.busyChanged.connect(lambda _busy: self._update_enabled())
+        self.workflow = FileWorkflow(self.transect, self.task_panel, self, self.settings)
+        for name in _WORKFLOW:
+            setattr(self, name, getattr(self.workflow, name))
         self.view = RadargramView(self)
         self.interaction = PickingInteraction(self.view, self, self)
         self.interaction.modeChanged.connect(self._on_mode)
         self.table_model = LayerTableModel(self.push, self)
         self.table = LayerTable(self.table_model, self)
         self.map = TrackMap(self)
-        self._tracks: list[tuple[np.ndarray, np.ndarray] | None] = []
+        self.undo_actions = UndoActions(self)
+        self.act_undo, self.act_redo = self.undo_actions.undo, self.undo_actions.redo
+        self.autosave_timer = AutosaveTimer(self._autosave_due, parent=self)
         self._highlight: int | None = None
         self._watched: LayerSet | None = None
-        self._pending_layersets: dict[str, LayerSet] = {}
-        self._autosave = QTimer(self)
-        self._autosave.setSingleShot(True)
-        self._autosave.setInterval(AUTOSAVE_DELAY_MS)
-        self._autosave.timeout.connect(self.autosave)
-        self._autosave_enabled = True
-        self._make_actions()
-        self._build_ui()
-        self.view.cursorMoved.connect(self._on_cursor)
-        self.interaction.set_mode(Mode.VIEW)
-        self._update_enabled()
-
-    # --- construction --------------------------------------------------------------------
-    def _action(
-        self, text: str, slot: Callable[[], Any], shortcut: Any = None, tip: str = ""
-    ) -> QAction:
-        action = QAction(text, self)
-        action.triggered.connect(lambda _checked=False: slot())
-        if shortcut is not None:
-            shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
-            action.setShortcuts([QKeySequence(s) for s in shortcuts])
-        if tip:
-            action.setStatusTip(tip)
-            action.setToolTip(tip)
-        return action
-
-    def _make_actions(self) -> None:
-        std = QKeySequence.StandardKey
-        a = self._action
-        self.act_open = a("&Load GPR File...", self.choose_files, std.Open, "Open radargrams")
-        self.act_import = a("&Import Layers...", self.choose_layer_file, None, "Import layers")
-        self.act_save = a("&Save Layers", self.save_layers, std.Save, "Save the session")
-        self.act_save_as = a("Save Layers &As...", self.save_layers_as, "Ctrl+Shift+S")
-        self.act_export = a("&Export Layers...", self.export_dialog, "Ctrl+E")
-        self.act_prev = a("&Previous File", self.prev_file, "Ctrl+PgUp")
-        self.act_next = a("&Next File", self.next_file, "Ctrl+PgDown")
-        self.act_propagate_all = a(
-            "Propagate to All Following Files",
-            self.propagate_all,
-            tip="Trace the layers through every following file of the transect",
-        )
-        self.act_process = a("Apply &Default Recipe", lambda: self.process("default"))
-        self.act_process_file = a("Apply Recipe &File...", self.choose_recipe)
-        self.act_undo = self.undo_group.createUndoAction(self, "&Undo")
-        self.act_undo.setShortcuts([QKeySequence(std.Undo)])
-        self.act_redo = self.undo_group.createRedoAction(self, "&Redo")
-        self.act_redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
-        self.mode_actions = {
-            mode: a(MODE_TITLES[mode], lambda m=mode: self.set_mode(m))
-            for mode in (Mode.ADD, Mode.DELETE, Mode.MODIFY, Mode.MOVE, Mode.SMOOTH)
-        }
-        self.act_escape = a("Cancel Mode", self.interaction.cancel, "Esc")
-        self.act_apply = a("Retrace Region", self.interaction.apply, ["Return", "Enter"])
-        self.act_delete = a("Delete Selected Layer", self.delete_selected, "Delete")
-        for action in (self.act_escape, self.act_apply, self.act_delete):
-            action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
-            self.addAction(action)
-
-    def menu_actions(self) -> list[tuple[str, list[QAction | None]]]:
-        """Menus for the main window (see :mod:`alps_app.gui.main_window`)."""
-        return [
-            (
-                "&File",
-                [
-                    self.act_open,
-                    self.act_import,
-                    None,
-                    self.act_save,
-                    self.act_save_as,
-                    self.act_export,
-                    None,
-                    self.act_prev,
-                    self.act_next,
-                    self.act_propagate_all,
-                ],
-            ),
-            ("&Edit", [self.act_undo, self.act_redo, None, *self.mode_actions.values()]),
-            ("&Processing", [self.act_process, self.act_process_file]),
-        ]
-
-    def _button(self, text: str, slot: Callable[[], Any]) -> QPushButton:
-        button = QPushButton(text, self)
-        button.clicked.connect(lambda _checked=False: slot())
-        return button
-
-    def _build_ui(self) -> None:
-        b = self._button
-        self.btn = {
-            "load": b("Load GPR File", self.choose_files),
-            "import": b("Import Layers", self.choose_layer_file),
-            "add": b("Add Layer", lambda: self.set_mode(Mode.ADD)),
-            "delete": b("Delete Layer", lambda: self.set_mode(Mode.DELETE)),
-            "modify": b("Modify Layer", lambda: self.set_mode(Mode.MODIFY)),
-            "smooth": b("Smooth Layer", lambda: self.set_mode(Mode.SMOOTH)),
-            "prev": b("Prev File", self.prev_file),
-            "next": b("Next File", self.next_file),
-            "save": b("Save Layers", self.save_layers),
-            "save_as": b("Save Layers As", self.save_layers_as),
-            "export": b("Export", self.export_dialog),
-        }
-        grid = QGridLayout()
-        order = [
-            ("load", "import"),
-            ("add", "delete"),
-            ("modify", "smooth"),
-            ("prev", "next"),
-            ("save", "save_as"),
-            ("export", None),
-        ]
-        for row, pair in enumerate(order):
-            for col, key in enumerate(pair):
-                if key is not None:
-                    grid.addWidget(self.btn[key], row, col)
-
-        self.tracing = TracingSettings(self.settings.default_nhp, self)
+        build_actions(self)
+        build_layout(self)
         self.tracing.changed.connect(self._on_nhp)
-        self.display = DisplaySettings(self.settings.colormap, self)
         self.display.colormapChanged.connect(self._on_colormap)
         self.display.axesChanged.connect(self._on_axes)
         self.display.permittivityChanged.connect(self._on_permittivity)
         self.display.levelsChanged.connect(self.view.set_levels)
-        self.view.set_colormap(self.display.combo_cmap.currentText())
+        self.view.cursorMoved.connect(self._on_cursor)
+        self.transect.file_loaded.connect(self._on_file_loaded)
+        self.transect.current_changed.connect(self._show_current)
+        self.transect.file_state_changed.connect(self._update_title)
+        self.transect.files_changed.connect(self._update_map)
+        self.interaction.set_mode(Mode.VIEW)
+        self._update_enabled()
 
-        self.mode_label = QLabel(self)
-        self.mode_label.setStyleSheet("font-weight: bold; font-size: 13pt;")
-        self.instructions = QLabel(self)
-        self.instructions.setWordWrap(True)
-        self.instructions.setMinimumHeight(70)
-        self.instructions.setAlignment(Qt.AlignmentFlag.AlignTop)
+    def menu_actions(self) -> list[tuple[str, list[Any]]]:
+        """Menus for the main window (see :mod:`alps_app.gui.main_window`)."""
+        file_menu = [self.act_open, self.act_import, None, self.act_save, self.act_save_as]
+        file_menu += [self.act_export, None, self.act_prev, self.act_next, self.act_propagate_all]
+        return [
+            ("&File", file_menu),
+            ("&Edit", [self.act_undo, self.act_redo, None, *self.mode_actions.values()]),
+            ("&Processing", [self.act_process, self.act_process_file]),
+        ]
 
-        self.history = QPlainTextEdit(self)
-        self.history.setReadOnly(True)
-        self.history.setMaximumHeight(110)
-        self.history.setPlaceholderText("Processing history of the current file")
-        process_row = QHBoxLayout()
-        process_row.addWidget(b("Process (default)", lambda: self.process("default")))
-        process_row.addWidget(b("Recipe...", self.choose_recipe))
+    # --- the model, as the tests and the interaction see it --------------------------------
+    @property
+    def files(self) -> list[FileState]:
+        return self.transect.files
 
-        panel = QWidget(self)
-        pv = QVBoxLayout(panel)
-        self.file_label = QLabel("No file loaded", self)
-        self.file_label.setWordWrap(True)
-        pv.addWidget(self.file_label)
-        pv.addLayout(grid)
-        pv.addWidget(self.tracing)
-        pv.addWidget(self.mode_label)
-        pv.addWidget(self.instructions)
-        pv.addWidget(self.display)
-        pv.addWidget(QLabel("Processing", self))
-        pv.addLayout(process_row)
-        pv.addWidget(self.history)
-        pv.addStretch(1)
-        panel.setMaximumWidth(340)
+    @property
+    def current(self) -> int:
+        return self.transect.current
 
-        bottom = QSplitter(Qt.Orientation.Horizontal, self)
-        bottom.addWidget(self.table)
-        bottom.addWidget(self.map)
-        bottom.setSizes([700, 260])
-        right = QSplitter(Qt.Orientation.Vertical, self)
-        right.addWidget(self.view)
-        right.addWidget(bottom)
-        right.setSizes([620, 200])
-        outer = QHBoxLayout(self)
-        outer.setContentsMargins(4, 4, 4, 4)
-        outer.addWidget(panel)
-        outer.addWidget(right, 1)
-
-    # --- PickingHost (used by the interaction) ---------------------------------------------
     @property
     def state(self) -> FileState | None:
         """The displayed file, or None."""
-        return self.files[self.current] if 0 <= self.current < len(self.files) else None
+        return self.transect.state
+
+    def widget(self) -> QWidget:
+        return self
 
     def current_layerset(self) -> LayerSet | None:
-        state = self.state
-        return None if state is None else state.layerset
+        return self.transect.layerset
 
     def current_offset(self) -> int:
-        return self._section_of(self.current).x_offset if self.state is not None else 0
+        return self._sections()[self.current].x_offset if self.state is not None else 0
 
     def tracing_parameters(self) -> dict[str, Any]:
         """N, H, P (samples) and tracer mode for a new layer, from the Settings group."""
         return self.tracing.parameters()
 
-    def push(self, command: Any) -> bool:
+    def push(self, command: Command) -> bool:
         """Do a core command and record it on the current file's undo stack.
 
         A command that fails (bad parameters, a seed outside the data) is shown in an error
         dialog and leaves the layers unchanged; returns False then.
         """
-        state = self.state
-        if state is None:
+        if self.state is None:
             return False
         try:
-            push_command(state.undo, command)
+            self.transect.push(command)
         except ALPSError as exc:
             show_error(self, exc)
             return False
@@ -320,6 +193,26 @@ class PickingTab(QWidget):
         if rows and self.current_layerset() is not None:
             self.interaction.delete_layer(self.table_model.layer_id(rows[0].row()))
 
+    def set_autosave(self, enabled: bool) -> None:
+        """Turn the recovery-file autosave on or off (off for throwaway runs: screenshots)."""
+        self.autosave_timer.set_enabled(enabled)
+
+    def open_files(self, paths, wait: bool = False, layersets=None) -> bool:
+        """Open the files of a transect and show the first one (see
+        :meth:`FileWorkflow.open_files`); ``wait`` blocks until it is shown."""
+        started = self.workflow.open_files(paths, layersets)
+        if started and wait:
+            self.wait_idle()
+        return started
+
+    def wait_idle(self, timeout_s: float = 120.0) -> None:
+        """Process events until the running task (if any) has finished."""
+        deadline = QDeadlineTimer(int(timeout_s * 1000))
+        loop = QEventLoop()
+        while self.task_panel.busy and not deadline.hasExpired():
+            loop.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 50)
+
+    # --- demo ------------------------------------------------------------------------------
     def pick_demo_layers(self) -> int:
         """Trace the resolvable layers of the sample transect on the displayed file.
 
@@ -329,7 +222,7 @@ class PickingTab(QWidget):
         state = self.state
         if state is None:
             return 0
-        seeds = demo_seeds(state.path, state.layerset.n_traces // 2)
+        seeds = truth_seeds(state.path, state.layerset.n_traces // 2)
         params = self.tracing_parameters()
         return sum(self.push(AddLayer(state.layerset, seed, **params)) for seed in seeds)
 
@@ -355,93 +248,31 @@ class PickingTab(QWidget):
         elif mode in (Mode.DELETE, Mode.SMOOTH):
             self.set_highlight(layer.id)
 
-    # --- opening files -------------------------------------------------------------------
-    def choose_files(self) -> None:
-        """Load GPR File: choose one or more radargrams (a transect, in name order)."""
-        names = dialogs.open_file_names(
-            self, "Load GPR file(s)", self.settings.last_folder, dialogs.RADARGRAM_FILTER
-        )
-        if names:
-            self.open_files([Path(n) for n in sorted(names)])
+    # --- showing the model -----------------------------------------------------------------
+    def _on_file_loaded(self, index: int) -> None:
+        stack = self.files[index].stack
+        stack.index_changed.connect(self._edited, unique=True)
+        stack.clean_changed.connect(self._update_title, unique=True)
+        if index == self.current:
+            self._show_current(index)
+        self._update_map()
 
-    def open_files(
-        self,
-        paths: Sequence[str | Path],
-        wait: bool = False,
-        layersets: dict[str, LayerSet] | None = None,
-    ) -> bool:
-        """Open the files of a transect and display the first one.
+    def _autosave_due(self) -> None:
+        self.workflow.autosave()
+        self._update_title()
 
-        Parameters
-        ----------
-        paths
-            Radargram files in transect order.
-        wait
-            Block (processing events) until the first file is loaded.
-        layersets
-            Recovered layer sets by radargram path, used instead of the saved sessions.
+    def _edited(self, *_args: Any) -> None:
+        self._update_title()
+        self.autosave_timer.edited()
 
-        Returns
-        -------
-        bool
-            False when the user cancelled (unsaved edits) or another task is running.
-        """
-        if not paths or self.task_panel.busy or not self.confirm_close():
-            return False
+    def _show_current(self, index: int) -> None:
+        """Display file ``index`` (with the previous file adjacent when it is loaded)."""
         self._disconnect_layerset()
-        for state in self.files:
-            self.undo_group.removeStack(state.undo)
-            state.undo.deleteLater()
-        self.files = [FileState(Path(p), QUndoStack(self)) for p in paths]
-        self.current = -1
-        self._tracks = [None] * len(self.files)
-        self._pending_layersets = dict(layersets or {})
-        self.settings.last_folder = str(Path(paths[0]).resolve().parent)
-        started = self._load_index(0, on_loaded=lambda: self.show_file(0))
-        if started and wait:
-            self.wait_idle()
-        return started
-
-    def _load_index(self, index: int, on_loaded: Callable[[], None]) -> bool:
         state = self.files[index]
-        recovered = self._pending_layersets.pop(str(state.path), None)
-
-        paths = [f.path for f in self.files] if index == 0 else []
-
-        def work(progress: ProgressCallback, cancelled: CancelledCallback):
-            progress(0.0, f"Loading {state.path.name}")
-            return (*load_file_with_layers(state.path, recovered), [gps_track(p) for p in paths])
-
-        def done(result: tuple[Radargram, LayerSet, Path | None, list]) -> None:
-            rg, layerset, session, tracks = result
-            for i, track in enumerate(tracks):
-                self._tracks[i] = track
-            self._attach_loaded(state, rg, layerset)
-            state.session_path = session
-            state.recovered = recovered is not None
-            on_loaded()
-            if session is not None:
-                self.say(f"Layers loaded from {session.name}")
-
-        return self.task_panel.run(work, done, label=f"Loading {state.path.name}")
-
-    def wait_idle(self, timeout_s: float = 120.0) -> None:
-        """Process events until the running task (if any) has finished."""
-        deadline = QDeadlineTimer(int(timeout_s * 1000))
-        loop = QEventLoop()
-        while self.task_panel.busy and not deadline.hasExpired():
-            loop.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 50)
-
-    def show_file(self, index: int) -> None:
-        """Display loaded file ``index`` (with the previous file adjacent when it is loaded)."""
-        self._disconnect_layerset()
-        self.current = index
-        state = self.files[index]
-        self.undo_group.setActiveStack(state.undo)
+        self.undo_actions.bind(state.stack)
         layerset = state.layerset
-        layerset.layer_added.connect(self._on_layers_changed)
-        layerset.layer_removed.connect(self._on_layers_changed)
-        layerset.layer_changed.connect(self._on_layers_changed)
+        for signal in (layerset.layer_added, layerset.layer_removed, layerset.layer_changed):
+            signal.connect(self._on_layers_changed)
         self._watched = layerset
         rg = state.radargram
         self.display.show_permittivity(rg.permittivity)
@@ -450,7 +281,7 @@ class PickingTab(QWidget):
         self._init_contrast(rg)
         self.view.show_current()
         self.table_model.set_layerset(layerset)
-        self.map.set_tracks(self._tracks, index)
+        self._update_map()
         self.history.setPlainText(
             "\n".join(f"{i + 1}. {s.name} {s.params}" for i, s in enumerate(rg.history))
             or "(raw data: no processing)"
@@ -458,25 +289,23 @@ class PickingTab(QWidget):
         self._update_title()
         self._update_enabled()
 
-    def _show_sections(self) -> None:
-        shown = [i for i in (self.current - 1, self.current) if i >= 0 and self.files[i].loaded]
-        all_sections = sections(self.files)
-        loaded = [i for i, f in enumerate(self.files) if f.loaded]
-        by_index = dict(zip(loaded, all_sections))
-        self.view.set_sections([by_index[i] for i in shown], by_index[self.current])
-        self._draw_layers()
+    def show_file(self, index: int) -> None:
+        """Show opened file ``index``."""
+        self.transect.show(index)
 
-    def _section_of(self, index: int) -> Section:
-        loaded = [i for i, f in enumerate(self.files) if f.loaded]
-        return sections(self.files)[loaded.index(index)]
+    def _sections(self):
+        return sections(self.files)
+
+    def _show_sections(self) -> None:
+        by_index = self._sections()
+        shown = [by_index[i] for i in (self.current - 1, self.current) if i in by_index]
+        self.view.set_sections(shown, by_index[self.current])
+        self._draw_layers()
 
     def _disconnect_layerset(self) -> None:
         if self._watched is not None:
-            for signal in (
-                self._watched.layer_added,
-                self._watched.layer_removed,
-                self._watched.layer_changed,
-            ):
+            w = self._watched
+            for signal in (w.layer_added, w.layer_removed, w.layer_changed):
                 signal.disconnect(self._on_layers_changed)
         self._watched = None
 
@@ -488,362 +317,17 @@ class PickingTab(QWidget):
         self.display.reset_contrast((vmin, vmax), levels)
         self.view.set_levels(*levels)
 
-    # --- layers on screen ----------------------------------------------------------------
     def _on_layers_changed(self, *_args: Any) -> None:
         self._draw_layers()
         self.table_model.refresh()
 
     def _draw_layers(self) -> None:
-        curves = []
-        index_of = {id(f.radargram): i for i, f in enumerate(self.files) if f.loaded}
-        for section in self.view.sections:
-            index = index_of.get(id(section.radargram))
-            if index is None:
-                continue
-            layerset = self.files[index].layerset
-            x = np.arange(layerset.n_traces) + section.x_offset
-            for layer in layerset:
-                curves.append(
-                    LayerCurve(
-                        key=(index, layer.id),
-                        name=layer.name,
-                        color=_layer_colour(layer.colour),
-                        x=x,
-                        picks=layer.picks,
-                        low_confidence=layer.low_confidence,
-                        visible=layer.visible,
-                        highlighted=index == self.current and layer.id == self._highlight,
-                    )
-                )
-        self.view.set_layers(curves)
-
-    # --- navigation ----------------------------------------------------------------------
-    def _leave_current(self) -> bool:
-        """Before showing another file: offer to save unsaved edits (edits stay in memory)."""
-        state = self.state
-        if state is None or not state.modified:
-            return True
-        answer = dialogs.ask_save_changes(self, state.path.name)
-        if answer == "cancel":
-            return False
-        if answer == "save":
-            return self.save_layers()
-        return True
-
-    def prev_file(self) -> None:
-        """Go back to the previous file, with its layers and undo history intact."""
-        if self.current <= 0 or not self.files[self.current - 1].loaded:
-            self.say("This is the first file of the transect.")
-            return
-        if self._leave_current():
-            self.show_file(self.current - 1)
-
-    def next_file(self) -> None:
-        """Open the next file of the transect, propagating or importing layers onto it.
-
-        The next file gets the processing of the current one, so layers continue on the same
-        kind of data.
-        """
-        state = self.state
-        if state is None or self.task_panel.busy:
-            return
-        index = self.current + 1
-        if index < len(self.files) and self.files[index].loaded:
-            if self._leave_current():
-                self.show_file(index)
-            return
-        if index >= len(self.files):
-            path = next_in_folder(state.path) or self._choose_next()
-            if path is None:
-                return
-            self.files.append(FileState(path, QUndoStack(self)))
-            self._tracks.append(None)
-        name = self.files[index].path.name
-        action = dialogs.ask_next_file_action(self, name)
-        if action == "cancel" or not self._leave_current():
-            return
-        previous = state.layerset if action == "propagate" else None
-        self._open_next(index, previous, then_import=action == "import")
-
-    def _choose_next(self) -> Path | None:
-        name = dialogs.open_file_name(
-            self, "Choose the next file", str(self.state.path.parent), dialogs.RADARGRAM_FILTER
+        self.view.set_layers(
+            layer_curves(self.files, self.view.sections, self.current, self._highlight)
         )
-        return Path(name) if name else None
 
-    def _open_next(self, index: int, previous: LayerSet | None, then_import: bool) -> None:
-        target = self.files[index]
-        history = self.state.radargram.history
-
-        def work(progress: ProgressCallback, cancelled: CancelledCallback):
-            progress(0.0, f"Loading {target.path.name}")
-            rg = read_processed_like(target.path, history)
-            layerset = LayerSet(radargram=rg)
-            layerset.prepared()
-            propagated = None
-            if previous is not None:
-                progress(0.5, f"Propagating {len(previous)} layer(s)")
-                propagated = propagate_layerset(previous, rg)
-                layerset.link = propagated.link
-            return rg, layerset, propagated
-
-        def done(result: tuple[Radargram, LayerSet, LayerSet | None]) -> None:
-            rg, layerset, propagated = result
-            self._attach_loaded(target, rg, layerset)
-            if propagated is not None and len(propagated):
-                self._push_on(target, propagated)
-            self.show_file(index)
-            if then_import:
-                self.choose_layer_file()
-
-        self.task_panel.run(work, done, label=f"Opening {target.path.name}")
-
-    def _attach_loaded(self, target: FileState, rg: Radargram, layerset: LayerSet) -> None:
-        target.set_data(rg, layerset)
-        self.undo_group.addStack(target.undo)
-        target.undo.cleanChanged.connect(self._update_title)
-        target.undo.indexChanged.connect(self._edited)
-        self._tracks[self.files.index(target)] = (rg.lat, rg.lon) if rg.has_gps else None
-
-    def _push_on(self, target: FileState, propagated: LayerSet) -> None:
-        command = ImportLayers(target.layerset, propagated.snapshot())
-        command.text = f"Propagate {len(propagated)} layer(s)"
-        push_command(target.undo, command)
-
-    def propagate_all(self) -> bool:
-        """Propagate the layers through every following file not opened yet (worker thread).
-
-        Files are taken from the transect list, then from the folder (next names). Each file
-        gets its propagation as one undoable step; the current file stays displayed.
-        """
-        state = self.state
-        if state is None or self.task_panel.busy or not len(state.layerset):
-            return False
-        while self.files[-1].loaded and (nxt := next_in_folder(self.files[-1].path)) is not None:
-            self.files.append(FileState(nxt, QUndoStack(self)))
-            self._tracks.append(None)
-        targets = []
-        for f in self.files[self.current + 1 :]:
-            if f.loaded:
-                break
-            targets.append(f)
-        if not targets:
-            self.say("There is no unopened file after this one.")
-            return False
-        first, history = state.layerset, state.radargram.history
-
-        def work(progress: ProgressCallback, cancelled: CancelledCallback):
-            def report(done: int, total: int) -> None:
-                progress(done / total, f"Propagated {done} of {total} files")
-
-            return propagate_transect(
-                first,
-                [t.path for t in targets],
-                progress=report,
-                cancel=cancelled,
-                loader=lambda path: read_processed_like(path, history),
-            )
-
-        def done(results: list[LayerSet]) -> None:
-            for target, propagated in zip(targets, results):
-                rg = propagated.radargram
-                self._attach_loaded(target, rg, LayerSet(radargram=rg, link=propagated.link))
-                self._push_on(target, propagated)
-            self.map.set_tracks(self._tracks, self.current)
-            self._update_title()
-            self.say(f"Layers propagated through {len(results)} file(s); use Next File to review.")
-
-        return self.task_panel.run(work, done, label="Propagating")
-
-    # --- layers in and out ---------------------------------------------------------------
-    def choose_layer_file(self) -> None:
-        """Import Layers: from a session (.h5) or an ALPS layer file (*_layers.mat)."""
-        if self.state is None:
-            return
-        name = dialogs.open_file_name(
-            self, "Import layers", str(self.state.path.parent), dialogs.LAYER_FILTER
-        )
-        if name:
-            self.import_layers(Path(name))
-
-    def import_layers(self, path: Path) -> bool:
-        """Add the layers of a session or ALPS layer file to the current file (undoable)."""
-        layerset = self.current_layerset()
-        try:
-            if path.suffix.lower() == ".mat":
-                source = read_alps_mat(path, layerset.radargram)
-            else:
-                source = load_session(path)
-            if source.n_traces != layerset.n_traces:
-                raise ALPSParameterError(
-                    f"{path.name} has layers over {source.n_traces} traces, "
-                    f"the radargram has {layerset.n_traces}"
-                )
-        except (ALPSError, OSError) as exc:
-            show_error(self, exc)
-            return False
-        return self.push(ImportLayers(layerset, source.snapshot()))
-
-    def save_layers(self) -> bool:
-        """Save Layers: write the session next to the radargram (or where it was saved)."""
-        state = self.state
-        if state is None:
-            return False
-        path = state.session_path or default_session_path(state.path)
-        return self._save_to(path)
-
-    def save_layers_as(self) -> bool:
-        """Save Layers As: write the session anywhere."""
-        state = self.state
-        if state is None:
-            return False
-        suggestion = str(state.session_path or default_session_path(state.path))
-        name = dialogs.save_file_name(self, "Save layers as", suggestion, dialogs.SESSION_FILTER)
-        return bool(name) and self._save_to(Path(name))
-
-    def _save_to(self, path: Path) -> bool:
-        state = self.state
-        try:
-            save_session(path, state.layerset)
-        except (ALPSError, OSError) as exc:
-            show_error(self, exc)
-            return False
-        state.session_path = path
-        state.recovered = False
-        state.undo.setClean()
-        self.recovery.discard(state.layerset.uid)
-        self._update_title()
-        self.say(f"Layers saved to {path}")
-        return True
-
-    def export_dialog(self) -> None:
-        """Export: CSV, GeoJSON, KML or ALPS layer file, chosen by the file name."""
-        state = self.state
-        if state is None:
-            return
-        suggestion = str(state.path.with_suffix(".csv"))
-        name = dialogs.save_file_name(self, "Export layers", suggestion, dialogs.EXPORT_FILTER)
-        if name:
-            self.export(Path(name))
-
-    def export(self, path: Path) -> bool:
-        """Export the current file's layers to ``path`` (format from its suffix)."""
-        try:
-            export_layers(path, self.state.layerset)
-        except (ALPSError, OSError) as exc:
-            show_error(self, exc)
-            return False
-        self.say(f"Layers exported to {path}")
-        return True
-
-    # --- processing ----------------------------------------------------------------------
-    def choose_recipe(self) -> None:
-        name = dialogs.open_file_name(
-            self, "Processing recipe", self.settings.last_folder, dialogs.RECIPE_FILTER
-        )
-        if name:
-            self.process(name)
-
-    def process(self, recipe_name_or_path: str) -> bool:
-        """Apply a recipe (preset name or file) to the current file in a worker thread.
-
-        Processing changes the traces, so the file's layers are dropped (after confirmation)
-        and its undo history cleared.
-        """
-        state = self.state
-        if state is None or self.task_panel.busy:
-            return False
-        try:
-            recipe = load_recipe(recipe_name_or_path)
-        except ALPSError as exc:
-            show_error(self, exc)
-            return False
-        if len(state.layerset) and not self.confirm(
-            "Process radargram",
-            "Processing changes the traces: the layers of this file will be removed. Continue?",
-        ):
-            return False
-        rg = state.radargram
-
-        def work(progress: ProgressCallback, cancelled: CancelledCallback):
-            n = max(len(recipe), 1)
-            out = apply_recipe(
-                rg, recipe, progress=lambda i, _n, name: progress(i / n, name), cancel=cancelled
-            )
-            layerset = LayerSet(radargram=out)
-            layerset.prepared()
-            return out, layerset
-
-        def done(result: tuple[Radargram, LayerSet]) -> None:
-            out, layerset = result
-            self._disconnect_layerset()
-            state.set_data(out, layerset)
-            state.undo.clear()
-            state.session_path = None
-            self._tracks[self.current] = (out.lat, out.lon) if out.has_gps else None
-            self.show_file(self.current)
-            self.say(f"Processed with {recipe.name or 'recipe'} ({len(recipe)} steps)")
-
-        return self.task_panel.run(work, done, label=f"Processing ({recipe.name})")
-
-    # --- data safety ---------------------------------------------------------------------
-    def _edited(self, *_args: Any) -> None:
-        self._update_title()
-        if self._autosave_enabled:
-            self._autosave.start()
-
-    def set_autosave(self, enabled: bool) -> None:
-        """Turn the recovery-file autosave on or off (off for throwaway runs: screenshots)."""
-        self._autosave_enabled = enabled
-        if not enabled:
-            self._autosave.stop()
-
-    def autosave(self) -> None:
-        """Write the recovery file of every file with unsaved edits."""
-        for state in self.files:
-            if state.modified:
-                try:
-                    self.recovery.save(state.layerset)
-                except (ALPSError, OSError) as exc:
-                    log.warning("autosave failed: %s", exc)
-            elif state.loaded:
-                self.recovery.discard(state.layerset.uid)
-
-    def offer_recovery(self) -> bool:
-        """At start-up: offer to restore layers autosaved before a crash. True if restored."""
-        entries = self.recovery.entries()
-        if not entries:
-            return False
-        lines = [f"{Path(e.source).name}: {e.n_layers} layer(s)" for e in entries]
-        if not dialogs.ask_restore(self, "\n".join(lines)):
-            self.recovery.discard_all()
-            return False
-        layersets = {}
-        for entry in entries:
-            try:
-                layersets[entry.source] = self.recovery.load(entry)
-            except ALPSError as exc:
-                show_error(self, exc)
-        if not layersets:
-            return False
-        return self.open_files(sorted(layersets), layersets=layersets)
-
-    def confirm_close(self) -> bool:
-        """Ask to save each file with unsaved edits; False when the user cancels."""
-        for index, state in enumerate(self.files):
-            if not state.modified:
-                continue
-            answer = dialogs.ask_save_changes(self, state.path.name)
-            if answer == "cancel":
-                return False
-            if answer == "save":
-                self.show_file(index)
-                if not self.save_layers():
-                    return False
-        for state in self.files:
-            if state.loaded:
-                self.recovery.discard(state.layerset.uid)
-        return True
+    def _update_map(self, *_args: Any) -> None:
+        self.map.set_tracks(self.workflow.tracks(), self.current)
 
     # --- display settings ----------------------------------------------------------------
     def _on_colormap(self, name: str) -> None:
@@ -860,9 +344,7 @@ class PickingTab(QWidget):
         state = self.state
         if state is None or value == state.radargram.permittivity:
             return
-        rg = replace(state.radargram, permittivity=float(value))
-        state.radargram = rg
-        state.layerset.attach(rg)
+        state.set_permittivity(value)
         self._show_sections()
 
     def _on_nhp(self) -> None:
@@ -872,25 +354,11 @@ class PickingTab(QWidget):
         self.mode_label.setText(f"Mode: {title}")
         self.instructions.setText(text)
 
-    def _on_busy(self, busy: bool) -> None:
-        self._update_enabled()
-
     def _update_enabled(self) -> None:
         loaded = self.state is not None and not self.task_panel.busy
         for key, button in self.btn.items():
             button.setEnabled(loaded or key == "load")
-        for action in (
-            self.act_import,
-            self.act_save,
-            self.act_save_as,
-            self.act_export,
-            self.act_prev,
-            self.act_next,
-            self.act_propagate_all,
-            self.act_process,
-            self.act_process_file,
-            *self.mode_actions.values(),
-        ):
+        for action in file_actions(self):
             action.setEnabled(loaded)
 
     def _update_title(self, *_args: Any) -> None:
@@ -899,38 +367,22 @@ class PickingTab(QWidget):
             self.file_label.setText("No file loaded")
             return
         mark = " (unsaved edits)" if state.modified else ""
+        problem = self.workflow.autosave_problem
+        warning = f"<br><font color='#b00000'>{problem}</font>" if problem else ""
         self.file_label.setText(
             f"<b>{state.path.name}</b>{mark}<br>file {self.current + 1} of {len(self.files)}, "
-            f"{state.radargram.n_traces} traces x {state.radargram.n_samples} samples"
+            f"{state.radargram.n_traces} traces x {state.radargram.n_samples} samples{warning}"
         )
         window = self.window()
         if window is not self:
             window.setWindowModified(state.modified)
 
-    # --- cursor read-out -----------------------------------------------------------------
     def _on_cursor(self, x: float, y: float) -> None:
         section = self.view.section_at(x)
         if section is None:
             return
-        rg = section.radargram
-        state = next(f for f in self.files if f.radargram is rg)
-        trace = int(round(x)) - section.x_offset
-        row = int(np.clip(round(y), 0, rg.n_samples - 1))
-        parts = [state.path.name, f"trace {trace}"]
-        d = state.distance[trace]
-        if np.isfinite(d):
-            parts.append(f"{(d + section.distance_offset_m) / 1000:.3f} km")
-        parts += [
-            f"sample {row}",
-            f"{float(rg.twtt_ns(row)):.1f} ns",
-            f"{float(rg.depth_m(row)):.2f} m",
-        ]
-        lat = rg.lat[trace] if rg.lat is not None else np.nan
-        lon = rg.lon[trace] if rg.lon is not None else np.nan
-        if np.isfinite(lat) and np.isfinite(lon):
-            parts.append(f"{lat:.5f}, {lon:.5f}")
-        parts.append(f"amplitude {rg.data[row, trace]:.4g}")
-        self.statusMessage.emit("   ".join(parts))
+        text, lat, lon = cursor_readout(self.files, section, x, y)
+        self.statusMessage.emit(text)
         self.map.set_cursor(lat, lon)
 
 

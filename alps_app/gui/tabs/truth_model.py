@@ -29,14 +29,12 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.common import (
-    CancelledCallback,
-    ProgressCallback,
-    TaskCancelled,
     TaskPanel,
     colour_key,
     make_plot_widget,
     show_error,
 )
+from alps_app.progress import Cancelled, Task
 from rover_tools.errors import RoverToolsError
 from rover_tools.logio import write_log
 from rover_tools.logs import WHEELS, RoverLog
@@ -189,15 +187,15 @@ class TruthModelTab(QWidget):
             return False
         seed = None if self.seed.value() < 0 else self.seed.value()
 
-        def work(progress: ProgressCallback, cancelled: CancelledCallback) -> SimulationResult:
+        def work(task: Task) -> SimulationResult:
             def report(fraction: float) -> bool:
-                progress(fraction, f"Simulating {scenario.name}")
-                return cancelled()
+                task.progress(fraction, f"Simulating {scenario.name}")
+                return task.cancelled
 
             try:
                 return simulate(scenario, seed=seed, progress=report)
             except SimulationCancelled:
-                raise TaskCancelled(f"simulation of {scenario.name} cancelled") from None
+                raise Cancelled(f"simulation of {scenario.name} cancelled") from None
 
         self.scenario = scenario
         return self.tasks.run(work, self.show_result, label=f"Simulating {scenario.name}")

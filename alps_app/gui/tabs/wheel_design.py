@@ -33,9 +33,7 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.common import (
-    CancelledCallback,
     FloatLineEdit,
-    ProgressCallback,
     TaskPanel,
     add_legend,
     export_curves_csv,
@@ -43,6 +41,7 @@ from alps_app.gui.common import (
     make_plot_widget,
     show_error,
 )
+from alps_app.progress import Task
 from rover_tools.errors import RoverToolsError
 from rover_tools.terramechanics import (
     Bekker,
@@ -151,16 +150,14 @@ class Inputs:
     slip: float
 
 
-def compute_curves(
-    inputs: Inputs, progress: ProgressCallback, cancelled: CancelledCallback
-) -> dict[str, Any]:
+def compute_curves(inputs: Inputs, task: Task) -> dict[str, Any]:
     """Force-slip curve and width/radius design paths for the current inputs (worker thread)."""
     load = wheel_load_N(inputs.mass_kg, inputs.n_wheels)
-    progress(0.1, "Force-slip curve")
+    task.progress(0.1, "Force-slip curve")
     curve = slip_curve(inputs.wheel, inputs.terrain, load, CURVE_SLIPS)
-    if cancelled():
+    if task.cancelled:
         return {}
-    progress(0.5, "Design paths")
+    task.progress(0.5, "Design paths")
     b, r = inputs.wheel.width_m, inputs.wheel.radius_m
     widths = np.linspace(b, b + 0.4, SWEEP_POINTS)
     radii = np.linspace(r, r + 0.3, SWEEP_POINTS)
@@ -472,7 +469,7 @@ class WheelDesignTab(QWidget):
             self._pending_curves = True
             return
         self.tasks.run(
-            lambda progress, cancelled: compute_curves(inputs, progress, cancelled),
+            lambda task: compute_curves(inputs, task),
             self._show_curves,
             label="Curves",
             on_error=lambda exc: self.message.setText(f"curves: {exc}"),

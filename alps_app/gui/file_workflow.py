@@ -1,0 +1,386 @@
+"""The file side of the picking tab: open, Next/Prev File, propagate, process, save, import,
+export, autosave and recovery, as dialogs and worker tasks around the Qt-free
+:class:`~alps_app.picking.transect.Transect`.
+
+Every decision about files, sessions and propagation is the transect's; this controller asks
+the user, runs the long parts on a :class:`~alps_app.gui.common.TaskPanel` (which hands them an
+:class:`~alps_app.progress.Task`) and reports the outcome.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+from PySide6.QtWidgets import QWidget
+
+from alps_app.errors import ALPSError
+from alps_app.gui import dialogs
+from alps_app.gui.common import TaskPanel, show_error
+from alps_app.gui.settings import AppSettings
+from alps_app.io import read_gps
+from alps_app.picking.commands import Command, ImportLayers
+from alps_app.picking.export import export_layers
+from alps_app.picking.layers import LayerSet
+from alps_app.picking.transect import Transect, read_layers_file, session_path
+from alps_app.processing import load_recipe
+
+log = logging.getLogger(__name__)
+
+Track = tuple[np.ndarray, np.ndarray]
+
+
+class Host(Protocol):
+    """What the workflow needs of the tab that shows it."""
+
+    def widget(self) -> QWidget: ...
+
+    def say(self, message: str) -> None: ...
+
+    def push(self, command: Command) -> bool: ...
+
+
+def gps_track(path: Path) -> Track | None:
+    """``(lat, lon)`` of the GPS record (.DZG, else .KML) beside a radargram, for the map."""
+    for suffix in (".DZG", ".dzg", ".KML", ".kml"):
+        gps = path.with_suffix(suffix)
+        if gps.is_file():
+            try:
+                _, lat, lon, _ = read_gps(gps)
+            except ALPSError as exc:
+                log.warning("no track for the map: %s", exc)
+                return None
+            return lat, lon
+    return None
+
+
+class FileWorkflow:
+    """User workflows on the files of ``transect``.
+
+    Parameters
+    ----------
+    transect
+        The model.
+    tasks
+        Runs the long parts off the GUI thread.
+    host
+        The tab (dialog parent, status messages, undoable edits).
+    settings
+        Last folder used.
+    """
+
+    def __init__(
+        self, transect: Transect, tasks: TaskPanel, host: Host, settings: AppSettings
+    ) -> None:
+        self.transect = transect
+        self.tasks = tasks
+        self.host = host
+        self.settings = settings
+        self._gps: dict[Path, Track | None] = {}
+        self.autosave_problem = ""
+        """Why the last autosave failed ("" when it worked): shown until one succeeds."""
+
+    @property
+    def _parent(self) -> QWidget:
+        return self.host.widget()
+
+    def tracks(self) -> list[Track | None]:
+        """GPS track of every file of the transect (from its data once opened), for the map."""
+        out: list[Track | None] = []
+        for f in self.transect.files:
+            if f.loaded and f.radargram.has_gps:
+                out.append((f.radargram.lat, f.radargram.lon))
+            else:
+                out.append(self._gps.get(f.path))
+        return out
+
+    # --- opening -------------------------------------------------------------------------------
+    def choose_files(self) -> None:
+        """Load GPR File: choose one or more radargrams (a transect, in name order)."""
+        names = dialogs.open_file_names(
+            self._parent, "Load GPR file(s)", self.settings.last_folder, dialogs.RADARGRAM_FILTER
+        )
+        if names:
+            self.open_files([Path(n) for n in sorted(names)])
+
+    def open_files(
+        self,
+        paths: Sequence[str | Path],
+        layersets: dict[str, LayerSet] | None = None,
+    ) -> bool:
+        """Make ``paths`` the transect and open its first file in a worker thread.
+
+        ``layersets``: recovered layers by radargram path, used instead of the saved sessions.
+        False when the user cancelled (unsaved edits) or another task is running.
+        """
+        if not paths or self.tasks.busy or not self.confirm_close():
+            return False
+        paths = [Path(p) for p in paths]
+        self.transect.set_paths(paths, layersets)
+        self.settings.last_folder = str(paths[0].resolve().parent)
+        name = paths[0].name
+
+        def work(task):
+            opened = self.transect.read(0, task)
+            return opened, {p: gps_track(p) for p in paths}
+
+        def done(result) -> None:
+            opened, tracks = result
+            self._gps.update(tracks)
+            self.transect.attach(0, opened)
+            self.transect.show(0)
+            if opened.session_path is not None:
+                self.host.say(f"Layers loaded from {opened.session_path.name}")
+
+        return self.tasks.run(work, done, label=f"Loading {name}")
+
+    # --- navigation ----------------------------------------------------------------------------
+    def _leave_current(self) -> bool:
+        """Before showing another file: offer to save unsaved edits (edits stay in memory)."""
+        state = self.transect.state
+        if state is None or not state.modified:
+            return True
+        answer = dialogs.ask_save_changes(self._parent, state.path.name)
+        if answer == "cancel":
+            return False
+        if answer == "save":
+            return self.save_layers()
+        return True
+
+    def prev_file(self) -> None:
+        """Go back to the previous file, with its layers and undo history intact."""
+        t = self.transect
+        if t.current <= 0 or not t.files[t.current - 1].loaded:
+            self.host.say("This is the first file of the transect.")
+            return
+        if self._leave_current():
+            t.show(t.current - 1)
+
+    def next_file(self) -> None:
+        """Open the next file of the transect (listed, else next in the folder, else chosen),
+        processed like the current one, with the layers propagated or imported onto it."""
+        t = self.transect
+        state = t.state
+        if state is None or self.tasks.busy:
+            return
+        index = t.current + 1
+        if index < len(t.files) and t.files[index].loaded:
+            if self._leave_current():
+                t.show(index)
+            return
+        if index >= len(t.files):
+            path = t.next_path() or self._choose_next(state.path)
+            if path is None:
+                return
+            t.add_file(path)
+        name = t.files[index].path.name
+        action = dialogs.ask_next_file_action(self._parent, name)
+        if action == "cancel" or not self._leave_current():
+            return
+
+        def done(opened) -> None:
+            t.attach(index, opened)
+            t.show(index)
+            if action == "import":
+                self.choose_layer_file()
+
+        self.tasks.run(
+            lambda task: t.read_next(action == "propagate", task), done, label=f"Opening {name}"
+        )
+
+    def _choose_next(self, current: Path) -> Path | None:
+        name = dialogs.open_file_name(
+            self._parent, "Choose the next file", str(current.parent), dialogs.RADARGRAM_FILTER
+        )
+        return Path(name) if name else None
+
+    def propagate_all(self) -> bool:
+        """Propagate the layers through every following file of the transect and its folder,
+        opened or not (worker thread); each file gets its new layers as one undoable step and
+        keeps the ones it had. The current file stays displayed."""
+        t = self.transect
+        state = t.state
+        if state is None or self.tasks.busy or not len(state.layerset):
+            return False
+        targets = t.following()
+        if not targets:
+            self.host.say("There is no file after this one.")
+            return False
+
+        def done(results) -> None:
+            changed = t.attach_propagated(results)
+            self.host.say(
+                f"Layers propagated through {len(results)} file(s) ({changed} got new layers); "
+                "use Next File to review."
+            )
+
+        return self.tasks.run(
+            lambda task: t.propagate_following(targets, task), done, label="Propagating"
+        )
+
+    # --- layers in and out ---------------------------------------------------------------------
+    def choose_layer_file(self) -> None:
+        """Import Layers: from a session (.h5) or an ALPS layer file (*_layers.mat)."""
+        state = self.transect.state
+        if state is None:
+            return
+        name = dialogs.open_file_name(
+            self._parent, "Import layers", str(state.path.parent), dialogs.LAYER_FILTER
+        )
+        if name:
+            self.import_layers(Path(name))
+
+    def import_layers(self, path: Path) -> bool:
+        """Add the layers of a session or ALPS layer file to the current file (undoable)."""
+        layerset = self.transect.layerset
+        if layerset is None:
+            return False
+        try:
+            layers = read_layers_file(path, layerset)
+        except (ALPSError, OSError) as exc:
+            show_error(self._parent, exc)
+            return False
+        return self.host.push(ImportLayers(layerset, layers))
+
+    def save_layers(self) -> bool:
+        """Save Layers: write the session where it came from, else beside the radargram."""
+        return self.transect.state is not None and self._save_to(None)
+
+    def save_layers_as(self) -> bool:
+        """Save Layers As: write the session anywhere."""
+        state = self.transect.state
+        if state is None:
+            return False
+        suggestion = str(state.session_path or session_path(state.path))
+        name = dialogs.save_file_name(
+            self._parent, "Save layers as", suggestion, dialogs.SESSION_FILTER
+        )
+        return bool(name) and self._save_to(Path(name))
+
+    def _save_to(self, path: Path | None) -> bool:
+        try:
+            written = self.transect.save(path=path)
+        except (ALPSError, OSError) as exc:
+            self.host.say("Not saved: every edit is kept in memory; try Save Layers As.")
+            show_error(self._parent, exc)
+            return False
+        self.host.say(f"Layers saved to {written}")
+        return True
+
+    def export_dialog(self) -> None:
+        """Export: CSV, GeoJSON, KML or ALPS layer file, chosen by the file name."""
+        state = self.transect.state
+        if state is None:
+            return
+        suggestion = str(state.path.with_suffix(".csv"))
+        name = dialogs.save_file_name(
+            self._parent, "Export layers", suggestion, dialogs.EXPORT_FILTER
+        )
+        if name:
+            self.export(Path(name))
+
+    def export(self, path: Path) -> bool:
+        """Export the current file's layers to ``path`` (format from its suffix)."""
+        try:
+            export_layers(path, self.transect.layerset)
+        except (ALPSError, OSError) as exc:
+            show_error(self._parent, exc)
+            return False
+        self.host.say(f"Layers exported to {path}")
+        return True
+
+    # --- processing ----------------------------------------------------------------------------
+    def choose_recipe(self) -> None:
+        name = dialogs.open_file_name(
+            self._parent, "Processing recipe", self.settings.last_folder, dialogs.RECIPE_FILTER
+        )
+        if name:
+            self.process(name)
+
+    def process(self, recipe_name_or_path: str) -> bool:
+        """Apply a recipe (preset name or file) to the current file in a worker thread.
+
+        Processing changes the traces, so the file's layers are dropped (after confirmation)
+        and its undo history cleared.
+        """
+        t = self.transect
+        state = t.state
+        if state is None or self.tasks.busy:
+            return False
+        try:
+            recipe = load_recipe(recipe_name_or_path)
+        except ALPSError as exc:
+            show_error(self._parent, exc)
+            return False
+        if len(state.layerset) and not dialogs.confirm(
+            self._parent,
+            "Process radargram",
+            "Processing changes the traces: the layers of this file will be removed. Continue?",
+        ):
+            return False
+        index = t.current
+
+        def done(opened) -> None:
+            t.attach_processed(opened, index)
+            self.host.say(f"Processed with {recipe.name or 'recipe'} ({len(recipe)} steps)")
+
+        return self.tasks.run(
+            lambda task: t.process(recipe, index, task), done, label=f"Processing ({recipe.name})"
+        )
+
+    # --- data safety ---------------------------------------------------------------------------
+    def autosave(self) -> None:
+        """Write the recovery file of every file with unsaved edits; a failure is reported and
+        the edits stay in memory."""
+        failures = self.transect.autosave()
+        if failures:
+            names = ", ".join(f.path.name for f, _ in failures)
+            self.autosave_problem = (
+                f"Autosave failed for {names} ({failures[0][1]}); every edit is kept in memory: "
+                "save the layers to keep them."
+            )
+            log.warning(self.autosave_problem)
+            self.host.say(self.autosave_problem)
+        else:
+            self.autosave_problem = ""
+
+    def offer_recovery(self) -> bool:
+        """At start-up: offer to restore layers autosaved before a crash. True if restored."""
+        t = self.transect
+        entries = t.recovery_entries()
+        if not entries:
+            return False
+        lines = [
+            f"{Path(e.source).name}: {e.n_layers} layer(s), autosaved "
+            + time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(e.saved_at))
+            for e in entries
+        ]
+        if not dialogs.ask_restore(self._parent, "\n".join(lines)):
+            t.discard_all_recovery()
+            return False
+        layersets, errors = t.recovered_layersets(entries)
+        for exc in errors:
+            show_error(self._parent, exc)
+        if not layersets:
+            return False
+        return self.open_files(sorted(layersets), layersets=layersets)
+
+    def confirm_close(self) -> bool:
+        """Ask to save each file with unsaved edits; False when the user cancels."""
+        t = self.transect
+        for index, state in enumerate(t.files):
+            if not state.modified:
+                continue
+            answer = dialogs.ask_save_changes(self._parent, state.path.name)
+            if answer == "cancel":
+                return False
+            if answer == "save":
+                t.show(index)
+                if not self.save_layers():
+                    return False
+        t.discard_recovery()
+        return True

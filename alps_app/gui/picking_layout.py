@@ -1,0 +1,182 @@
+"""Widgets, buttons and menu actions of the picking tab (construction only, no behaviour).
+
+:func:`build_actions` and :func:`build_layout` give the tab its ``act_*`` actions, its ``btn``
+buttons and its panels, each wired to a slot of the tab or of its file workflow.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import (
+    QGridLayout,
+    QHBoxLayout,
+    QLabel,
+    QPlainTextEdit,
+    QPushButton,
+    QSplitter,
+    QVBoxLayout,
+    QWidget,
+)
+
+from alps_app.gui.control_panel import DisplaySettings, TracingSettings
+from alps_app.gui.interaction import MODE_TITLES, Mode
+
+if TYPE_CHECKING:
+    from alps_app.gui.tabs.picking import PickingTab
+
+
+def _action(
+    tab: QWidget, text: str, slot: Callable[[], Any], shortcut: Any = None, tip: str = ""
+) -> QAction:
+    action = QAction(text, tab)
+    action.triggered.connect(lambda _checked=False: slot())
+    if shortcut is not None:
+        shortcuts = shortcut if isinstance(shortcut, list) else [shortcut]
+        action.setShortcuts([QKeySequence(s) for s in shortcuts])
+    if tip:
+        action.setStatusTip(tip)
+        action.setToolTip(tip)
+    return action
+
+
+def build_actions(tab: PickingTab) -> None:
+    """The menu actions of the tab (``tab.act_*``, ``tab.mode_actions``)."""
+    std = QKeySequence.StandardKey
+    w = tab.workflow
+
+    def a(*args: Any, **kwargs: Any) -> QAction:
+        return _action(tab, *args, **kwargs)
+
+    tab.act_open = a("&Load GPR File...", w.choose_files, std.Open, "Open radargrams")
+    tab.act_import = a("&Import Layers...", w.choose_layer_file, None, "Import layers")
+    tab.act_save = a("&Save Layers", w.save_layers, std.Save, "Save the session")
+    tab.act_save_as = a("Save Layers &As...", w.save_layers_as, "Ctrl+Shift+S")
+    tab.act_export = a("&Export Layers...", w.export_dialog, "Ctrl+E")
+    tab.act_prev = a("&Previous File", w.prev_file, "Ctrl+PgUp")
+    tab.act_next = a("&Next File", w.next_file, "Ctrl+PgDown")
+    tab.act_propagate_all = a(
+        "Propagate to All Following Files",
+        w.propagate_all,
+        tip="Trace the layers through every following file of the transect and its folder",
+    )
+    tab.act_process = a("Apply &Default Recipe", lambda: w.process("default"))
+    tab.act_process_file = a("Apply Recipe &File...", w.choose_recipe)
+    tab.mode_actions = {
+        mode: a(MODE_TITLES[mode], lambda m=mode: tab.set_mode(m))
+        for mode in (Mode.ADD, Mode.DELETE, Mode.MODIFY, Mode.MOVE, Mode.SMOOTH)
+    }
+    tab.act_escape = a("Cancel Mode", tab.interaction.cancel, "Esc")
+    tab.act_apply = a("Retrace Region", tab.interaction.apply, ["Return", "Enter"])
+    tab.act_delete = a("Delete Selected Layer", tab.delete_selected, "Delete")
+    for action in (tab.act_escape, tab.act_apply, tab.act_delete):
+        action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        tab.addAction(action)
+
+
+def file_actions(tab: PickingTab) -> list[QAction]:
+    """Actions that need an opened file and an idle tab."""
+    return [
+        tab.act_import,
+        tab.act_save,
+        tab.act_save_as,
+        tab.act_export,
+        tab.act_prev,
+        tab.act_next,
+        tab.act_propagate_all,
+        tab.act_process,
+        tab.act_process_file,
+        *tab.mode_actions.values(),
+    ]
+
+
+def _button(tab: QWidget, text: str, slot: Callable[[], Any]) -> QPushButton:
+    button = QPushButton(text, tab)
+    button.clicked.connect(lambda _checked=False: slot())
+    return button
+
+
+def build_layout(tab: PickingTab) -> None:
+    """Control panel (buttons, settings, mode, processing), radargram, layer table and map."""
+    w = tab.workflow
+
+    def b(text: str, slot: Callable[[], Any]) -> QPushButton:
+        return _button(tab, text, slot)
+
+    tab.btn = {
+        "load": b("Load GPR File", w.choose_files),
+        "import": b("Import Layers", w.choose_layer_file),
+        "add": b("Add Layer", lambda: tab.set_mode(Mode.ADD)),
+        "delete": b("Delete Layer", lambda: tab.set_mode(Mode.DELETE)),
+        "modify": b("Modify Layer", lambda: tab.set_mode(Mode.MODIFY)),
+        "smooth": b("Smooth Layer", lambda: tab.set_mode(Mode.SMOOTH)),
+        "prev": b("Prev File", w.prev_file),
+        "next": b("Next File", w.next_file),
+        "save": b("Save Layers", w.save_layers),
+        "save_as": b("Save Layers As", w.save_layers_as),
+        "export": b("Export", w.export_dialog),
+    }
+    grid = QGridLayout()
+    order = [
+        ("load", "import"),
+        ("add", "delete"),
+        ("modify", "smooth"),
+        ("prev", "next"),
+        ("save", "save_as"),
+        ("export", None),
+    ]
+    for row, pair in enumerate(order):
+        for col, key in enumerate(pair):
+            if key is not None:
+                grid.addWidget(tab.btn[key], row, col)
+
+    tab.tracing = TracingSettings(tab.settings.default_nhp, tab)
+    tab.display = DisplaySettings(tab.settings.colormap, tab)
+    tab.view.set_colormap(tab.display.combo_cmap.currentText())
+
+    tab.mode_label = QLabel(tab)
+    tab.mode_label.setStyleSheet("font-weight: bold; font-size: 13pt;")
+    tab.instructions = QLabel(tab)
+    tab.instructions.setWordWrap(True)
+    tab.instructions.setMinimumHeight(70)
+    tab.instructions.setAlignment(Qt.AlignmentFlag.AlignTop)
+
+    tab.history = QPlainTextEdit(tab)
+    tab.history.setReadOnly(True)
+    tab.history.setMaximumHeight(110)
+    tab.history.setPlaceholderText("Processing history of the current file")
+    process_row = QHBoxLayout()
+    process_row.addWidget(b("Process (default)", lambda: w.process("default")))
+    process_row.addWidget(b("Recipe...", w.choose_recipe))
+
+    panel = QWidget(tab)
+    pv = QVBoxLayout(panel)
+    tab.file_label = QLabel("No file loaded", tab)
+    tab.file_label.setWordWrap(True)
+    pv.addWidget(tab.file_label)
+    pv.addLayout(grid)
+    pv.addWidget(tab.tracing)
+    pv.addWidget(tab.mode_label)
+    pv.addWidget(tab.instructions)
+    pv.addWidget(tab.display)
+    pv.addWidget(QLabel("Processing", tab))
+    pv.addLayout(process_row)
+    pv.addWidget(tab.history)
+    pv.addStretch(1)
+    panel.setMaximumWidth(340)
+
+    bottom = QSplitter(Qt.Orientation.Horizontal, tab)
+    bottom.addWidget(tab.table)
+    bottom.addWidget(tab.map)
+    bottom.setSizes([700, 260])
+    right = QSplitter(Qt.Orientation.Vertical, tab)
+    right.addWidget(tab.view)
+    right.addWidget(bottom)
+    right.setSizes([620, 200])
+    outer = QHBoxLayout(tab)
+    outer.setContentsMargins(4, 4, 4, 4)
+    outer.addWidget(panel)
+    outer.addWidget(right, 1)
