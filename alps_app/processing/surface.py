@@ -1,0 +1,116 @@
+"""The snow surface in a radargram: the direct-wave pick per trace, and times measured from it.
+
+Raw GPR traces start with air: a surface-coupled antenna records nothing until the direct
+coupling wave arrives, so row 0 is not the surface (the real 200 MHz GSSI test file has about
+200 rows before it). The surface is placed at the rise of the direct wave, trace by trace, as
+the time-zero correction of thesis section 2.3.2 does for the whole file
+(:func:`alps_app.processing.timezero.first_break_row`). Two-way time and depth of a reflector
+are then measured from the surface row of its own trace:
+
+``twtt = (row - surface_row) * dt`` (ns) and ``depth = twtt c / (2 sqrt(eps_r))`` (m).
+
+This is the one place that defines those times; the view, the layer table, the exports and the
+depth models (:mod:`alps_app.depth`) take ``surface_twtt_ns`` / :func:`twtt_below_surface_ns`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+from alps_app.errors import ALPSParameterError
+from alps_app.io.radargram import Radargram, depth_from_twtt
+from alps_app.processing._validate import positive
+from alps_app.processing.timezero import first_break_row
+
+SMOOTH_TRACES = 15
+"""Traces of the running median that removes single-trace outliers from the surface pick."""
+
+SEARCH_NS = 25.0
+"""Half width (ns) of the window around the file-wide first break searched in each trace."""
+
+
+def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
+    """Row of the direct-wave rise in every trace (float64 ``[n_traces]``).
+
+    The file-wide rise (:func:`first_break_row`) anchors a window of +/- :data:`SEARCH_NS`;
+    in each trace the first row of that window whose DC-free amplitude reaches ``threshold``
+    times the trace's largest one in the window is the rise. A running median over
+    :data:`SMOOTH_TRACES` traces removes outliers (a dead or clipped trace).
+
+    Data that were already time-zero corrected (history step ``time_zero``) have their surface
+    at ``rg.time_zero_sample`` in every trace; it is returned as such.
+
+    Raises
+    ------
+    ALPSParameterError
+        For an all-constant radargram (no direct wave to find).
+    """
+    threshold = positive("threshold", threshold)
+    if threshold > 1:
+        raise ALPSParameterError(f"threshold must be <= 1, got {threshold}")
+    if any(step.name == "time_zero" for step in rg.history):
+        return np.full(rg.n_traces, float(rg.time_zero_sample))
+    anchor = first_break_row(rg.data, threshold)
+    half = max(1, int(round(SEARCH_NS / rg.sample_interval_ns)))
+    r0, r1 = max(anchor - half, 0), min(anchor + half + 1, rg.n_samples)
+    window = rg.data[r0:r1].astype(np.float64)
+    window -= np.median(rg.data, axis=0, keepdims=True)
+    level = np.abs(window)
+    peak = level.max(axis=0)
+    rise = np.argmax(level >= threshold * np.maximum(peak, 1e-30), axis=0).astype(float) + r0
+    rise[~(peak > 0)] = anchor
+    size = min(SMOOTH_TRACES, rg.n_traces)
+    return ndimage.median_filter(rise, size=size, mode="nearest")
+
+
+def surface_rows(rg: Radargram, picked: np.ndarray | None = None) -> np.ndarray:
+    """The surface row of every trace: ``picked`` where given (>= 0), detected elsewhere.
+
+    ``picked`` holds the user's edited surface (-1 or NaN where the user left it unset).
+    """
+    detected = detect_surface_rows(rg)
+    if picked is None:
+        return detected
+    picked = np.asarray(picked, dtype=float)
+    if picked.shape != (rg.n_traces,):
+        raise ALPSParameterError(
+            f"a surface pick needs one row per trace ({rg.n_traces}), got shape {picked.shape}"
+        )
+    return np.where(np.isfinite(picked) & (picked >= 0), picked, detected)
+
+
+def twtt_below_surface_ns(
+    rg: Radargram, rows: np.ndarray, surface: np.ndarray, traces: np.ndarray | None = None
+) -> np.ndarray:
+    """Two-way time (ns) of ``rows`` measured from the surface row of their trace.
+
+    Parameters
+    ----------
+    rg
+        The radargram (its sample interval, ns).
+    rows
+        Rows (0-based) in traces ``traces``; negative rows (no pick) give NaN.
+    surface
+        Surface row of every trace of ``rg`` (:func:`surface_rows`).
+    traces
+        Trace of each row (``arange(n_traces)`` when None: one row per trace).
+    """
+    rows = np.asarray(rows, dtype=float)
+    idx = np.arange(rg.n_traces) if traces is None else np.asarray(traces, dtype=np.int64)
+    twtt = (rows - np.asarray(surface, dtype=float)[idx]) * rg.sample_interval_ns
+    return np.where(rows >= 0, twtt, np.nan)
+
+
+def depth_below_surface_m(
+    rg: Radargram, rows: np.ndarray, surface: np.ndarray, traces: np.ndarray | None = None
+) -> np.ndarray:
+    """Depth (m) of ``rows`` below the surface at the radargram's permittivity (constant
+    velocity); depth models with a density profile take :func:`twtt_below_surface_ns`."""
+    return depth_from_twtt(twtt_below_surface_ns(rg, rows, surface, traces), rg.permittivity)
+
+
+def surface_twtt_ns(rg: Radargram, surface: np.ndarray) -> np.ndarray:
+    """Two-way time (ns, from row ``time_zero_sample``) of the surface in every trace: what a
+    twtt measured from the top of the record must lose to be measured from the surface."""
+    return (np.asarray(surface, dtype=float) - rg.time_zero_sample) * rg.sample_interval_ns
