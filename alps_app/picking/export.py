@@ -3,7 +3,8 @@ ALPS ``*_layers.mat`` layout (read and written, so ALPS files round-trip).
 
 The per-layer table has one row per trace *with a pick* and the columns :data:`CSV_COLUMNS`:
 layer id, name, trace (0-based), sample (0-based row of the radargram data), two-way travel time
-(ns), depth (m, from the radargram's permittivity), along-track distance (m), lat, lon (decimal
+(ns) and depth (m, at the radargram's permittivity) both measured from the surface row of the trace
+(:mod:`alps_app.processing.surface`), along-track distance (m), lat, lon (decimal
 degrees) and elevation (m). Unknown values are empty CSV cells.
 
 Every writer is atomic: the file is written to a temporary name in the destination folder,
@@ -60,8 +61,8 @@ def layer_table(layer: Layer, ref: RadargramRef) -> dict[str, np.ndarray]:
         "name": np.full(traces.size, layer.name, dtype=object),
         "trace": traces,
         "sample": rows,
-        "twtt_ns": ref.twtt_ns(rows),
-        "depth_m": ref.depth_m(rows),
+        "twtt_ns": ref.twtt_below_surface_ns(rows, traces),
+        "depth_m": ref.depth_below_surface_m(rows, traces),
         "distance_m": ref.distance_m()[traces],
         "lat": ref.latitudes()[traces],
         "lon": ref.longitudes()[traces],

@@ -29,6 +29,11 @@ from alps_app.io.radargram import (
     twtt_from_rows,
 )
 from alps_app.picking.tracer import MODES, PreparedRadargram, validate_window_sizes
+from alps_app.processing.surface import (
+    depth_below_surface_m,
+    detect_surface_rows,
+    twtt_below_surface_ns,
+)
 
 DEFAULT_COLOURS: tuple[tuple[float, float, float], ...] = (
     (0.0, 0.447, 0.741),
@@ -179,6 +184,9 @@ class RadargramRef:
         Per-trace position (decimal degrees, m) and along-track distance (m), or None.
     history
         Processing steps applied to the data the layers were picked on.
+    surface_row
+        Row of the snow surface (the direct-wave pick) in every trace, from which two-way time
+        and depth are measured (:mod:`alps_app.processing.surface`); None: ``time_zero_sample``.
     content_hash
         BLAKE2b digest of the picked-on data ("" until :meth:`LayerSet.content_hash` computes
         it).
@@ -196,11 +204,19 @@ class RadargramRef:
     elevation: np.ndarray | None = None
     distance: np.ndarray | None = None
     history: tuple[ProcessingStep, ...] = ()
+    surface_row: np.ndarray | None = None
     content_hash: str = ""
 
     @classmethod
-    def from_radargram(cls, rg: Radargram) -> RadargramRef:
-        """Reference to ``rg``, including its geolocation (the data hash is computed lazily)."""
+    def from_radargram(cls, rg: Radargram, surface_row: np.ndarray | None = None) -> RadargramRef:
+        """Reference to ``rg``, including its geolocation (the data hash is computed lazily)
+        and its surface (``surface_row``; detected when None, ``time_zero_sample`` for data
+        without a direct wave)."""
+        if surface_row is None:
+            try:
+                surface_row = detect_surface_rows(rg)
+            except ALPSParameterError:
+                surface_row = None
         return cls(
             source=rg.sources[0] if rg.sources else "",
             n_traces=rg.n_traces,
@@ -214,6 +230,7 @@ class RadargramRef:
             elevation=rg.elevation,
             distance=rg.distance,
             history=rg.history,
+            surface_row=surface_row,
         )
 
     def _per_trace(self, values: np.ndarray | None) -> np.ndarray:
@@ -229,6 +246,27 @@ class RadargramRef:
     def depth_m(self, rows: np.ndarray) -> np.ndarray:
         """Depth (m) of ``rows`` below the time-zero surface, ``twtt c / (2 sqrt(eps_r))``."""
         return depth_from_twtt(self.twtt_ns(rows), self.permittivity)
+
+    def surface_rows(self) -> np.ndarray:
+        """Row of the surface in every trace (``time_zero_sample`` where none was picked)."""
+        if self.surface_row is None:
+            return np.full(self.n_traces, float(self.time_zero_sample))
+        return np.asarray(self.surface_row, dtype=float)
+
+    def twtt_below_surface_ns(self, rows: np.ndarray, traces: np.ndarray) -> np.ndarray:
+        """Two-way time (ns) of ``rows`` of ``traces`` below the surface of their trace."""
+        rows = np.asarray(rows, float)
+        if self.sample_interval_ns is None:
+            return np.full(rows.shape, np.nan)
+        return twtt_below_surface_ns(rows, self.surface_rows(), self.sample_interval_ns, traces)
+
+    def depth_below_surface_m(self, rows: np.ndarray, traces: np.ndarray) -> np.ndarray:
+        """Depth (m) of ``rows`` of ``traces`` below the surface of their trace."""
+        if self.sample_interval_ns is None:
+            return np.full(np.shape(rows), np.nan)
+        return depth_below_surface_m(
+            rows, self.surface_rows(), self.sample_interval_ns, self.permittivity, traces
+        )
 
     def latitudes(self) -> np.ndarray:
         """Per-trace latitude (decimal degrees), NaN where unknown."""
@@ -351,7 +389,9 @@ class LayerSet:
             raise ALPSParameterError(
                 f"radargram has {radargram.n_traces} traces, the layers {self.ref.n_traces}"
             )
-        new = ref or RadargramRef.from_radargram(radargram)
+        shift = self.ref.first_sample - radargram.first_sample
+        kept = None if self.ref.surface_row is None else self.ref.surface_rows() + shift
+        new = ref or RadargramRef.from_radargram(radargram, surface_row=kept)
         if not radargram.has_gps and self.ref.lat is not None:
             new.lat, new.lon = self.ref.lat, self.ref.lon
         if not new.source:

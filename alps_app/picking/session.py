@@ -6,7 +6,8 @@ Layout (``version`` 1)::
     /radargram            attrs: source, n_traces, n_samples (-1 unknown), first_sample,
                                  sample_interval_ns (NaN unknown), time_zero_sample,
                                  permittivity, content_hash, history (JSON list)
-                          datasets (when known): lat, lon, elevation, distance
+                          datasets (when known): lat, lon, elevation, distance, surface_row
+                          (row of the snow surface per trace, from which twtt/depth count)
     /radargram/data       optional: the picked-on radargram itself (alps_app.io.hdf5)
     /layers               attrs: order (layer ids, in display order)
     /layers/<id>          attrs: id, name, colour (RGB in [0, 1]), N, H, P, mode, polarity,
@@ -39,7 +40,7 @@ from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
 SESSION_FORMAT = "ALPS session"
 SESSION_VERSION = 1
 RECOVERY_SUFFIX = ".alps-recovery.h5"
-_PER_TRACE = ("lat", "lon", "elevation", "distance")
+_PER_TRACE = ("lat", "lon", "elevation", "distance", "surface_row")
 
 
 # --- writing ---------------------------------------------------------------------------------

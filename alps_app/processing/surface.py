@@ -29,6 +29,12 @@ SMOOTH_TRACES = 15
 SEARCH_NS = 25.0
 """Half width (ns) of the window around the file-wide first break searched in each trace."""
 
+ANCHOR_TRACES = 512
+"""At most this many (evenly spaced) traces locate the file-wide first break."""
+
+DC_ROW_STEP = 8
+"""Every this many rows enter the per-trace median that removes the DC offset."""
+
 
 def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
     """Row of the direct-wave rise in every trace (float64 ``[n_traces]``).
@@ -51,11 +57,12 @@ def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
         raise ALPSParameterError(f"threshold must be <= 1, got {threshold}")
     if any(step.name == "time_zero" for step in rg.history):
         return np.full(rg.n_traces, float(rg.time_zero_sample))
-    anchor = first_break_row(rg.data, threshold)
+    step = max(1, rg.n_traces // ANCHOR_TRACES)
+    anchor = first_break_row(rg.data[:, ::step], threshold)
     half = max(1, int(round(SEARCH_NS / rg.sample_interval_ns)))
     r0, r1 = max(anchor - half, 0), min(anchor + half + 1, rg.n_samples)
     window = rg.data[r0:r1].astype(np.float64)
-    window -= np.median(rg.data, axis=0, keepdims=True)
+    window -= np.median(rg.data[::DC_ROW_STEP], axis=0, keepdims=True)
     level = np.abs(window)
     peak = level.max(axis=0)
     rise = np.argmax(level >= threshold * np.maximum(peak, 1e-30), axis=0).astype(float) + r0
@@ -81,33 +88,43 @@ def surface_rows(rg: Radargram, picked: np.ndarray | None = None) -> np.ndarray:
 
 
 def twtt_below_surface_ns(
-    rg: Radargram, rows: np.ndarray, surface: np.ndarray, traces: np.ndarray | None = None
+    rows: np.ndarray,
+    surface: np.ndarray,
+    sample_interval_ns: float,
+    traces: np.ndarray | None = None,
 ) -> np.ndarray:
     """Two-way time (ns) of ``rows`` measured from the surface row of their trace.
 
     Parameters
     ----------
-    rg
-        The radargram (its sample interval, ns).
     rows
         Rows (0-based) in traces ``traces``; negative rows (no pick) give NaN.
     surface
-        Surface row of every trace of ``rg`` (:func:`surface_rows`).
+        Surface row of every trace (:func:`surface_rows`).
+    sample_interval_ns
+        Time between two samples, ns.
     traces
-        Trace of each row (``arange(n_traces)`` when None: one row per trace).
+        Trace of each row (``arange(len(surface))`` when None: one row per trace).
     """
     rows = np.asarray(rows, dtype=float)
-    idx = np.arange(rg.n_traces) if traces is None else np.asarray(traces, dtype=np.int64)
-    twtt = (rows - np.asarray(surface, dtype=float)[idx]) * rg.sample_interval_ns
+    surface = np.asarray(surface, dtype=float)
+    idx = np.arange(surface.size) if traces is None else np.asarray(traces, dtype=np.int64)
+    twtt = (rows - surface[idx]) * sample_interval_ns
     return np.where(rows >= 0, twtt, np.nan)
 
 
 def depth_below_surface_m(
-    rg: Radargram, rows: np.ndarray, surface: np.ndarray, traces: np.ndarray | None = None
+    rows: np.ndarray,
+    surface: np.ndarray,
+    sample_interval_ns: float,
+    permittivity: float,
+    traces: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Depth (m) of ``rows`` below the surface at the radargram's permittivity (constant
-    velocity); depth models with a density profile take :func:`twtt_below_surface_ns`."""
-    return depth_from_twtt(twtt_below_surface_ns(rg, rows, surface, traces), rg.permittivity)
+    """Depth (m) of ``rows`` below the surface at one relative permittivity (constant
+    velocity); depth models with a density profile (:mod:`alps_app.depth`) take
+    :func:`twtt_below_surface_ns` instead."""
+    twtt = twtt_below_surface_ns(rows, surface, sample_interval_ns, traces)
+    return depth_from_twtt(twtt, permittivity)
 
 
 def surface_twtt_ns(rg: Radargram, surface: np.ndarray) -> np.ndarray:

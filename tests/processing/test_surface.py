@@ -34,11 +34,12 @@ def test_times_and_depths_are_measured_from_the_surface(make_radargram):
     rg, rise = _sloping_surface(make_radargram)
     surface = surface_rows(rg)
     rows = rise + 20
-    twtt = twtt_below_surface_ns(rg, rows, surface)
+    twtt = twtt_below_surface_ns(rows, surface, rg.sample_interval_ns)
     np.testing.assert_allclose(twtt, 10.0)  # 20 rows of 0.5 ns below the surface
     # c / (2 sqrt(4)) = 0.0749 m/ns
-    np.testing.assert_allclose(depth_below_surface_m(rg, rows, surface), 10.0 * 0.299792458 / 4)
-    assert np.isnan(twtt_below_surface_ns(rg, np.array([-1]), surface, np.array([3])))[0]
+    depth = depth_below_surface_m(rows, surface, rg.sample_interval_ns, rg.permittivity)
+    np.testing.assert_allclose(depth, 10.0 * 0.299792458 / 4)
+    assert np.isnan(twtt_below_surface_ns(np.array([-1]), surface, 0.5, np.array([3])))[0]
     np.testing.assert_allclose(surface_twtt_ns(rg, surface), rise * 0.5)
 
 
