@@ -1,17 +1,31 @@
 """Atomic file replacement: a writer never leaves a half-written file under the final name.
 
 Every writer of the project (radargrams, layer exports, sessions, rover logs, hypothesis banks,
-plots) goes through :func:`atomic_target` or :func:`atomic_write`.
+plots) goes through :func:`atomic_target`, :func:`atomic_targets` or :func:`atomic_write`.
+
+A temporary file is named ``.NAME.RANDOM.HOST-PID.tmp.SUFFIX``: the host and process that own
+it. It is removed on every error path of the writer (and on Ctrl-C, and on SIGTERM in the
+command-line programs, which turn it into an exception). A process killed outright cannot remove
+its temporaries; the next write into the same folder removes those whose owner process no
+longer runs on this host (:func:`remove_stale_temporaries`). A failure to write, flush or
+rename raises :class:`~alps_app.errors.ALPSWriteError` naming the destination; the old file is
+left as it was.
 """
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
+import re
+import socket
 import stat
+import sys
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+
+from alps_app.errors import ALPSWriteError
 
 
 def _umask_by_setting() -> int:
@@ -49,35 +63,140 @@ def _permissions(final: Path) -> int:
     return 0o666 & ~_process_umask()
 
 
-@contextlib.contextmanager
-def atomic_target(path: str | os.PathLike[str]) -> Iterator[Path]:
-    """Yield a temporary path next to ``path``; move it onto ``path`` when the block succeeds.
+def _host_tag() -> str:
+    """Short tag of this host, so that temporaries on a shared folder are told apart."""
+    return hashlib.sha256(socket.gethostname().encode("utf-8", "replace")).hexdigest()[:8]
 
-    The temporary file lives in the destination folder (so :func:`os.replace` is an atomic
-    rename on the same file system) and keeps the destination's suffix (some writers choose
-    the format from it). The result gets the permissions of the file it replaces, or those of
-    a newly created file (the temporary file itself is private), and is flushed to disk
-    (fsync) before the rename. If the block raises, the temporary file is removed and ``path``
-    is left untouched.
-    """
-    final = Path(path)
-    final.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(
-        dir=final.parent if str(final.parent) else ".",
-        prefix=f".{final.name}.",
-        suffix=f".tmp{final.suffix}",
-    )
-    os.close(fd)
-    tmp = Path(tmp_name)
+
+_OWNER = re.compile(r"^\..+\.(?P<host>[0-9a-f]{8})-(?P<pid>[0-9]+)\.tmp(\.[^.]*)?$")
+"""Name of a temporary file of :func:`atomic_target`: host tag and process id of its owner."""
+
+
+def _process_running(pid: int) -> bool:
+    """True when a process ``pid`` runs on this host (or when that cannot be told)."""
+    if sys.platform == "win32" or pid <= 0:
+        return True  # os.kill(pid, 0) would terminate the process on Windows
     try:
-        yield tmp
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):
+        return True
+    return True
+
+
+def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporaries in ``folder`` left by writers of this host that were killed.
+
+    Only files named by :func:`atomic_target` whose owner process no longer runs on this host
+    are removed; files of running writers, of other hosts and every other file are kept.
+    Returns the removed paths.
+    """
+    host = _host_tag()
+    removed = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    for entry in entries:
+        match = _OWNER.match(entry.name)
+        if match is None or match["host"] != host or _process_running(int(match["pid"])):
+            continue
+        with contextlib.suppress(OSError):
+            if entry.is_file(follow_symlinks=False):
+                os.unlink(entry.path)
+                removed.append(Path(entry.path))
+    return removed
+
+
+def _new_temporary(final: Path) -> Path:
+    folder = final.parent if str(final.parent) else Path(".")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        remove_stale_temporaries(folder)
+        fd, name = tempfile.mkstemp(
+            dir=folder,
+            prefix=f".{final.name}.",
+            suffix=f".{_host_tag()}-{os.getpid()}.tmp{final.suffix}",
+        )
+    except OSError as exc:
+        raise ALPSWriteError(final, f"cannot create a file in {folder} ({exc})") from exc
+    os.close(fd)
+    return Path(name)
+
+
+def _commit(tmp: Path, final: Path) -> None:
+    try:
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
         os.chmod(tmp, _permissions(final))
         os.replace(tmp, final)
+    except OSError as exc:
+        raise ALPSWriteError(final, f"could not be written ({exc})") from exc
+
+
+@contextlib.contextmanager
+def atomic_targets(
+    path: str | os.PathLike[str], *sidecars: str | os.PathLike[str] | None
+) -> Iterator[tuple[Path, ...]]:
+    """Yield temporary paths for a file and its sidecars, moved onto them when the block succeeds.
+
+    The temporaries live in the destination folders (so :func:`os.replace` is an atomic rename
+    on the same file system) and keep the destination's suffix (some writers choose the format
+    from it). Each result gets the permissions of the file it replaces, or those of a newly
+    created file (the temporary itself is private), and is flushed to disk (fsync) before the
+    rename. A temporary left empty by the block means "no such sidecar": the old sidecar is
+    removed. The old sidecars are removed before the main file is replaced, so a crash in
+    between can leave a file without its sidecar but never with the sidecar of its previous
+    content. ``None`` in ``sidecars`` yields None.
+
+    If the block raises (or is interrupted), every temporary is removed and the destinations are
+    left untouched; an :class:`OSError` of the block (a full disk, a file-size limit) is raised
+    as :class:`~alps_app.errors.ALPSWriteError`.
+
+    Raises
+    ------
+    ALPSWriteError
+        A temporary cannot be created, or a result cannot be flushed or renamed.
+    """
+    finals = [Path(p) if p is not None else None for p in (path, *sidecars)]
+    temps: list[Path | None] = []
+    try:
+        for final in finals:
+            temps.append(None if final is None else _new_temporary(final))
+        written = temps[0]
+        try:
+            yield tuple(temps)
+        except ALPSWriteError:
+            raise
+        except OSError as exc:  # a full disk, a file-size limit
+            raise ALPSWriteError(finals[0], f"could not be written ({exc})") from exc
+        for tmp, final in zip(temps[1:], finals[1:]):
+            if tmp is not None and final is not None and final.exists():
+                try:
+                    final.unlink()
+                except OSError as exc:
+                    raise ALPSWriteError(final, f"cannot remove the old file ({exc})") from exc
+        assert written is not None
+        _commit(written, finals[0])
+        for tmp, final in zip(temps[1:], finals[1:]):
+            if tmp is not None and final is not None and tmp.stat().st_size:
+                _commit(tmp, final)
     finally:
-        if tmp.exists():
-            tmp.unlink()
+        for tmp in temps:
+            if tmp is not None and tmp.exists():
+                tmp.unlink()
+
+
+@contextlib.contextmanager
+def atomic_target(path: str | os.PathLike[str]) -> Iterator[Path]:
+    """Yield a temporary path next to ``path``; move it onto ``path`` when the block succeeds.
+
+    See :func:`atomic_targets` (this is the case without sidecars). If the block raises, the
+    temporary file is removed and ``path`` is left untouched.
+    """
+    with atomic_targets(path) as (tmp,):
+        yield tmp
 
 
 def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) -> Path:
@@ -88,4 +207,12 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) ->
     final = Path(path)
     with atomic_target(final) as tmp:
         write(tmp)
+    return final
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes | memoryview) -> Path:
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_target`)."""
+    final = Path(path)
+    with atomic_target(final) as tmp, open(tmp, "wb") as fh:
+        fh.write(data)
     return final

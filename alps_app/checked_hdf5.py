@@ -8,6 +8,10 @@ files as usual) and, once the file is complete, stores in it a SHA-256 digest of
 after it. :func:`open_file` checks the digest before HDF5 sees the file and raises
 :class:`DamagedFileError` when it does not match.
 
+Writing goes through :func:`create_file` only: the file is built in memory and written to disk
+by Python, so a full disk or a file-size limit is an exception, never a crash of the HDF5
+library inside the process.
+
 Files without the seal (written by other programs: MATLAB v7.3, other radar software) cannot be
 checked that way. :func:`open_file` first walks them in a child process (:func:`probe`): every
 group, attribute and dataset is read there, and a child that does not finish in time or
@@ -25,6 +29,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import io
 import multiprocessing
 import os
 from collections.abc import Iterator
@@ -33,6 +38,9 @@ from typing import Any
 
 import h5py
 import numpy as np
+
+from alps_app.atomic import atomic_write_bytes
+from alps_app.errors import ALPSWriteError
 
 LIBVER = ("v108", "latest")
 """Lowest and highest HDF5 format versions used when writing (checksummed metadata)."""
@@ -68,12 +76,6 @@ def _digest(path: Path) -> bytes:
     return h.hexdigest().encode("ascii")
 
 
-def _seal(path: Path) -> None:
-    seal = SEAL_MAGIC + _digest(path) + b"\n"
-    with open(path, "r+b") as fh:
-        fh.write(seal.ljust(USERBLOCK_BYTES, b"\0"))
-
-
 def verify(path: str | os.PathLike[str]) -> bool:
     """Check the seal of ``path``; True when sealed and intact, False when it has no seal.
 
@@ -95,10 +97,35 @@ def verify(path: str | os.PathLike[str]) -> bool:
 
 @contextlib.contextmanager
 def create_file(path: str | os.PathLike[str]) -> Iterator[h5py.File]:
-    """Create (truncate) an HDF5 file for writing; it is sealed when the block ends."""
-    with h5py.File(path, "w", libver=LIBVER, userblock_size=USERBLOCK_BYTES) as f:
-        yield f
-    _seal(Path(path))
+    """Build an HDF5 file in memory; when the block ends it is sealed and written to ``path``.
+
+    This is the one way the project writes HDF5. The HDF5 library is only ever given a memory
+    buffer, so a full disk or a file-size limit (``ulimit -f``) cannot make it fail in the
+    middle of a write, which crashes the process with a segmentation fault (the library's
+    clean-up after a failed write is not safe). The finished bytes are then written by Python
+    through :func:`~alps_app.atomic.atomic_write_bytes`: a failure there is an
+    :class:`~alps_app.errors.ALPSWriteError` and ``path`` keeps its old content. The cost is
+    one in-memory copy of the (compressed) file while it is written.
+
+    Raises
+    ------
+    ALPSWriteError
+        The file could not be written (``path`` is left as it was), or there is not enough
+        memory to build it.
+    """
+    buffer = io.BytesIO()
+    try:
+        with h5py.File(buffer, "w", libver=LIBVER, userblock_size=USERBLOCK_BYTES) as f:
+            yield f
+    except MemoryError as exc:
+        raise ALPSWriteError(path, "not enough memory to build the file") from exc
+    image = buffer.getbuffer()
+    try:
+        digest = hashlib.sha256(image[USERBLOCK_BYTES:]).hexdigest().encode("ascii")
+        image[:USERBLOCK_BYTES] = (SEAL_MAGIC + digest + b"\n").ljust(USERBLOCK_BYTES, b"\0")
+        atomic_write_bytes(path, image)
+    finally:
+        image.release()
 
 
 def _walk(path: str) -> None:

@@ -34,3 +34,21 @@ class ALPSFormatError(ALPSError, ValueError):
 
 class ALPSParameterError(ALPSError, ValueError):
     """A user-supplied parameter (window size, seed, recipe value...) is invalid."""
+
+
+class ALPSWriteError(ALPSError, OSError):
+    """A file could not be written (full disk, file-size limit, no permission...); the file that
+    was to be replaced is left as it was.
+
+    Parameters
+    ----------
+    path
+        The destination.
+    reason
+        What went wrong.
+    """
+
+    def __init__(self, path: str | PathLike[str], reason: str) -> None:
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")

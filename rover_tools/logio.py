@@ -109,12 +109,11 @@ def write_log(path: str | PathLike[str], log: RoverLog) -> Path:
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in _CSV_SUFFIXES:
-        writer = _write_csv
-    elif suffix in _H5_SUFFIXES:
-        writer = _write_h5
-    else:
-        raise LogFormatError(path, "unknown log format (write .csv, .h5 or .hdf5)")
-    return atomic_write(path, lambda tmp: writer(tmp, log))
+        return atomic_write(path, lambda tmp: _write_csv(tmp, log))
+    if suffix in _H5_SUFFIXES:
+        _write_h5(path, log)
+        return path
+    raise LogFormatError(path, "unknown log format (write .csv, .h5 or .hdf5)")
 
 
 def _reader_for(path: Path) -> Callable[[Path], tuple[dict, dict, str]]:

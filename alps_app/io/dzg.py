@@ -219,12 +219,23 @@ def write_dzg(
     elevation: np.ndarray | None = None,
     times: np.ndarray | None = None,
 ) -> None:
-    """Write a GSSI ``.DZG`` file: one ``$GSSIS`` + ``$GPGGA`` (+ ``$GPRMC``) block per fix.
+    """Write a GSSI ``.DZG`` file (replaced atomically); see :func:`dzg_text` for the content."""
+    text = dzg_text(scans, lat, lon, elevation, times)
+    with atomic_target(path) as tmp:
+        tmp.write_text(text, encoding="ascii")
+
+
+def dzg_text(
+    scans: np.ndarray,
+    lat: np.ndarray,
+    lon: np.ndarray,
+    elevation: np.ndarray | None = None,
+    times: np.ndarray | None = None,
+) -> str:
+    """The text of a GSSI ``.DZG`` file: one ``$GSSIS`` + ``$GPGGA`` (+ ``$GPRMC``) block per fix.
 
     Parameters
     ----------
-    path
-        Destination file (replaced atomically).
     scans
         0-based scan (trace) number of each fix.
     lat, lon
@@ -260,5 +271,4 @@ def write_dzg(
         lines.append(_sentence(f"GPGGA,{hms},{la},{ns},{lo},{ew},1,08,1.0,{alt},M,0.0,M,,"))
         if ddmmyy:
             lines.append(_sentence(f"GPRMC,{hms},A,{la},{ns},{lo},{ew},0.0,0.0,{ddmmyy},,,A"))
-    with atomic_target(path) as tmp:
-        tmp.write_text("\r\n".join(lines) + "\r\n", encoding="ascii")
+    return "\r\n".join(lines) + "\r\n"

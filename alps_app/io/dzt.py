@@ -35,10 +35,10 @@ from typing import Any
 
 import numpy as np
 
-from alps_app.atomic import atomic_target
+from alps_app.atomic import atomic_targets
 from alps_app.errors import ALPSFormatError, ALPSParameterError
-from alps_app.io.dzg import write_dzg
-from alps_app.io.geolocate import TraceGeolocation, geolocate_traces
+from alps_app.io.dzg import dzg_text
+from alps_app.io.geolocate import TraceGeolocation, geolocate_traces, sibling_file
 from alps_app.io.jsonable import json_safe
 from alps_app.io.radargram import Radargram
 
@@ -393,8 +393,10 @@ def write_dzt(
     gps
         Write a ``.DZG`` beside the DZT with one fix per trace with a finite position of the
         first channel: None writes it when the radargram has positions, True requires them,
-        False never writes it. An existing ``.DZG`` beside ``path`` is left as it is when none
-        is written.
+        False never writes it. The DZT and its GPS sidecars are written together: the ``.DZG``
+        and ``.KML`` files beside ``path`` (any letter case), which described the file being
+        replaced, are removed (the new ``.DZG``, if any, takes their place), so that the new
+        file never reports the previous track.
 
     Raises
     ------
@@ -424,17 +426,25 @@ def write_dzt(
         raise ALPSParameterError(f"a DZT trace holds 2 to 32767 samples, got {nsamp}")
     headers = b"".join(_header_block(c, len(channels), nsamp, bits) for c in channels)
     scans = np.stack(traces, axis=0).transpose(2, 0, 1)
-    with atomic_target(path) as tmp, open(tmp, "wb") as f:
-        f.write(headers)
-        f.write(np.ascontiguousarray(scans).astype(scans.dtype.newbyteorder("<")).tobytes())
+    dzg = None
     if gps is not False and first.has_gps:
-        ok = np.isfinite(first.lat) & np.isfinite(first.lon)
-        idx = np.flatnonzero(ok)
-        write_dzg(
-            Path(path).with_suffix(".DZG"),
+        idx = np.flatnonzero(np.isfinite(first.lat) & np.isfinite(first.lon))
+        dzg = dzg_text(
             idx,
             first.lat[idx],
             first.lon[idx],
             None if first.elevation is None else first.elevation[idx],
             None if first.trace_time is None else first.trace_time[idx],
         )
+    dzg_path = Path(path).with_suffix(".DZG")
+    stale = [
+        p
+        for p in (sibling_file(path, ".DZG"), sibling_file(path, ".KML"))
+        if p is not None and p.name != dzg_path.name
+    ]
+    with atomic_targets(path, dzg_path, *stale) as (tmp, tmp_dzg, *_):
+        with open(tmp, "wb") as f:
+            f.write(headers)
+            f.write(np.ascontiguousarray(scans).astype(scans.dtype.newbyteorder("<")).tobytes())
+        if dzg is not None:
+            tmp_dzg.write_text(dzg, encoding="ascii")

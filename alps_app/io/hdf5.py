@@ -22,7 +22,6 @@ from typing import Any
 import h5py
 import numpy as np
 
-from alps_app.atomic import atomic_target
 from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from alps_app.errors import ALPSFormatError
 from alps_app.io.jsonable import json_safe
@@ -130,7 +129,7 @@ def read_radargram_group(group: h5py.Group) -> Radargram:
 
 def write_radargram_h5(path: str | os.PathLike[str], rg: Radargram) -> None:
     """Write ``rg`` as an HDF5 radargram file (root group layout), replacing ``path`` atomically."""
-    with atomic_target(path) as tmp, create_file(tmp) as f:
+    with create_file(path) as f:
         write_radargram_group(f, rg)
 
 

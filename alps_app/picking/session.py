@@ -29,7 +29,6 @@ import h5py
 import numpy as np
 
 from alps_app import __version__
-from alps_app.atomic import atomic_write
 from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from alps_app.errors import ALPSFormatError
 from alps_app.io.hdf5 import read_radargram_group, write_radargram_group
@@ -126,12 +125,9 @@ def save_session(
     include_data
         Also store the radargram data (processed, as picked on); needs it loaded.
     """
-
-    def write(tmp: Path) -> None:
-        with create_file(tmp) as h5:
-            write_session(h5, layerset, include_data=include_data)
-
-    return atomic_write(path, write)
+    with create_file(path) as h5:
+        write_session(h5, layerset, include_data=include_data)
+    return Path(path)
 
 
 # --- reading ---------------------------------------------------------------------------------
