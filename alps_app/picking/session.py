@@ -6,7 +6,8 @@ Layout (``version`` 1)::
     /radargram            attrs: source, n_traces, n_samples (-1 unknown), first_sample,
                                  sample_interval_ns (NaN unknown), time_zero_sample,
                                  permittivity, content_hash, history (JSON list)
-                          datasets (when known): lat, lon, elevation, distance
+                          datasets (when known): lat, lon, elevation, distance, surface_row
+                          (row of the snow surface per trace, from which twtt/depth count)
     /radargram/data       optional: the picked-on radargram itself (alps_app.io.hdf5)
     /layers               attrs: order (layer ids, in display order)
     /layers/<id>          attrs: id, name, colour (RGB in [0, 1]), N, H, P, mode, polarity,
@@ -29,7 +30,6 @@ import h5py
 import numpy as np
 
 from alps_app import __version__
-from alps_app.atomic import atomic_write
 from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from alps_app.errors import ALPSFormatError
 from alps_app.io.hdf5 import read_radargram_group, write_radargram_group
@@ -39,7 +39,7 @@ from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
 SESSION_FORMAT = "ALPS session"
 SESSION_VERSION = 1
 RECOVERY_SUFFIX = ".alps-recovery.h5"
-_PER_TRACE = ("lat", "lon", "elevation", "distance")
+_PER_TRACE = ("lat", "lon", "elevation", "distance", "surface_row")
 
 
 # --- writing ---------------------------------------------------------------------------------
@@ -126,12 +126,9 @@ def save_session(
     include_data
         Also store the radargram data (processed, as picked on); needs it loaded.
     """
-
-    def write(tmp: Path) -> None:
-        with create_file(tmp) as h5:
-            write_session(h5, layerset, include_data=include_data)
-
-    return atomic_write(path, write)
+    with create_file(path) as h5:
+        write_session(h5, layerset, include_data=include_data)
+    return Path(path)
 
 
 # --- reading ---------------------------------------------------------------------------------
