@@ -47,7 +47,6 @@ class _TaskSignals(QObject):
     progress = Signal(float, str)
     succeeded = Signal(object)
     failed = Signal(object)
-    finished = Signal()
 
 
 class _Worker(QRunnable):
@@ -84,8 +83,6 @@ class _Worker(QRunnable):
                 self._emit("failed", Cancelled("cancelled"))
             else:
                 self._emit("succeeded", result)
-        finally:
-            self._emit("finished")
 
 
 class TaskPanel(QWidget):
@@ -144,12 +141,20 @@ class TaskPanel(QWidget):
         task = _Worker(fn)
         task.setAutoDelete(False)
         task.signals.progress.connect(self._on_progress)
-        task.signals.succeeded.connect(on_success)
         error_handler = on_error or (lambda exc: show_error(self.window(), exc))
-        task.signals.failed.connect(
-            lambda exc: None if isinstance(exc, Cancelled) else error_handler(exc)
-        )
-        task.signals.finished.connect(self._on_finished)
+
+        def succeeded(result: Any) -> None:
+            self._on_finished()
+            on_success(result)
+
+        def failed(exc: BaseException) -> None:
+            self._on_finished()
+            if not isinstance(exc, Cancelled):
+                error_handler(exc)
+
+        # The panel is idle again before the handlers run, so they may start the next task.
+        task.signals.succeeded.connect(succeeded)
+        task.signals.failed.connect(failed)
         self._task = task
         self._label.setText(label)
         self._bar.setRange(0, 0)
