@@ -65,10 +65,10 @@ def run_mode(
     Propagate to All Following Files.
     """
     transect = Transect(reader=load_demo_radargram, use_sessions=False)
-    transect.open(files)
+    first = transect.open(files).layers
     for layer in truth_layers:
         row = int(first_truth[layer.id][0])
-        transect.push(AddLayer(transect.layerset, (0, row), mode=mode, name=layer.name))
+        transect.push(AddLayer(first, (0, row), mode=mode, name=layer.name))
     transect.attach_propagated(transect.propagate_following(range(1, len(files))))
     return transect
 
@@ -97,8 +97,8 @@ def write_outputs(out_dir: Path, transect: Transect) -> None:
     ``<file stem>.geojson`` and the session where the app finds it (``<file stem>_layers.h5``)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     for index, f in enumerate(transect.files):
-        write_csv(out_dir / f"{f.path.stem}.csv", f.layerset)
-        write_geojson(out_dir / f"{f.path.stem}.geojson", f.layerset)
+        write_csv(out_dir / f"{f.path.stem}.csv", f.layers)
+        write_geojson(out_dir / f"{f.path.stem}.geojson", f.layers)
         transect.save(index, session_path(f.path, out_dir))
 
 
@@ -115,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
     for mode in modes:
         transect = run_mode(files, truth_layers, truths[0], mode)
         write_outputs(out_dir / mode, transect)
-        layersets = [f.layerset for f in transect.files]
+        layersets = [f.layers for f in transect.files]
         table[mode] = accuracy_rows(layersets, truths, truth_layers)
     for k, layer in enumerate(truth_layers):
         cells = "".join(f"{table[m][k][1]:>13.2f}{table[m][k][2]:>8.1%}" for m in modes)

@@ -177,6 +177,20 @@ class FileState:
         """True when the layers have edits that are not saved."""
         return self.loaded and (self.recovered or self.stack.modified)
 
+    @property
+    def layers(self) -> LayerSet:
+        """The layer set; raises :class:`ALPSParameterError` when the file is not opened."""
+        if self.layerset is None:
+            raise ALPSParameterError(f"{self.path.name} is not opened")
+        return self.layerset
+
+    @property
+    def data(self) -> Radargram:
+        """The radargram; raises :class:`ALPSParameterError` when the file is not opened."""
+        if self.radargram is None:
+            raise ALPSParameterError(f"{self.path.name} is not opened")
+        return self.radargram
+
     def set_data(self, radargram: Radargram, layerset: LayerSet) -> None:
         """Attach loaded data and layers (and cache the along-track distance, m)."""
         self.radargram = radargram
@@ -292,11 +306,16 @@ class Transect:
 
     @classmethod
     def continuing(
-        cls, layerset: LayerSet, paths: Sequence[str | os.PathLike[str]], **kwargs: object
+        cls,
+        layerset: LayerSet,
+        paths: Sequence[str | os.PathLike[str]],
+        *,
+        reader: Reader | None = None,
+        use_sessions: bool = True,
     ) -> Transect:
         """A transect whose current file is known by its layers only (a session, its data not
         loaded), followed by ``paths``: what ``alps-cli propagate`` works on."""
-        transect = cls(**kwargs)  # type: ignore[arg-type]
+        transect = cls(reader=reader, use_sessions=use_sessions)
         first = FileState(Path(layerset.ref.source), layerset=layerset)
         transect.files = [first, *(transect._new_file(p) for p in paths)]
         transect.current = 0
@@ -447,7 +466,7 @@ class Transect:
         """
         task = ensure_task(task)
         index = self.current + 1
-        current = self._loaded(None).layerset
+        current = self._loaded(None).layers
         opened = self.read(index, task.sub(0.0, 0.5), history=current.ref.history)
         if not propagate or not len(current):
             return opened
@@ -523,7 +542,7 @@ class Transect:
             f = self.files[index]
             existing, source = f.layerset, f.session_path
             if f.loaded:
-                rg = f.radargram
+                rg = f.data
             else:
                 own = session_path(f.path)
                 existing = load_session(own) if self.use_sessions and own.is_file() else None
@@ -574,7 +593,7 @@ class Transect:
                 layerset.prepared()
                 self.attach(p.index, OpenedFile(p.radargram, layerset, p.session_path))
             if p.new_layers:
-                f.stack.push(propagate_command(f.layerset, p.new_layers))
+                f.stack.push(propagate_command(f.layers, p.new_layers))
                 changed += 1
         return changed
 
@@ -594,7 +613,7 @@ class Transect:
 
         Processing changes the traces, so the layers picked on the old data do not carry over.
         """
-        rg = apply_recipe(self._loaded(index).radargram, recipe, task=task)
+        rg = apply_recipe(self._loaded(index).data, recipe, task=task)
         layerset = LayerSet(radargram=rg)
         layerset.prepared()
         return OpenedFile(rg, layerset)
@@ -621,11 +640,11 @@ class Transect:
         i = self.current if index is None else index
         f = self._loaded(i)
         target = Path(path) if path is not None else (f.session_path or session_path(f.path))
-        written = save_session(target, f.layerset)
+        written = save_session(target, f.layers)
         f.session_path = written
         f.recovered = False
         f.stack.set_clean()
-        self._discard(f.layerset.uid)
+        self._discard(f.layers.uid)
         self.file_state_changed.emit(i)
         return written
 
@@ -650,9 +669,9 @@ class Transect:
                 continue
             try:
                 if f.modified:
-                    self.recovery.save(f.layerset)
+                    self.recovery.save(f.layers)
                 else:
-                    self.recovery.discard(f.layerset.uid)
+                    self.recovery.discard(f.layers.uid)
             except (ALPSError, OSError) as exc:
                 failures.append((f, exc))
         return failures
@@ -681,7 +700,7 @@ class Transect:
         """Remove the recovery state of every opened file (after the user chose not to save)."""
         for f in self.files:
             if f.loaded:
-                self._discard(f.layerset.uid)
+                self._discard(f.layers.uid)
 
     def discard_all_recovery(self) -> None:
         """Remove every recovery file of the store (the user declined to restore)."""

@@ -172,7 +172,11 @@ def save_recipe(recipe: Recipe, path: str | PathLike[str]) -> Path:
         text = json.dumps(mapping, indent=2) + "\n"
     else:
         text = tomli_w.dumps(mapping)
-    return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+    def write(tmp: Path) -> None:
+        tmp.write_text(text, encoding="utf-8")
+
+    return atomic_write(path, write)
 
 
 def recipe_from_history(history: Iterable[ProcessingStep], name: str = "") -> Recipe:
