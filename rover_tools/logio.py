@@ -116,6 +116,12 @@ def write_log(path: str | PathLike[str], log: RoverLog) -> Path:
     raise LogFormatError(path, "unknown log format (write .csv, .h5 or .hdf5)")
 
 
+def check_log_suffix(option: str, path: str | PathLike[str]) -> None:
+    """Raise :class:`ParameterError` when :func:`write_log` cannot write ``path`` (its suffix)."""
+    if Path(path).suffix.lower() not in (*_CSV_SUFFIXES, *_H5_SUFFIXES):
+        raise ParameterError(f"{option} {path}: unknown log format (write .csv, .h5 or .hdf5)")
+
+
 def _reader_for(path: Path) -> Callable[[Path], tuple[dict, dict, str]]:
     suffix = path.suffix.lower()
     if suffix in _CSV_SUFFIXES:

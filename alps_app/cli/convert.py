@@ -8,9 +8,11 @@ from typing import Any
 
 from alps_app.io import read_radargram, write_radargram
 from alps_app.io.dzt import SUPPORTED_BITS, write_dzt
+from alps_app.output_paths import refuse_input_as_output
 
 
 def run(args: argparse.Namespace) -> int:
+    refuse_input_as_output([("OUT", args.output)], [args.input])
     rg = read_radargram(args.input, channel=args.channel)
     if Path(args.output).suffix.lower() == ".dzt":
         write_dzt(args.output, rg, bits=args.bits)

@@ -14,6 +14,7 @@ from pathlib import Path
 from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.hdf5 import write_radargram_h5
+from alps_app.output_paths import refuse_input_as_output
 from alps_app.processing import apply_recipe, list_presets, load_recipe
 
 HDF5_SUFFIXES = (".h5", ".hdf5")
@@ -28,6 +29,7 @@ def run(args: argparse.Namespace) -> int:
     """Read ``args.input``, apply ``args.recipe`` and write ``args.out``."""
     if Path(args.out).suffix.lower() not in HDF5_SUFFIXES:
         raise ALPSParameterError(f"--out must be an HDF5 file ({', '.join(HDF5_SUFFIXES)})")
+    refuse_input_as_output([("--out", args.out)], [args.input, args.recipe])
     recipe = load_recipe(args.recipe)
     rg = read_radargram(args.input, channel=args.channel)
     out = apply_recipe(rg, recipe, progress=_progress)

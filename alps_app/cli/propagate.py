@@ -12,11 +12,13 @@ from pathlib import Path
 
 from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
+from alps_app.output_paths import refuse_input_as_output, refuse_replacing
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import Loader, propagate_transect
 from alps_app.picking.session import load_session, save_session
 from alps_app.processing import apply_recipe, recipe_from_history
 
+from .export import add_force_argument
 from .trace import layer_summary, read_processed
 
 SESSION_RECIPE = "session"
@@ -40,8 +42,13 @@ def _loader(layerset: LayerSet, recipe: str) -> Loader:
 
 
 def run(args: argparse.Namespace) -> int:
-    first = load_session(args.session)
     out_dir = Path(args.out_dir)
+    inputs = [args.session, *args.next_files, args.recipe]
+    for path in args.next_files:
+        target = session_path(out_dir, path)
+        refuse_input_as_output([("--out-dir", target)], inputs)
+        refuse_replacing("--out-dir", target, "picking session", force=args.force)
+    first = load_session(args.session)
     out_dir.mkdir(parents=True, exist_ok=True)
     results = propagate_transect(
         first, args.next_files, loader=_loader(first, args.recipe), keep_radargrams=False
@@ -71,4 +78,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="processing of the next files: the session's own history (default), none, "
         "a preset name or a recipe file",
     )
+    add_force_argument(parser)
     parser.set_defaults(func=run)

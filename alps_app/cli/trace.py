@@ -17,7 +17,7 @@ from alps_app.picking.commands import AddLayer
 from alps_app.picking.layers import MODES, Layer, LayerSet
 from alps_app.processing import apply_recipe, load_recipe
 
-from .export import OUTPUT_SUFFIXES, write_output
+from .export import OUTPUT_SUFFIXES, add_force_argument, check_output, write_output
 
 NO_RECIPE = "none"
 
@@ -64,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() not in OUTPUT_SUFFIXES:
         raise ALPSParameterError(f"--out must end in one of {', '.join(OUTPUT_SUFFIXES)}")
+    check_output(args, out, args.input, args.recipe)
     rg = read_processed(args.input, args.recipe)
     layerset = LayerSet(radargram=rg)
     for seed in args.seed:
@@ -105,4 +106,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--out", required=True, metavar="OUT", help="output: " + "|".join(OUTPUT_SUFFIXES)
     )
+    add_force_argument(parser)
     parser.set_defaults(func=run)

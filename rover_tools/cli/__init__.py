@@ -2,8 +2,9 @@
 
 Each group of sub-commands lives in its own module of this package and exposes
 ``register(subparsers)``, which adds its parsers and sets ``func(args) -> int`` as default.
-Errors raised on purpose (:class:`~rover_tools.errors.RoverToolsError`) end the program with
-exit code 1 and a one-line message on standard error.
+Errors raised on purpose (:class:`~rover_tools.errors.RoverToolsError`, and the
+:class:`~alps_app.errors.ALPSError` of the shared output checks and writers) end the program
+with exit code 1 and a one-line message on standard error.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from alps_app.errors import ALPSError
 from rover_tools import __version__
 from rover_tools.errors import RoverToolsError
 
@@ -36,7 +38,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (RoverToolsError, OSError) as exc:
+    except (RoverToolsError, ALPSError, OSError) as exc:
         print(f"rover-tools {args.command}: error: {exc}", file=sys.stderr)
         return 1
 

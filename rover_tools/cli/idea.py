@@ -17,6 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from rover_tools.cli.arguments import add_force_argument, check_outputs
 from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import default_bank, load_bank, save_bank
 from rover_tools.idea.identify import identify_bank, parse_segments
@@ -58,11 +59,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     ide.add_argument("--no-refine", action="store_true", help="least squares only")
     ide.add_argument("--tolerance", type=float, default=0.05, help="duplicate tolerance (0.05)")
     ide.add_argument("--plot", type=Path, metavar="DIR", help="write the Phi-Gamma scatter")
+    add_force_argument(ide, "bank file")
     ide.set_defaults(func=run_identify)
 
 
 def run_replay(args: argparse.Namespace) -> int:
     """Replay every log; print one line each; write the requested outputs."""
+    outputs = [("--json", args.json_out), ("--csv", args.csv_out)]
+    if args.plot:
+        outputs.append(("--plot", args.plot / "bank.png"))
+        outputs += [("--plot", args.plot / f"{p.stem}_replay.png") for p in args.logs]
+    check_outputs(outputs, [*args.logs, args.bank])
     bank = default_bank() if args.bank is None else load_bank(args.bank)
     settings = {
         "threshold": args.threshold,
@@ -91,6 +98,10 @@ def run_replay(args: argparse.Namespace) -> int:
 
 def run_identify(args: argparse.Namespace) -> int:
     """Identify a bank from the logs' segments and write it."""
+    outputs = [("--out", args.out)]
+    if args.plot:
+        outputs.append(("--plot", args.plot / f"{args.out.stem}.png"))
+    check_outputs(outputs, args.logs, recorded={"--out": "bank file"}, force=args.force)
     logs = [read_log(path) for path in args.logs]
     specs = args.segments * len(logs) if len(args.segments) == 1 else args.segments
     if len(specs) != len(logs):

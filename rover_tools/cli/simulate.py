@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 
+from alps_app.output_paths import same_file
+from rover_tools.cli.arguments import add_force_argument, check_outputs, check_plot
 from rover_tools.errors import ParameterError
-from rover_tools.logio import write_log
+from rover_tools.logio import check_log_suffix, write_log
 from rover_tools.simulation.engine import simulate
 from rover_tools.simulation.montecarlo import run_montecarlo, write_summary_csv
 from rover_tools.simulation.plotting import plot_result
@@ -26,6 +28,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sim.add_argument("--out", required=True, help="rover log to write (.h5 or .csv)")
     sim.add_argument("--csv", default=None, help="also write the log as CSV")
     sim.add_argument("--plot", default=None, help="also write a PNG of the main time series")
+    add_force_argument(sim, "rover log")
     sim.set_defaults(func=run_simulate)
 
     mc = subparsers.add_parser(
@@ -45,6 +48,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_simulate(args: argparse.Namespace) -> int:
+    check_plot("--plot", args.plot)
+    for option, path in (("--out", args.out), ("--csv", args.csv)):
+        if path is not None:
+            check_log_suffix(option, path)
+    outputs = [("--out", args.out), ("--csv", args.csv), ("--plot", args.plot)]
+    recorded = {"--out": "rover log", "--csv": "rover log"}
+    check_outputs(outputs, [args.scenario], recorded=recorded, force=args.force)
+    if args.csv is not None and same_file(args.csv, args.out):
+        raise ParameterError("--csv and --out name the same file")
     scenario = load_scenario(args.scenario)
     result = simulate(scenario, seed=args.seed).at_rate(scenario.output_rate_Hz)
     log = result.to_rover_log()
@@ -60,6 +72,7 @@ def run_simulate(args: argparse.Namespace) -> int:
 def run_monte_carlo(args: argparse.Namespace) -> int:
     if args.runs < 1:
         raise ParameterError(f"--runs must be >= 1, got {args.runs}")
+    check_outputs([("--out", args.out)], [args.scenario])
     scenario = load_scenario(args.scenario)
 
     def progress(done: int, total: int) -> None:

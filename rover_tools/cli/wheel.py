@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from rover_tools.cli.arguments import check_outputs, check_plot
 from rover_tools.terramechanics import Wheel, list_presets, load_terrain
 from rover_tools.wheel_design import (
     Drivetrain,
@@ -174,6 +175,8 @@ def run_wheel(args: argparse.Namespace) -> int:
 
 
 def run_sweep(args: argparse.Namespace) -> int:
+    check_plot("--plot", args.plot)
+    check_outputs([("--out", args.out), ("--plot", args.plot)], [args.snow])
     result = sweep(
         load_terrain(args.snow), args.width, args.radius, args.mass, args.slip, args.wheels
     )
@@ -187,9 +190,11 @@ def run_sweep(args: argparse.Namespace) -> int:
 
 
 def run_slip_curve(args: argparse.Namespace) -> int:
+    snows = args.snow or list(DEFAULT_CURVE_SNOWS)
+    check_plot("--plot", args.plot)
+    check_outputs([("--out", args.out), ("--plot", args.plot)], [*snows, args.rover])
     mass, wheels, wheel, _ = _rover_setup(args)
     load = wheel_load_N(mass, wheels)
-    snows = args.snow or list(DEFAULT_CURVE_SNOWS)
     curves = [slip_curve(wheel, load_terrain(snow), load, args.slips) for snow in snows]
     if args.out:
         slip_curves_to_csv(curves, args.out)
