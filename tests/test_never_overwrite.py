@@ -141,3 +141,21 @@ def test_montecarlo_into_an_unwritable_place_fails_before_any_run(tmp_path, caps
     argv = ["montecarlo", "fig6_13", "--runs", "2", "--workers", "1"]
     assert rover_cli([*argv, "--out", str(blocker / "summary.csv")]) == 1
     assert "cannot write" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["montecarlo", "fig6_13", "--runs", "1", "--workers", "1000"],
+        ["montecarlo", "fig6_13", "--runs", "1", "--scheduler", "garbage"],
+        ["montecarlo", "fig6_13", "--runs", "1", "--seed", "-1"],
+        ["simulate", "fig6_13", "--seed", "-1"],
+    ],
+)
+def test_rover_arguments_out_of_range_are_refused_before_any_work(tmp_path, capsys, argv):
+    with pytest.raises(SystemExit) as stop:
+        rover_cli([*argv, "--out", str(tmp_path / "x.csv")])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "must be in" in err or "scheduler address is" in err
+    assert list(tmp_path.iterdir()) == []

@@ -3,7 +3,8 @@
 Each sub-command lives in its own module of this package and exposes
 ``register(subparsers)``, which adds its parser and sets ``func(args) -> int`` as default.
 Errors raised on purpose (:class:`~alps_app.errors.ALPSError`) end the program with exit code 1
-and a one-line message on standard error, never a traceback.
+and a one-line message on standard error, never a traceback; Ctrl-C and SIGTERM end it with
+exit code 130 after the clean-up (:func:`alps_app.interrupts.run_command`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from collections.abc import Sequence
 
 from alps_app import __version__
 from alps_app.errors import ALPSError
+from alps_app.interrupts import run_command
 
 _COMMAND_MODULES = ("info", "convert", "process", "trace", "propagate", "export", "demo")
 
@@ -33,11 +35,15 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except (ALPSError, OSError) as exc:
-        print(f"alps-cli {args.command}: error: {exc}", file=sys.stderr)
-        return 1
+
+    def command() -> int:
+        try:
+            return int(args.func(args) or 0)
+        except (ALPSError, OSError) as exc:
+            print(f"alps-cli {args.command}: error: {exc}", file=sys.stderr)
+            return 1
+
+    return run_command(f"alps-cli {args.command}", command)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,8 @@ Each group of sub-commands lives in its own module of this package and exposes
 ``register(subparsers)``, which adds its parsers and sets ``func(args) -> int`` as default.
 Errors raised on purpose (:class:`~rover_tools.errors.RoverToolsError`, and the
 :class:`~alps_app.errors.ALPSError` of the shared output checks and writers) end the program
-with exit code 1 and a one-line message on standard error.
+with exit code 1 and a one-line message on standard error; Ctrl-C and SIGTERM end it with exit
+code 130 after the clean-up (a Monte Carlo keeps its finished runs).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import sys
 from collections.abc import Sequence
 
 from alps_app.errors import ALPSError
+from alps_app.interrupts import run_command
 from rover_tools import __version__
 from rover_tools.errors import RoverToolsError
 
@@ -36,11 +38,15 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except (RoverToolsError, ALPSError, OSError) as exc:
-        print(f"rover-tools {args.command}: error: {exc}", file=sys.stderr)
-        return 1
+
+    def command() -> int:
+        try:
+            return int(args.func(args) or 0)
+        except (RoverToolsError, ALPSError, OSError) as exc:
+            print(f"rover-tools {args.command}: error: {exc}", file=sys.stderr)
+            return 1
+
+    return run_command(f"rover-tools {args.command}", command)
 
 
 if __name__ == "__main__":

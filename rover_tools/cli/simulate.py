@@ -5,14 +5,30 @@ from __future__ import annotations
 import argparse
 import sys
 
+from alps_app.interrupts import INTERRUPTED_EXIT
 from alps_app.output_paths import same_file
-from rover_tools.cli.arguments import add_force_argument, check_outputs, check_plot
+from rover_tools.cli.arguments import (
+    MAX_RUNS,
+    add_force_argument,
+    bounded_int,
+    check_outputs,
+    check_plot,
+    scheduler_address,
+    worker_count,
+)
 from rover_tools.errors import ParameterError
 from rover_tools.logio import check_log_suffix, write_log
 from rover_tools.simulation.engine import simulate
-from rover_tools.simulation.montecarlo import run_montecarlo, write_summary_csv
+from rover_tools.simulation.montecarlo import (
+    MonteCarloInterrupted,
+    run_montecarlo,
+    write_summary_csv,
+)
 from rover_tools.simulation.plotting import plot_result
 from rover_tools.simulation.scenario import load_scenario
+
+SEED = bounded_int(0, 2**63 - 1)
+"""argparse type of a random seed."""
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -24,7 +40,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "and save it as a rover log at the scenario's output rate.",
     )
     sim.add_argument("scenario", help="scenario TOML file or preset name (e.g. fig6_12)")
-    sim.add_argument("--seed", type=int, default=None, help="random seed (default: the scenario's)")
+    sim.add_argument(
+        "--seed", type=SEED, default=None, help="random seed >= 0 (default: the scenario's)"
+    )
     sim.add_argument("--out", required=True, help="rover log to write (.h5 or .csv)")
     sim.add_argument("--csv", default=None, help="also write the log as CSV")
     sim.add_argument("--plot", default=None, help="also write a PNG of the main time series")
@@ -38,11 +56,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "(a local cluster by default) or a process pool, and write one summary row per run.",
     )
     mc.add_argument("scenario", help="scenario TOML file or preset name (e.g. fig6_13)")
-    mc.add_argument("--runs", type=int, required=True, help="number of runs")
-    mc.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    mc.add_argument("--runs", type=bounded_int(1, MAX_RUNS), required=True, help="number of runs")
+    mc.add_argument("--seed", type=SEED, default=0, help="base seed >= 0 (default 0)")
     where = mc.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None, help="local worker processes")
-    where.add_argument("--scheduler", default=None, help="address of a dask.distributed scheduler")
+    where.add_argument(
+        "--workers", type=worker_count, default=None, help="local worker processes (1 to CPUs)"
+    )
+    where.add_argument(
+        "--scheduler",
+        type=scheduler_address,
+        default=None,
+        help="address of a dask.distributed scheduler (HOST:PORT)",
+    )
     mc.add_argument("--out", required=True, help="summary CSV to write")
     mc.set_defaults(func=run_monte_carlo)
 
@@ -70,22 +95,29 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 
 def run_monte_carlo(args: argparse.Namespace) -> int:
-    if args.runs < 1:
-        raise ParameterError(f"--runs must be >= 1, got {args.runs}")
+    """Run the Monte Carlo; on Ctrl-C write the runs that finished and exit with code 130."""
     check_outputs([("--out", args.out)], [args.scenario])
     scenario = load_scenario(args.scenario)
 
     def progress(done: int, total: int) -> None:
         print(f"\r{done}/{total} runs", end="", file=sys.stderr, flush=True)
 
-    summaries = run_montecarlo(
-        scenario,
-        args.runs,
-        seed=args.seed,
-        workers=args.workers,
-        scheduler=args.scheduler,
-        progress=progress,
-    )
+    try:
+        summaries = run_montecarlo(
+            scenario,
+            args.runs,
+            seed=args.seed,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            progress=progress,
+        )
+    except MonteCarloInterrupted as stop:
+        print(file=sys.stderr)
+        if stop.summaries:
+            write_summary_csv(args.out, stop.summaries)
+        kept = f"wrote the {len(stop.summaries)} finished run(s) to {args.out}"
+        print(f"{scenario.name}: {stop}; {kept if stop.summaries else 'nothing written'}")
+        return INTERRUPTED_EXIT
     print(file=sys.stderr)
     write_summary_csv(args.out, summaries)
     stuck = sum(s.immobilized for s in summaries)

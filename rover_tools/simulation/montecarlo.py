@@ -8,11 +8,14 @@ a :mod:`dask.distributed` cluster (a local one by default, or an existing schedu
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import os
-from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+import signal
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
@@ -20,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from alps_app.atomic import atomic_write
-from rover_tools.errors import ParameterError
+from rover_tools.errors import ParameterError, RoverToolsError
 from rover_tools.simulation.engine import simulate
 from rover_tools.simulation.result import SimulationResult
 from rover_tools.simulation.scenario import Scenario
@@ -69,6 +72,23 @@ class RunSummary:
     detection_distance_m: float
     lead_time_s: float
     lead_distance_m: float
+
+
+class MonteCarloInterrupted(RoverToolsError):
+    """A Monte Carlo stopped by Ctrl-C (KeyboardInterrupt); it holds the runs that finished.
+
+    Attributes
+    ----------
+    summaries
+        The finished runs, in run order (not necessarily the first ones).
+    runs
+        Number of runs asked for.
+    """
+
+    def __init__(self, summaries: list[RunSummary], runs: int) -> None:
+        self.summaries = summaries
+        self.runs = runs
+        super().__init__(f"interrupted after {len(summaries)} of {runs} runs")
 
 
 def summarize(result: SimulationResult, run: int = 0, seed: int = 0) -> RunSummary:
@@ -152,6 +172,8 @@ def run_montecarlo(
     ParameterError
         For ``runs`` or ``workers`` below 1, an unknown backend, or a dask backend or
         scheduler address without ``dask.distributed`` installed.
+    MonteCarloInterrupted
+        On Ctrl-C; it carries the runs that had finished (the workers are stopped).
     """
     if runs < 1:
         raise ParameterError(f"runs must be >= 1, got {runs}")
@@ -165,33 +187,66 @@ def run_montecarlo(
     if scheduler is not None and not use_dask:
         raise ParameterError("a scheduler address needs dask.distributed")
     seeds = run_seeds(seed, runs)
-    n_workers = workers or os.cpu_count() or 1
-    if use_dask:
-        return _run_dask(scenario, seeds, n_workers, scheduler, progress)
-    return _run_pool(scenario, seeds, n_workers, progress)
+    n_workers = min(workers or os.cpu_count() or 1, runs)
+    finished: dict[int, RunSummary] = {}
+    try:
+        if use_dask:
+            _run_dask(scenario, seeds, n_workers, scheduler, progress, finished)
+        else:
+            _run_pool(scenario, seeds, n_workers, progress, finished)
+    except KeyboardInterrupt:
+        raise MonteCarloInterrupted([finished[i] for i in sorted(finished)], runs) from None
+    return [finished[i] for i in range(runs)]
 
 
-def _run_pool(scenario, seeds, n_workers, progress) -> list[RunSummary]:
-    results: list[RunSummary] = []
-    with ProcessPoolExecutor(max_workers=n_workers) as pool:
-        runs = range(len(seeds))
-        for summary in pool.map(run_one, [scenario] * len(seeds), runs, seeds):
-            results.append(summary)
+def _ignore_interrupts() -> None:
+    """Initializer of pool workers: Ctrl-C reaches the whole process group, and only the
+    parent stops the Monte Carlo (the workers are shut down by it, without a traceback each)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@contextlib.contextmanager
+def _workers_ignore_interrupts() -> Iterator[None]:
+    """Ignore SIGINT while worker processes are started, so that they inherit it ignored."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _run_pool(scenario, seeds, n_workers, progress, finished) -> None:
+    pool = ProcessPoolExecutor(max_workers=n_workers, initializer=_ignore_interrupts)
+    try:
+        futures = [pool.submit(run_one, scenario, i, s) for i, s in enumerate(seeds)]
+        for future in as_completed(futures):
+            summary = future.result()
+            finished[summary.run] = summary
             if progress is not None:
-                progress(len(results), len(seeds))
-    return results
+                progress(len(finished), len(seeds))
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _run_dask(scenario, seeds, n_workers, scheduler, progress) -> list[RunSummary]:
+def _run_dask(scenario, seeds, n_workers, scheduler, progress, finished) -> None:
     import dask
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, LocalCluster
+    from distributed import as_completed as dask_completed
 
     cluster = None
     if scheduler is None:
         # dask asks glibc to return freed memory above 64 kB to the system at once; the
         # integrator's many short-lived arrays then cost page faults (about 8 % of a run).
-        with dask.config.set(
-            {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": WORKER_MALLOC_TRIM_BYTES}
+        with (
+            _workers_ignore_interrupts(),
+            dask.config.set(
+                {
+                    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": WORKER_MALLOC_TRIM_BYTES
+                }
+            ),
         ):
             cluster = LocalCluster(
                 n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
@@ -200,10 +255,11 @@ def _run_dask(scenario, seeds, n_workers, scheduler, progress) -> list[RunSummar
     try:
         scattered = client.scatter(scenario, broadcast=True)
         futures = [client.submit(run_one, scattered, i, s, pure=False) for i, s in enumerate(seeds)]
-        for done, _ in enumerate(as_completed(futures), start=1):
+        for future in dask_completed(futures):
+            summary = future.result()
+            finished[summary.run] = summary
             if progress is not None:
-                progress(done, len(seeds))
-        return client.gather(futures)
+                progress(len(finished), len(seeds))
     finally:
         client.close()
         if cluster is not None:

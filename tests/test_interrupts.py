@@ -1,0 +1,85 @@
+"""Ctrl-C and SIGTERM end a command cleanly: exit code 130, no traceback, no temporaries, and
+a Monte Carlo keeps the runs that finished."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from alps_app.resources import resource_path
+
+REPO = Path(__file__).resolve().parents[1]
+ENV = {**os.environ, "PYTHONPATH": str(REPO)}
+
+pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+
+
+def test_sigterm_during_a_write_removes_the_temporary_and_exits_130(tmp_path):
+    code = textwrap.dedent(
+        """
+        import os, signal, sys, time
+        from alps_app.atomic import atomic_target
+        from alps_app.interrupts import run_command
+
+        def command():
+            with atomic_target(sys.argv[1]) as tmp:
+                tmp.write_bytes(b"x" * 100_000)
+                os.kill(os.getpid(), signal.SIGTERM)
+                time.sleep(30)
+            return 0
+
+        sys.exit(run_command("writer", command))
+        """
+    )
+    out = tmp_path / "a.h5"
+    done = subprocess.run(
+        [sys.executable, "-c", code, str(out)], capture_output=True, text=True, env=ENV, timeout=60
+    )
+    assert done.returncode == 130
+    assert done.stderr.strip() == "writer: interrupted"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_ctrl_c_of_a_monte_carlo_writes_the_finished_runs_and_exits_cleanly(tmp_path):
+    text = resource_path("scenarios", "commanded_stop.toml").read_text()
+    short = text.replace("duration_s = 14.0", "duration_s = 1.0").replace(
+        "time_s = 8.0", "time_s = 0.5"
+    )
+    assert short != text
+    scenario = tmp_path / "short.toml"
+    scenario.write_text(short)
+    out = tmp_path / "summary.csv"
+    argv = ["montecarlo", str(scenario), "--runs", "200", "--workers", "1", "--out", str(out)]
+    child = subprocess.Popen(
+        [sys.executable, "-c", "import sys; from rover_tools.cli import main; sys.exit(main())"]
+        + argv,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+        start_new_session=True,  # its own process group, as a terminal's foreground job
+    )
+    seen = ""
+    try:
+        while "2/200" not in seen:
+            char = child.stderr.read(1)
+            assert char, f"the Monte Carlo ended early: {seen}"
+            seen += char
+        os.killpg(child.pid, signal.SIGINT)  # what Ctrl-C does
+        stdout, stderr = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            os.killpg(child.pid, signal.SIGKILL)
+            child.wait()
+    assert child.returncode == 130, stderr
+    assert "Traceback" not in seen + stderr
+    rows = out.read_text().splitlines()
+    assert rows[0].startswith("run,seed,")
+    assert 2 <= len(rows) - 1 < 200
+    assert f"interrupted after {len(rows) - 1} of 200 runs" in stdout
