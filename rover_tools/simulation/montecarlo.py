@@ -240,14 +240,10 @@ def _run_dask(scenario, seeds, n_workers, scheduler, progress, finished) -> None
     if scheduler is None:
         # dask asks glibc to return freed memory above 64 kB to the system at once; the
         # integrator's many short-lived arrays then cost page faults (about 8 % of a run).
-        with (
-            _workers_ignore_interrupts(),
-            dask.config.set(
-                {
-                    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": WORKER_MALLOC_TRIM_BYTES
-                }
-            ),
-        ):
+        trim = {
+            "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": WORKER_MALLOC_TRIM_BYTES
+        }
+        with _workers_ignore_interrupts(), dask.config.set(trim):
             cluster = LocalCluster(
                 n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
             )
