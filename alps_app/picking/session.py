@@ -20,8 +20,12 @@ Layout (``version`` 1)::
 
 from __future__ import annotations
 
+import hashlib
 import json
+import math
 import os
+import re
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -239,7 +243,13 @@ class RecoveryEntry:
     n_layers
         Number of layers saved.
     saved_at
-        POSIX time of the last autosave.
+        POSIX time of the last autosave, s.
+    session_path
+        The session file the layers belong to (where they were loaded from or last saved), or
+        None when they were never saved.
+    session_saved_at
+        POSIX time of the last change of ``session_path`` when the store was listed (None when
+        there is no such file).
     """
 
     path: Path
@@ -247,6 +257,32 @@ class RecoveryEntry:
     source: str
     n_layers: int
     saved_at: float
+    session_path: Path | None = None
+    session_saved_at: float | None = None
+
+    @property
+    def older_than_session(self) -> bool:
+        """True when the session file was saved after this autosave: restoring the recovery
+        would replace newer saved layers, so it must not happen without asking."""
+        return self.session_saved_at is not None and self.session_saved_at > self.saved_at
+
+    def describe(self) -> str:
+        """One line for the restore offer: file, layers, time, and a warning when the saved
+        session is newer."""
+        when = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(self.saved_at))
+        name = Path(self.source).name if self.source else f"session {self.uid[:8]}"
+        text = f"{name}: {self.n_layers} layer(s), autosaved {when}"
+        if self.older_than_session and self.session_path is not None:
+            saved = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(self.session_saved_at))
+            text += f" (OLDER than {self.session_path.name}, saved {saved})"
+        return text
+
+
+_RECOVERY_GROUP = "recovery"
+"""Group of a recovery file with its attributes ``saved_at`` and ``session_path``."""
+
+_RECOVERY_NAME = re.compile(r"^[0-9a-f]{32}" + re.escape(RECOVERY_SUFFIX) + "$")
+"""Names the store gives its files (:meth:`RecoveryStore.path_for`); no other file is touched."""
 
 
 class RecoveryStore:
@@ -254,6 +290,12 @@ class RecoveryStore:
 
     The GUI saves into it on a timer and after each command, lists its entries after a crash
     to offer a restore, and discards a layer set's file after a clean save or exit.
+
+    File names are a hash of the layer set's uid, made by the program: a uid read from a
+    (possibly hostile) session file, such as ``../x`` or an absolute path, never leads a save
+    or a discard outside the folder. Each file records when it was written and which session
+    file its layers belong to, so that the newest state of a radargram wins and a recovery older
+    than the saved session is flagged (:attr:`RecoveryEntry.older_than_session`).
 
     Parameters
     ----------
@@ -265,31 +307,76 @@ class RecoveryStore:
         self.directory = Path(directory)
 
     def path_for(self, uid: str) -> Path:
-        """Recovery file of the layer set with ``uid``."""
-        return self.directory / f"{uid}{RECOVERY_SUFFIX}"
+        """Recovery file of the layer set with ``uid`` (a hash of it, inside the folder)."""
+        digest = hashlib.sha256(str(uid).encode("utf-8", "surrogatepass")).hexdigest()[:32]
+        return self.directory / f"{digest}{RECOVERY_SUFFIX}"
 
-    def save(self, layerset: LayerSet) -> Path:
-        """Write (atomically) the recovery file of ``layerset``."""
-        self.directory.mkdir(parents=True, exist_ok=True)
-        return save_session(self.path_for(layerset.uid), layerset)
+    def save(self, layerset: LayerSet, session_path: str | os.PathLike[str] | None = None) -> Path:
+        """Write (atomically) the recovery file of ``layerset``.
+
+        Parameters
+        ----------
+        layerset
+            The layers with unsaved edits.
+        session_path
+            The session file these layers belong to (loaded from or last saved to), if any.
+
+        Raises
+        ------
+        ALPSWriteError
+            The file could not be written (a full disk...); the previous recovery file of the
+            layer set, if any, is left as it was.
+        """
+        path = self.path_for(layerset.uid)
+        with create_file(path) as h5:
+            write_session(h5, layerset)
+            group = h5.create_group(_RECOVERY_GROUP)
+            group.attrs["saved_at"] = time.time()
+            group.attrs["session_path"] = "" if session_path is None else str(session_path)
+        return path
+
+    def _files(self) -> list[Path]:
+        if not self.directory.is_dir():
+            return []
+        return [p for p in self.directory.iterdir() if _RECOVERY_NAME.match(p.name)]
+
+    @staticmethod
+    def _read_entry(path: Path) -> RecoveryEntry:
+        with open_file(path) as h5:
+            extra = h5[_RECOVERY_GROUP].attrs if _RECOVERY_GROUP in h5 else {}
+            saved_at = float(extra.get("saved_at", path.stat().st_mtime))
+            if not math.isfinite(saved_at):
+                raise ValueError("saved_at is not a finite time")
+            session = _text(extra.get("session_path", ""))
+            session_path = Path(session) if session else None
+            session_saved_at = None
+            if session_path is not None and session_path.is_file():
+                session_saved_at = session_path.stat().st_mtime
+            return RecoveryEntry(
+                path=path,
+                uid=_text(h5.attrs["uid"]),
+                source=_text(h5["radargram"].attrs["source"]),
+                n_layers=len(h5["layers"].attrs["order"]),
+                saved_at=saved_at,
+                session_path=session_path,
+                session_saved_at=session_saved_at,
+            )
 
     def entries(self) -> list[RecoveryEntry]:
-        """Readable recovery files, newest first (unreadable ones are left out)."""
+        """Readable recovery files, newest first, one per radargram: of several recovery files
+        of one radargram (left by successive crashes) only the newest is listed. Unreadable
+        files are left out."""
         found = []
-        for path in self.directory.glob(f"*{RECOVERY_SUFFIX}"):
+        for path in self._files():
             try:
-                with open_file(path) as h5:
-                    entry = RecoveryEntry(
-                        path=path,
-                        uid=_text(h5.attrs["uid"]),
-                        source=_text(h5["radargram"].attrs["source"]),
-                        n_layers=len(h5["layers"].attrs["order"]),
-                        saved_at=path.stat().st_mtime,
-                    )
-            except (OSError, KeyError, ValueError):
+                found.append(self._read_entry(path))
+            except (OSError, KeyError, ValueError, TypeError):
                 continue
-            found.append(entry)
-        return sorted(found, key=lambda e: e.saved_at, reverse=True)
+        found.sort(key=lambda e: e.saved_at, reverse=True)
+        newest: dict[str, RecoveryEntry] = {}
+        for entry in found:
+            newest.setdefault(entry.source or entry.uid, entry)
+        return list(newest.values())
 
     def load(self, entry: RecoveryEntry) -> LayerSet:
         """The layer set saved in ``entry``."""
@@ -300,8 +387,8 @@ class RecoveryStore:
         self.path_for(uid).unlink(missing_ok=True)
 
     def discard_all(self) -> None:
-        """Delete every recovery file of the store."""
-        for path in self.directory.glob(f"*{RECOVERY_SUFFIX}"):
+        """Delete every recovery file of the store (and only those)."""
+        for path in self._files():
             path.unlink(missing_ok=True)
 
     def __repr__(self) -> str:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import os
+import dataclasses
 
 import h5py
 import numpy as np
@@ -68,10 +68,9 @@ def test_malformed_sessions_raise_format_errors(tmp_path, picked):
 def test_recovery_store_cycle(tmp_path, picked, small_firn):
     store = RecoveryStore(tmp_path / "recovery")
     assert store.entries() == []
-    store.save(picked)
-    other = LayerSet(radargram=small_firn[0])
+    other = LayerSet(radargram=dataclasses.replace(small_firn[0], sources=("other.DZT",)))
     store.save(other)
-    os.utime(store.path_for(other.uid), (1, 1))  # an older autosave
+    store.save(picked)  # saved later: listed first
     (tmp_path / "recovery" / f"junk{'.alps-recovery.h5'}").write_bytes(b"crash mid-write")
     entries = store.entries()
     assert [e.uid for e in entries] == [picked.uid, other.uid]
@@ -81,3 +80,4 @@ def test_recovery_store_cycle(tmp_path, picked, small_firn):
     assert [e.uid for e in store.entries()] == [other.uid]
     store.discard_all()
     assert store.entries() == []
+    assert [p.name for p in (tmp_path / "recovery").iterdir()] == ["junk.alps-recovery.h5"]

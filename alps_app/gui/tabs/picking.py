@@ -803,9 +803,10 @@ class PickingTab(QWidget):
         for state in self.files:
             if state.modified:
                 try:
-                    self.recovery.save(state.layerset)
+                    self.recovery.save(state.layerset, session_path=state.session_path)
                 except (ALPSError, OSError) as exc:
                     log.warning("autosave failed: %s", exc)
+                    self.say(f"Autosave failed ({exc}); your edits are kept in memory: save them")
             elif state.loaded:
                 self.recovery.discard(state.layerset.uid)
 
@@ -814,7 +815,7 @@ class PickingTab(QWidget):
         entries = self.recovery.entries()
         if not entries:
             return False
-        lines = [f"{Path(e.source).name}: {e.n_layers} layer(s)" for e in entries]
+        lines = [e.describe() for e in entries]
         if not dialogs.ask_restore(self, "\n".join(lines)):
             self.recovery.discard_all()
             return False
