@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from rover_tools import __version__
 from rover_tools.errors import RoverToolsError
 
-_COMMAND_MODULES = ("wheel", "simulate", "idea")
+_COMMAND_MODULES = ("wheel", "validate", "simulate", "idea")
 
 
 def build_parser() -> argparse.ArgumentParser:

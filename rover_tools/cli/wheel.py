@@ -9,6 +9,18 @@ Examples::
     rover-tools slip-curve --rover frostyboy --snow well-bonded-high-stiffness \\
         --snow poorly-bonded-low-stiffness --out curve.csv --plot curve.png
     rover-tools presets
+
+Departures from the thesis that change its numbers (README, "Departures from the thesis"):
+
+* SI units throughout; bulldozing (eq. 3.14) follows the snow's ``bulldozing_model``:
+  ``thesis-code`` (default, the cohesion term as the thesis' code evaluates it: 1000 times
+  smaller than in SI; the setting the FrostyBoy logs support, ``rover-tools validate``), ``si``
+  (eq. 3.14 as printed: on the table 6.2 snow FrostyBoy then has about -260 N of drawbar pull at
+  every slip) or ``none``; ``--bulldozing`` overrides it.
+* The rear region of the Bekker wheel uses theta_2 as eq. 3.5 states (the thesis' code ignores
+  it). This reverses the conclusion of fig. 3.6b: with it, widening the wheel lowers the
+  compaction resistance more than enlarging its radius.
+* The grouser criterion (eq. 3.16) with its two square roots the right way round.
 """
 
 from __future__ import annotations
@@ -16,10 +28,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 
-from rover_tools.terramechanics import Wheel, list_presets, load_terrain
+from rover_tools.terramechanics import Terrain, Wheel, list_presets, load_terrain
+from rover_tools.terramechanics.terrain import BULLDOZING_MODELS
 from rover_tools.wheel_design import (
     Drivetrain,
     design_point,
@@ -52,6 +67,8 @@ JSON_KEYS = (
     "grousers_required",
     "grousers_sufficient",
     "status",
+    "warnings",
+    "bulldozing_model",
 )
 DEFAULT_CURVE_SNOWS = ("well-bonded-high-stiffness", "poorly-bonded-low-stiffness")
 
@@ -71,6 +88,23 @@ def number_list(text: str) -> np.ndarray:
         ) from None
 
 
+def _add_bulldozing_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--bulldozing",
+        choices=BULLDOZING_MODELS,
+        help="bulldozing model of eq. 3.14, overriding the snow's bulldozing_model "
+        "(thesis-code: cohesion term as the thesis' code, the default the FrostyBoy logs "
+        "support; si: as printed, in SI; none)",
+    )
+
+
+def _terrain(args: argparse.Namespace, snow: str) -> Terrain:
+    terrain = load_terrain(snow)
+    if args.bulldozing is not None:
+        terrain = terrain.with_values(bulldozing_model=args.bulldozing)
+    return terrain
+
+
 def _add_rover_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--rover",
@@ -87,8 +121,15 @@ def _add_rover_options(parser: argparse.ArgumentParser) -> None:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the wheel-design sub-commands to the ``rover-tools`` parser."""
-    wheel = subparsers.add_parser("wheel", help="one wheel operating point")
+    departures = "Departures" + __doc__.split("Departures", 1)[1]
+    wheel = subparsers.add_parser(
+        "wheel",
+        help="one wheel operating point",
+        description=f"One wheel operating point of the calculator.\n\n{departures}",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     _add_rover_options(wheel)
+    _add_bulldozing_option(wheel)
     wheel.add_argument("--snow", required=True, help="snow preset or terrain TOML file")
     wheel.add_argument("--slip", type=float, default=0.2, help="slip ratio in [-1, 1]")
     wheel.add_argument("--gear-ratio", type=float, help="gearbox ratio (motor turns per wheel)")
@@ -96,7 +137,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     wheel.add_argument("--json", action="store_true", help="print the results as JSON")
     wheel.set_defaults(func=run_wheel)
 
-    sweep_parser = subparsers.add_parser("sweep", help="width x radius x mass sweep")
+    sweep_parser = subparsers.add_parser(
+        "sweep",
+        help="width x radius x mass sweep",
+        description=f"Width x radius x mass sweep (thesis figs 3.6-3.8).\n\n{departures}",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    _add_bulldozing_option(sweep_parser)
     sweep_parser.add_argument("--width", type=number_list, required=True, help="widths [m]")
     sweep_parser.add_argument("--radius", type=number_list, required=True, help="radii [m]")
     sweep_parser.add_argument("--mass", type=number_list, required=True, help="masses [kg]")
@@ -107,8 +154,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sweep_parser.add_argument("--plot", help="PNG file to write")
     sweep_parser.set_defaults(func=run_sweep)
 
-    curve = subparsers.add_parser("slip-curve", help="forces against slip for one or more snows")
+    curve = subparsers.add_parser(
+        "slip-curve",
+        help="forces against slip for one or more snows",
+        description=f"Forces against slip (thesis fig. 3.4).\n\n{departures}",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     _add_rover_options(curve)
+    _add_bulldozing_option(curve)
     curve.add_argument(
         "--snow",
         action="append",
@@ -159,23 +212,31 @@ def _json_value(value: object) -> object:
     return value
 
 
+def _text_value(value: object) -> str:
+    if isinstance(value, float):
+        return "-" if math.isnan(value) else f"{value:.4g}"
+    if isinstance(value, list):
+        return "; ".join(value) if value else "none"
+    return str(value)
+
+
 def run_wheel(args: argparse.Namespace) -> int:
     mass, wheels, wheel, drive = _rover_setup(args)
-    point = design_point(mass, wheels, wheel, load_terrain(args.snow), args.slip, drive)
+    point = design_point(mass, wheels, wheel, _terrain(args, args.snow), args.slip, drive)
     values = point.as_dict()
     if args.json:
         print(json.dumps({key: _json_value(values[key]) for key in JSON_KEYS}, indent=2))
         return 0
     for key in JSON_KEYS:
-        value = values[key]
-        text = f"{value:.4g}" if isinstance(value, float) else str(value)
-        print(f"{key:26s} {text}")
+        print(f"{key:26s} {_text_value(values[key])}")
+    for warning in point.warnings:
+        print(f"WARNING: {warning}", file=sys.stderr)
     return 0
 
 
 def run_sweep(args: argparse.Namespace) -> int:
     result = sweep(
-        load_terrain(args.snow), args.width, args.radius, args.mass, args.slip, args.wheels
+        _terrain(args, args.snow), args.width, args.radius, args.mass, args.slip, args.wheels
     )
     if args.out:
         result.to_csv(args.out)
@@ -183,6 +244,13 @@ def run_sweep(args: argparse.Namespace) -> int:
         plot_sweep(result, args.plot)
     stuck = int(np.count_nonzero(result.status != "ok"))
     print(f"{result.status.size} wheel designs solved, {stuck} immobilized")
+    negative = int(np.count_nonzero((result.status == "ok") & (result.drawbar_pull_N < 0)))
+    if negative:
+        print(
+            f"WARNING: {negative} of the mobile designs have a negative drawbar pull at slip "
+            f"{args.slip:g} (bulldozing {result.bulldozing_model})",
+            file=sys.stderr,
+        )
     return 0
 
 
@@ -190,7 +258,10 @@ def run_slip_curve(args: argparse.Namespace) -> int:
     mass, wheels, wheel, _ = _rover_setup(args)
     load = wheel_load_N(mass, wheels)
     snows = args.snow or list(DEFAULT_CURVE_SNOWS)
-    curves = [slip_curve(wheel, load_terrain(snow), load, args.slips) for snow in snows]
+    rover = Path(args.rover).stem
+    curves = [
+        slip_curve(wheel, _terrain(args, snow), load, args.slips, rover=rover) for snow in snows
+    ]
     if args.out:
         slip_curves_to_csv(curves, args.out)
     if args.plot:
@@ -198,6 +269,9 @@ def run_slip_curve(args: argparse.Namespace) -> int:
     if not (args.out or args.plot):
         for curve in curves:
             for n in range(curve.slip.size):
+                if curve.status[n] != "ok":
+                    print(f"{curve.terrain_name} slip {curve.slip[n]:.3f}: {curve.status[n]}")
+                    continue
                 print(
                     f"{curve.terrain_name} slip {curve.slip[n]:.3f}: drawbar pull "
                     f"{curve.drawbar_pull_N[n]:.1f} N, torque {curve.resistive_torque_Nm[n]:.2f} "

@@ -17,7 +17,8 @@ follow the text: ``RoverBody.restoring_moment_Nm_per_rad_s`` (code: 100, text: 0
 ``RoverBody.d_front_m``/``d_rear_m`` (code: 0.547/0.547, text: 0.579/0.515),
 ``SinkageModel.S`` (code: 1, table 6.2: 1.82), ``BulldozingOptions.cohesion`` (code: the global
 cohesion), ``SinkageModel.load_slip`` (code: the front-left slip for every wheel's theta_m when
-solving the loads) and ``BulldozingOptions.cohesion_scale`` (code: 0.001, kPa added to N/m^3).
+solving the loads). Bulldozing follows the snow's ``wheel_terrain.bulldozing_model``, the one
+setting shared with the calculator (default ``"thesis-code"``: kPa added to N/m^3, as the code).
 """
 
 from rover_tools.simulation.chassis import SinkageModel

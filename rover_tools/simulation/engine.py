@@ -82,7 +82,7 @@ def build_table(scenario: Scenario, field: TerrainField) -> WheelForceTable:
     The wheel forces are affine in ``k`` and in ``c``, so two points per terrain axis are exact;
     the resolution in sinkage and slip comes from ``scenario.table``.
     """
-    terrain = scenario.terrain.with_values(slip_sinkage="none", bulldozing=False)
+    terrain = scenario.terrain.with_values(slip_sinkage="none", bulldozing_model="none")
     res = scenario.table
     return WheelForceTable.build(
         scenario.wheel,

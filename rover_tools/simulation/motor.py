@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rover_tools.errors import ParameterError
+from rover_tools.wheel_design.rovers import Drivetrain
 
 
 @dataclass(frozen=True)
@@ -83,6 +84,21 @@ class MotorModel:
         for name in ("kp_V_per_rad_s", "ki_V_per_rad_s", "closed_loop_base_voltage_V"):
             if not np.isfinite(getattr(self, name)):
                 raise ParameterError(f"MotorModel.{name} must be finite, got {getattr(self, name)}")
+
+    @classmethod
+    def from_drivetrain(cls, drivetrain: Drivetrain, **changes: float) -> MotorModel:
+        """The drive of a rover preset (:class:`~rover_tools.wheel_design.Drivetrain`: rated
+        voltage, no-load line, current limit, torque per ampere through the gearbox and the
+        slope of the torque-speed line), values it lacks left at the defaults, some replaced."""
+        values = {
+            "rated_voltage_V": drivetrain.rated_voltage_V,
+            "no_load_speed_rad_s": drivetrain.no_load_speed_rad_s,
+            "torque_speed_slope_Nm_per_rad_s": drivetrain.torque_speed_slope_Nm_per_rad_s,
+            "current_limit_A": drivetrain.current_limit_A,
+            "torque_per_amp_Nm_per_A": drivetrain.wheel_torque_per_amp_Nm_per_A,
+        }
+        values = {k: float(v) for k, v in values.items() if v is not None}
+        return cls(**(values | changes))
 
     @property
     def torque_limit_Nm(self) -> float:

@@ -17,8 +17,9 @@ noted; keys carry their units::
                  k_kPa_per_m = 40.0, c_kPa = 1.2, slip_sinkage = "modified", S = 1.82,
                  load_slip = "own" | "front-left", any other terrain parameter of the
                  preset (sinkage_ratio = 0.07, phi_deg = 9, ...),
-                 bulldozing = true, bulldozing_cohesion = "wheel" | "global",
-                 bulldozing_cohesion_scale = 1.0 (0.001 as in the thesis' code)
+                 bulldozing_model = "thesis-code" | "si" | "none" (the terrain's setting
+                 shared with the calculator, default from the preset),
+                 bulldozing_cohesion = "wheel" | "global"
     [[terrain.steps]]  parameter = "k" | "c", value = 65.0, wheels = ["fl", "rr"],
                        time_s = 4.0 (or distance_m = ...)
     [terrain.random_walk]  k_sigma_kPa_per_m2 = 50, c_sigma_kPa_per_m = 1, step_m = 0.01,
@@ -51,11 +52,11 @@ from rover_tools.logs import WHEELS
 from rover_tools.simulation.chassis import SinkageModel
 from rover_tools.simulation.commands import DriveCommand, SideCommand
 from rover_tools.simulation.motor import MotorModel
-from rover_tools.simulation.rover import RoverBody
+from rover_tools.simulation.rover import DEFAULT_ROVER, RoverBody
 from rover_tools.simulation.terrain_field import RandomWalkSpec, TerrainStep
 from rover_tools.simulation.wheel_model import BulldozingOptions
 from rover_tools.terramechanics import Terrain, Wheel, load_terrain
-from rover_tools.wheel_design.rovers import load_rover
+from rover_tools.wheel_design.rovers import Drivetrain, load_rover
 
 DEFAULT_TERRAIN = "simulation-sinkage-ratio"
 """Snow preset of the simulations: thesis table 6.2 with the wheel sinkage ratio of eq. 6.14."""
@@ -88,15 +89,15 @@ class Scenario:
     name, description
         Identification (the description states the scenario's origin).
     rover
-        Rigid-body parameters (table 6.1 by default).
+        Rigid-body parameters (by default those of the FrostyBoy preset, table 6.1).
     wheel
-        The wheel (FrostyBoy's: r 0.265 m, b 0.45 m).
+        The wheel (by default the FrostyBoy preset's: r 0.265 m, b 0.45 m).
     terrain
         The nominal terrain (table 6.2 snow), with its nominal ``k`` and ``c``.
     sinkage
         Chassis and slip-sinkage model.
     bulldozing
-        Bulldozing options (the terrain's own ``bulldozing`` flag is not used).
+        Bulldozing cohesion option (the model is the terrain's ``bulldozing_model``).
     motor
         Drive parameters.
     command
@@ -122,12 +123,14 @@ class Scenario:
     """
 
     name: str
-    rover: RoverBody = field(default_factory=RoverBody)
-    wheel: Wheel = field(default_factory=lambda: Wheel(0.265, 0.45, 68, 0.05 * 0.265))
+    rover: RoverBody = field(default_factory=RoverBody.preset)
+    wheel: Wheel = field(default_factory=lambda: load_rover(DEFAULT_ROVER).wheel)
     terrain: Terrain | None = None
     sinkage: SinkageModel = field(default_factory=SinkageModel)
     bulldozing: BulldozingOptions = field(default_factory=BulldozingOptions)
-    motor: MotorModel = field(default_factory=MotorModel)
+    motor: MotorModel = field(
+        default_factory=lambda: MotorModel.from_drivetrain(load_rover(DEFAULT_ROVER).drivetrain)
+    )
     command: DriveCommand = field(default_factory=DriveCommand)
     steps: tuple[TerrainStep, ...] = ()
     random_walk: RandomWalkSpec | None = None
@@ -270,67 +273,23 @@ WHEEL_KEYS = {
 }
 """``[rover]`` keys of the wheel (the radius is ``wheel_radius_m`` of :class:`RoverBody`)."""
 
-PRESET_CHASSIS_KEYS = {
-    "track_width_m": "track_m",
-    "front_axle_distance_m": "d_front_m",
-    "rear_axle_distance_m": "d_rear_m",
-    "com_height_m": "com_height_m",
-    "yaw_inertia_kg_m2": "yaw_inertia_kg_m2",
-    "wheel_inertia_kg_m2": "wheel_inertia_kg_m2",
-    "restoring_moment_Nm_per_rad_s": "restoring_moment_Nm_per_rad_s",
-    "drivetrain_damping_Nm_per_rad_s": "wheel_damping_Nm_per_rad_s",
-}
-"""``[chassis]`` keys of a rover preset (``resources/rovers``) -> :class:`RoverBody` fields."""
 
-
-def preset_values(preset: str) -> tuple[dict[str, Any], Wheel, dict[str, float]]:
-    """:class:`RoverBody` and :class:`MotorModel` values and the wheel of a rover preset.
-
-    The wheel torque per ampere is the preset's motor torque constant through its gearbox
-    (ratio and efficiency, thesis section 5.4); with a ``winding_resistance_ohm`` the slope of
-    the torque-speed line follows from it and the back-EMF of the no-load line (V per rad/s).
-    """
-    rover = load_rover(preset)
-    body: dict[str, Any] = {"mass_kg": rover.mass_kg, "wheel_radius_m": rover.wheel.radius_m}
-    chassis = rover.extra.get("chassis", {})
-    body.update({PRESET_CHASSIS_KEYS[k]: v for k, v in chassis.items() if k in PRESET_CHASSIS_KEYS})
-    drive = rover.extra.get("drivetrain", {})
-    motor: dict[str, float] = {}
-    if "rated_voltage_V" in drive:
-        motor["rated_voltage_V"] = float(drive["rated_voltage_V"])
-        if "no_load_wheel_speed_rad_s_per_V" in drive:
-            per_volt = float(drive["no_load_wheel_speed_rad_s_per_V"])
-            motor["no_load_speed_rad_s"] = per_volt * motor["rated_voltage_V"]
-    train = rover.drivetrain
-    if train.current_limit_A is not None:
-        motor["current_limit_A"] = float(train.current_limit_A)
-    if train.torque_constant_Nm_per_A is not None:
-        per_amp = train.torque_constant_Nm_per_A * train.gear_ratio * train.gearbox_efficiency
-        motor["torque_per_amp_Nm_per_A"] = per_amp
-        if "winding_resistance_ohm" in drive and "no_load_speed_rad_s" in motor:
-            back_emf = motor["rated_voltage_V"] / motor["no_load_speed_rad_s"]
-            slope = per_amp * back_emf / float(drive["winding_resistance_ohm"])
-            motor["torque_speed_slope_Nm_per_rad_s"] = slope
-    return body, rover.wheel, motor
-
-
-def _rover_and_wheel(section: dict[str, Any]) -> tuple[RoverBody, Wheel, dict[str, float]]:
+def _rover_and_wheel(section: dict[str, Any]) -> tuple[RoverBody, Wheel, Drivetrain]:
     body_fields = {f.name for f in dataclasses.fields(RoverBody)}
     chassis_keys = {"preset", "chassis", "excavation", "hold_margin_m"}
     extra = set(section) - body_fields - set(WHEEL_KEYS) - chassis_keys
     if extra:
         raise ParameterError(f"unknown [rover] keys {sorted(extra)}")
-    body, wheel, motor = preset_values(section.get("preset", "frostyboy"))
-    body.update({k: v for k, v in section.items() if k in body_fields})
-    rover = RoverBody(**body)
+    preset = load_rover(section.get("preset", DEFAULT_ROVER))
+    rover = RoverBody.from_rover(preset, **{k: v for k, v in section.items() if k in body_fields})
     wheel_values = {
         "radius_m": rover.wheel_radius_m,
-        "width_m": wheel.width_m,
-        "n_grousers": wheel.n_grousers,
-        "grouser_height_m": wheel.grouser_height_m,
+        "width_m": preset.wheel.width_m,
+        "n_grousers": preset.wheel.n_grousers,
+        "grouser_height_m": preset.wheel.grouser_height_m,
     }
     wheel_values.update({WHEEL_KEYS[k]: v for k, v in section.items() if k in WHEEL_KEYS})
-    return rover, Wheel(**wheel_values), motor
+    return rover, Wheel(**wheel_values), preset.drivetrain
 
 
 def scenario_from_dict(data: dict[str, Any]) -> Scenario:
@@ -349,7 +308,7 @@ def scenario_from_dict(data: dict[str, Any]) -> Scenario:
     run = dict(data.get("run", {}))
     _check_keys("[run]", run, RUN_KEYS)
     rover_section = dict(data.get("rover", {}))
-    rover, wheel, motor_values = _rover_and_wheel(rover_section)
+    rover, wheel, drivetrain = _rover_and_wheel(rover_section)
     terrain_section = dict(data.get("terrain", {}))
     for step in terrain_section.get("steps", []):
         _check_keys("[[terrain.steps]]", step, STEP_KEYS)
@@ -373,18 +332,14 @@ def scenario_from_dict(data: dict[str, Any]) -> Scenario:
         load_slip=terrain_section.pop("load_slip", "own"),
         hold_margin_m=float(rover_section.get("hold_margin_m", 0.01)),
     )
-    bulldozing = BulldozingOptions(
-        enabled=bool(terrain_section.pop("bulldozing", True)),
-        cohesion=terrain_section.pop("bulldozing_cohesion", "wheel"),
-        cohesion_scale=float(terrain_section.pop("bulldozing_cohesion_scale", 1.0)),
-    )
+    bulldozing = BulldozingOptions(cohesion=terrain_section.pop("bulldozing_cohesion", "wheel"))
     preset = terrain_section.pop("preset", DEFAULT_TERRAIN)
     values = {"k_kPa_per_m": 40.0, "c_kPa": 1.2}
     values.update(terrain_section)
     terrain = load_terrain(preset).with_values(**values)
     motor_section = dict(data.get("motor", {}))
     mode = motor_section.pop("mode", "open-loop")
-    motor = MotorModel(**(motor_values | motor_section))
+    motor = MotorModel.from_drivetrain(drivetrain, **motor_section)
     detector = dict(data.get("detector", {}))
     _check_keys("[detector]", detector, DETECTOR_KEYS)
     commands = data.get("command", [{"time_s": 0.0, "left": 0.375, "right": 0.375}])

@@ -48,31 +48,24 @@ class WheelTerrainModel(Protocol):
 
 @dataclass(frozen=True)
 class BulldozingOptions:
-    """Bulldozing resistance of the snow pushed ahead of each wheel (thesis eq. 3.14).
+    """Which cohesion the bulldozing resistance of each wheel uses (thesis eq. 3.14).
+
+    How eq. 3.14 is evaluated (thesis code, SI or none) is the terrain's
+    ``wheel_terrain.bulldozing_model``, shared with the calculator; this is the one option of
+    the simulator on top of it.
 
     Attributes
     ----------
-    enabled
-        Whether bulldozing resists the wheels (the thesis includes it, section 6.3.3).
     cohesion
         ``"wheel"``: each wheel's own cohesion (the text); ``"global"``: the nominal cohesion for
         every wheel, as the thesis' MATLAB truth model does.
-    cohesion_scale
-        Factor on the cohesion term of eq. 3.14. 1 evaluates it in SI as printed; the thesis'
-        code adds cohesion in kPa to the weight term in N/m^3, i.e. uses 0.001, and the terrain
-        parameters of table 6.2 were tuned with it (figs 6.5, 6.7): with 1 the table 6.2 snow
-        gives a negative drawbar pull at every slip and the rover cannot move.
     """
 
-    enabled: bool = True
     cohesion: str = "wheel"
-    cohesion_scale: float = 1.0
 
     def __post_init__(self) -> None:
         if self.cohesion not in BULLDOZING_COHESION:
             raise ParameterError(f"bulldozing cohesion must be one of {BULLDOZING_COHESION}")
-        if self.cohesion_scale < 0:
-            raise ParameterError("bulldozing cohesion_scale must be >= 0")
 
 
 class Bulldozing:
@@ -81,7 +74,8 @@ class Bulldozing:
     ``K_c`` and ``K_gamma`` come from
     :func:`~rover_tools.terramechanics.bulldozing_coefficients` at the terrain's friction angle
     once; the bulldozed depth ``z_t = r (cos theta_m - cos theta_1)`` is that of
-    :func:`~rover_tools.terramechanics.wheel_forces`.
+    :func:`~rover_tools.terramechanics.wheel_forces`, and the terrain's ``bulldozing_model``
+    scales the cohesion term (or switches bulldozing off).
     """
 
     def __init__(self, wheel: Wheel, terrain: Terrain, options: BulldozingOptions) -> None:
@@ -90,9 +84,9 @@ class Bulldozing:
         self.options = options
         k_c, k_gamma = bulldozing_coefficients(terrain.shear.phi_deg)
         width = wheel.width_m
-        scale = options.cohesion_scale if options.enabled else 0.0
-        self._cohesion_factor = float(width * 0.667 * 1e3 * k_c * scale)
-        weight = 1e3 * terrain.wheel_terrain.gamma_kN_per_m3 if options.enabled else 0.0
+        wt = terrain.wheel_terrain
+        self._cohesion_factor = float(width * 0.667 * 1e3 * k_c * wt.bulldozing_cohesion_scale)
+        weight = 1e3 * wt.gamma_kN_per_m3 if wt.bulldozing else 0.0
         self._weight_factor = float(width * 0.5 * weight * k_gamma)
         self._global_c = float(terrain.shear.c_kPa) if options.cohesion == "global" else None
 
@@ -117,16 +111,17 @@ class DirectWheelTerrain:
         The wheel.
     terrain
         The nominal terrain; ``k`` and ``c`` are replaced by the per-wheel values at each call.
-        Its own slip-sinkage and bulldozing are switched off: the simulator applies
-        slip-sinkage dynamically and bulldozing through ``bulldozing``.
+        The simulator applies its slip-sinkage dynamically and its bulldozing (the terrain's
+        ``bulldozing_model``) through :class:`Bulldozing`, so both are switched off in the
+        solver's terrain.
     bulldozing
         Bulldozing options.
     """
 
     def __init__(self, wheel: Wheel, terrain: Terrain, bulldozing: BulldozingOptions) -> None:
         self.wheel = wheel
-        self.terrain = terrain.with_values(slip_sinkage="none", bulldozing=False)
-        self.bulldozing = Bulldozing(wheel, self.terrain, bulldozing)
+        self.terrain = terrain.with_values(slip_sinkage="none", bulldozing_model="none")
+        self.bulldozing = Bulldozing(wheel, terrain, bulldozing)
 
     def _terrain(self, k: float, c: float) -> Terrain:
         return self.terrain.with_values(k_kPa_per_m=float(k), c_kPa=float(c))

@@ -61,12 +61,14 @@ def bulldozing_resistance_N(
     c_kPa: np.ndarray,
     phi_deg: np.ndarray,
     gamma_kN_per_m3: np.ndarray,
+    cohesion_scale: float = 1.0,
 ) -> np.ndarray:
     """Bulldozing resistance ``R_b = b (0.667 z_t c K_c + 0.5 z_t^2 gamma K_gamma)``, N.
 
-    Thesis eq. 3.14. Both terms are evaluated in SI (c in Pa, gamma in N/m^3); the thesis' code
-    adds cohesion in kPa to a weight term in N/m^3, which makes its cohesion part 1000 times too
-    small.
+    Thesis eq. 3.14, evaluated in SI (c in Pa, gamma in N/m^3) with the cohesion term multiplied
+    by ``cohesion_scale``: 1 as printed, 0.001 as the thesis' code, which adds cohesion in kPa to
+    a weight term in N/m^3 (see
+    :data:`~rover_tools.terramechanics.terrain.BULLDOZING_COHESION_SCALE`).
 
     Parameters
     ----------
@@ -81,9 +83,11 @@ def bulldozing_resistance_N(
         Angle of internal friction, degrees.
     gamma_kN_per_m3
         Specific weight of the snow, kN/m^3.
+    cohesion_scale
+        Factor on the cohesion term (1 in SI, 0.001 as the thesis' code).
     """
     k_c, k_gamma = bulldozing_coefficients(phi_deg)
-    c = 1e3 * np.asarray(c_kPa)
+    c = 1e3 * cohesion_scale * np.asarray(c_kPa)
     gamma = 1e3 * np.asarray(gamma_kN_per_m3)
     z = np.maximum(depth_m, 0.0)
     return width_m * (0.667 * z * c * k_c + 0.5 * z**2 * gamma * k_gamma)

@@ -23,7 +23,11 @@ A terrain file has three tables; every key carries its unit::
     slip_sinkage = "none"           # "none" | "lyasko" | "modified"
     S = 1.82
     gamma_kN_per_m3 = 1.96
-    bulldozing = true
+    bulldozing_model = "thesis-code"  # "thesis-code" | "si" | "none" (eq. 3.14, see below)
+
+``bulldozing_model`` selects how eq. 3.14 is evaluated (``WheelTerrain.bulldozing_model``): the
+thesis' code (cohesion term 1000 times smaller, the default the FrostyBoy logs support), SI as
+printed, or none. Older files with ``bulldozing = true | false`` read as the default | ``"none"``.
 
 The presets shipped in ``resources/snows`` are the snows of thesis tables 3.1, 3.2, 3.3, 5.1
 and 6.2.
@@ -125,6 +129,11 @@ def terrain_from_mapping(document: Mapping[str, Any]) -> Terrain:
         if key not in document:
             raise KeyError(f"missing [{key}] table")
     wheel_terrain = _table(document, "wheel_terrain")
+    if "bulldozing" in wheel_terrain:
+        if "bulldozing_model" in wheel_terrain:
+            raise TypeError("[wheel_terrain] give bulldozing_model, not also bulldozing")
+        if wheel_terrain.pop("bulldozing") is False:
+            wheel_terrain["bulldozing_model"] = "none"
     if "sinkage_ratio" in wheel_terrain and "theta2_deg" not in wheel_terrain:
         wheel_terrain["theta2_deg"] = None
     try:

@@ -22,6 +22,23 @@ the slope it has there (``k / DENSE_LAYER_BLEND``, a stiff but finite layer)."""
 
 SLIP_SINKAGE_MODELS = ("none", "lyasko", "modified")
 
+BULLDOZING_MODELS = ("thesis-code", "si", "none")
+"""Evaluations of the bulldozing resistance of eq. 3.14 (:attr:`WheelTerrain.bulldozing_model`).
+
+``"thesis-code"``: as the thesis' MATLAB code, which adds cohesion in kPa to a weight term in
+N/m^3, so the cohesion term is 1000 times smaller than in SI; the terrain parameters of table 6.2
+were tuned with it. ``"si"``: eq. 3.14 as printed, in SI. ``"none"``: no bulldozing."""
+
+DEFAULT_BULLDOZING_MODEL = "thesis-code"
+"""The bulldozing model the FrostyBoy logs support (``rover-tools validate``): at the logged
+cruise of the nine site-1 events (1.44 m/s, slip 9 %, no tow) the drawbar pull on the table 6.2
+snow is -4 N with ``"thesis-code"``, -266 N with ``"si"`` (the rover could not move) and +41 N
+without bulldozing (it would accelerate)."""
+
+BULLDOZING_COHESION_SCALE = {"thesis-code": 1e-3, "si": 1.0, "none": 0.0}
+"""Factor on the cohesion term of eq. 3.14 for each bulldozing model (the weight term is the same
+for ``"thesis-code"`` and ``"si"``)."""
+
 
 def _require(condition: Any, message: str) -> None:
     if not np.all(condition):
@@ -241,8 +258,10 @@ class WheelTerrain:
         Slip-sinkage coefficient, dimensionless (1.82 in table 6.2).
     gamma_kN_per_m3
         Specific weight of the snow for bulldozing, kN/m^3 (1.96 in section 3.6).
-    bulldozing
-        Whether the bulldozing resistance of eq. 3.14 is part of the drawbar pull.
+    bulldozing_model
+        How the bulldozing resistance of eq. 3.14 enters the drawbar pull, one of
+        :data:`BULLDOZING_MODELS` (default :data:`DEFAULT_BULLDOZING_MODEL`); the one setting
+        shared by the calculator, its sweeps and slip curves, and the simulator.
     """
 
     c1: float = 0.18
@@ -252,7 +271,7 @@ class WheelTerrain:
     slip_sinkage: str = "none"
     S: float = 1.82
     gamma_kN_per_m3: float = 1.96
-    bulldozing: bool = True
+    bulldozing_model: str = DEFAULT_BULLDOZING_MODEL
 
     def __post_init__(self) -> None:
         _finite(c1=self.c1, c2=self.c2, S=self.S, gamma_kN_per_m3=self.gamma_kN_per_m3)
@@ -275,11 +294,26 @@ class WheelTerrain:
                 f"slip_sinkage must be one of {', '.join(SLIP_SINKAGE_MODELS)}, "
                 f"got {self.slip_sinkage!r}"
             )
+        if self.bulldozing_model not in BULLDOZING_MODELS:
+            raise ParameterError(
+                f"bulldozing_model must be one of {', '.join(BULLDOZING_MODELS)}, "
+                f"got {self.bulldozing_model!r}"
+            )
         _require(np.asarray(self.S) >= 0, f"slip-sinkage coefficient S must be >= 0, got {self.S}")
         _require(
             np.asarray(self.gamma_kN_per_m3) >= 0,
             f"specific weight gamma must be >= 0 kN/m^3, got {self.gamma_kN_per_m3}",
         )
+
+    @property
+    def bulldozing_cohesion_scale(self) -> float:
+        """Factor on the cohesion term of eq. 3.14 (:data:`BULLDOZING_COHESION_SCALE`)."""
+        return BULLDOZING_COHESION_SCALE[self.bulldozing_model]
+
+    @property
+    def bulldozing(self) -> bool:
+        """Whether bulldozing resists the wheel at all (every model but ``"none"``)."""
+        return self.bulldozing_model != "none"
 
     def theta2_rad(self, sinkage_m: np.ndarray, radius_m: np.ndarray) -> np.ndarray:
         """Rear exit angle, rad (<= 0), fixed or from the sinkage ratio (thesis eq. 6.14)."""

@@ -213,7 +213,9 @@ def forces_at(
     if wt.bulldozing:
         depth = r * (np.cos(thetam) - np.cos(theta1))
         soil = terrain.shear
-        bulldozing = bulldozing_resistance_N(b, depth, soil.c_kPa, soil.phi_deg, wt.gamma_kN_per_m3)
+        bulldozing = bulldozing_resistance_N(
+            b, depth, soil.c_kPa, soil.phi_deg, wt.gamma_kN_per_m3, wt.bulldozing_cohesion_scale
+        )
         bulldozing = np.broadcast_to(bulldozing, normal.shape)
     else:
         bulldozing = np.zeros_like(normal)

@@ -2,8 +2,11 @@
 
 A rover file holds ``name``, ``source``, ``mass_kg``, ``n_wheels``, a ``[wheel]`` table (the
 fields of :class:`~rover_tools.terramechanics.Wheel`) and optional ``[drivetrain]`` and
-``[chassis]`` tables whose keys carry their units (``gear_ratio``, ``gearbox_efficiency``,
-``torque_constant_Nm_per_A``, ``current_limit_A``, ``track_width_m``, ``yaw_inertia_kg_m2``...).
+``[chassis]`` tables whose keys carry their units: ``[drivetrain]`` the fields of
+:class:`Drivetrain` (``gear_ratio``, ``torque_constant_Nm_per_A``, ``current_limit_A``,
+``rated_voltage_V``...), ``[chassis]`` those of :class:`rover_tools.simulation.RoverBody` other
+than the mass and wheel radius (``track_m``, ``d_front_m``, ``yaw_inertia_kg_m2``...). A preset
+is the one description of a rover: the calculator and the truth model both read it.
 """
 
 from __future__ import annotations
@@ -33,12 +36,22 @@ class Drivetrain:
         Motor torque constant, Nm/A, or None when unknown.
     current_limit_A
         Motor-controller current limit, A, or None.
+    rated_voltage_V
+        Design voltage of the motors, V, or None.
+    no_load_wheel_speed_rad_s_per_V
+        Slope of the no-load line, wheel rad/s per volt applied, or None.
+    winding_resistance_ohm
+        Motor winding resistance, ohm, or None; with the torque constant and the no-load line it
+        sets the slope of the torque-speed line (:attr:`torque_speed_slope_Nm_per_rad_s`).
     """
 
     gear_ratio: float = 1.0
     gearbox_efficiency: float = 1.0
     torque_constant_Nm_per_A: float | None = None
     current_limit_A: float | None = None
+    rated_voltage_V: float | None = None
+    no_load_wheel_speed_rad_s_per_V: float | None = None
+    winding_resistance_ohm: float | None = None
 
     def __post_init__(self) -> None:
         if not self.gear_ratio > 0:
@@ -51,6 +64,48 @@ class Drivetrain:
             raise ParameterError(
                 f"torque constant must be > 0 Nm/A, got {self.torque_constant_Nm_per_A}"
             )
+
+        for name in (
+            "current_limit_A",
+            "rated_voltage_V",
+            "no_load_wheel_speed_rad_s_per_V",
+            "winding_resistance_ohm",
+        ):
+            value = getattr(self, name)
+            if value is not None and not value > 0:
+                raise ParameterError(f"drivetrain {name} must be > 0, got {value}")
+
+    @property
+    def wheel_torque_per_amp_Nm_per_A(self) -> float | None:
+        """Wheel torque per ampere of motor current, Nm/A (thesis section 5.4), or None."""
+        if self.torque_constant_Nm_per_A is None:
+            return None
+        return self.torque_constant_Nm_per_A * self.gear_ratio * self.gearbox_efficiency
+
+    @property
+    def torque_limit_Nm(self) -> float | None:
+        """Wheel torque at the current limit, Nm, or None."""
+        per_amp = self.wheel_torque_per_amp_Nm_per_A
+        if per_amp is None or self.current_limit_A is None:
+            return None
+        return per_amp * self.current_limit_A
+
+    @property
+    def no_load_speed_rad_s(self) -> float | None:
+        """No-load wheel speed at the rated voltage, rad/s, or None."""
+        if self.rated_voltage_V is None or self.no_load_wheel_speed_rad_s_per_V is None:
+            return None
+        return self.no_load_wheel_speed_rad_s_per_V * self.rated_voltage_V
+
+    @property
+    def torque_speed_slope_Nm_per_rad_s(self) -> float | None:
+        """Slope of the torque-speed line at the wheel, Nm/(rad/s): the wheel torque per ampere
+        times the back-EMF (V per wheel rad/s of the no-load line) over the winding resistance;
+        None when one of them is unknown."""
+        per_amp = self.wheel_torque_per_amp_Nm_per_A
+        if None in (per_amp, self.no_load_wheel_speed_rad_s_per_V, self.winding_resistance_ohm):
+            return None
+        return per_amp / self.no_load_wheel_speed_rad_s_per_V / self.winding_resistance_ohm
 
     def motor_torque_Nm(self, wheel_torque_Nm: Any) -> Any:
         """Motor torque, Nm, that delivers ``wheel_torque_Nm`` through the gearbox."""
@@ -79,9 +134,10 @@ class Rover:
         Wheel geometry.
     drivetrain
         Motor and gearbox.
-    extra
-        The ``[drivetrain]`` and ``[chassis]`` tables of the file as read (every value of
-        thesis table 6.1 for FrostyBoy), keyed ``"drivetrain"`` and ``"chassis"``.
+    chassis
+        The ``[chassis]`` table as read: the rigid-body values of the truth model (thesis table
+        6.1 for FrostyBoy), keyed by the field names of
+        :class:`rover_tools.simulation.RoverBody` (``track_m``, ``d_front_m``...).
     """
 
     name: str
@@ -90,7 +146,7 @@ class Rover:
     wheel: Wheel
     drivetrain: Drivetrain = field(default_factory=Drivetrain)
     source: str = ""
-    extra: dict[str, dict[str, Any]] = field(default_factory=dict)
+    chassis: dict[str, float] = field(default_factory=dict)
 
 
 def list_rovers() -> list[str]:
@@ -114,16 +170,15 @@ def load_rover(name_or_path: str | PathLike[str]) -> Rover:
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise LogFormatError(path, f"cannot read rover file: {exc}") from exc
     drive_table = dict(document.get("drivetrain", {}))
-    drive_keys = Drivetrain.__dataclass_fields__
     try:
         return Rover(
             name=str(document.get("name", path.stem)),
             mass_kg=float(document["mass_kg"]),
             n_wheels=int(document["n_wheels"]),
             wheel=Wheel(**document["wheel"]),
-            drivetrain=Drivetrain(**{k: v for k, v in drive_table.items() if k in drive_keys}),
+            drivetrain=Drivetrain(**drive_table),
             source=str(document.get("source", "")),
-            extra={"drivetrain": drive_table, "chassis": dict(document.get("chassis", {}))},
+            chassis=dict(document.get("chassis", {})),
         )
     except (KeyError, TypeError, ValueError) as exc:
         if isinstance(exc, ParameterError):

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from os import PathLike
@@ -13,10 +14,22 @@ import numpy as np
 
 from alps_app.atomic import atomic_write
 from rover_tools.errors import ParameterError
-from rover_tools.terramechanics import Terrain, Wheel, solve_wheel
+from rover_tools.terramechanics import (
+    STATUS_OK,
+    Terrain,
+    Wheel,
+    WheelForces,
+    WheelState,
+    solve_wheel,
+)
 from rover_tools.wheel_design.calculator import STANDARD_GRAVITY, mobility_efficiency
 
 SWEEP_COLUMNS = (
+    "snow",
+    "bulldozing_model",
+    "slip_sinkage",
+    "slip",
+    "n_wheels",
     "mass_kg",
     "width_m",
     "radius_m",
@@ -30,6 +43,10 @@ SWEEP_COLUMNS = (
 )
 SLIP_COLUMNS = (
     "snow",
+    "rover",
+    "load_N",
+    "bulldozing_model",
+    "slip_sinkage",
     "slip",
     "sinkage_m",
     "thrust_N",
@@ -51,10 +68,13 @@ class SweepResult:
     """Per-wheel results on a ``(mass, width, radius)`` grid at one slip.
 
     Every array has shape ``(len(masses_kg), len(widths_m), len(radii_m))``; see
-    :class:`~rover_tools.wheel_design.calculator.DesignPoint` for units.
+    :class:`~rover_tools.wheel_design.calculator.DesignPoint` for units. Immobilized points
+    (``status`` ``"immobilized"``) have NaN sinkage, forces and torque.
     """
 
     terrain_name: str
+    bulldozing_model: str
+    slip_sinkage: str
     slip: float
     n_wheels: int
     masses_kg: np.ndarray
@@ -69,7 +89,9 @@ class SweepResult:
     status: np.ndarray
 
     def to_csv(self, path: str | PathLike[str]) -> Path:
-        """Write one row per grid point with the columns of :data:`SWEEP_COLUMNS`."""
+        """Write one row per grid point with the columns of :data:`SWEEP_COLUMNS` (the snow and
+        model settings repeated on every row, so that rows of several files can be pooled;
+        immobilized points have empty sinkage, force and torque cells)."""
         grids = np.meshgrid(self.masses_kg, self.widths_m, self.radii_m, indexing="ij")
         columns = [
             *grids,
@@ -85,9 +107,16 @@ class SweepResult:
             with tmp.open("w", newline="", encoding="utf-8") as handle:
                 writer = csv.writer(handle)
                 writer.writerow(SWEEP_COLUMNS)
+                settings = [
+                    self.terrain_name,
+                    self.bulldozing_model,
+                    self.slip_sinkage,
+                    f"{self.slip:g}",
+                    self.n_wheels,
+                ]
                 for index in np.ndindex(self.sinkage_m.shape):
-                    row = [f"{float(c[index]):.6g}" for c in columns]
-                    writer.writerow([*row, str(self.status[index])])
+                    row = [_cell(c[index]) for c in columns]
+                    writer.writerow([*settings, *row, str(self.status[index])])
 
         return atomic_write(path, write)
 
@@ -122,9 +151,11 @@ def sweep(
         raise ParameterError(f"rover masses must be > 0 kg, got {masses}")
     width_grid, radius_grid = np.meshgrid(widths, radii, indexing="ij")
     loads = (masses * STANDARD_GRAVITY / n_wheels)[:, None, None]
-    state = solve_wheel(Wheel(radius_grid, width_grid), terrain, loads, slip)
+    state = _blank_immobilized(solve_wheel(Wheel(radius_grid, width_grid), terrain, loads, slip))
     return SweepResult(
         terrain_name=terrain.name,
+        bulldozing_model=terrain.wheel_terrain.bulldozing_model,
+        slip_sinkage=terrain.wheel_terrain.slip_sinkage,
         slip=float(slip),
         n_wheels=n_wheels,
         masses_kg=masses,
@@ -142,7 +173,8 @@ def sweep(
 
 @dataclass(frozen=True)
 class SlipCurve:
-    """Forces of one wheel under a fixed load over a range of slips (thesis fig. 3.4)."""
+    """Forces of one wheel under a fixed load over a range of slips (thesis fig. 3.4); NaN
+    where the wheel is immobilized."""
 
     terrain_name: str
     load_N: float
@@ -152,16 +184,34 @@ class SlipCurve:
     drawbar_pull_N: np.ndarray
     resistive_torque_Nm: np.ndarray
     status: np.ndarray
+    bulldozing_model: str = ""
+    slip_sinkage: str = ""
+    rover: str = ""
+
+    @property
+    def immobilized(self) -> bool:
+        """True when the wheel is immobilized at every slip of the curve."""
+        return not np.any(self.status == STATUS_OK)
 
 
 def slip_curve(
-    wheel: Wheel, terrain: Terrain, load_N: float, slips: Sequence[float] | np.ndarray
+    wheel: Wheel,
+    terrain: Terrain,
+    load_N: float,
+    slips: Sequence[float] | np.ndarray,
+    rover: str = "",
 ) -> SlipCurve:
-    """Thrust, drawbar pull, torque and sinkage of a wheel carrying ``load_N`` at each slip."""
+    """Thrust, drawbar pull, torque and sinkage of a wheel carrying ``load_N`` at each slip
+    (``rover`` names the rover in the CSV)."""
     slip = _axis("slips", slips)
-    state = solve_wheel(wheel, terrain, np.full(slip.shape, float(load_N)), slip)
+    state = _blank_immobilized(
+        solve_wheel(wheel, terrain, np.full(slip.shape, float(load_N)), slip)
+    )
     return SlipCurve(
         terrain_name=terrain.name,
+        bulldozing_model=terrain.wheel_terrain.bulldozing_model,
+        slip_sinkage=terrain.wheel_terrain.slip_sinkage,
+        rover=rover,
         load_N=float(load_N),
         slip=slip,
         sinkage_m=state.sinkage_m,
@@ -173,7 +223,8 @@ def slip_curve(
 
 
 def slip_curves_to_csv(curves: Sequence[SlipCurve], path: str | PathLike[str]) -> Path:
-    """Write the curves one row per slip, with the columns of :data:`SLIP_COLUMNS`."""
+    """Write the curves one row per slip, with the columns of :data:`SLIP_COLUMNS` (snow,
+    rover, load and model settings on every row; empty forces where immobilized)."""
 
     def write(tmp: Path) -> None:
         with tmp.open("w", newline="", encoding="utf-8") as handle:
@@ -188,7 +239,34 @@ def slip_curves_to_csv(curves: Sequence[SlipCurve], path: str | PathLike[str]) -
                         curve.drawbar_pull_N[n],
                         curve.resistive_torque_Nm[n],
                     )
-                    row = [f"{float(v):.6g}" for v in values]
-                    writer.writerow([curve.terrain_name, *row, str(curve.status[n])])
+                    settings = [
+                        curve.terrain_name,
+                        curve.rover,
+                        f"{curve.load_N:.6g}",
+                        curve.bulldozing_model,
+                        curve.slip_sinkage,
+                    ]
+                    row = [_cell(v) for v in values]
+                    writer.writerow([*settings, *row, str(curve.status[n])])
 
     return atomic_write(path, write)
+
+
+def _cell(value: float) -> str:
+    """A CSV cell: the number, or empty where there is none (an immobilized point)."""
+    value = float(value)
+    return f"{value:.6g}" if np.isfinite(value) else ""
+
+
+def _blank_immobilized(state: WheelState) -> WheelState:
+    """``state`` with NaN sinkage, angles, forces and torque where it is not :data:`STATUS_OK`:
+    an immobilized wheel has no equilibrium, so its forces at the axle are not reported."""
+    stuck = np.asarray(state.status) != STATUS_OK
+    if not stuck.any():
+        return state
+    blank = {
+        f.name: np.where(stuck, np.nan, getattr(state, f.name))
+        for f in dataclasses.fields(WheelForces)
+        if f.name != "slip"
+    }
+    return dataclasses.replace(state, **blank)

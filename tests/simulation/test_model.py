@@ -37,7 +37,7 @@ def test_slip_follows_eq_5_3_for_driving_and_braking():
 
 
 def test_axle_loads_sum_to_the_weight_and_split_by_the_lever_arms():
-    rover = RoverBody()
+    rover = RoverBody.preset()
     front, rear = axle_loads(
         rover.mass_kg, rover.d_front_m, rover.d_rear_m, rover.com_height_m, 0.0, 0.0
     )
@@ -78,7 +78,7 @@ class IdealTraction(FreeWheels):
 
 def quiet_scenario(**changes) -> Scenario:
     motor = MotorModel(torque_noise_Nm=0.0)
-    rover = RoverBody(wheel_damping_Nm_per_rad_s=0.0, restoring_moment_Nm_per_rad_s=0.0)
+    rover = RoverBody.preset(wheel_damping_Nm_per_rad_s=0.0, restoring_moment_Nm_per_rad_s=0.0)
     base = Scenario(name="test", motor=motor, rover=rover, duration_s=3.0)
     return base.replace(**changes)
 
@@ -170,7 +170,8 @@ def test_terrain_step_applies_under_the_chosen_wheels_from_its_time():
 def test_grid_model_matches_the_direct_solver():
     scenario = load_scenario("fig6_12")
     field = terrain_field(scenario, np.random.default_rng(0))
-    options = BulldozingOptions(cohesion_scale=0.001)
+    options = BulldozingOptions()
+    assert scenario.terrain.wheel_terrain.bulldozing_model == "thesis-code"
     grid = GridWheelTerrain(build_table(scenario, field), scenario.wheel, scenario.terrain, options)
     direct = DirectWheelTerrain(scenario.wheel, scenario.terrain, options)
     z = np.array([0.05, 0.08, 0.1, 0.12])
@@ -223,7 +224,7 @@ def test_bad_scenario_files_raise_a_typed_error_naming_the_file(tmp_path):
 
 def test_invalid_parameters_are_rejected():
     with pytest.raises(ParameterError):
-        RoverBody(mass_kg=-1.0)
+        RoverBody.preset(mass_kg=-1.0)
     with pytest.raises(ParameterError):
         TerrainStep("k", 65.0, (0,), time_s=1.0, distance_m=2.0)
     with pytest.raises(ParameterError):
@@ -318,27 +319,33 @@ def test_global_bulldozing_cohesion_ignores_the_wheel_cohesion():
     wheel_values = own.resistance_N(depth, c)
     assert wheel_values[1] > wheel_values[0]
     np.testing.assert_allclose(shared.resistance_N(depth, c), own.resistance_N(depth, 1.2))
-    # eq. 3.14 is affine in c: the cohesion part scales with cohesion_scale
-    tiny = Bulldozing(scenario.wheel, scenario.terrain, BulldozingOptions(cohesion_scale=0.001))
-    weight_only = Bulldozing(scenario.wheel, scenario.terrain, BulldozingOptions(cohesion_scale=0))
-    expected = weight_only.resistance_N(depth, c) + 0.001 * (
-        wheel_values - weight_only.resistance_N(depth, c)
+    # eq. 3.14 is affine in c: the thesis code's cohesion part is 1000 times the SI one's smaller
+    options = BulldozingOptions()
+    si = Bulldozing(scenario.wheel, scenario.terrain.with_values(bulldozing_model="si"), options)
+    weight_only = Bulldozing(
+        scenario.wheel, scenario.terrain.with_values(c_kPa=0.0, bulldozing_model="si"), options
     )
-    np.testing.assert_allclose(tiny.resistance_N(depth, c), expected)
+    weight = weight_only.resistance_N(depth, 0.0)
+    expected = weight + 0.001 * (si.resistance_N(depth, c) - weight)
+    np.testing.assert_allclose(wheel_values, expected)
+    none = scenario.terrain.with_values(bulldozing_model="none")
+    np.testing.assert_array_equal(
+        Bulldozing(scenario.wheel, none, options).resistance_N(depth, c), 0
+    )
 
 
-def test_si_bulldozing_matches_the_terramechanics_drawbar_pull():
+@pytest.mark.parametrize("model", ["si", "thesis-code"])
+def test_simulator_bulldozing_matches_the_calculator_drawbar_pull(model):
     from rover_tools.terramechanics import wheel_forces
 
     scenario = load_scenario("fig6_12")
+    scenario = scenario.replace(terrain=scenario.terrain.with_values(bulldozing_model=model))
     direct = DirectWheelTerrain(scenario.wheel, scenario.terrain, BulldozingOptions())
     z, i = np.array([0.04, 0.09]), np.array([0.1, 0.6])
     k, c = np.array([40.0, 55.0]), np.array([1.2, 0.8])
     _, pull, torque = direct(z, i, k, c)
     for n in range(2):
-        terrain = scenario.terrain.with_values(
-            k_kPa_per_m=k[n], c_kPa=c[n], slip_sinkage="none", bulldozing=True
-        )
+        terrain = scenario.terrain.with_values(k_kPa_per_m=k[n], c_kPa=c[n], slip_sinkage="none")
         reference = wheel_forces(scenario.wheel, terrain, z[n], i[n])
         assert pull[n] == pytest.approx(reference.drawbar_pull_N, rel=1e-9)
         assert torque[n] == pytest.approx(reference.resistive_torque_Nm, rel=1e-9)

@@ -7,6 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from alps_app.resources import resource_path
+from rover_tools.errors import ParameterError
 from rover_tools.terramechanics import (
     Bekker,
     PrestonThomas,
@@ -75,11 +77,36 @@ def test_frostyboy_preset_has_table_6_1() -> None:
     assert (rover.wheel.radius_m, rover.wheel.width_m, rover.wheel.n_grousers) == (0.265, 0.45, 68)
     assert rover.wheel.grouser_height_m == pytest.approx(0.05 * 0.265)
     assert (rover.drivetrain.gear_ratio, rover.drivetrain.gearbox_efficiency) == (40.0, 0.8)
-    chassis = rover.extra["chassis"]
-    assert chassis["track_width_m"] == 1.142
-    assert (chassis["front_axle_distance_m"], chassis["rear_axle_distance_m"]) == (0.579, 0.515)
+    chassis = rover.chassis
+    assert chassis["track_m"] == 1.142
+    assert (chassis["d_front_m"], chassis["d_rear_m"]) == (0.579, 0.515)
     assert (chassis["yaw_inertia_kg_m2"], chassis["wheel_inertia_kg_m2"]) == (36.05, 0.415)
     assert set(list_rovers()) >= {"cool-robot", "yeti", "frostyboy"}
+
+
+def test_the_truth_model_reads_frostyboy_from_its_preset_only(tmp_path: Path) -> None:
+    """One description of the rover: a changed preset file changes the simulated body, the
+    wheel and the drive line (2.079 Nm/A / 0.6389 rad/s/V / 0.436 ohm = 7.46 Nm/(rad/s))."""
+    from rover_tools.simulation import RoverBody
+    from rover_tools.simulation.scenario import scenario_from_dict
+
+    body = RoverBody.preset("frostyboy")
+    assert (body.mass_kg, body.track_m, body.restoring_moment_Nm_per_rad_s) == (90.0, 1.142, 0.3)
+    text = resource_path("rovers", "frostyboy.toml").read_text(encoding="utf-8")
+    heavier = tmp_path / "heavy.toml"
+    heavier.write_text(
+        text.replace("mass_kg = 90.0", "mass_kg = 120.0").replace(
+            "track_m = 1.142", "track_m = 1.3"
+        ),
+        encoding="utf-8",
+    )
+    scenario = scenario_from_dict({"name": "x", "rover": {"preset": str(heavier)}})
+    assert (scenario.rover.mass_kg, scenario.rover.track_m) == (120.0, 1.3)
+    assert scenario.wheel == load_rover("frostyboy").wheel
+    assert scenario.motor.torque_speed_slope_Nm_per_rad_s == pytest.approx(7.46, abs=0.01)
+    assert scenario.motor.torque_limit_Nm == pytest.approx(83.2, abs=0.1)
+    with pytest.raises(ParameterError, match="lacks"):
+        RoverBody.preset("cool-robot")
 
 
 def test_frostyboy_torque_constant_matches_the_logged_torque_per_current(shared_data: Path) -> None:

@@ -95,8 +95,11 @@ def test_array_solver_balances_every_load(well_bonded: Terrain) -> None:
 
 
 def test_drawbar_pull_rises_with_slip_for_poorly_bonded_snow(poorly_bonded: Terrain) -> None:
+    """In SI the cohesion term of the bulldozing resistance dominates and shrinks as theta_m
+    moves forward with slip (eq. 3.3), so the drawbar pull rises with slip at every slip."""
     slips = np.linspace(0.0, 1.0, 11)
-    state = solve_wheel(Wheel(0.265, 0.45), poorly_bonded, np.full(11, FROSTYBOY_LOAD_N), slips)
+    si = poorly_bonded.with_values(bulldozing_model="si")
+    state = solve_wheel(Wheel(0.265, 0.45), si, np.full(11, FROSTYBOY_LOAD_N), slips)
     assert np.all(np.diff(state.drawbar_pull_N) > 0)
     assert np.all(np.diff(state.thrust_N) > 0)
 
