@@ -347,6 +347,7 @@ class FloatLineEdit(QLineEdit):
         validator.setLocale(self.locale().c())
         self.setValidator(validator)
         self._minimum, self._maximum = float(minimum), float(maximum)
+        self._decimals = decimals
         self.textChanged.connect(self._on_text)
         self.setValue(value)
 
@@ -360,8 +361,9 @@ class FloatLineEdit(QLineEdit):
         return self._parse() if self.is_valid() else None
 
     def setValue(self, value: float) -> None:
-        """Set the text to ``value`` (repr formatting, so it round-trips exactly)."""
-        self.setText(repr(float(value)))
+        """Set the text to ``value`` (repr formatting, so it round-trips exactly; an integer
+        without decimals when the edit takes none)."""
+        self.setText(str(round(value)) if self._decimals == 0 else repr(float(value)))
 
     def _parse(self) -> float | None:
         try:

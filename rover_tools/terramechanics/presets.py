@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import tomllib
 from collections.abc import Mapping
-from dataclasses import asdict
+from dataclasses import asdict, fields
 from os import PathLike
 from pathlib import Path
 from typing import Any
@@ -56,8 +56,17 @@ from rover_tools.terramechanics.terrain import (
     WheelTerrain,
 )
 
-_PRESSURE = {"bekker": Bekker, "preston-thomas": PrestonThomas}
-_SHEAR = {"poorly-bonded": PoorlyBonded, "well-bonded": WellBonded}
+PRESSURE_MODELS = {"bekker": Bekker, "preston-thomas": PrestonThomas}
+"""Pressure-sinkage laws by their ``[pressure] model`` name."""
+SHEAR_MODELS = {"poorly-bonded": PoorlyBonded, "well-bonded": WellBonded}
+"""Shear laws by their ``[shear] model`` name."""
+
+
+def model_parameters(models: Mapping[str, type]) -> dict[str, tuple[str, ...]]:
+    """The parameter names of each model of :data:`PRESSURE_MODELS` or :data:`SHEAR_MODELS`."""
+    return {name: tuple(f.name for f in fields(cls)) for name, cls in models.items()}
+
+
 _TOML_ALIASES = {"lambda": "sinkage_ratio"}
 
 
@@ -141,8 +150,8 @@ def terrain_from_mapping(document: Mapping[str, Any]) -> Terrain:
     except TypeError as exc:
         raise TypeError(f"[wheel_terrain] {exc}") from None
     return Terrain(
-        pressure=_model(_table(document, "pressure"), "pressure", _PRESSURE),
-        shear=_model(_table(document, "shear"), "shear", _SHEAR),
+        pressure=_model(_table(document, "pressure"), "pressure", PRESSURE_MODELS),
+        shear=_model(_table(document, "shear"), "shear", SHEAR_MODELS),
         wheel_terrain=interaction,
         name=str(document.get("name", "")),
         source=str(document.get("source", "")),

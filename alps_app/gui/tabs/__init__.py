@@ -24,7 +24,13 @@ from PySide6.QtWidgets import QWidget
 
 log = logging.getLogger(__name__)
 
-TAB_MODULES: tuple[str, ...] = ("picking", "wheel_design", "truth_model", "idea_replay")
+TAB_MODULES: tuple[str, ...] = (
+    "picking",
+    "wheel_design",
+    "validation",
+    "truth_model",
+    "idea_replay",
+)
 """Module names (in this package) of the tabs, in display order."""
 
 

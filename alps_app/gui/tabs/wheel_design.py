@@ -9,7 +9,7 @@ number comes from :mod:`rover_tools.wheel_design`; the tab computes nothing itse
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -17,11 +17,9 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import (
-    QCheckBox,
     QComboBox,
     QFileDialog,
     QFormLayout,
-    QGridLayout,
     QGroupBox,
     QHBoxLayout,
     QLabel,
@@ -33,9 +31,7 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.common import (
-    CancelledCallback,
     FloatLineEdit,
-    ProgressCallback,
     TaskPanel,
     add_legend,
     export_curves_csv,
@@ -43,129 +39,40 @@ from alps_app.gui.common import (
     make_plot_widget,
     show_error,
 )
+from alps_app.gui.tabs.wheel_inputs import (
+    BULLDOZING_LABELS,
+    INTEGER_FIELDS,
+    PRESSURE_KEYS,
+    ROVER_FIELDS,
+    SHEAR_KEYS,
+    SNOW_FIELDS,
+    WHEEL_TERRAIN_KEYS,
+    FormError,
+    Inputs,
+    compute_curves,
+)
+from alps_app.gui.tabs.wheel_results import ResultsBox
 from rover_tools.errors import RoverToolsError
 from rover_tools.terramechanics import (
-    Bekker,
-    PoorlyBonded,
-    PrestonThomas,
     Terrain,
-    WellBonded,
     Wheel,
-    WheelTerrain,
     list_presets,
     load_terrain,
+    terrain_from_mapping,
 )
-from rover_tools.terramechanics.terrain import SLIP_SINKAGE_MODELS
+from rover_tools.terramechanics.terrain import BULLDOZING_MODELS, SLIP_SINKAGE_MODELS
 from rover_tools.wheel_design import (
     DesignPoint,
     Drivetrain,
     design_point,
     list_rovers,
     load_rover,
-    slip_curve,
-    sweep,
-    wheel_load_N,
 )
 
 TITLE = "Wheel design"
 
 DEBOUNCE_MS = 200
 """Pause after the last edit before the results are recomputed, ms."""
-
-CURVE_SLIPS = np.linspace(0.0, 1.0, 26)
-SWEEP_POINTS = 12
-
-# (key, label with unit, minimum, maximum)
-ROVER_FIELDS = (
-    ("mass_kg", "Mass [kg]", 1.0, 1e4),
-    ("n_wheels", "Wheels", 1.0, 16.0),
-    ("radius_m", "Wheel radius [m]", 0.02, 3.0),
-    ("width_m", "Wheel width [m]", 0.01, 3.0),
-    ("n_grousers", "Grousers", 0.0, 500.0),
-    ("grouser_height_m", "Grouser height [m]", 0.0, 0.5),
-    ("gear_ratio", "Gear ratio", 1e-3, 1e4),
-    ("gearbox_efficiency", "Gearbox efficiency", 1e-3, 1.0),
-)
-SNOW_FIELDS = (
-    ("k_kPa_per_m", "k [kPa/m]", 1e-3, 1e5),
-    ("zm_m", "z_m [m]", 1e-3, 10.0),
-    ("kc", "k_c [kN/m^(n+1)]", 0.0, 1e5),
-    ("kphi", "k_phi [kN/m^(n+2)]", 0.0, 1e6),
-    ("n", "n", 0.01, 10.0),
-    ("c_kPa", "Cohesion c [kPa]", 0.0, 1e3),
-    ("phi_deg", "Friction angle phi [deg]", 0.0, 89.0),
-    ("Ks_m", "K_s [m]", 1e-5, 10.0),
-    ("Kw_m", "K_w [m]", 1e-5, 10.0),
-    ("Kr", "K_r", 1e-3, 1.0),
-    ("c1", "c_1", -5.0, 5.0),
-    ("c2", "c_2", -5.0, 5.0),
-    ("theta2_deg", "theta_2 [deg]", -89.0, 0.0),
-    ("S", "Slip-sinkage S", 0.0, 10.0),
-    ("gamma_kN_per_m3", "gamma [kN/m^3]", 0.0, 100.0),
-)
-PRESSURE_KEYS = {"preston-thomas": ("k_kPa_per_m", "zm_m"), "bekker": ("kc", "kphi", "n")}
-SHEAR_KEYS = {"poorly-bonded": ("Ks_m",), "well-bonded": ("Kw_m", "Kr")}
-RESULTS = (
-    ("normal_load_N", "Load per wheel", "N", "{:.1f}"),
-    ("sinkage_m", "Sinkage", "m", "{:.4f}"),
-    ("static_sinkage_m", "Static sinkage", "m", "{:.4f}"),
-    ("compaction_resistance_N", "Compaction resistance", "N", "{:.2f}"),
-    ("bulldozing_resistance_N", "Bulldozing resistance", "N", "{:.2f}"),
-    ("thrust_N", "Gross thrust", "N", "{:.2f}"),
-    ("drawbar_pull_N", "Drawbar pull", "N", "{:.2f}"),
-    ("resistive_torque_Nm", "Resistive torque", "Nm", "{:.2f}"),
-    ("mobility_efficiency", "Mobility efficiency", "N/Nm", "{:.3f}"),
-    ("traction_coefficient", "Traction coefficient", "", "{:.3f}"),
-    ("motor_torque_Nm", "Motor torque", "Nm", "{:.3f}"),
-    ("motor_current_A", "Motor current", "A", "{:.2f}"),
-    ("theta1_rad", "theta_1", "rad", "{:.4f}"),
-    ("thetam_rad", "theta_m", "rad", "{:.4f}"),
-    ("theta2_rad", "theta_2", "rad", "{:.4f}"),
-    ("grousers_required", "Grousers required (eq. 3.16)", "", "{:.1f}"),
-    ("grousers_sufficient", "Grousers sufficient", "", "{}"),
-    ("status", "Status", "", "{}"),
-)
-
-
-def format_result(key: str, value: Any) -> str:
-    """The text the tab shows for one result (``-`` when there is none)."""
-    fmt = next(f for k, _, _, f in RESULTS if k == key)
-    if value is None:
-        return "-"
-    return fmt.format(value)
-
-
-class FormError(RoverToolsError):
-    """A field of the form holds an invalid value."""
-
-
-@dataclass(frozen=True)
-class Inputs:
-    """The form's values as core objects."""
-
-    mass_kg: float
-    n_wheels: int
-    wheel: Wheel
-    drivetrain: Drivetrain
-    terrain: Terrain
-    slip: float
-
-
-def compute_curves(
-    inputs: Inputs, progress: ProgressCallback, cancelled: CancelledCallback
-) -> dict[str, Any]:
-    """Force-slip curve and width/radius design paths for the current inputs (worker thread)."""
-    load = wheel_load_N(inputs.mass_kg, inputs.n_wheels)
-    progress(0.1, "Force-slip curve")
-    curve = slip_curve(inputs.wheel, inputs.terrain, load, CURVE_SLIPS)
-    if cancelled():
-        return {}
-    progress(0.5, "Design paths")
-    b, r = inputs.wheel.width_m, inputs.wheel.radius_m
-    widths = np.linspace(b, b + 0.4, SWEEP_POINTS)
-    radii = np.linspace(r, r + 0.3, SWEEP_POINTS)
-    paths = sweep(inputs.terrain, widths, radii, [inputs.mass_kg], inputs.slip, inputs.n_wheels)
-    return {"curve": curve, "paths": paths}
 
 
 class WheelDesignTab(QWidget):
@@ -184,7 +91,7 @@ class WheelDesignTab(QWidget):
         self.fields: dict[str, FloatLineEdit] = {}
         self.result_labels: dict[str, QLabel] = {}
         self.point: DesignPoint | None = None
-        self._torque_constant: float | None = None
+        self._drivetrain = Drivetrain()
         self._curves: dict[str, Any] = {}
         self._pending_curves = False
         self._timer = QTimer(self)
@@ -202,11 +109,15 @@ class WheelDesignTab(QWidget):
         self.shear_combo.addItems(list(SHEAR_KEYS))
         self.slip_sinkage_combo = QComboBox()
         self.slip_sinkage_combo.addItems(list(SLIP_SINKAGE_MODELS))
-        self.bulldozing_check = QCheckBox("Bulldozing (eq. 3.14)")
+        self.bulldozing_combo = QComboBox()
+        for model in BULLDOZING_MODELS:
+            self.bulldozing_combo.addItem(BULLDOZING_LABELS[model], model)
         self.slip_edit = FloatLineEdit(0.25, -1.0, 1.0)
         self.message = QLabel()
         self.message.setWordWrap(True)
         self.tasks = TaskPanel()
+        self.results = ResultsBox()
+        self.result_labels = self.results.labels
 
         form = QVBoxLayout()
         form.addWidget(self._rover_box())
@@ -243,7 +154,7 @@ class WheelDesignTab(QWidget):
         right.setLayout(plots)
 
         middle = QVBoxLayout()
-        middle.addWidget(self._results_box())
+        middle.addWidget(self.results)
         middle.addWidget(self.message)
         middle.addStretch(1)
         middle_widget = QWidget()
@@ -260,7 +171,7 @@ class WheelDesignTab(QWidget):
         self.snow_combo.currentTextChanged.connect(self.load_snow_preset)
         for combo in (self.pressure_combo, self.shear_combo, self.slip_sinkage_combo):
             combo.currentTextChanged.connect(self._models_changed)
-        self.bulldozing_check.toggled.connect(self.schedule)
+        self.bulldozing_combo.currentIndexChanged.connect(self.schedule)
         self.slip_edit.textChanged.connect(self.schedule)
         self.tasks.busyChanged.connect(self._on_busy)
 
@@ -270,7 +181,8 @@ class WheelDesignTab(QWidget):
         self.load_snow_preset(self.snow_combo.currentText())
 
     def _edit(self, key: str, minimum: float, maximum: float) -> FloatLineEdit:
-        edit = FloatLineEdit(minimum, minimum, maximum)
+        decimals = 0 if key in INTEGER_FIELDS else 6
+        edit = FloatLineEdit(minimum, minimum, maximum, decimals=decimals)
         edit.textChanged.connect(self.schedule)
         self.fields[key] = edit
         return edit
@@ -299,19 +211,7 @@ class WheelDesignTab(QWidget):
             layout.addRow(text, self._edit(key, low, high))
             self._snow_rows[key] = (text, self.fields[key])
         layout.addRow("Slip-sinkage", self.slip_sinkage_combo)
-        layout.addRow("", self.bulldozing_check)
-        return box
-
-    def _results_box(self) -> QGroupBox:
-        box = QGroupBox("Operating point (per wheel)")
-        grid = QGridLayout(box)
-        for row, (key, label, unit, _) in enumerate(RESULTS):
-            value = QLabel("-")
-            value.setObjectName(f"{key}_value")
-            self.result_labels[key] = value
-            grid.addWidget(QLabel(label), row, 0)
-            grid.addWidget(value, row, 1)
-            grid.addWidget(QLabel(unit), row, 2)
+        layout.addRow("Bulldozing (eq. 3.14)", self.bulldozing_combo)
         return box
 
     def load_rover_preset(self, name: str) -> None:
@@ -329,7 +229,7 @@ class WheelDesignTab(QWidget):
             "gear_ratio": rover.drivetrain.gear_ratio,
             "gearbox_efficiency": rover.drivetrain.gearbox_efficiency,
         }
-        self._torque_constant = rover.drivetrain.torque_constant_Nm_per_A
+        self._drivetrain = rover.drivetrain
         for key, value in values.items():
             self.fields[key].setValue(value)
 
@@ -360,7 +260,7 @@ class WheelDesignTab(QWidget):
         self.shear_combo.setCurrentText(terrain.shear.model)
         wt = terrain.wheel_terrain
         self.slip_sinkage_combo.setCurrentText(wt.slip_sinkage)
-        self.bulldozing_check.setChecked(wt.bulldozing)
+        self.bulldozing_combo.setCurrentIndex(BULLDOZING_MODELS.index(wt.bulldozing_model))
         values = {
             **asdict(terrain.pressure),
             **asdict(terrain.shear),
@@ -398,30 +298,32 @@ class WheelDesignTab(QWidget):
         v = {key: edit.value() for key, edit in self.fields.items() if self._needed(key)}
         pressure_model = self.pressure_combo.currentText()
         shear_model = self.shear_combo.currentText()
-        pressure = (
-            PrestonThomas(v["k_kPa_per_m"], v["zm_m"])
-            if pressure_model == "preston-thomas"
-            else Bekker(v["kc"], v["kphi"], v["n"])
-        )
-        shear = (
-            PoorlyBonded(v["c_kPa"], v["phi_deg"], v["Ks_m"])
-            if shear_model == "poorly-bonded"
-            else WellBonded(v["c_kPa"], v["phi_deg"], v["Kw_m"], v["Kr"])
-        )
-        wheel_terrain = WheelTerrain(
-            c1=v["c1"],
-            c2=v["c2"],
-            theta2_deg=v["theta2_deg"],
-            slip_sinkage=self.slip_sinkage_combo.currentText(),
-            S=v["S"],
-            gamma_kN_per_m3=v["gamma_kN_per_m3"],
-            bulldozing=self.bulldozing_check.isChecked(),
-        )
+        document = {
+            "name": self.snow_combo.currentText(),
+            "pressure": {
+                "model": pressure_model,
+                **{k: v[k] for k in PRESSURE_KEYS[pressure_model]},
+            },
+            "shear": {"model": shear_model, **{k: v[k] for k in SHEAR_KEYS[shear_model]}},
+            "wheel_terrain": {
+                **{k: v[k] for k in WHEEL_TERRAIN_KEYS},
+                "slip_sinkage": self.slip_sinkage_combo.currentText(),
+                "bulldozing_model": self.bulldozing_combo.currentData(),
+            },
+        }
+        try:
+            terrain = terrain_from_mapping(document)
+        except (KeyError, TypeError) as exc:
+            raise FormError(f"invalid snow: {exc}") from None
         wheel = Wheel(
             v["radius_m"], v["width_m"], int(round(v["n_grousers"])), v["grouser_height_m"]
         )
-        drivetrain = Drivetrain(v["gear_ratio"], v["gearbox_efficiency"], self._torque_constant)
-        terrain = Terrain(pressure, shear, wheel_terrain, name=self.snow_combo.currentText())
+        drivetrain = Drivetrain(
+            v["gear_ratio"],
+            v["gearbox_efficiency"],
+            self._drivetrain.torque_constant_Nm_per_A,
+            self._drivetrain.current_limit_A,
+        )
         return Inputs(
             v["mass_kg"],
             int(round(v["n_wheels"])),
@@ -455,15 +357,12 @@ class WheelDesignTab(QWidget):
             self.point = None
             self.message.setText(str(exc))
             self.message.setStyleSheet("color: #b00000;")
-            for label in self.result_labels.values():
-                label.setText("-")
+            self.results.show_point(None)
             self.resultsUpdated.emit()
             return
         self.message.setText("")
         self.message.setStyleSheet("")
-        values = self.point.as_dict()
-        for key, label in self.result_labels.items():
-            label.setText(format_result(key, values[key]))
+        self.results.show_point(self.point)
         self.resultsUpdated.emit()
         self._start_curves(inputs)
 
@@ -488,14 +387,20 @@ class WheelDesignTab(QWidget):
             return
         self._curves = {}
         curve = result["curve"]
-        ok = curve.status == "ok"
         self.slip_plot.clear()
-        for name, values, color in (
-            ("drawbar pull [N]", curve.drawbar_pull_N, "b"),
-            ("thrust [N]", curve.thrust_N, "g"),
-        ):
-            self.slip_plot.plot(curve.slip[ok], values[ok], pen=pg.mkPen(color, width=2), name=name)
-            self._curves[f"{name} vs slip"] = (curve.slip[ok], values[ok])
+        if curve.immobilized:
+            self._mark_immobilized(self.slip_plot, curve.slip, "immobilized at every slip")
+        else:
+            for name, values, color in (
+                ("drawbar pull [N]", curve.drawbar_pull_N, "b"),
+                ("thrust [N]", curve.thrust_N, "g"),
+            ):
+                pen = pg.mkPen(color, width=2)
+                self.slip_plot.plot(curve.slip, values, pen=pen, name=name, connect="finite")
+                self._curves[f"{name} vs slip"] = (curve.slip, values)
+            stuck = curve.status != "ok"
+            if stuck.any():
+                self._mark_immobilized(self.slip_plot, curve.slip[stuck], "immobilized")
         paths = result["paths"]
         self.torque_plot.clear()
         for name, index, color in (
@@ -503,6 +408,8 @@ class WheelDesignTab(QWidget):
             ("larger radius", (0, 0, slice(None)), "r"),
         ):
             ok = paths.status[index] == "ok"
+            if not ok.any():
+                continue
             x, y = paths.sinkage_m[index][ok], paths.resistive_torque_Nm[index][ok]
             self.torque_plot.plot(
                 x,
@@ -515,6 +422,20 @@ class WheelDesignTab(QWidget):
                 name=name,
             )
             self._curves[f"{name}: torque [Nm] vs sinkage [m]"] = (x, y)
+
+    @staticmethod
+    def _mark_immobilized(plot: pg.PlotWidget, slips: np.ndarray, name: str) -> None:
+        """Crosses on the slip axis where the wheel is immobilized (no forces to draw)."""
+        plot.plot(
+            slips,
+            np.zeros(slips.size),
+            pen=None,
+            symbol="x",
+            symbolSize=10,
+            symbolPen=pg.mkPen("#b00000", width=2),
+            symbolBrush="#b00000",
+            name=name,
+        )
 
     def export_png(self) -> None:
         path, _ = QFileDialog.getSaveFileName(self, "Export plots", "wheel_design.png", "*.png")
