@@ -33,11 +33,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_validate(args: argparse.Namespace) -> int:
+    from rover_tools.cli.arguments import check_outputs, check_plot
     from rover_tools.logio import read_log
     from rover_tools.terramechanics import load_terrain
     from rover_tools.wheel_design.rovers import load_rover
     from rover_tools.wheel_design.validation import validate
 
+    check_plot("--plot", args.plot)
+    check_outputs([("--csv", args.csv), ("--plot", args.plot)], [*args.logs, args.snow, args.rover])
     logs = [read_log(path) for path in args.logs]
     result = validate(logs, load_terrain(args.snow), load_rover(args.rover))
     log = result.logged

@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rover_tools.cli.arguments import check_outputs, check_plot
 from rover_tools.terramechanics import Terrain, Wheel, list_presets, load_terrain
 from rover_tools.terramechanics.terrain import BULLDOZING_MODELS
 from rover_tools.wheel_design import (
@@ -235,6 +236,8 @@ def run_wheel(args: argparse.Namespace) -> int:
 
 
 def run_sweep(args: argparse.Namespace) -> int:
+    check_plot("--plot", args.plot)
+    check_outputs([("--out", args.out), ("--plot", args.plot)], [args.snow])
     result = sweep(
         _terrain(args, args.snow), args.width, args.radius, args.mass, args.slip, args.wheels
     )
@@ -255,9 +258,11 @@ def run_sweep(args: argparse.Namespace) -> int:
 
 
 def run_slip_curve(args: argparse.Namespace) -> int:
+    snows = args.snow or list(DEFAULT_CURVE_SNOWS)
+    check_plot("--plot", args.plot)
+    check_outputs([("--out", args.out), ("--plot", args.plot)], [*snows, args.rover])
     mass, wheels, wheel, _ = _rover_setup(args)
     load = wheel_load_N(mass, wheels)
-    snows = args.snow or list(DEFAULT_CURVE_SNOWS)
     rover = Path(args.rover).stem
     curves = [
         slip_curve(wheel, _terrain(args, snow), load, args.slips, rover=rover) for snow in snows
