@@ -25,6 +25,8 @@ def tab(qtbot):
 def _open(qtbot, tab, paths):
     with qtbot.waitSignal(tab.replayed, timeout=60000):
         assert tab.open_paths(paths)
+    # the worker's "finished" arrives after "replayed": wait for it before the next task
+    qtbot.waitUntil(lambda: not tab.task_panel.busy, timeout=60000)
 
 
 def test_markers_match_the_core_detections(qtbot, tab):
