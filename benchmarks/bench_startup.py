@@ -35,13 +35,18 @@ def _env() -> dict[str, str]:
     return env
 
 
+def _script(code: str) -> str:
+    """``code`` as a script that ends quietly when the command calls ``sys.exit``."""
+    return f"try:\n    {code}\nexcept SystemExit:\n    pass"
+
+
 def run_s(code: str) -> float:
     """Best wall time (s) of ``python -c code`` over :data:`REPEAT` runs."""
     best = float("inf")
     for _ in range(REPEAT):
         t0 = time.perf_counter()
         subprocess.run(
-            [sys.executable, "-c", f"import sys\ntry:\n    {code}\nexcept SystemExit:\n    pass"],
+            [sys.executable, "-c", _script(code)],
             env=_env(),
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
@@ -54,7 +59,13 @@ def run_s(code: str) -> float:
 def slowest_imports(code: str, n: int = 4) -> list[tuple[float, str]]:
     """The ``n`` top-level imports with the largest cumulative time (s) under ``-X importtime``."""
     done = subprocess.run(
-        [sys.executable, "-X", "importtime", "-c", f"try:\n    {code}\nexcept SystemExit:\n    pass"],
+        [
+            sys.executable,
+            "-X",
+            "importtime",
+            "-c",
+            f"try:\n    {code}\nexcept SystemExit:\n    pass",
+        ],
         env=_env(),
         capture_output=True,
         text=True,
@@ -64,10 +75,7 @@ def slowest_imports(code: str, n: int = 4) -> list[tuple[float, str]]:
     for line in done.stderr.splitlines():
         parts = line.split("|")
         if len(parts) == 3 and parts[1].strip().isdigit():
-            name = parts[2].rstrip()
-            if not name.startswith("  ") or name.startswith(" " * 3):
-                pass
-            rows.append((int(parts[1]) / 1e6, name.strip()))
+            rows.append((int(parts[1]) / 1e6, parts[2].strip()))
     return sorted(rows, reverse=True)[:n]
 
 

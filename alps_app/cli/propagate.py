@@ -13,10 +13,12 @@ import argparse
 import sys
 from pathlib import Path
 
+from alps_app.output_paths import refuse_input_as_output, refuse_replacing
 from alps_app.picking.session import load_session, save_session
 from alps_app.picking.transect import Transect, session_path
 from alps_app.progress import Task
 
+from .export import add_force_argument
 from .trace import layer_summary, read_processed
 
 SESSION_RECIPE = "session"
@@ -27,9 +29,14 @@ def _print_progress(fraction: float, message: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    first = load_session(args.session)
     paths = [Path(p) for p in args.next_files]
     out_dir = Path(args.out_dir) if args.out_dir else None
+    inputs = [args.session, *args.next_files, args.recipe]
+    for path in paths:
+        target = session_path(path, out_dir)
+        refuse_input_as_output([("--out-dir", target)], inputs)
+        refuse_replacing("--out-dir", target, "picking session", force=args.force)
+    first = load_session(args.session)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
     transect = Transect.continuing(first, paths, use_sessions=False)
@@ -65,4 +72,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="processing of the next files: the session's own history (default), none, "
         "a preset name or a recipe file",
     )
+    add_force_argument(parser)
     parser.set_defaults(func=run)

@@ -10,7 +10,6 @@ the user, runs the long parts on a :class:`~alps_app.gui.common.TaskPanel` (whic
 from __future__ import annotations
 
 import logging
-import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Protocol
@@ -354,11 +353,7 @@ class FileWorkflow:
         entries = t.recovery_entries()
         if not entries:
             return False
-        lines = [
-            f"{Path(e.source).name}: {e.n_layers} layer(s), autosaved "
-            + time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(e.saved_at))
-            for e in entries
-        ]
+        lines = [e.describe() for e in entries]
         if not dialogs.ask_restore(self._parent, "\n".join(lines)):
             t.discard_all_recovery()
             return False

@@ -669,7 +669,7 @@ class Transect:
                 continue
             try:
                 if f.modified:
-                    self.recovery.save(f.layers)
+                    self.recovery.save(f.layers, session_path=f.session_path)
                 else:
                     self.recovery.discard(f.layers.uid)
             except (ALPSError, OSError) as exc:
