@@ -27,3 +27,8 @@ def resource_path(*parts: str) -> Path:
 def sample_data_path(*parts: str) -> Path:
     """Path of a file under ``sample_data/``."""
     return _locate("_sample_data", "sample_data").joinpath(*parts)
+
+
+def recipe_presets() -> list[str]:
+    """Names of the preset processing recipes shipped with ALPS (``resources/recipes``)."""
+    return sorted(p.stem for p in resource_path("recipes").glob("*.toml"))

@@ -15,17 +15,17 @@ from __future__ import annotations
 import argparse
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from alps_app.io import read_radargram
-from alps_app.io.radargram import Radargram
-from alps_app.picking.commands import AddLayer
-from alps_app.picking.export import write_csv, write_geojson
-from alps_app.picking.layers import MODES, LayerSet
-from alps_app.picking.transect import Transect, session_path
-from alps_app.processing import apply_recipe, recipe_from_dict
+from alps_app.picking.tracer import MODES
 from alps_app.sample_truth import TruthLayer, read_truth, read_truth_layers, sample_files
+
+if TYPE_CHECKING:
+    from alps_app.io.radargram import Radargram
+    from alps_app.picking.layers import LayerSet
+    from alps_app.picking.transect import Transect
 
 TOLERANCE_SAMPLES = 2
 """A pick within this many samples of the true row counts as correct."""
@@ -49,6 +49,9 @@ def _layer_errors(layerset: LayerSet, name: str, truth: np.ndarray) -> np.ndarra
 
 def load_demo_radargram(path: Path) -> Radargram:
     """A sample file read and processed with :data:`DEMO_RECIPE`."""
+    from alps_app.io import read_radargram
+    from alps_app.processing import apply_recipe, recipe_from_dict
+
     return apply_recipe(read_radargram(path), recipe_from_dict(DEMO_RECIPE, name="demo"))
 
 
@@ -64,6 +67,9 @@ def run_mode(
     :func:`load_demo_radargram`, so the run is the app's Load GPR File, Add Layer and
     Propagate to All Following Files.
     """
+    from alps_app.picking.commands import AddLayer
+    from alps_app.picking.transect import Transect
+
     transect = Transect(reader=load_demo_radargram, use_sessions=False)
     first = transect.open(files).layers
     for layer in truth_layers:
@@ -95,6 +101,9 @@ def accuracy_rows(
 def write_outputs(out_dir: Path, transect: Transect) -> None:
     """CSV, GeoJSON and session of every file in ``out_dir``: ``<file stem>.csv``,
     ``<file stem>.geojson`` and the session where the app finds it (``<file stem>_layers.h5``)."""
+    from alps_app.picking.export import write_csv, write_geojson
+    from alps_app.picking.transect import session_path
+
     out_dir.mkdir(parents=True, exist_ok=True)
     for index, f in enumerate(transect.files):
         write_csv(out_dir / f"{f.path.stem}.csv", f.layers)

@@ -9,12 +9,13 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from alps_app.output_paths import refuse_input_as_output, refuse_replacing
-from alps_app.picking.export import EXPORT_SUFFIXES, export_layers
-from alps_app.picking.layers import LayerSet
-from alps_app.picking.session import save_session
-from alps_app.picking.transect import find_session, session_path
+from alps_app.picking.export import EXPORT_SUFFIXES
+
+if TYPE_CHECKING:
+    from alps_app.picking.layers import LayerSet
 
 SESSION_SUFFIXES = (".h5", ".hdf5")
 OUTPUT_SUFFIXES = (*EXPORT_SUFFIXES, *SESSION_SUFFIXES)
@@ -23,6 +24,9 @@ OUTPUT_SUFFIXES = (*EXPORT_SUFFIXES, *SESSION_SUFFIXES)
 
 def write_output(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
     """Write ``layerset`` to ``path``: a session for ``.h5``/``.hdf5``, else an export."""
+    from alps_app.picking.export import export_layers
+    from alps_app.picking.session import save_session
+
     if Path(path).suffix.lower() in SESSION_SUFFIXES:
         return save_session(path, layerset)
     return export_layers(path, layerset)
@@ -41,6 +45,8 @@ def add_force_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from alps_app.picking.transect import find_session, session_path
+
     check_output(args, Path(args.out), args.session, session_path(args.session))
     layerset = find_session(args.session)
     out = write_output(args.out, layerset)

@@ -12,11 +12,9 @@ import sys
 from pathlib import Path
 
 from alps_app.errors import ALPSParameterError
-from alps_app.io import read_radargram
-from alps_app.io.hdf5 import write_radargram_h5
 from alps_app.output_paths import refuse_input_as_output
-from alps_app.processing import apply_recipe, list_presets, load_recipe
 from alps_app.progress import Task
+from alps_app.resources import recipe_presets
 
 HDF5_SUFFIXES = (".h5", ".hdf5")
 """Suffixes accepted for the output (lower case)."""
@@ -34,6 +32,10 @@ def _step_printer(n: int) -> Task:
 
 def run(args: argparse.Namespace) -> int:
     """Read ``args.input``, apply ``args.recipe`` and write ``args.out``."""
+    from alps_app.io import read_radargram
+    from alps_app.io.hdf5 import write_radargram_h5
+    from alps_app.processing import apply_recipe, load_recipe
+
     if Path(args.out).suffix.lower() not in HDF5_SUFFIXES:
         raise ALPSParameterError(f"--out must be an HDF5 file ({', '.join(HDF5_SUFFIXES)})")
     refuse_input_as_output([("--out", args.out)], [args.input, args.recipe])
@@ -60,7 +62,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--recipe",
         default="default",
-        help=f"preset ({', '.join(list_presets())}) or TOML/JSON recipe file (default: default)",
+        help=f"preset ({', '.join(recipe_presets())}) or TOML/JSON recipe file (default: default)",
     )
     parser.add_argument("--out", type=Path, required=True, help="output HDF5 file")
     parser.add_argument("--channel", type=int, default=0, help="channel of a multi-channel DZT")

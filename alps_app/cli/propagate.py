@@ -14,8 +14,6 @@ import sys
 from pathlib import Path
 
 from alps_app.output_paths import refuse_input_as_output, refuse_replacing
-from alps_app.picking.session import load_session, save_session
-from alps_app.picking.transect import Transect, session_path
 from alps_app.progress import Task
 
 from .export import add_force_argument
@@ -29,6 +27,9 @@ def _print_progress(fraction: float, message: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from alps_app.picking.session import load_session, save_session
+    from alps_app.picking.transect import Transect, session_path
+
     paths = [Path(p) for p in args.next_files]
     out_dir = Path(args.out_dir) if args.out_dir else None
     inputs = [args.session, *args.next_files, args.recipe]

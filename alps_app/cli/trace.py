@@ -9,13 +9,14 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from alps_app.errors import ALPSParameterError
-from alps_app.io import read_radargram
-from alps_app.io.radargram import Radargram
-from alps_app.picking.commands import AddLayer
-from alps_app.picking.layers import MODES, Layer, LayerSet
-from alps_app.processing import apply_recipe, load_recipe
+from alps_app.picking.tracer import MODES
+
+if TYPE_CHECKING:
+    from alps_app.io.radargram import Radargram
+    from alps_app.picking.layers import Layer
 
 from .export import OUTPUT_SUFFIXES, add_force_argument, check_output, write_output
 
@@ -24,6 +25,9 @@ NO_RECIPE = "none"
 
 def read_processed(path: str | os.PathLike[str], recipe: str = NO_RECIPE) -> Radargram:
     """Read a radargram and apply a processing recipe (``"none"``: the data as stored)."""
+    from alps_app.io import read_radargram
+    from alps_app.processing import apply_recipe, load_recipe
+
     rg = read_radargram(path)
     if recipe == NO_RECIPE:
         return rg
@@ -61,6 +65,9 @@ def add_window_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from alps_app.picking.commands import AddLayer
+    from alps_app.picking.layers import LayerSet
+
     out = Path(args.out)
     if out.suffix.lower() not in OUTPUT_SUFFIXES:
         raise ALPSParameterError(f"--out must end in one of {', '.join(OUTPUT_SUFFIXES)}")

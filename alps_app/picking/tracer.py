@@ -36,8 +36,6 @@ from typing import Any
 import numpy as np
 
 from alps_app.errors import ALPSParameterError
-from alps_app.picking import _asdf_kernels as kern
-from alps_app.picking import viterbi
 
 MODES = ("alps", "global")
 """Tracing modes."""
@@ -275,6 +273,8 @@ def _trace_alps(
     sim = np.full(m, np.nan)
     seed_trace, seed_row = seed
     args = (n, h, p)
+    from alps_app.picking import _asdf_kernels as kern  # numba: imported when first traced
+
     fw = kern.forward_pass(
         prep.traces, seed_trace, seed_row, *args, last, polarity, picks, cost, margin, sim
     )
@@ -418,6 +418,8 @@ def _trace_global(
     for t, r in [seed, *pins]:
         if not lo[t] <= r <= hi[t]:
             raise ALPSParameterError(f"seed (trace {t}, sample {r}) is across a barrier")
+    from alps_app.picking import viterbi  # numba: imported when first traced
+
     path = viterbi.trace_path(
         prep.traces, seed, pins, *windows, first, last, polarity, lo, hi, snap
     )

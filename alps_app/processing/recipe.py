@@ -41,7 +41,7 @@ from alps_app.processing.gain import agc, point_gain
 from alps_app.processing.stacking import stack
 from alps_app.processing.timezero import time_zero
 from alps_app.progress import Cancelled, Task, ensure_task
-from alps_app.resources import resource_path
+from alps_app.resources import recipe_presets, resource_path
 
 StepFunction = Callable[..., Radargram]
 
@@ -127,7 +127,7 @@ def preset_path(name: str) -> Path:
 
 def list_presets() -> list[str]:
     """Names of the preset recipes shipped with ALPS."""
-    return sorted(p.stem for p in resource_path("recipes").glob("*.toml"))
+    return recipe_presets()
 
 
 def load_recipe(path_or_name: str | PathLike[str]) -> Recipe:

@@ -16,7 +16,6 @@ depth models (:mod:`alps_app.depth`) take ``surface_twtt_ns`` / :func:`twtt_belo
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage
 
 from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import Radargram, depth_from_twtt
@@ -68,6 +67,8 @@ def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
     rise = np.argmax(level >= threshold * np.maximum(peak, 1e-30), axis=0).astype(float) + r0
     rise[~(peak > 0)] = anchor
     size = min(SMOOTH_TRACES, rg.n_traces)
+    from scipy import ndimage  # imported on use: scipy is slow to import for the command line
+
     return ndimage.median_filter(rise, size=size, mode="nearest")
 
 

@@ -19,12 +19,6 @@ from pathlib import Path
 
 from rover_tools.cli.arguments import add_force_argument, check_outputs
 from rover_tools.errors import ParameterError
-from rover_tools.idea.bank import default_bank, load_bank, save_bank
-from rover_tools.idea.identify import identify_bank, parse_segments
-from rover_tools.idea.plots import bank_figure, replay_figure, save_figure
-from rover_tools.idea.replay import replay
-from rover_tools.idea.report import document_json, metrics_csv, write_text
-from rover_tools.logio import read_log
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -65,6 +59,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run_replay(args: argparse.Namespace) -> int:
     """Replay every log; print one line each; write the requested outputs."""
+    from rover_tools.idea.bank import default_bank, load_bank
+    from rover_tools.idea.plots import bank_figure, replay_figure, save_figure
+    from rover_tools.idea.replay import replay
+    from rover_tools.idea.report import document_json, metrics_csv, write_text
+    from rover_tools.logio import read_log
+
     outputs = [("--json", args.json_out), ("--csv", args.csv_out)]
     if args.plot:
         outputs.append(("--plot", args.plot / "bank.png"))
@@ -98,6 +98,11 @@ def run_replay(args: argparse.Namespace) -> int:
 
 def run_identify(args: argparse.Namespace) -> int:
     """Identify a bank from the logs' segments and write it."""
+    from rover_tools.idea.bank import save_bank
+    from rover_tools.idea.identify import identify_bank, parse_segments
+    from rover_tools.idea.plots import bank_figure, save_figure
+    from rover_tools.logio import read_log
+
     outputs = [("--out", args.out)]
     if args.plot:
         outputs.append(("--plot", args.plot / f"{args.out.stem}.png"))

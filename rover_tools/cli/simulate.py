@@ -17,15 +17,6 @@ from rover_tools.cli.arguments import (
     worker_count,
 )
 from rover_tools.errors import ParameterError
-from rover_tools.logio import check_log_suffix, write_log
-from rover_tools.simulation.engine import simulate
-from rover_tools.simulation.montecarlo import (
-    MonteCarloInterrupted,
-    run_montecarlo,
-    write_summary_csv,
-)
-from rover_tools.simulation.plotting import plot_result
-from rover_tools.simulation.scenario import load_scenario
 
 SEED = bounded_int(0, 2**63 - 1)
 """argparse type of a random seed."""
@@ -73,6 +64,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_simulate(args: argparse.Namespace) -> int:
+    from rover_tools.logio import check_log_suffix, write_log
+    from rover_tools.simulation.engine import simulate
+    from rover_tools.simulation.plotting import plot_result
+    from rover_tools.simulation.scenario import load_scenario
+
     check_plot("--plot", args.plot)
     for option, path in (("--out", args.out), ("--csv", args.csv)):
         if path is not None:
@@ -96,6 +92,13 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 def run_monte_carlo(args: argparse.Namespace) -> int:
     """Run the Monte Carlo; on Ctrl-C write the runs that finished and exit with code 130."""
+    from rover_tools.simulation.montecarlo import (
+        MonteCarloInterrupted,
+        run_montecarlo,
+        write_summary_csv,
+    )
+    from rover_tools.simulation.scenario import load_scenario
+
     check_outputs([("--out", args.out)], [args.scenario])
     scenario = load_scenario(args.scenario)
 

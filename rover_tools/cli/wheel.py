@@ -36,18 +36,7 @@ import numpy as np
 from rover_tools.cli.arguments import check_outputs, check_plot
 from rover_tools.terramechanics import Terrain, Wheel, list_presets, load_terrain
 from rover_tools.terramechanics.terrain import BULLDOZING_MODELS
-from rover_tools.wheel_design import (
-    Drivetrain,
-    design_point,
-    list_rovers,
-    load_rover,
-    plot_slip_curves,
-    plot_sweep,
-    slip_curve,
-    slip_curves_to_csv,
-    sweep,
-    wheel_load_N,
-)
+from rover_tools.wheel_design.rovers import Drivetrain, list_rovers, load_rover
 
 JSON_KEYS = (
     "normal_load_N",
@@ -222,6 +211,8 @@ def _text_value(value: object) -> str:
 
 
 def run_wheel(args: argparse.Namespace) -> int:
+    from rover_tools.wheel_design import design_point
+
     mass, wheels, wheel, drive = _rover_setup(args)
     point = design_point(mass, wheels, wheel, _terrain(args, args.snow), args.slip, drive)
     values = point.as_dict()
@@ -236,6 +227,8 @@ def run_wheel(args: argparse.Namespace) -> int:
 
 
 def run_sweep(args: argparse.Namespace) -> int:
+    from rover_tools.wheel_design import plot_sweep, sweep
+
     check_plot("--plot", args.plot)
     check_outputs([("--out", args.out), ("--plot", args.plot)], [args.snow])
     result = sweep(
@@ -258,6 +251,13 @@ def run_sweep(args: argparse.Namespace) -> int:
 
 
 def run_slip_curve(args: argparse.Namespace) -> int:
+    from rover_tools.wheel_design import (
+        plot_slip_curves,
+        slip_curve,
+        slip_curves_to_csv,
+        wheel_load_N,
+    )
+
     snows = args.snow or list(DEFAULT_CURVE_SNOWS)
     check_plot("--plot", args.plot)
     check_outputs([("--out", args.out), ("--plot", args.plot)], [*snows, args.rover])

@@ -44,66 +44,38 @@ displacement at zero slip small but not zero (third order in ``theta_1``), so a 
 zero slip has a small positive thrust.
 """
 
-from rover_tools.terramechanics.bulldozing import (
-    bulldozing_coefficients,
-    bulldozing_resistance_N,
-    terzaghi_factors,
-)
-from rover_tools.terramechanics.grousers import minimum_grousers
-from rover_tools.terramechanics.presets import (
-    list_presets,
-    load_terrain,
-    save_terrain,
-    terrain_from_mapping,
-    terrain_to_mapping,
-)
-from rover_tools.terramechanics.slip_sinkage import slip_sinkage
-from rover_tools.terramechanics.solver import (
-    STATUS_IMMOBILIZED,
-    STATUS_OK,
-    WheelState,
-    solve_wheel,
-)
-from rover_tools.terramechanics.tables import WheelForceTable, first_crossing_sinkage
-from rover_tools.terramechanics.terrain import (
-    Bekker,
-    PoorlyBonded,
-    PressureModel,
-    PrestonThomas,
-    ShearModel,
-    Terrain,
-    WellBonded,
-    WheelTerrain,
-)
-from rover_tools.terramechanics.wheel import Wheel, WheelForces, contact_angles, wheel_forces
+from alps_app.lazy_exports import lazy_exports
 
-__all__ = [
-    "STATUS_IMMOBILIZED",
-    "STATUS_OK",
-    "Bekker",
-    "PoorlyBonded",
-    "PressureModel",
-    "PrestonThomas",
-    "ShearModel",
-    "Terrain",
-    "WellBonded",
-    "Wheel",
-    "WheelForceTable",
-    "WheelForces",
-    "WheelState",
-    "WheelTerrain",
-    "bulldozing_coefficients",
-    "bulldozing_resistance_N",
-    "contact_angles",
-    "first_crossing_sinkage",
-    "list_presets",
-    "load_terrain",
-    "minimum_grousers",
-    "save_terrain",
-    "slip_sinkage",
-    "solve_wheel",
-    "terrain_from_mapping",
-    "terrain_to_mapping",
-    "terzaghi_factors",
-    "wheel_forces",
-]
+_EXPORTS = {
+    "bulldozing_coefficients": "bulldozing",
+    "bulldozing_resistance_N": "bulldozing",
+    "terzaghi_factors": "bulldozing",
+    "minimum_grousers": "grousers",
+    "list_presets": "presets",
+    "load_terrain": "presets",
+    "save_terrain": "presets",
+    "terrain_from_mapping": "presets",
+    "terrain_to_mapping": "presets",
+    "slip_sinkage": "slip_sinkage",
+    "STATUS_IMMOBILIZED": "solver",
+    "STATUS_OK": "solver",
+    "WheelState": "solver",
+    "solve_wheel": "solver",
+    "WheelForceTable": "tables",
+    "first_crossing_sinkage": "tables",
+    "Bekker": "terrain",
+    "PoorlyBonded": "terrain",
+    "PressureModel": "terrain",
+    "PrestonThomas": "terrain",
+    "ShearModel": "terrain",
+    "Terrain": "terrain",
+    "WellBonded": "terrain",
+    "WheelTerrain": "terrain",
+    "Wheel": "wheel",
+    "WheelForces": "wheel",
+    "contact_angles": "wheel",
+    "wheel_forces": "wheel",
+}
+"""Module of the package holding each public name (imported when the name is read)."""
+
+__getattr__, __all__ = lazy_exports(__name__, _EXPORTS)

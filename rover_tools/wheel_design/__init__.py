@@ -3,39 +3,27 @@
 Built on :mod:`rover_tools.terramechanics`; no GUI imports.
 """
 
-from rover_tools.wheel_design.calculator import (
-    STANDARD_GRAVITY,
-    DesignPoint,
-    design_point,
-    mobility_efficiency,
-    wheel_load_N,
-)
-from rover_tools.wheel_design.plots import design_lines, plot_slip_curves, plot_sweep
-from rover_tools.wheel_design.rovers import Drivetrain, Rover, list_rovers, load_rover
-from rover_tools.wheel_design.sweeps import (
-    SlipCurve,
-    SweepResult,
-    slip_curve,
-    slip_curves_to_csv,
-    sweep,
-)
+from alps_app.lazy_exports import lazy_exports
 
-__all__ = [
-    "STANDARD_GRAVITY",
-    "DesignPoint",
-    "Drivetrain",
-    "Rover",
-    "SlipCurve",
-    "SweepResult",
-    "design_lines",
-    "design_point",
-    "list_rovers",
-    "load_rover",
-    "mobility_efficiency",
-    "plot_slip_curves",
-    "plot_sweep",
-    "slip_curve",
-    "slip_curves_to_csv",
-    "sweep",
-    "wheel_load_N",
-]
+_EXPORTS = {
+    "DesignPoint": "calculator",
+    "STANDARD_GRAVITY": "calculator",
+    "design_point": "calculator",
+    "mobility_efficiency": "calculator",
+    "wheel_load_N": "calculator",
+    "design_lines": "plots",
+    "plot_slip_curves": "plots",
+    "plot_sweep": "plots",
+    "Drivetrain": "rovers",
+    "Rover": "rovers",
+    "list_rovers": "rovers",
+    "load_rover": "rovers",
+    "SlipCurve": "sweeps",
+    "SweepResult": "sweeps",
+    "slip_curve": "sweeps",
+    "slip_curves_to_csv": "sweeps",
+    "sweep": "sweeps",
+}
+"""Module of the package holding each public name (imported when the name is read)."""
+
+__getattr__, __all__ = lazy_exports(__name__, _EXPORTS)
