@@ -1,4 +1,5 @@
-"""``alps-cli convert IN OUT``: convert a radargram between DZT, MATLAB and HDF5 (by suffix)."""
+"""``alps-cli convert IN OUT``: convert a radargram of any readable format to DZT, MATLAB, HDF5
+or SEG-Y (the output format by suffix)."""
 
 from __future__ import annotations
 
@@ -6,12 +7,13 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from alps_app.cli.info import add_selection_arguments
 from alps_app.io import read_radargram, write_radargram
 from alps_app.io.dzt import SUPPORTED_BITS, write_dzt
 
 
 def run(args: argparse.Namespace) -> int:
-    rg = read_radargram(args.input, channel=args.channel)
+    rg = read_radargram(args.input, channel=args.channel, line=args.line, component=args.component)
     if Path(args.output).suffix.lower() == ".dzt":
         write_dzt(args.output, rg, bits=args.bits)
     else:
@@ -22,11 +24,11 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     p = subparsers.add_parser(
-        "convert", help="convert a radargram between .DZT, .mat and .h5 (format by suffix)"
+        "convert", help="convert a radargram to .DZT, .mat, .h5 or .sgy (format by suffix)"
     )
-    p.add_argument("input", help="radargram to read (.DZT, .mat, .h5/.hdf5)")
-    p.add_argument("output", help="file to write (.DZT, .mat, .h5/.hdf5)")
-    p.add_argument("--channel", type=int, default=0, help="channel of a multi-channel DZT (0)")
+    p.add_argument("input", help="radargram to read (any format alps-cli info reads)")
+    p.add_argument("output", help="file to write (.DZT, .mat, .h5/.hdf5, .sgy/.segy)")
+    add_selection_arguments(p)
     p.add_argument(
         "--bits",
         type=int,

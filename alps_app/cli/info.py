@@ -1,4 +1,5 @@
-"""``alps-cli info FILE [--json]``: header, trace count, GPS coverage and length of a radargram."""
+"""``alps-cli info FILE [--json] [--line K]``: format, header, trace count, GPS coverage and
+length of a radargram."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from alps_app.io import read_radargram
+from alps_app.io.formats import FileFormat, read_radargram_and_format
 from alps_app.io.radargram import Radargram
 
 _HEADER_KEYS = (
@@ -33,9 +34,14 @@ def _extreme(values: np.ndarray | None, fn: Any) -> float | None:
     return float(fn(values[np.isfinite(values)]))
 
 
-def radargram_summary(rg: Radargram) -> dict[str, Any]:
-    """JSON-safe description of ``rg`` (None where a value is unknown; lengths in metres)."""
+def radargram_summary(rg: Radargram, fmt: FileFormat | None = None) -> dict[str, Any]:
+    """JSON-safe description of ``rg`` (None where a value is unknown; lengths in metres).
+
+    ``fmt`` gives the ``format`` and ``n_lines`` entries (None and 1 without it).
+    """
     return {
+        "format": fmt.name if fmt else None,
+        "n_lines": fmt.n_lines if fmt else 1,
         "n_samples": rg.n_samples,
         "n_traces": rg.n_traces,
         "sample_interval_ns": rg.sample_interval_ns,
@@ -65,13 +71,14 @@ def _text(summary: dict[str, Any]) -> str:
     length = "unknown" if s["length_m"] is None else f"{s['length_m'] / 1000:.3f} km"
     lines = [
         f"file:        {', '.join(s['sources'])}",
+        f"format:      {s['format']} ({s['n_lines']} line{'s' if s['n_lines'] != 1 else ''})",
         f"size:        {s['n_samples']} samples x {s['n_traces']} traces (channel {s['channel']})",
         f"time axis:   {s['sample_interval_ns']:g} ns/sample, {s['range_ns']:g} ns window",
         f"antenna:     {s['antenna'] or '?'} ({s['frequency_mhz'] or '?'} MHz), "
         f"eps_r {s['permittivity']:g}",
         f"GPS:         {s['gps_fraction']:.1%} of traces, length {length}",
     ]
-    if s["lat_min"] is not None:
+    if s["lat_min"] is not None and s["lon_min"] is not None:
         lines.append(
             f"extent:      lat {s['lat_min']:.6f}..{s['lat_max']:.6f}, "
             f"lon {s['lon_min']:.6f}..{s['lon_max']:.6f}"
@@ -81,15 +88,31 @@ def _text(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def add_selection_arguments(p: argparse.ArgumentParser) -> None:
+    """``--channel``, ``--line`` and ``--component``: which profile of a file to read."""
+    p.add_argument(
+        "--channel", type=int, default=0, help="channel of a multi-channel DZT or BSI file (0)"
+    )
+    p.add_argument(
+        "--line", type=int, default=0, help="line of a BSI file, receiver of a gprMax file (0)"
+    )
+    p.add_argument("--component", default=None, help="field component of a gprMax file (Ez)")
+
+
 def run(args: argparse.Namespace) -> int:
-    summary = radargram_summary(read_radargram(args.file, channel=args.channel))
+    rg, fmt = read_radargram_and_format(
+        args.file, channel=args.channel, line=args.line, component=args.component
+    )
+    summary = radargram_summary(rg, fmt)
     print(json.dumps(summary, indent=2) if args.json else _text(summary))
     return 0
 
 
 def register(subparsers: Any) -> None:
-    p = subparsers.add_parser("info", help="describe a radargram file (DZT, MAT, HDF5)")
+    p = subparsers.add_parser(
+        "info", help="describe a radargram file (DZT, MAT, HDF5, MALA, pulseEKKO, SEG-Y, ...)"
+    )
     p.add_argument("file", help="radargram file")
-    p.add_argument("--channel", type=int, default=0, help="channel of a multi-channel DZT (0)")
+    add_selection_arguments(p)
     p.add_argument("--json", action="store_true", help="print a JSON object instead of text")
     p.set_defaults(func=run)

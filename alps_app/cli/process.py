@@ -1,8 +1,9 @@
-"""``alps-cli process IN --recipe R --out OUT.h5``: run a processing recipe on a radargram.
+"""``alps-cli process IN --recipe R --out OUT.h5|OUT.sgy``: run a processing recipe on a radargram.
 
 ``R`` is a preset name (``default``: the thesis chain; ``none``: no processing) or a TOML/JSON
-recipe file. The result, with its processing history, is written as an HDF5 radargram. One
-progress line per step goes to standard error.
+recipe file. The result, with its processing history, is written as an HDF5 radargram, or
+exported as SEG-Y (sample interval and trace positions in the headers, the history in the
+textual header). One progress line per step goes to standard error.
 """
 
 from __future__ import annotations
@@ -11,12 +12,12 @@ import argparse
 import sys
 from pathlib import Path
 
+from alps_app.cli.info import add_selection_arguments
 from alps_app.errors import ALPSParameterError
-from alps_app.io import read_radargram
-from alps_app.io.hdf5 import write_radargram_h5
+from alps_app.io import read_radargram, write_radargram
 from alps_app.processing import apply_recipe, list_presets, load_recipe
 
-HDF5_SUFFIXES = (".h5", ".hdf5")
+OUT_SUFFIXES = (".h5", ".hdf5", ".sgy", ".segy")
 """Suffixes accepted for the output (lower case)."""
 
 
@@ -26,12 +27,12 @@ def _progress(i: int, n: int, name: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Read ``args.input``, apply ``args.recipe`` and write ``args.out``."""
-    if Path(args.out).suffix.lower() not in HDF5_SUFFIXES:
-        raise ALPSParameterError(f"--out must be an HDF5 file ({', '.join(HDF5_SUFFIXES)})")
+    if Path(args.out).suffix.lower() not in OUT_SUFFIXES:
+        raise ALPSParameterError(f"--out must be an HDF5 or SEG-Y file ({', '.join(OUT_SUFFIXES)})")
     recipe = load_recipe(args.recipe)
-    rg = read_radargram(args.input, channel=args.channel)
+    rg = read_radargram(args.input, channel=args.channel, line=args.line, component=args.component)
     out = apply_recipe(rg, recipe, progress=_progress)
-    write_radargram_h5(args.out, out)
+    write_radargram(args.out, out)
     print(
         f"wrote {args.out}: {out.n_samples} samples x {out.n_traces} traces, "
         f"{len(recipe)} step(s) of recipe {recipe.name!r}",
@@ -47,12 +48,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="apply a processing recipe and write an HDF5 radargram",
         description="Run a processing recipe on a radargram and write the result as HDF5.",
     )
-    parser.add_argument("input", type=Path, metavar="IN", help="radargram (DZT, MAT or HDF5)")
+    parser.add_argument("input", type=Path, metavar="IN", help="radargram (any readable format)")
     parser.add_argument(
         "--recipe",
         default="default",
         help=f"preset ({', '.join(list_presets())}) or TOML/JSON recipe file (default: default)",
     )
-    parser.add_argument("--out", type=Path, required=True, help="output HDF5 file")
-    parser.add_argument("--channel", type=int, default=0, help="channel of a multi-channel DZT")
+    parser.add_argument("--out", type=Path, required=True, help="output HDF5 or SEG-Y file")
+    add_selection_arguments(parser)
     parser.set_defaults(func=run)

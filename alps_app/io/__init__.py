@@ -26,8 +26,15 @@ from alps_app.io.kml import read_kml_track
 from alps_app.io.matlab import read_mat_radargram, write_mat_radargram
 from alps_app.io.radargram import ProcessingStep, Radargram
 
-RADARGRAM_SUFFIXES = {".dzt": "GSSI DZT", ".mat": "MATLAB", ".h5": "HDF5", ".hdf5": "HDF5"}
-"""Radargram file suffixes (lower case) understood by :func:`read_radargram`."""
+RADARGRAM_SUFFIXES = {
+    ".dzt": "GSSI DZT",
+    ".mat": "MATLAB",
+    ".h5": "HDF5",
+    ".hdf5": "HDF5",
+    ".sgy": "SEG-Y",
+    ".segy": "SEG-Y",
+}
+"""Radargram file suffixes (lower case) that :func:`write_radargram` writes."""
 
 GPS_SUFFIXES = (".dzg", ".kml")
 
@@ -66,33 +73,44 @@ def _suffix(path: str | os.PathLike[str], known: object) -> str:
     return suffix
 
 
-def read_radargram(path: str | os.PathLike[str], channel: int = 0) -> Radargram:
-    """Read a radargram from a ``.DZT``, ``.mat`` or ``.h5``/``.hdf5`` file (by suffix).
+def read_radargram(
+    path: str | os.PathLike[str],
+    channel: int = 0,
+    line: int = 0,
+    component: str | None = None,
+) -> Radargram:
+    """Read a radargram of any supported format (chosen by content, then by suffix).
+
+    Formats: GSSI ``.DZT``, MATLAB ``.mat`` (a matrix, ImpDAR, CReSIS echograms; v5 and v7.3),
+    HDF5 (ALPS, BSI IceRadar, gprMax, CReSIS netCDF), MALA ``.rd3``/``.rd7`` + ``.rad``,
+    pulseEKKO ``.HD``/``.DT1`` and SEG-Y (see :mod:`alps_app.io.formats`).
 
     Parameters
     ----------
     path
         The file; the suffix is matched case-insensitively.
     channel
-        Channel of a multi-channel DZT (other formats hold one channel and ignore it).
+        Channel of a multi-channel DZT or of a dual-channel BSI receiver.
+    line
+        Line of a BSI file or receiver of a gprMax file (0-based).
+    component
+        Field component of a gprMax file (``Ez`` by default).
 
     Raises
     ------
     ALPSFormatError
-        Unknown suffix, missing file, or content that is not a valid file of that type.
+        Unknown suffix, missing file, content that is not a valid file of that type, or a
+        valid file of a layout ALPS does not read.
     ALPSParameterError
-        ``channel`` not in the file.
+        ``channel``, ``line`` or ``component`` not in the file.
     """
-    suffix = _suffix(path, RADARGRAM_SUFFIXES)
-    if suffix == ".dzt":
-        return read_dzt(path, channel)
-    if suffix == ".mat":
-        return read_mat_radargram(path)
-    return read_radargram_h5(path)
+    from alps_app.io.formats import read_radargram_and_format
+
+    return read_radargram_and_format(path, channel, line, component)[0]
 
 
 def write_radargram(path: str | os.PathLike[str], rg: Radargram) -> None:
-    """Write ``rg`` as DZT (16 bit, with DZG when positioned), MATLAB or HDF5 by suffix."""
+    """Write ``rg`` as DZT (16 bit, with DZG when positioned), MATLAB, HDF5 or SEG-Y by suffix."""
     suffix = Path(path).suffix.lower()
     if suffix not in RADARGRAM_SUFFIXES:
         raise ALPSFormatError(path, f"unsupported file type {Path(path).suffix or '(none)'!r}")
@@ -100,6 +118,10 @@ def write_radargram(path: str | os.PathLike[str], rg: Radargram) -> None:
         write_dzt(path, rg)
     elif suffix == ".mat":
         write_mat_radargram(path, rg)
+    elif RADARGRAM_SUFFIXES[suffix] == "SEG-Y":
+        from alps_app.io.segy import write_segy
+
+        write_segy(path, rg)
     else:
         write_radargram_h5(path, rg)
 

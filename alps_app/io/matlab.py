@@ -100,7 +100,12 @@ def _radargram_matrix(path: str | os.PathLike[str], variables: dict[str, Any]) -
         if isinstance(v, np.ndarray) and v.ndim == 2 and min(v.shape) > 1
     ]
     if not matrices:
-        raise ALPSFormatError(path, "no 2-D numeric matrix in the MATLAB file")
+        found = ", ".join(sorted(variables)) or "none"
+        raise ALPSFormatError(
+            path,
+            f"not a format ALPS reads: a MATLAB file without a 2-D numeric matrix "
+            f"(numeric/text variables found: {found})",
+        )
     return max(matrices)[1]
 
 
@@ -149,7 +154,11 @@ def read_mat_radargram(path: str | os.PathLike[str]) -> Radargram:
         Unreadable file, an ALPS layer file, no 2-D matrix, or per-trace arrays that do not
         match the traces.
     """
-    variables = load_mat_variables(path)
+    return radargram_from_variables(path, load_mat_variables(path))
+
+
+def radargram_from_variables(path: str | os.PathLike[str], variables: dict[str, Any]) -> Radargram:
+    """The radargram matrix of the variables of a MATLAB file (see :func:`read_mat_radargram`)."""
     if "final_layers" in variables:
         raise ALPSFormatError(path, "this is an ALPS layer file, not a radargram")
     key = _radargram_matrix(path, variables)
