@@ -1,5 +1,6 @@
-"""``alps-cli export SESSION.h5 --out F``: write a session's layers as CSV, GeoJSON, KML, ALPS
-``.mat`` or another session file, the format given by the suffix of ``F``."""
+"""``alps-cli export SOURCE --out F``: write the layers of a session, an ALPS layer file or the
+picks of an ImpDAR ``.mat`` as CSV, GeoJSON, KML, ALPS ``.mat`` or a session file, the format
+given by the suffix of ``F``."""
 
 from __future__ import annotations
 
@@ -8,10 +9,10 @@ import os
 from pathlib import Path
 
 from alps_app.picking.export import EXPORT_SUFFIXES, export_layers
+from alps_app.picking.layer_sources import SESSION_SUFFIXES, read_layer_source
 from alps_app.picking.layers import LayerSet
-from alps_app.picking.session import load_session, save_session
+from alps_app.picking.session import save_session
 
-SESSION_SUFFIXES = (".h5", ".hdf5")
 OUTPUT_SUFFIXES = (*EXPORT_SUFFIXES, *SESSION_SUFFIXES)
 """Suffixes accepted by :func:`write_output`."""
 
@@ -24,7 +25,7 @@ def write_output(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    layerset = load_session(args.session)
+    layerset = read_layer_source(args.session)
     out = write_output(args.out, layerset)
     print(f"wrote {len(layerset)} layer(s) of {args.session} to {out}")
     return 0
@@ -33,10 +34,13 @@ def run(args: argparse.Namespace) -> int:
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "export",
-        help="export the layers of a session file",
-        description="Write the layers of a session as " + ", ".join(OUTPUT_SUFFIXES) + " file.",
+        help="export the layers of a session, ALPS layer file or ImpDAR file",
+        description="Write the layers of a session (.h5), an ALPS *_layers.mat or the picks of "
+        "an ImpDAR .mat as " + ", ".join(OUTPUT_SUFFIXES) + " file.",
     )
-    parser.add_argument("session", metavar="SESSION.h5", help="session file")
+    parser.add_argument(
+        "session", metavar="SOURCE", help="session .h5, ALPS *_layers.mat or ImpDAR .mat"
+    )
     parser.add_argument(
         "--out", required=True, metavar="F", help="output file; the format follows its suffix"
     )

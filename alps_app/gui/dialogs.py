@@ -9,8 +9,13 @@ from __future__ import annotations
 
 from PySide6.QtWidgets import QFileDialog, QMessageBox, QWidget
 
-RADARGRAM_FILTER = "GPR files (*.DZT *.dzt *.mat *.h5 *.hdf5);;All files (*)"
-LAYER_FILTER = "Layer files (*.h5 *.hdf5 *_layers.mat *.mat);;All files (*)"
+RADARGRAM_FILTER = (
+    "GPR files (*.DZT *.dzt *.mat *.h5 *.hdf5 *.nc *.rd3 *.rd7 *.rad *.HD *.hd *.DT1 *.dt1 "
+    "*.sgy *.segy *.SGY *.SEGY);;All files (*)"
+)
+LAYER_FILTER = (
+    "Sessions, ALPS and ImpDAR layer files (*.h5 *.hdf5 *_layers.mat *.mat);;All files (*)"
+)
 SESSION_FILTER = "ALPS session (*.h5)"
 EXPORT_FILTER = (
     "CSV table (*.csv);;GeoJSON (*.geojson);;KML (*.kml);;ALPS layer file (*_layers.mat)"

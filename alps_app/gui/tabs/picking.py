@@ -43,10 +43,11 @@ from alps_app.gui.transect import FileState, default_session_path, next_in_folde
 from alps_app.gui.undo import push_command
 from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import AddLayer, ImportLayers
-from alps_app.picking.export import export_layers, read_alps_mat
+from alps_app.picking.export import export_layers
+from alps_app.picking.layer_sources import read_layer_source
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import propagate_layerset, propagate_transect
-from alps_app.picking.session import RecoveryStore, load_session, save_session
+from alps_app.picking.session import RecoveryStore, save_session
 from alps_app.processing import apply_recipe, load_recipe
 
 log = logging.getLogger(__name__)
@@ -667,13 +668,10 @@ class PickingTab(QWidget):
             self.import_layers(Path(name))
 
     def import_layers(self, path: Path) -> bool:
-        """Add the layers of a session or ALPS layer file to the current file (undoable)."""
+        """Add the layers of a session, ALPS layer file or ImpDAR file to the current file."""
         layerset = self.current_layerset()
         try:
-            if path.suffix.lower() == ".mat":
-                source = read_alps_mat(path, layerset.radargram)
-            else:
-                source = load_session(path)
+            source = read_layer_source(path, layerset.radargram)
             if source.n_traces != layerset.n_traces:
                 raise ALPSParameterError(
                     f"{path.name} has layers over {source.n_traces} traces, "
