@@ -10,9 +10,11 @@ from typing import Any
 from alps_app.cli.info import add_selection_arguments
 from alps_app.io import read_radargram, write_radargram
 from alps_app.io.dzt import SUPPORTED_BITS, write_dzt
+from alps_app.output_paths import refuse_input_as_output
 
 
 def run(args: argparse.Namespace) -> int:
+    refuse_input_as_output([("OUT", args.output)], [args.input])
     rg = read_radargram(args.input, channel=args.channel, line=args.line, component=args.component)
     if Path(args.output).suffix.lower() == ".dzt":
         write_dzt(args.output, rg, bits=args.bits)

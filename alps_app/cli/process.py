@@ -15,6 +15,7 @@ from pathlib import Path
 from alps_app.cli.info import add_selection_arguments
 from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram, write_radargram
+from alps_app.output_paths import refuse_input_as_output
 from alps_app.processing import apply_recipe, list_presets, load_recipe
 
 OUT_SUFFIXES = (".h5", ".hdf5", ".sgy", ".segy")
@@ -29,6 +30,7 @@ def run(args: argparse.Namespace) -> int:
     """Read ``args.input``, apply ``args.recipe`` and write ``args.out``."""
     if Path(args.out).suffix.lower() not in OUT_SUFFIXES:
         raise ALPSParameterError(f"--out must be an HDF5 or SEG-Y file ({', '.join(OUT_SUFFIXES)})")
+    refuse_input_as_output([("--out", args.out)], [args.input, args.recipe])
     recipe = load_recipe(args.recipe)
     rg = read_radargram(args.input, channel=args.channel, line=args.line, component=args.component)
     out = apply_recipe(rg, recipe, progress=_progress)
