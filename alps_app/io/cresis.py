@@ -9,7 +9,8 @@ Layout of the ``.mat`` echogram (CReSIS data products, *Echogram file format*):
   (s since 1970 on the GPS time scale, taken as POSIX time; GPS time runs ahead of UTC by the
   leap seconds) per trace;
 * ``Surface``: two-way time of the surface echo per trace, s, offered as the surface pick
-  (rows in ``header["surface_row"]``, None where unknown); ``Bottom`` is kept likewise in
+  (rows in ``header["surface_row"]``, None where unknown, taken by
+  :func:`alps_app.processing.surface.detect_surface_rows`); ``Bottom`` is kept likewise in
   ``header["bottom_row"]``.
 
 The netCDF form (NSIDC CReSIS products) holds ``amplitude`` (samples x traces, with a
@@ -25,7 +26,7 @@ import h5py
 import numpy as np
 
 from alps_app.errors import ALPSFormatError
-from alps_app.io.radargram import Radargram
+from alps_app.io.radargram import RECORDED_SURFACE_KEY, Radargram
 
 MAT_KEYS = ("Data", "Time")
 """Variables that mark a CReSIS echogram ``.mat`` file."""
@@ -86,7 +87,7 @@ def _build(
     v = {k: _vector(path, k, per_trace.get(k), n_traces) for k in per_trace}
     header = {
         **header,
-        "surface_row": _rows(v.pop("surface", None), t0, dt_s),
+        RECORDED_SURFACE_KEY: _rows(v.pop("surface", None), t0, dt_s),
         "bottom_row": _rows(v.pop("bottom", None), t0, dt_s),
         "first_sample_time_s": t0,
     }

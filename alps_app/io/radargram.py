@@ -100,6 +100,22 @@ class ProcessingStep:
 
 _PER_TRACE = ("trace_time", "lat", "lon", "elevation", "distance")
 
+RECORDED_SURFACE_KEY = "surface_row"
+"""Header key under which a reader offers the surface row per trace that the file recorded
+(a list, None where unknown), such as the CReSIS ``Surface``."""
+
+
+def recorded_surface_rows(rg: Radargram) -> np.ndarray | None:
+    """The surface row of every trace as recorded in the file (NaN where unknown).
+
+    None when the file recorded none, or once processing has been applied (a processed
+    radargram's rows no longer match the file's).
+    """
+    rows = rg.header.get(RECORDED_SURFACE_KEY)
+    if rg.history or not isinstance(rows, list) or len(rows) != rg.n_traces:
+        return None
+    return np.array([np.nan if r is None else float(r) for r in rows])
+
 
 @dataclass
 class Radargram:

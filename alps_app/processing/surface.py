@@ -19,7 +19,7 @@ import numpy as np
 from scipy import ndimage
 
 from alps_app.errors import ALPSParameterError
-from alps_app.io.radargram import Radargram, depth_from_twtt
+from alps_app.io.radargram import Radargram, depth_from_twtt, recorded_surface_rows
 from alps_app.processing._validate import positive
 from alps_app.processing.timezero import first_break_row
 
@@ -45,7 +45,9 @@ def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
     :data:`SMOOTH_TRACES` traces removes outliers (a dead or clipped trace).
 
     Data that were already time-zero corrected (history step ``time_zero``) have their surface
-    at ``rg.time_zero_sample`` in every trace; it is returned as such.
+    at ``rg.time_zero_sample`` in every trace; it is returned as such. A surface recorded in the
+    file (:func:`~alps_app.io.radargram.recorded_surface_rows`, e.g. the CReSIS ``Surface``)
+    is taken where it is known.
 
     Raises
     ------
@@ -57,6 +59,9 @@ def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
         raise ALPSParameterError(f"threshold must be <= 1, got {threshold}")
     if any(step.name == "time_zero" for step in rg.history):
         return np.full(rg.n_traces, float(rg.time_zero_sample))
+    recorded = recorded_surface_rows(rg)
+    if recorded is not None and np.isfinite(recorded).all():
+        return recorded
     step = max(1, rg.n_traces // ANCHOR_TRACES)
     anchor = first_break_row(rg.data[:, ::step], threshold)
     half = max(1, int(round(SEARCH_NS / rg.sample_interval_ns)))
@@ -68,7 +73,8 @@ def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
     rise = np.argmax(level >= threshold * np.maximum(peak, 1e-30), axis=0).astype(float) + r0
     rise[~(peak > 0)] = anchor
     size = min(SMOOTH_TRACES, rg.n_traces)
-    return ndimage.median_filter(rise, size=size, mode="nearest")
+    detected = ndimage.median_filter(rise, size=size, mode="nearest")
+    return detected if recorded is None else np.where(np.isfinite(recorded), recorded, detected)
 
 
 def surface_rows(rg: Radargram, picked: np.ndarray | None = None) -> np.ndarray:

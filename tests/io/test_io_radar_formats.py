@@ -308,3 +308,18 @@ def test_impdar_info_has_no_traceback(run, shared_data):
     code, out, err = run("info", shared_data / "radar_formats" / "small_data.mat")
     assert code == 0 and err == ""
     assert "lat -89.779454..-89.766580, lon 139.951049..139.995291" in out
+
+
+def test_cresis_surface_is_the_surface_pick(tmp_path):
+    from alps_app.picking.layers import RadargramRef
+    from alps_app.processing.surface import detect_surface_rows
+
+    path = tmp_path / "echogram.mat"
+    scipy.io.savemat(path, files.cresis_variables())
+    rg = read_radargram(path)
+    rows = detect_surface_rows(rg)
+    assert rows[:-1] == pytest.approx([30.0] * (N_TRACES - 1))  # 2 ns at 0.1 ns from -1 ns
+    assert np.isfinite(rows[-1])  # not recorded there: detected
+    assert RadargramRef.from_radargram(rg).surface_rows()[0] == pytest.approx(30.0)
+    processed = rg.with_step("crop", rg.data[5:])
+    assert detect_surface_rows(processed)[0] != pytest.approx(30.0)  # rows moved: not used
