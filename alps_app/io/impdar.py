@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from alps_app.errors import ALPSFormatError
+from alps_app.io.mat5_check import check_mat5
 from alps_app.io.radargram import Radargram
 
 MARKER_KEYS = ("data", "dt", "snum", "tnum", "trace_num")
@@ -120,6 +121,7 @@ def read_impdar_picks(path: str | os.PathLike[str], n_traces: int) -> ImpdarPick
     """
     import scipy.io
 
+    check_mat5(path)
     try:
         raw = scipy.io.loadmat(path, variable_names=["picks"], squeeze_me=False)
     except Exception as exc:  # scipy raises ValueError, TypeError, zlib.error, ...

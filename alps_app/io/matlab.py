@@ -21,6 +21,7 @@ import numpy as np
 from alps_app.atomic import atomic_target
 from alps_app.checked_hdf5 import open_file
 from alps_app.errors import ALPSFormatError
+from alps_app.io.mat5_check import check_mat5
 from alps_app.io.radargram import ProcessingStep, Radargram
 
 DATA_NAMES = ("data", "samp", "radargram")
@@ -48,6 +49,7 @@ def _load_v73(path: Path) -> dict[str, Any]:
 def _load_v5(path: Path) -> dict[str, Any]:
     import scipy.io
 
+    check_mat5(path)  # scipy crashes on some damaged tags instead of raising
     raw = scipy.io.loadmat(path, squeeze_me=False, mat_dtype=False)
     out: dict[str, Any] = {}
     for name, value in raw.items():

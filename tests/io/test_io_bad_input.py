@@ -118,12 +118,22 @@ def test_empty_files(good_files, fmt):
 
 @pytest.mark.parametrize(
     ("fmt", "suffix"),
-    [("dzt", ".mat"), ("mat", ".h5"), ("h5", ".DZT"), ("dzg", ".kml"), ("kml", ".DZG")],
+    [("dzt", ".mat"), ("dzg", ".kml"), ("kml", ".DZG")],
 )
 def test_content_under_the_wrong_extension(good_files, fmt, suffix):
     content, _, _ = good_files[fmt]
     reader = read_gps if suffix in (".kml", ".DZG") else read_radargram
     assert _read_or_format_error(content, suffix, reader) is None
+
+
+@pytest.mark.parametrize(("fmt", "suffix"), [("mat", ".h5"), ("h5", ".DZT"), ("h5", ".mat")])
+def test_signed_content_is_read_whatever_the_extension(good_files, fmt, suffix):
+    """MATLAB and HDF5 files carry a signature: content decides, not the suffix."""
+    content, good_suffix, reader = good_files[fmt]
+    misnamed = _read_or_format_error(content, suffix, reader)
+    original = _read_or_format_error(content, good_suffix, reader)
+    assert misnamed is not None
+    np.testing.assert_array_equal(misnamed.data, original.data)
 
 
 @pytest.mark.parametrize("suffix", [".txt", ".sgy", ""])
