@@ -1,5 +1,6 @@
-"""``alps-cli export SESSION.h5 --out F``: write a session's layers as CSV, GeoJSON, KML, ALPS
-``.mat`` or another session file, the format given by the suffix of ``F``."""
+"""``alps-cli export SESSION.h5... --out F``: write the layers of sessions as CSV, GeoJSON, KML,
+ALPS ``.mat``, GeoPackage, Shapefile or another session file, the format given by the suffix of
+``F``. Several sessions, or a folder of them, make a transect-wide GeoPackage/Shapefile."""
 
 from __future__ import annotations
 
@@ -7,37 +8,77 @@ import argparse
 import os
 from pathlib import Path
 
-from alps_app.picking.export import EXPORT_SUFFIXES, export_layers
+from alps_app.errors import ALPSParameterError
+from alps_app.picking.export import EXPORT_SUFFIXES, GIS_SUFFIXES, export_layers
 from alps_app.picking.layers import LayerSet
-from alps_app.picking.session import load_session, save_session
+from alps_app.picking.session import RECOVERY_SUFFIX, load_session, save_session
+
+from .geo_options import add_geo_arguments, apply_depth_model
 
 SESSION_SUFFIXES = (".h5", ".hdf5")
 OUTPUT_SUFFIXES = (*EXPORT_SUFFIXES, *SESSION_SUFFIXES)
 """Suffixes accepted by :func:`write_output`."""
 
 
-def write_output(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
+def write_output(path: str | os.PathLike[str], layerset: LayerSet, crs: str | None = None) -> Path:
     """Write ``layerset`` to ``path``: a session for ``.h5``/``.hdf5``, else an export."""
     if Path(path).suffix.lower() in SESSION_SUFFIXES:
+        if crs is not None:
+            raise ALPSParameterError("a session file keeps WGS84 positions; --crs does not apply")
         return save_session(path, layerset)
-    return export_layers(path, layerset)
+    return export_layers(path, layerset, crs)
+
+
+def session_files(paths: list[str]) -> list[Path]:
+    """The session files named by ``paths``; a folder stands for its ``*.h5`` sessions."""
+    out: list[Path] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            found = sorted(
+                c
+                for c in p.iterdir()
+                if c.suffix.lower() in SESSION_SUFFIXES and not c.name.endswith(RECOVERY_SUFFIX)
+            )
+            if not found:
+                raise ALPSParameterError(f"{p}: no session files (*.h5) in this folder")
+            out.extend(found)
+        else:
+            out.append(p)
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
-    layerset = load_session(args.session)
-    out = write_output(args.out, layerset)
-    print(f"wrote {len(layerset)} layer(s) of {args.session} to {out}")
+    paths = session_files(args.session)
+    layersets = [load_session(p) for p in paths]
+    apply_depth_model(args, layersets)
+    out = Path(args.out)
+    if len(layersets) > 1:
+        if out.suffix.lower() not in GIS_SUFFIXES:
+            raise ALPSParameterError(
+                f"several sessions are exported together to {' or '.join(GIS_SUFFIXES)} only"
+            )
+        from alps_app.picking.gis_export import transect_crs, write_gis
+
+        written = write_gis(out, layersets, transect_crs(layersets, args.crs))
+    else:
+        written = write_output(out, layersets[0], args.crs)
+    n_layers = sum(len(ls) for ls in layersets)
+    print(f"wrote {n_layers} layer(s) of {len(layersets)} session(s) to {written}")
     return 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "export",
-        help="export the layers of a session file",
-        description="Write the layers of a session as " + ", ".join(OUTPUT_SUFFIXES) + " file.",
+        help="export the layers of session files",
+        description="Write the layers of a session as " + ", ".join(OUTPUT_SUFFIXES) + " file; "
+        "several sessions (or a folder of them) as one GeoPackage or Shapefile.",
     )
-    parser.add_argument("session", metavar="SESSION.h5", help="session file")
+    parser.add_argument(
+        "session", nargs="+", metavar="SESSION.h5|DIR", help="session file(s) or folder(s)"
+    )
     parser.add_argument(
         "--out", required=True, metavar="F", help="output file; the format follows its suffix"
     )
+    add_geo_arguments(parser)
     parser.set_defaults(func=run)

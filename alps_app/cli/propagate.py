@@ -3,6 +3,9 @@
 The layers of the session are propagated file after file through the next radargrams of the
 transect; one session per file is written to ``DIR`` as ``<file stem>_session.h5``. By default
 each next file is processed with the recipe that reproduces the session's processing history.
+The depth model (``--depth-model``, else the session's) is carried into every file, and
+``--gis OUT.gpkg|OUT.shp`` writes all files of the transect into one GeoPackage/Shapefile
+(in ``--crs``).
 """
 
 from __future__ import annotations
@@ -10,13 +13,17 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
+from alps_app.picking.export import GIS_SUFFIXES
+from alps_app.picking.gis_export import transect_crs, write_gis
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import Loader, propagate_transect
 from alps_app.picking.session import load_session, save_session
 from alps_app.processing import apply_recipe, recipe_from_history
 
+from .geo_options import add_geo_arguments, apply_depth_model
 from .trace import layer_summary, read_processed
 
 SESSION_RECIPE = "session"
@@ -41,6 +48,11 @@ def _loader(layerset: LayerSet, recipe: str) -> Loader:
 
 def run(args: argparse.Namespace) -> int:
     first = load_session(args.session)
+    if args.crs is not None and args.gis is None:
+        raise ALPSParameterError("--crs applies to the --gis export of the transect; add --gis")
+    if args.gis is not None and Path(args.gis).suffix.lower() not in GIS_SUFFIXES:
+        raise ALPSParameterError(f"--gis must end in {' or '.join(GIS_SUFFIXES)}")
+    apply_depth_model(args, [first])
     out_dir = Path(args.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     results = propagate_transect(
@@ -51,6 +63,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"{path}: {len(layerset)} layer(s) -> {written}")
         for layer in layerset:
             print(layer_summary(layer))
+    if args.gis is not None:
+        transect = [first, *results]
+        written = write_gis(args.gis, transect, transect_crs(transect, args.crs))
+        print(f"transect of {len(transect)} file(s) -> {written}")
     return 0
 
 
@@ -71,4 +87,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="processing of the next files: the session's own history (default), none, "
         "a preset name or a recipe file",
     )
+    parser.add_argument(
+        "--gis",
+        metavar="OUT.gpkg|OUT.shp",
+        help="also write the first and every propagated file into one GeoPackage/Shapefile",
+    )
+    add_geo_arguments(parser)
     parser.set_defaults(func=run)

@@ -18,6 +18,7 @@ from alps_app.picking.layers import MODES, Layer, LayerSet
 from alps_app.processing import apply_recipe, load_recipe
 
 from .export import OUTPUT_SUFFIXES, write_output
+from .geo_options import add_geo_arguments, apply_depth_model
 
 NO_RECIPE = "none"
 
@@ -66,6 +67,7 @@ def run(args: argparse.Namespace) -> int:
         raise ALPSParameterError(f"--out must end in one of {', '.join(OUTPUT_SUFFIXES)}")
     rg = read_processed(args.input, args.recipe)
     layerset = LayerSet(radargram=rg)
+    apply_depth_model(args, [layerset])
     for seed in args.seed:
         command = AddLayer(
             layerset, seed, args.N, args.H, args.P, args.mode, polarity=args.polarity
@@ -73,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
         command.do()
         for warning in command.result.warnings:
             print(f"  warning ({command.layer.name}): {warning}")
-    write_output(out, layerset)
+    write_output(out, layerset, args.crs)
     print(f"traced {len(layerset)} layer(s) on {args.input} -> {out}")
     for layer in layerset:
         print(layer_summary(layer))
@@ -105,4 +107,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--out", required=True, metavar="OUT", help="output: " + "|".join(OUTPUT_SUFFIXES)
     )
+    add_geo_arguments(parser)
     parser.set_defaults(func=run)

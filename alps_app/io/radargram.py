@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from alps_app.errors import ALPSParameterError
+from alps_app.geodesy import along_track_distance_m
 
 SPEED_OF_LIGHT_M_PER_NS = 0.299792458
 """Speed of light in vacuum, m/ns."""
@@ -41,24 +42,6 @@ def haversine_m(
     dlmb = np.radians(np.asarray(lon2) - np.asarray(lon1))
     a = np.sin(dphi / 2) ** 2 + np.cos(p1) * np.cos(p2) * np.sin(dlmb / 2) ** 2
     return 2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
-
-
-def along_track_distance_m(lat: np.ndarray, lon: np.ndarray) -> np.ndarray:
-    """Cumulative haversine distance (m) along a track, 0 at the first point.
-
-    NaN positions contribute no distance (the distance is carried over them) and stay NaN in the
-    output, so a gap in the GPS record never produces a NaN for later traces.
-    """
-    lat = np.asarray(lat, dtype=float)
-    lon = np.asarray(lon, dtype=float)
-    out = np.full(lat.shape, np.nan)
-    ok = np.isfinite(lat) & np.isfinite(lon)
-    if not ok.any():
-        return out
-    la, lo = lat[ok], lon[ok]
-    steps = haversine_m(la[:-1], lo[:-1], la[1:], lo[1:])
-    out[ok] = np.concatenate([[0.0], np.cumsum(steps)])
-    return out
 
 
 def twtt_from_rows(
@@ -127,7 +110,8 @@ class Radargram:
     lat, lon, elevation
         Per-trace position, decimal degrees and metres.
     distance
-        Per-trace along-track distance (m). When None it is derived from lat/lon by haversine.
+        Per-trace along-track distance (m). When None it is the geodesic distance along the
+        GPS track (:func:`alps_app.geodesy.along_track_distance_m`).
     sources
         Paths of the file(s) the profile was read from.
     history
@@ -222,7 +206,7 @@ class Radargram:
         return float(np.mean(np.isfinite(self.lat) & np.isfinite(self.lon)))
 
     def distance_m(self) -> np.ndarray:
-        """Along-track distance per trace (m): stored, else haversine from GPS, else NaN."""
+        """Along-track distance per trace (m): stored, else geodesic from GPS, else NaN."""
         if self.distance is not None:
             return self.distance
         if self.has_gps:

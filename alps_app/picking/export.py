@@ -1,10 +1,20 @@
 """Geolocated outputs of a :class:`~alps_app.picking.layers.LayerSet`: CSV, GeoJSON, KML and the
-ALPS ``*_layers.mat`` layout (read and written, so ALPS files round-trip).
+ALPS ``*_layers.mat`` layout (read and written, so ALPS files round-trip); GeoPackage and
+Shapefile are written by :mod:`alps_app.picking.gis_export`.
 
 The per-layer table has one row per trace *with a pick* and the columns :data:`CSV_COLUMNS`:
 layer id, name, trace (0-based), sample (0-based row of the radargram data), two-way travel time
-(ns), depth (m, from the radargram's permittivity), along-track distance (m), lat, lon (decimal
-degrees) and elevation (m). Unknown values are empty CSV cells.
+(ns, from the time-zero surface), depth (m, through the session's depth model
+:attr:`LayerSet.depth_model`), along-track distance (m, geodesic), lat, lon (decimal degrees) and
+elevation (m). Unknown values are empty CSV cells. When the depth model has a density
+uncertainty a ``depth_sigma_m`` column follows, and when a projected CRS is chosen (``crs``,
+see :func:`alps_app.geodesy.resolve_crs`) the columns ``x_m, y_m`` come last.
+
+GeoJSON (RFC 7946, always WGS84) has one LineString feature per layer whose properties carry the
+summary (N/H/P, mode, mean/min/max depth) and, per vertex, the arrays ``trace``, ``twtt_ns``,
+``depth_m`` (and ``x_m``, ``y_m``). KML has a folder per layer with the LineString and one
+point placemark per pick whose ExtendedData holds trace, twtt_ns, depth_m, distance_m; every
+geometry is clamped to the ground, so layers lie on the map instead of floating at GPS height.
 
 Every writer is atomic: the file is written to a temporary name in the destination folder,
 flushed to disk and then renamed over the destination.
@@ -17,15 +27,19 @@ import json
 import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from alps_app.atomic import atomic_write
 from alps_app.errors import ALPSFormatError, ALPSParameterError
+from alps_app.geodesy import project, resolve_crs
 from alps_app.io.alps_layers import AlpsLayerFile, read_alps_layers, write_alps_layers
 from alps_app.io.radargram import Radargram, alps_index_from_row, row_from_alps_index
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef
+
+if TYPE_CHECKING:
+    import pyproj
 
 CSV_COLUMNS = (
     "layer",
@@ -41,32 +55,63 @@ CSV_COLUMNS = (
 )
 """Columns of the per-layer geolocated table, in order."""
 
-EXPORT_SUFFIXES = (".csv", ".geojson", ".json", ".kml", ".mat")
+SIGMA_COLUMN = "depth_sigma_m"
+"""Column of the 1-sigma depth uncertainty, present when the depth model has one."""
+
+XY_COLUMNS = ("x_m", "y_m")
+"""Projected coordinates, appended when a CRS is chosen."""
+
+GIS_SUFFIXES = (".gpkg", ".shp")
+EXPORT_SUFFIXES = (".csv", ".geojson", ".json", ".kml", ".mat", *GIS_SUFFIXES)
 """File suffixes understood by :func:`export_layers`."""
 
 KML_NAMESPACE = "http://www.opengis.net/kml/2.2"
 
 
 # --- the geolocated table ------------------------------------------------------------------
-def layer_table(layer: Layer, ref: RadargramRef) -> dict[str, np.ndarray]:
-    """Geolocated picks of one layer: a column array per entry of :data:`CSV_COLUMNS`.
+def layer_table(
+    layer: Layer, layerset: LayerSet, crs: pyproj.CRS | None = None
+) -> dict[str, np.ndarray]:
+    """Geolocated picks of one layer of ``layerset``: a column array per table column.
 
-    Only traces with a pick are included. Float columns hold NaN where unknown.
+    Only traces with a pick are included. Besides :data:`CSV_COLUMNS` the table holds
+    ``amplitude`` (the picked sample of the loaded radargram, NaN when not loaded) and
+    ``low_confidence``; :data:`SIGMA_COLUMN` when the depth model has an uncertainty and
+    :data:`XY_COLUMNS` when ``crs`` is given. Float columns hold NaN where unknown.
     """
+    ref = layerset.ref
     traces = np.flatnonzero(layer.valid)
     rows = layer.picks[traces]
-    return {
+    lat, lon = ref.latitudes()[traces], ref.longitudes()[traces]
+    table = {
         "layer": np.full(traces.size, layer.id),
         "name": np.full(traces.size, layer.name, dtype=object),
         "trace": traces,
         "sample": rows,
         "twtt_ns": ref.twtt_ns(rows),
-        "depth_m": ref.depth_m(rows),
+        "depth_m": layerset.depth_m(rows),
         "distance_m": ref.distance_m()[traces],
-        "lat": ref.latitudes()[traces],
-        "lon": ref.longitudes()[traces],
+        "lat": lat,
+        "lon": lon,
         "elevation_m": ref.elevations()[traces],
     }
+    sigma = layerset.depth_sigma_m(rows)
+    if sigma is not None:
+        table[SIGMA_COLUMN] = sigma
+    if crs is not None:
+        table["x_m"], table["y_m"] = project(crs, lat, lon)
+    rg = layerset.radargram
+    table["amplitude"] = (
+        rg.data[rows, traces].astype(float) if rg is not None else np.full(traces.size, np.nan)
+    )
+    table["low_confidence"] = layer.low_confidence[traces]
+    return table
+
+
+def table_columns(layerset: LayerSet, crs: pyproj.CRS | None = None) -> tuple[str, ...]:
+    """The CSV header of ``layerset``: :data:`CSV_COLUMNS`, then the optional columns."""
+    sigma = layerset.depth_sigma_m(np.zeros(1)) is not None
+    return (*CSV_COLUMNS, *((SIGMA_COLUMN,) if sigma else ()), *(XY_COLUMNS if crs else ()))
 
 
 def _cell(value: Any) -> str:
@@ -75,17 +120,26 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
-def write_csv(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
-    """Write the geolocated picks of all layers as CSV with the header :data:`CSV_COLUMNS`."""
+def session_crs(layerset: LayerSet, crs: str | None) -> pyproj.CRS | None:
+    """The CRS ``crs`` names for the positions of ``layerset`` (None for none)."""
+    if crs is None:
+        return None
+    return resolve_crs(crs, layerset.ref.latitudes(), layerset.ref.longitudes())
+
+
+def write_csv(
+    path: str | os.PathLike[str], layerset: LayerSet, crs: pyproj.CRS | None = None
+) -> Path:
+    """Write the geolocated picks of all layers as CSV with the header :func:`table_columns`."""
+    columns = table_columns(layerset, crs)
 
     def write(tmp: Path) -> None:
         with open(tmp, "w", newline="", encoding="utf-8") as fh:
             out = csv.writer(fh)
-            out.writerow(CSV_COLUMNS)
+            out.writerow(columns)
             for layer in layerset:
-                table = layer_table(layer, layerset.ref)
-                columns = [table[c] for c in CSV_COLUMNS]
-                for values in zip(*columns):
+                table = layer_table(layer, layerset, crs)
+                for values in zip(*(table[c] for c in columns)):
                     out.writerow([_cell(v) for v in values])
 
     return atomic_write(path, write)
@@ -104,14 +158,31 @@ def kml_colour(colour: tuple[float, float, float], alpha: float = 1.0) -> str:
     return f"{round(255 * alpha):02x}{b:02x}{g:02x}{r:02x}"
 
 
-def _track(layer: Layer, ref: RadargramRef) -> np.ndarray:
-    """``[k, 3]`` lon, lat, elevation of the picked traces that have a position."""
-    table = layer_table(layer, ref)
-    lonlat = np.column_stack([table["lon"], table["lat"], table["elevation_m"]])
-    return lonlat[np.isfinite(lonlat[:, :2]).all(axis=1)]
+def positioned(table: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The rows of a :func:`layer_table` that have a position."""
+    ok = np.isfinite(table["lat"]) & np.isfinite(table["lon"])
+    return {k: v[ok] for k, v in table.items()}
 
 
-def _properties(layer: Layer) -> dict[str, Any]:
+def _finite_or_none(values: np.ndarray) -> list[float | None]:
+    return [float(v) if np.isfinite(v) else None for v in np.asarray(values, float)]
+
+
+def depth_summary(depth_m: np.ndarray) -> dict[str, float | None]:
+    """Mean, min and max of the finite depths (m), None for a layer without any."""
+    d = np.asarray(depth_m, float)
+    d = d[np.isfinite(d)]
+    if d.size == 0:
+        return {"mean_depth_m": None, "min_depth_m": None, "max_depth_m": None}
+    return {
+        "mean_depth_m": float(d.mean()),
+        "min_depth_m": float(d.min()),
+        "max_depth_m": float(d.max()),
+    }
+
+
+def layer_properties(layer: Layer, depth_m: np.ndarray) -> dict[str, Any]:
+    """Attributes of a layer's line: id, name, colour, N/H/P, mode, pick count, depths."""
     return {
         "id": layer.id,
         "name": layer.name,
@@ -121,40 +192,67 @@ def _properties(layer: Layer) -> dict[str, Any]:
         "P": layer.P,
         "mode": layer.mode,
         "n_picks": int(layer.valid.sum()),
+        **depth_summary(depth_m),
     }
 
 
-def geojson_collection(layerset: LayerSet) -> dict[str, Any]:
+def geojson_collection(layerset: LayerSet, crs: pyproj.CRS | None = None) -> dict[str, Any]:
     """A GeoJSON FeatureCollection with one LineString feature per layer.
 
-    Coordinates are ``[lon, lat]`` of the picked traces that have a position. A layer with fewer
-    than two such points gets a feature with ``"geometry": null`` (its properties are kept).
+    Coordinates are ``[lon, lat]`` of the picked traces that have a position; the properties
+    hold :func:`layer_properties` and per-vertex arrays ``trace``, ``twtt_ns``, ``depth_m``
+    (and ``x_m``, ``y_m`` with a ``crs``). A layer with fewer than two positioned picks gets a
+    feature with ``"geometry": null`` (its properties are kept).
     """
     features = []
     for layer in layerset:
-        track = _track(layer, layerset.ref)
+        table = layer_table(layer, layerset, crs)
+        points = positioned(table)
         geometry = (
-            {"type": "LineString", "coordinates": track[:, :2].tolist()}
-            if len(track) >= 2
+            {
+                "type": "LineString",
+                "coordinates": np.column_stack([points["lon"], points["lat"]]).tolist(),
+            }
+            if len(points["lon"]) >= 2
             else None
         )
-        features.append({"type": "Feature", "geometry": geometry, "properties": _properties(layer)})
+        properties = layer_properties(layer, table["depth_m"])
+        if geometry is not None:
+            properties["trace"] = points["trace"].tolist()
+            for column in ("twtt_ns", "depth_m", *(XY_COLUMNS if crs else ())):
+                properties[column] = _finite_or_none(points[column])
+        features.append({"type": "Feature", "geometry": geometry, "properties": properties})
     return {"type": "FeatureCollection", "features": features}
 
 
-def write_geojson(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
+def write_geojson(
+    path: str | os.PathLike[str], layerset: LayerSet, crs: pyproj.CRS | None = None
+) -> Path:
     """Write :func:`geojson_collection` of ``layerset`` as a GeoJSON file."""
 
     def write(tmp: Path) -> None:
-        tmp.write_text(json.dumps(geojson_collection(layerset)), encoding="utf-8")
+        tmp.write_text(json.dumps(geojson_collection(layerset, crs)), encoding="utf-8")
 
     return atomic_write(path, write)
 
 
-def kml_document(layerset: LayerSet) -> ET.Element:
-    """A KML document with one Placemark/LineString per layer that has at least two positions.
+KML_POINT_FIELDS = ("trace", "twtt_ns", "depth_m", "distance_m")
+"""ExtendedData of every pick's KML placemark."""
 
-    Layers without positions are left out (KML has no place for them).
+
+def _kml_data(parent: ET.Element, ns: str, values: dict[str, Any]) -> None:
+    extended = ET.SubElement(parent, f"{ns}ExtendedData")
+    for key, value in values.items():
+        data = ET.SubElement(extended, f"{ns}Data", name=key)
+        ET.SubElement(data, f"{ns}value").text = "" if value is None else _cell(value)
+
+
+def kml_document(layerset: LayerSet) -> ET.Element:
+    """A KML document with a folder per layer that has at least two positions.
+
+    Each folder holds the layer's LineString (ExtendedData: :func:`layer_properties`) and a
+    point placemark per positioned pick (ExtendedData: :data:`KML_POINT_FIELDS`), all with
+    ``altitudeMode`` ``clampToGround``. Layers without positions are left out.
     """
     ET.register_namespace("", KML_NAMESPACE)
     ns = f"{{{KML_NAMESPACE}}}"
@@ -162,23 +260,38 @@ def kml_document(layerset: LayerSet) -> ET.Element:
     doc = ET.SubElement(kml, f"{ns}Document")
     ET.SubElement(doc, f"{ns}name").text = Path(layerset.ref.source).name or "ALPS layers"
     for layer in layerset:
-        track = _track(layer, layerset.ref)
-        if len(track) < 2:
+        table = layer_table(layer, layerset)
+        points = positioned(table)
+        if len(points["lon"]) < 2:
             continue
-        mark = ET.SubElement(doc, f"{ns}Placemark")
-        ET.SubElement(mark, f"{ns}name").text = layer.name
-        ET.SubElement(
-            mark, f"{ns}description"
-        ).text = f"layer {layer.id}: N={layer.N} H={layer.H} P={layer.P} mode={layer.mode}"
-        line_style = ET.SubElement(ET.SubElement(mark, f"{ns}Style"), f"{ns}LineStyle")
+        folder = ET.SubElement(doc, f"{ns}Folder")
+        ET.SubElement(folder, f"{ns}name").text = layer.name
+        style = ET.SubElement(folder, f"{ns}Style", id=f"layer{layer.id}")
+        line_style = ET.SubElement(style, f"{ns}LineStyle")
         ET.SubElement(line_style, f"{ns}color").text = kml_colour(layer.colour)
         ET.SubElement(line_style, f"{ns}width").text = "2"
+        icon_style = ET.SubElement(style, f"{ns}IconStyle")
+        ET.SubElement(icon_style, f"{ns}color").text = kml_colour(layer.colour)
+        ET.SubElement(icon_style, f"{ns}scale").text = "0.3"
+        mark = ET.SubElement(folder, f"{ns}Placemark")
+        ET.SubElement(mark, f"{ns}name").text = layer.name
+        ET.SubElement(mark, f"{ns}styleUrl").text = f"#layer{layer.id}"
+        _kml_data(mark, ns, layer_properties(layer, table["depth_m"]))
         line = ET.SubElement(mark, f"{ns}LineString")
         ET.SubElement(line, f"{ns}tessellate").text = "1"
+        ET.SubElement(line, f"{ns}altitudeMode").text = "clampToGround"
         ET.SubElement(line, f"{ns}coordinates").text = " ".join(
-            f"{lon!r},{lat!r}" if not np.isfinite(alt) else f"{lon!r},{lat!r},{alt!r}"
-            for lon, lat, alt in track.tolist()
+            f"{lon!r},{lat!r}" for lon, lat in zip(points["lon"].tolist(), points["lat"].tolist())
         )
+        for i in range(len(points["lon"])):
+            pick = ET.SubElement(folder, f"{ns}Placemark")
+            ET.SubElement(pick, f"{ns}styleUrl").text = f"#layer{layer.id}"
+            _kml_data(pick, ns, {k: points[k][i] for k in KML_POINT_FIELDS})
+            point = ET.SubElement(pick, f"{ns}Point")
+            ET.SubElement(point, f"{ns}altitudeMode").text = "clampToGround"
+            ET.SubElement(
+                point, f"{ns}coordinates"
+            ).text = f"{float(points['lon'][i])!r},{float(points['lat'][i])!r}"
     ET.indent(kml)
     return kml
 
@@ -287,20 +400,29 @@ def read_alps_mat(
         raise ALPSFormatError(path, str(exc)) from exc
 
 
-_WRITERS = {
-    ".csv": write_csv,
-    ".geojson": write_geojson,
-    ".json": write_geojson,
-    ".kml": write_kml,
-    ".mat": write_alps_mat,
-}
+def export_layers(path: str | os.PathLike[str], layerset: LayerSet, crs: str | None = None) -> Path:
+    """Write ``layerset`` in the format given by the suffix of ``path`` (see EXPORT_SUFFIXES).
 
-
-def export_layers(path: str | os.PathLike[str], layerset: LayerSet) -> Path:
-    """Write ``layerset`` in the format given by the suffix of ``path`` (see EXPORT_SUFFIXES)."""
+    ``crs`` (``EPSG:NNNN`` or ``auto``) adds projected ``x_m, y_m`` to CSV and GeoJSON and is the
+    geometry CRS of a GeoPackage/Shapefile (WGS84 without it); KML and ``.mat`` are always
+    WGS84 and refuse a CRS.
+    """
     suffix = Path(path).suffix.lower()
-    if suffix not in _WRITERS:
+    if suffix not in EXPORT_SUFFIXES:
         raise ALPSParameterError(
             f"cannot export to {suffix or 'a file without suffix'!r}; use one of {EXPORT_SUFFIXES}"
         )
-    return _WRITERS[suffix](path, layerset)
+    if crs is not None and suffix in (".kml", ".mat"):
+        raise ALPSParameterError(f"{suffix} files are always in WGS84; --crs does not apply")
+    projected = session_crs(layerset, crs)
+    if suffix in GIS_SUFFIXES:
+        from alps_app.picking.gis_export import write_gis
+
+        return write_gis(path, [layerset], projected)
+    if suffix == ".csv":
+        return write_csv(path, layerset, projected)
+    if suffix in (".geojson", ".json"):
+        return write_geojson(path, layerset, projected)
+    if suffix == ".kml":
+        return write_kml(path, layerset)
+    return write_alps_mat(path, layerset)

@@ -20,12 +20,12 @@ from typing import Any
 import numpy as np
 from psygnal import Signal
 
+from alps_app.depth import ConstantPermittivity, DepthModel
 from alps_app.errors import ALPSParameterError
+from alps_app.geodesy import along_track_distance_m
 from alps_app.io.radargram import (
     ProcessingStep,
     Radargram,
-    along_track_distance_m,
-    depth_from_twtt,
     twtt_from_rows,
 )
 from alps_app.picking.tracer import MODES, PreparedRadargram, validate_window_sizes
@@ -226,10 +226,6 @@ class RadargramRef:
             return np.full(rows.shape, np.nan)
         return twtt_from_rows(rows, self.sample_interval_ns, self.time_zero_sample)
 
-    def depth_m(self, rows: np.ndarray) -> np.ndarray:
-        """Depth (m) of ``rows`` below the time-zero surface, ``twtt c / (2 sqrt(eps_r))``."""
-        return depth_from_twtt(self.twtt_ns(rows), self.permittivity)
-
     def latitudes(self) -> np.ndarray:
         """Per-trace latitude (decimal degrees), NaN where unknown."""
         return self._per_trace(self.lat)
@@ -243,7 +239,7 @@ class RadargramRef:
         return self._per_trace(self.elevation)
 
     def distance_m(self) -> np.ndarray:
-        """Per-trace along-track distance (m): stored, else haversine from lat/lon, else NaN."""
+        """Per-trace along-track distance (m): stored, else geodesic from lat/lon, else NaN."""
         if self.distance is not None:
             return np.asarray(self.distance, float)
         return along_track_distance_m(self.latitudes(), self.longitudes())
@@ -292,6 +288,9 @@ class LayerSet:
         Link to the previous file's layer set of a transect.
     uid
         Unique identifier of this layer set (a new random one by default).
+    depth_model
+        The session's depth model (:mod:`alps_app.depth`); None: a constant permittivity of
+        the radargram's ``permittivity`` (see :attr:`depth_model`).
 
     Signals
     -------
@@ -316,10 +315,12 @@ class LayerSet:
         layers: Iterable[Layer] = (),
         link: TransectLink | None = None,
         uid: str | None = None,
+        depth_model: DepthModel | None = None,
     ) -> None:
         if ref is None and radargram is None:
             raise ALPSParameterError("a LayerSet needs a radargram or a radargram reference")
         self.ref = RadargramRef.from_radargram(radargram) if ref is None else ref
+        self.chosen_depth_model = depth_model
         self.radargram: Radargram | None = None
         self.link = link
         self.uid = uid or uuid.uuid4().hex
@@ -370,6 +371,23 @@ class LayerSet:
                 layer.picks[layer.valid] += shift
                 layer.seeds = [(t, s + shift) for t, s in layer.seeds]
             self.layer_changed.emit(self.ids, 0, self.n_traces - 1)
+
+    @property
+    def depth_model(self) -> DepthModel:
+        """The depth model of the session: the chosen one (:attr:`chosen_depth_model`), else a
+        constant permittivity of the radargram's ``permittivity`` (the behaviour before depth
+        models existed)."""
+        if self.chosen_depth_model is not None:
+            return self.chosen_depth_model
+        return ConstantPermittivity(self.ref.permittivity)
+
+    def depth_m(self, rows: np.ndarray) -> np.ndarray:
+        """Depth (m) of ``rows`` below the time-zero surface, through :attr:`depth_model`."""
+        return self.depth_model.depth_m(self.ref.twtt_ns(rows))
+
+    def depth_sigma_m(self, rows: np.ndarray) -> np.ndarray | None:
+        """1-sigma depth uncertainty (m) of ``rows``, None when the depth model has none."""
+        return self.depth_model.depth_sigma_m(self.ref.twtt_ns(rows))
 
     def detach(self) -> None:
         """Drop the loaded radargram (and the tracer's cache); the reference stays."""

@@ -75,7 +75,7 @@ def propagate_layerset(
         Layer set of file k+1 with the same layer ids, names, colours and tracing parameters,
         seeded at trace 0 (row from :func:`next_file_row`), and linked to ``previous``.
     """
-    nxt = LayerSet(radargram=radargram)
+    nxt = LayerSet(radargram=radargram, depth_model=previous.chosen_depth_model)
     prepared = PreparedRadargram(radargram.data)
     layer_map = {}
     for layer in previous:

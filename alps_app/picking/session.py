@@ -2,7 +2,9 @@
 
 Layout (``version`` 1)::
 
-    /                     attrs: format="ALPS session", version, uid, software
+    /                     attrs: format="ALPS session", version, uid, software,
+                                 depth_model (optional: JSON of the chosen depth model,
+                                 alps_app.depth; absent: constant permittivity)
     /radargram            attrs: source, n_traces, n_samples (-1 unknown), first_sample,
                                  sample_interval_ns (NaN unknown), time_zero_sample,
                                  permittivity, content_hash, history (JSON list)
@@ -31,7 +33,8 @@ import numpy as np
 from alps_app import __version__
 from alps_app.atomic import atomic_write
 from alps_app.checked_hdf5 import create_dataset, create_file, open_file
-from alps_app.errors import ALPSFormatError
+from alps_app.depth import depth_model_from_dict
+from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.hdf5 import read_radargram_group, write_radargram_group
 from alps_app.io.radargram import ProcessingStep
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
@@ -96,6 +99,8 @@ def write_session(h5: h5py.File, layerset: LayerSet, *, include_data: bool = Fal
             "software": f"alps-polar {__version__}",
         }
     )
+    if layerset.chosen_depth_model is not None:
+        h5.attrs["depth_model"] = json.dumps(layerset.chosen_depth_model.to_dict())
     rg_group = h5.create_group("radargram")
     _write_ref(rg_group, layerset.ref, layerset.content_hash())
     if include_data:
@@ -199,7 +204,15 @@ def read_session(h5: h5py.File) -> LayerSet:
             _text(g.attrs["previous_uid"]),
             {int(k): int(v) for k, v in g["layer_map"][()].tolist()},
         )
-    layerset = LayerSet(ref, layers=ordered, link=link, uid=_text(h5.attrs["uid"]))
+    depth_model = None
+    if "depth_model" in h5.attrs:
+        try:
+            depth_model = depth_model_from_dict(json.loads(_text(h5.attrs["depth_model"])))
+        except ALPSParameterError as exc:
+            raise ValueError(f"bad depth model ({exc})") from exc
+    layerset = LayerSet(
+        ref, layers=ordered, link=link, uid=_text(h5.attrs["uid"]), depth_model=depth_model
+    )
     if radargram is not None:
         layerset.attach(radargram, ref=ref)
     return layerset

@@ -47,7 +47,7 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
     """Average traces into stations spaced ``spacing_m`` apart along the track.
 
     Each output trace is the mean of all input traces within +/- ``spacing_m``/2 of its
-    station (haversine along-track distance from :meth:`Radargram.distance_m`); a station with
+    station (geodesic along-track distance from :meth:`Radargram.distance_m`); a station with
     no trace in its window (the vehicle moved more than d between two traces) takes the
     nearest trace. Per-trace time, position and elevation are averaged the same way and the
     output's ``distance`` is the station position. Thesis section 2.3.2 (d = 5 m).

@@ -43,9 +43,13 @@ def test_info_text_and_length(run, tmp_path, radargram):
     assert code == 0
     assert f"{radargram.n_samples} samples x {radargram.n_traces} traces" in out
     code, out, _ = run("info", str(path), "--json")
-    # 0.01 deg of latitude plus 0.02 deg of longitude at 73.3 N, independent of the code
-    dlat = np.radians(0.01) * 6_371_008.8
-    dlon = np.radians(0.02) * 6_371_008.8 * np.cos(np.radians(73.305))
+    # 0.01 deg of latitude plus 0.02 deg of longitude at 73.3 N on the WGS84 ellipsoid,
+    # independent of the code: meridional radius M and prime-vertical radius N
+    a, f, phi = 6_378_137.0, 1 / 298.257223563, np.radians(73.305)
+    e2 = f * (2 - f)
+    w = 1 - e2 * np.sin(phi) ** 2
+    dlat = np.radians(0.01) * a * (1 - e2) / w**1.5
+    dlon = np.radians(0.02) * a / np.sqrt(w) * np.cos(phi)
     assert json.loads(out)["length_m"] == pytest.approx(np.hypot(dlat, dlon), rel=2e-3)
 
 

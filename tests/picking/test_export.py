@@ -91,10 +91,23 @@ def test_geojson_linestrings_in_lon_lat_order(tmp_path, layerset):
     assert len(coords) == N_TRACES - 2  # no pick at trace 2, no position at trace 4
     assert np.all(coords[:, 0] == -38.0) and np.all(coords[:, 1] >= 72.0)
     props = feature["properties"]
+    summary = {k: props.pop(k) for k in ("mean_depth_m", "min_depth_m", "max_depth_m")}
+    per_vertex = {k: props.pop(k) for k in ("trace", "twtt_ns", "depth_m")}
     assert props == {
         "id": 1, "name": "L, one", "colour": "#ff8000", "N": 100, "H": 20, "P": 4,
         "mode": "alps", "n_picks": N_TRACES - 1,
     }  # fmt: skip
+    # per vertex: trace, twtt = (row - 10) * 0.25 ns, depth = twtt c / (2 * 1.5)
+    traces = np.array([0, 1, 3, *range(5, N_TRACES)])
+    assert per_vertex["trace"] == traces.tolist()
+    twtt = (traces + 40 - 10) * 0.25
+    np.testing.assert_allclose(per_vertex["twtt_ns"], twtt)
+    np.testing.assert_allclose(per_vertex["depth_m"], twtt * SPEED_OF_LIGHT_M_PER_NS / 3.0)
+    # the summary is over every pick, including the one without a position (trace 4)
+    all_depths = (np.array([0, 1, *range(3, N_TRACES)]) + 30) * 0.25 * SPEED_OF_LIGHT_M_PER_NS / 3
+    assert summary["min_depth_m"] == pytest.approx(all_depths.min())
+    assert summary["max_depth_m"] == pytest.approx(all_depths.max())
+    assert summary["mean_depth_m"] == pytest.approx(all_depths.mean())
 
 
 def test_geojson_layer_without_positions_has_null_geometry(tmp_path):
@@ -106,14 +119,24 @@ def test_geojson_layer_without_positions_has_null_geometry(tmp_path):
 
 def test_kml_placemarks_and_colours(tmp_path, layerset):
     root = ET.parse(write_kml(tmp_path / "l.kml", layerset)).getroot()
-    marks = root.findall(f".//{KML}Placemark")
-    assert [m.find(f"{KML}name").text for m in marks] == ["L, one", "deep"]
+    folders = root.findall(f".//{KML}Folder")
+    assert [f.find(f"{KML}name").text for f in folders] == ["L, one", "deep"]
     # KML colours are aabbggrr: orange (r=255, g=128, b=0) -> ff0080ff
-    assert marks[0].find(f".//{KML}LineStyle/{KML}color").text == "ff0080ff"
-    assert marks[1].find(f".//{KML}color").text == "ffff0000"
-    coords = marks[1].find(f".//{KML}coordinates").text.split()
-    lon, lat, alt = (float(v) for v in coords[0].split(","))
-    assert (lon, lat, alt) == (-38.0, 72.0, 3200.0) and len(coords) == N_TRACES - 1
+    assert folders[0].find(f".//{KML}LineStyle/{KML}color").text == "ff0080ff"
+    assert folders[1].find(f".//{KML}LineStyle/{KML}color").text == "ffff0000"
+    line = folders[1].find(f".//{KML}LineString")
+    # clamped to the ground: no GPS altitude, so the layer does not float at 3200 m
+    assert line.find(f"{KML}altitudeMode").text == "clampToGround"
+    coords = line.find(f"{KML}coordinates").text.split()
+    assert coords[0] == "-38.0,72.0" and len(coords) == N_TRACES - 1
+    # one point placemark per positioned pick, with its twtt and depth
+    points = [m for m in folders[1].findall(f"{KML}Placemark") if m.find(f"{KML}Point")]
+    assert len(points) == N_TRACES - 1
+    data = {d.get("name"): d.find(f"{KML}value").text for d in points[0].iter(f"{KML}Data")}
+    assert int(data["trace"]) == 0
+    assert float(data["twtt_ns"]) == pytest.approx((70 - 10) * 0.25)
+    assert float(data["depth_m"]) == pytest.approx(15.0 * SPEED_OF_LIGHT_M_PER_NS / 3.0)
+    assert points[0].find(f".//{KML}altitudeMode").text == "clampToGround"
 
 
 def test_kml_colour_of_matlab_blue():

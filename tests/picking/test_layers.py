@@ -77,10 +77,13 @@ def test_reference_axes_follow_radargram_conventions():
     ref = RadargramRef.from_radargram(rg)
     rows = np.array([4, 10, 30])
     np.testing.assert_allclose(ref.twtt_ns(rows), rg.twtt_ns(rows))
-    np.testing.assert_allclose(ref.depth_m(rows), rg.depth_m(rows))
     np.testing.assert_allclose(ref.distance_m(), rg.distance_m())
-    # 0.01 degree of latitude on the mean Earth radius
-    assert ref.distance_m()[-1] == pytest.approx(np.radians(0.01) * 6_371_008.8)
+    # 0.01 degree of latitude along the meridian of the WGS84 ellipsoid: the meridional radius
+    # of curvature M = a (1 - e^2) / (1 - e^2 sin^2 phi)^1.5 at the mid latitude
+    a, f = 6_378_137.0, 1 / 298.257223563
+    e2 = f * (2 - f)
+    m = a * (1 - e2) / (1 - e2 * np.sin(np.radians(70.005)) ** 2) ** 1.5
+    assert ref.distance_m()[-1] == pytest.approx(np.radians(0.01) * m, rel=1e-7)
     assert ref.content_hash == ""  # computed on demand
     ls = LayerSet(radargram=rg)
     assert ls.content_hash() == data_hash(rg.data) != data_hash(rg.data + 1)
