@@ -9,6 +9,7 @@ import os
 from pathlib import Path
 
 from alps_app.errors import ALPSParameterError
+from alps_app.output_paths import refuse_input_as_output, refuse_replacing
 from alps_app.picking.export import EXPORT_SUFFIXES, GIS_SUFFIXES, export_layers
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import RECOVERY_SUFFIX, load_session, save_session
@@ -47,11 +48,24 @@ def session_files(paths: list[str]) -> list[Path]:
     return out
 
 
+def check_output(args: argparse.Namespace, out: Path, *inputs: str | os.PathLike[str]) -> None:
+    """Refuse an ``out`` that is one of ``inputs``, or an existing session without --force."""
+    refuse_input_as_output([("--out", out)], inputs)
+    if out.suffix.lower() in SESSION_SUFFIXES:
+        refuse_replacing("--out", out, "picking session", force=args.force)
+
+
+def add_force_argument(parser: argparse.ArgumentParser) -> None:
+    """The --force option (replace an existing session)."""
+    parser.add_argument("--force", action="store_true", help="replace an existing session file")
+
+
 def run(args: argparse.Namespace) -> int:
     paths = session_files(args.session)
+    out = Path(args.out)
+    check_output(args, out, *paths, args.depth_model)
     layersets = [load_session(p) for p in paths]
     apply_depth_model(args, layersets)
-    out = Path(args.out)
     if len(layersets) > 1:
         if out.suffix.lower() not in GIS_SUFFIXES:
             raise ALPSParameterError(
@@ -81,4 +95,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--out", required=True, metavar="F", help="output file; the format follows its suffix"
     )
     add_geo_arguments(parser)
+    add_force_argument(parser)
     parser.set_defaults(func=run)

@@ -16,6 +16,7 @@ from pathlib import Path
 from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
+from alps_app.output_paths import refuse_input_as_output, refuse_replacing
 from alps_app.picking.export import GIS_SUFFIXES
 from alps_app.picking.gis_export import transect_crs, write_gis
 from alps_app.picking.layers import LayerSet
@@ -23,6 +24,7 @@ from alps_app.picking.propagation import Loader, propagate_transect
 from alps_app.picking.session import load_session, save_session
 from alps_app.processing import apply_recipe, recipe_from_history
 
+from .export import add_force_argument
 from .geo_options import add_geo_arguments, apply_depth_model
 from .trace import layer_summary, read_processed
 
@@ -47,13 +49,19 @@ def _loader(layerset: LayerSet, recipe: str) -> Loader:
 
 
 def run(args: argparse.Namespace) -> int:
-    first = load_session(args.session)
     if args.crs is not None and args.gis is None:
         raise ALPSParameterError("--crs applies to the --gis export of the transect; add --gis")
     if args.gis is not None and Path(args.gis).suffix.lower() not in GIS_SUFFIXES:
         raise ALPSParameterError(f"--gis must end in {' or '.join(GIS_SUFFIXES)}")
-    apply_depth_model(args, [first])
     out_dir = Path(args.out_dir)
+    inputs = [args.session, *args.next_files, args.recipe, args.depth_model]
+    refuse_input_as_output([("--gis", args.gis)], inputs)
+    for path in args.next_files:
+        target = session_path(out_dir, path)
+        refuse_input_as_output([("--out-dir", target)], inputs)
+        refuse_replacing("--out-dir", target, "picking session", force=args.force)
+    first = load_session(args.session)
+    apply_depth_model(args, [first])
     out_dir.mkdir(parents=True, exist_ok=True)
     results = propagate_transect(
         first, args.next_files, loader=_loader(first, args.recipe), keep_radargrams=False
@@ -93,4 +101,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="also write the first and every propagated file into one GeoPackage/Shapefile",
     )
     add_geo_arguments(parser)
+    add_force_argument(parser)
     parser.set_defaults(func=run)

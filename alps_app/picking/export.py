@@ -4,11 +4,12 @@ Shapefile are written by :mod:`alps_app.picking.gis_export`.
 
 The per-layer table has one row per trace *with a pick* and the columns :data:`CSV_COLUMNS`:
 layer id, name, trace (0-based), sample (0-based row of the radargram data), two-way travel time
-(ns, from the time-zero surface), depth (m, through the session's depth model
-:attr:`LayerSet.depth_model`), along-track distance (m, geodesic), lat, lon (decimal degrees) and
-elevation (m). Unknown values are empty CSV cells. When the depth model has a density
-uncertainty a ``depth_sigma_m`` column follows, and when a projected CRS is chosen (``crs``,
-see :func:`alps_app.geodesy.resolve_crs`) the columns ``x_m, y_m`` come last.
+(ns) and depth (m, through the session's depth model :attr:`LayerSet.depth_model`) both
+measured from the surface row of the trace (:mod:`alps_app.processing.surface`), along-track
+distance (m, geodesic), lat, lon (decimal degrees) and elevation (m). Unknown values are empty
+CSV cells. When the depth model has a density uncertainty a ``depth_sigma_m`` column follows,
+and when a projected CRS is chosen (``crs``, see :func:`alps_app.geodesy.resolve_crs`) the
+columns ``x_m, y_m`` come last.
 
 GeoJSON (RFC 7946, always WGS84) has one LineString feature per layer whose properties carry the
 summary (N/H/P, mode, mean/min/max depth) and, per vertex, the arrays ``trace``, ``twtt_ns``,
@@ -88,14 +89,14 @@ def layer_table(
         "name": np.full(traces.size, layer.name, dtype=object),
         "trace": traces,
         "sample": rows,
-        "twtt_ns": ref.twtt_ns(rows),
-        "depth_m": layerset.depth_m(rows),
+        "twtt_ns": ref.twtt_below_surface_ns(rows, traces),
+        "depth_m": layerset.depth_m(rows, traces),
         "distance_m": ref.distance_m()[traces],
         "lat": lat,
         "lon": lon,
         "elevation_m": ref.elevations()[traces],
     }
-    sigma = layerset.depth_sigma_m(rows)
+    sigma = layerset.depth_sigma_m(rows, traces)
     if sigma is not None:
         table[SIGMA_COLUMN] = sigma
     if crs is not None:
@@ -110,7 +111,7 @@ def layer_table(
 
 def table_columns(layerset: LayerSet, crs: pyproj.CRS | None = None) -> tuple[str, ...]:
     """The CSV header of ``layerset``: :data:`CSV_COLUMNS`, then the optional columns."""
-    sigma = layerset.depth_sigma_m(np.zeros(1)) is not None
+    sigma = layerset.depth_sigma_m(np.zeros(1), np.zeros(1, np.int64)) is not None
     return (*CSV_COLUMNS, *((SIGMA_COLUMN,) if sigma else ()), *(XY_COLUMNS if crs else ()))
 
 

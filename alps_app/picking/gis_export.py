@@ -97,7 +97,9 @@ def picks_features(
     """WKB points and field columns of the ``picks`` layer."""
     import shapely
 
-    sigma = any(ls.depth_sigma_m(np.zeros(1)) is not None for ls in layersets)
+    sigma = any(
+        ls.depth_sigma_m(np.zeros(1), np.zeros(1, np.int64)) is not None for ls in layersets
+    )
     names = (*PICK_FIELDS, *((SIGMA_COLUMN,) if sigma else ()))
     columns: dict[str, list[np.ndarray]] = {n: [] for n in names}
     xs, ys = [], []

@@ -130,7 +130,7 @@ def test_depth_never_decreases_with_time(rho, steps, relation, extend):
     # never faster than light in vacuum, never slower than in ice
     t = TWTT[TWTT > 0]
     assert np.all(model.depth_m(t) <= t * C / 2 + 1e-9)
-    assert np.all(model.depth_m(t) >= t * C / (2 * math.sqrt(3.15)) - 1e-9)
+    assert np.all(model.depth_m(t) >= t * C / (2 * kovacs_index(917.0)) - 1e-9)
 
 
 def test_density_uncertainty_of_a_constant_profile_by_hand():

@@ -86,6 +86,9 @@ def test_reference_axes_follow_radargram_conventions():
     assert ref.distance_m()[-1] == pytest.approx(np.radians(0.01) * m, rel=1e-7)
     assert ref.content_hash == ""  # computed on demand
     ls = LayerSet(radargram=rg)
+    # the default depth model is the radargram's constant permittivity (3), from the surface
+    twtt = ls.ref.twtt_below_surface_ns(rows, np.arange(3))
+    np.testing.assert_allclose(ls.depth_m(rows, np.arange(3)), twtt * 0.299792458 / (2 * 3**0.5))
     assert ls.content_hash() == data_hash(rg.data) != data_hash(rg.data + 1)
     assert ls.ref.content_hash == ls.content_hash()
     assert np.isnan(RadargramRef("x", 5).twtt_ns([1, 2])).all()
