@@ -26,6 +26,14 @@ def build_parser() -> argparse.ArgumentParser:
         prog="alps-cli", description="Headless ALPS commands for GPR radargrams and layer picks."
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    parser.add_argument(
+        "--trust",
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="open this HDF5/v7.3 MAT file without the damage checks (a file you vouch for: "
+        "one another program edited, or a very large archive); repeatable",
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in _COMMAND_MODULES:
         importlib.import_module(f"{__name__}.{name}").register(sub)
@@ -38,6 +46,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     def command() -> int:
         try:
+            if args.trust:
+                from alps_app.checked_hdf5 import trust  # h5py only when needed
+
+                for path in args.trust:
+                    trust(path)
             return int(args.func(args) or 0)
         except (ALPSError, OSError) as exc:
             print(f"alps-cli {args.command}: error: {exc}", file=sys.stderr)
