@@ -23,7 +23,11 @@ A terrain file has three tables; every key carries its unit::
     slip_sinkage = "none"           # "none" | "lyasko" | "modified"
     S = 1.82
     gamma_kN_per_m3 = 1.96
-    bulldozing = true
+    bulldozing_model = "thesis-code"  # "thesis-code" | "si" | "none" (eq. 3.14, see below)
+
+``bulldozing_model`` selects how eq. 3.14 is evaluated (``WheelTerrain.bulldozing_model``): the
+thesis' code (cohesion term 1000 times smaller, the default the FrostyBoy logs support), SI as
+printed, or none. Older files with ``bulldozing = true | false`` read as the default | ``"none"``.
 
 The presets shipped in ``resources/snows`` are the snows of thesis tables 3.1, 3.2, 3.3, 5.1
 and 6.2.
@@ -33,7 +37,7 @@ from __future__ import annotations
 
 import tomllib
 from collections.abc import Mapping
-from dataclasses import asdict
+from dataclasses import asdict, fields
 from os import PathLike
 from pathlib import Path
 from typing import Any
@@ -52,8 +56,17 @@ from rover_tools.terramechanics.terrain import (
     WheelTerrain,
 )
 
-_PRESSURE = {"bekker": Bekker, "preston-thomas": PrestonThomas}
-_SHEAR = {"poorly-bonded": PoorlyBonded, "well-bonded": WellBonded}
+PRESSURE_MODELS = {"bekker": Bekker, "preston-thomas": PrestonThomas}
+"""Pressure-sinkage laws by their ``[pressure] model`` name."""
+SHEAR_MODELS = {"poorly-bonded": PoorlyBonded, "well-bonded": WellBonded}
+"""Shear laws by their ``[shear] model`` name."""
+
+
+def model_parameters(models: Mapping[str, type]) -> dict[str, tuple[str, ...]]:
+    """The parameter names of each model of :data:`PRESSURE_MODELS` or :data:`SHEAR_MODELS`."""
+    return {name: tuple(f.name for f in fields(cls)) for name, cls in models.items()}
+
+
 _TOML_ALIASES = {"lambda": "sinkage_ratio"}
 
 
@@ -125,6 +138,11 @@ def terrain_from_mapping(document: Mapping[str, Any]) -> Terrain:
         if key not in document:
             raise KeyError(f"missing [{key}] table")
     wheel_terrain = _table(document, "wheel_terrain")
+    if "bulldozing" in wheel_terrain:
+        if "bulldozing_model" in wheel_terrain:
+            raise TypeError("[wheel_terrain] give bulldozing_model, not also bulldozing")
+        if wheel_terrain.pop("bulldozing") is False:
+            wheel_terrain["bulldozing_model"] = "none"
     if "sinkage_ratio" in wheel_terrain and "theta2_deg" not in wheel_terrain:
         wheel_terrain["theta2_deg"] = None
     try:
@@ -132,8 +150,8 @@ def terrain_from_mapping(document: Mapping[str, Any]) -> Terrain:
     except TypeError as exc:
         raise TypeError(f"[wheel_terrain] {exc}") from None
     return Terrain(
-        pressure=_model(_table(document, "pressure"), "pressure", _PRESSURE),
-        shear=_model(_table(document, "shear"), "shear", _SHEAR),
+        pressure=_model(_table(document, "pressure"), "pressure", PRESSURE_MODELS),
+        shear=_model(_table(document, "shear"), "shear", SHEAR_MODELS),
         wheel_terrain=interaction,
         name=str(document.get("name", "")),
         source=str(document.get("source", "")),
