@@ -115,7 +115,8 @@ def table_columns(layerset: LayerSet, crs: pyproj.CRS | None = None) -> tuple[st
     return (*CSV_COLUMNS, *((SIGMA_COLUMN,) if sigma else ()), *(XY_COLUMNS if crs else ()))
 
 
-def _cell(value: Any) -> str:
+def csv_cell(value: Any) -> str:
+    """A CSV cell: floats in full precision, empty when not finite."""
     if isinstance(value, float | np.floating):
         return "" if not np.isfinite(value) else repr(float(value))
     return str(value)
@@ -141,7 +142,7 @@ def write_csv(
             for layer in layerset:
                 table = layer_table(layer, layerset, crs)
                 for values in zip(*(table[c] for c in columns)):
-                    out.writerow([_cell(v) for v in values])
+                    out.writerow([csv_cell(v) for v in values])
 
     return atomic_write(path, write)
 
@@ -245,7 +246,7 @@ def _kml_data(parent: ET.Element, ns: str, values: dict[str, Any]) -> None:
     extended = ET.SubElement(parent, f"{ns}ExtendedData")
     for key, value in values.items():
         data = ET.SubElement(extended, f"{ns}Data", name=key)
-        ET.SubElement(data, f"{ns}value").text = "" if value is None else _cell(value)
+        ET.SubElement(data, f"{ns}value").text = "" if value is None else csv_cell(value)
 
 
 def kml_document(layerset: LayerSet) -> ET.Element:

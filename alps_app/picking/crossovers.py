@@ -1,0 +1,222 @@
+"""Crossovers: where the GPS tracks of two files (or two passes of one file) meet, and the misfit
+of the layers they share there.
+
+Tracks are compared in a common projected frame (:func:`alps_app.geodesy.resolve_crs` ``auto``
+of all positions); trace pairs closer than ``max_distance_m`` form candidate regions, and each
+region (a run of pairs whose traces stay within a few trace spacings of each other) gives one
+crossover at its closest pair, with the geodesic separation of the two traces. Within one file,
+traces less than :data:`SAME_PASS_FACTOR` ``max_distance_m`` apart along the track are the same
+pass, not a crossover.
+
+For every layer name found in both files, the crossover reports each file's depth at its trace
+(through that file's depth model, from the surface) and the misfit ``depth_a - depth_b``; a
+layer without a pick at that trace gives empty cells.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from alps_app.atomic import atomic_write
+from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
+from alps_app.picking.export import csv_cell
+from alps_app.picking.layers import LayerSet
+
+CROSSOVER_COLUMNS = (
+    "file_a",
+    "trace_a",
+    "file_b",
+    "trace_b",
+    "lat",
+    "lon",
+    "separation_m",
+    "name",
+    "depth_a_m",
+    "depth_b_m",
+    "misfit_m",
+)
+"""Columns of the crossover table, in order."""
+
+DEFAULT_MAX_DISTANCE_M = 10.0
+"""Tracks closer than this (m) cross."""
+
+SAME_PASS_FACTOR = 3.0
+"""Within one file, traces closer along the track than this many ``max_distance_m`` are one
+pass."""
+
+REGION_TRACES = 3
+"""A candidate region continues while both trace numbers move by at most this many trace
+spacings of the crossing window."""
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """The closest approach of two tracks: trace ``trace_a`` of A and ``trace_b`` of B."""
+
+    trace_a: int
+    trace_b: int
+    lat: float
+    lon: float
+    separation_m: float
+
+
+@dataclass(frozen=True)
+class CrossoverRow:
+    """One row of the crossover table (a layer name at a crossing; name "" when none shared)."""
+
+    file_a: str
+    trace_a: int
+    file_b: str
+    trace_b: int
+    lat: float
+    lon: float
+    separation_m: float
+    name: str
+    depth_a_m: float
+    depth_b_m: float
+
+    @property
+    def misfit_m(self) -> float:
+        return self.depth_a_m - self.depth_b_m
+
+
+def _xy(layerset: LayerSet, crs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    lat, lon = layerset.ref.latitudes(), layerset.ref.longitudes()
+    ok = np.flatnonzero(np.isfinite(lat) & np.isfinite(lon))
+    x, y = project(crs, lat[ok], lon[ok])
+    return ok, x, y
+
+
+def _regions(pairs: np.ndarray, window: int) -> list[np.ndarray]:
+    """Split ``pairs`` ``[k, 2]`` (sorted by trace of A) into runs of neighbouring pairs."""
+    if len(pairs) == 0:
+        return []
+    order = np.lexsort((pairs[:, 1], pairs[:, 0]))
+    pairs = pairs[order]
+    regions, start = [], 0
+    for i in range(1, len(pairs)):
+        da = pairs[i, 0] - pairs[i - 1, 0]
+        db = abs(pairs[i, 1] - pairs[i - 1, 1])
+        if da > window or db > window:
+            regions.append(pairs[start:i])
+            start = i
+    regions.append(pairs[start:])
+    return regions
+
+
+def find_crossings(
+    a: LayerSet, b: LayerSet | None = None, max_distance_m: float = DEFAULT_MAX_DISTANCE_M
+) -> list[Crossing]:
+    """Crossings of the tracks of ``a`` and ``b`` (``b`` None: of ``a`` with itself).
+
+    Both files need positions (see :func:`crossovers`, which skips those without).
+    """
+    same = b is None
+    b = a if b is None else b
+    lat = np.concatenate([a.ref.latitudes(), b.ref.latitudes()])
+    lon = np.concatenate([a.ref.longitudes(), b.ref.longitudes()])
+    crs = resolve_crs("auto", lat, lon)
+    ia, xa, ya = _xy(a, crs)
+    ib, xb, yb = _xy(b, crs)
+    tree = cKDTree(np.column_stack([xb, yb]))
+    near = tree.query_ball_point(np.column_stack([xa, ya]), r=max_distance_m)
+    pairs = np.array([(i, j) for i, js in enumerate(near) for j in js], np.int64).reshape(-1, 2)
+    if same and len(pairs):
+        dist = a.ref.distance_m()
+        da, db = dist[ia[pairs[:, 0]]], dist[ib[pairs[:, 1]]]
+        keep = (pairs[:, 0] < pairs[:, 1]) & (np.abs(da - db) > SAME_PASS_FACTOR * max_distance_m)
+        pairs = pairs[keep]
+    # traces (of the positioned ones) a track needs to pass through the crossing window
+    steps = np.hypot(np.diff(xa), np.diff(ya))
+    spacing = float(np.median(steps[steps > 0])) if np.any(steps > 0) else max_distance_m
+    window = REGION_TRACES * max(1, int(np.ceil(2 * max_distance_m / spacing)))
+    out = []
+    for region in _regions(pairs, window):
+        gap = np.hypot(xa[region[:, 0]] - xb[region[:, 1]], ya[region[:, 0]] - yb[region[:, 1]])
+        i, j = region[int(np.argmin(gap))]
+        ta, tb = int(ia[i]), int(ib[j])
+        la, lo = a.ref.latitudes()[ta], a.ref.longitudes()[ta]
+        lb, lob = b.ref.latitudes()[tb], b.ref.longitudes()[tb]
+        out.append(
+            Crossing(
+                ta, tb, (la + lb) / 2, (lo + lob) / 2, float(geodesic_distance_m(la, lo, lb, lob))
+            )
+        )
+    return out
+
+
+def _depth_at(layerset: LayerSet, name: str, trace: int) -> float:
+    layer = next(l for l in layerset if l.name == name)
+    row = layer.picks[trace]
+    if row < 0:
+        return float("nan")
+    return float(layerset.depth_m(np.array([row]), np.array([trace]))[0])
+
+
+def crossover_rows(
+    a: LayerSet, b: LayerSet, crossing: Crossing, file_a: str, file_b: str
+) -> list[CrossoverRow]:
+    """The rows of one crossing: one per layer name in both files (a single row with name ""
+    when they share none)."""
+    names_b = {l.name for l in b}
+    shared = [l.name for l in a if l.name in names_b]
+    base = (
+        file_a,
+        crossing.trace_a,
+        file_b,
+        crossing.trace_b,
+        crossing.lat,
+        crossing.lon,
+        crossing.separation_m,
+    )
+    if not shared:
+        return [CrossoverRow(*base, "", float("nan"), float("nan"))]
+    return [
+        CrossoverRow(
+            *base, name, _depth_at(a, name, crossing.trace_a), _depth_at(b, name, crossing.trace_b)
+        )
+        for name in shared
+    ]
+
+
+def crossovers(
+    sessions: Sequence[tuple[str, LayerSet]], max_distance_m: float = DEFAULT_MAX_DISTANCE_M
+) -> tuple[list[CrossoverRow], list[str]]:
+    """Crossovers between every pair of ``(file name, layer set)`` and of each with itself.
+
+    Returns the rows and notes (one per file skipped for lack of GPS positions).
+    """
+    usable, notes = [], []
+    for name, layerset in sessions:
+        lat, lon = layerset.ref.latitudes(), layerset.ref.longitudes()
+        if np.count_nonzero(np.isfinite(lat) & np.isfinite(lon)) < 2:
+            notes.append(f"{name}: no GPS positions, skipped")
+        else:
+            usable.append((name, layerset))
+    rows: list[CrossoverRow] = []
+    for i, (name_a, a) in enumerate(usable):
+        for name_b, b in usable[i:]:
+            other = None if b is a else b
+            for crossing in find_crossings(a, other, max_distance_m):
+                rows.extend(crossover_rows(a, b, crossing, name_a, name_b))
+    return rows, notes
+
+
+def write_crossovers(path: str | os.PathLike[str], rows: Sequence[CrossoverRow]) -> Path:
+    """Write ``rows`` as CSV with the header :data:`CROSSOVER_COLUMNS` (atomically)."""
+
+    def write(tmp: Path) -> None:
+        with open(tmp, "w", newline="", encoding="utf-8") as fh:
+            out = csv.writer(fh)
+            out.writerow(CROSSOVER_COLUMNS)
+            for row in rows:
+                out.writerow([csv_cell(getattr(row, c)) for c in CROSSOVER_COLUMNS])
+
+    return atomic_write(path, write)

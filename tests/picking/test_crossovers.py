@@ -1,0 +1,123 @@
+"""Crossovers of synthetic transects whose tracks cross at a known point."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pyproj
+import pytest
+
+from alps_app.cli import main
+from alps_app.io.radargram import SPEED_OF_LIGHT_M_PER_NS
+from alps_app.picking.crossovers import CROSSOVER_COLUMNS, crossovers, find_crossings
+from alps_app.picking.layers import Layer, LayerSet
+from alps_app.picking.session import save_session
+from alps_app.synthetic import synthetic_firn
+
+P_LAT, P_LON = 72.58, -38.46  # the crossing point
+GEOD = pyproj.Geod(ellps="WGS84")
+EPS = 2.0
+LAYERS = {"L01": 4.0, "L02": 10.0, "L03": 18.0}  # depth (m) at the crossing point
+
+
+def track(start_en, end_en, n):
+    """Positions of ``n`` traces from ``start_en`` to ``end_en`` (east, north metres from P)."""
+    e = np.linspace(start_en[0], end_en[0], n)
+    n_ = np.linspace(start_en[1], end_en[1], n)
+    az = np.degrees(np.arctan2(e, n_))
+    lon, lat, _ = GEOD.fwd(np.full(len(e), P_LON), np.full(len(e), P_LAT), az, np.hypot(e, n_))
+    return lat, lon, e, n_
+
+
+def make_file(seed, start, end, n, name, shift_rows=0):
+    """A synthetic radargram on a straight track with layers sampling one depth field."""
+    rg, _ = synthetic_firn(512, n, seed=seed, layers=3, pairs=0, gps=False, sample_interval_ns=1.0)
+    lat, lon, e, north = track(start, end, n)
+    rg.lat, rg.lon, rg.sources = lat, lon, (name,)
+    rg.permittivity = EPS
+    ls = LayerSet(radargram=rg)
+    metres_per_row = rg.sample_interval_ns * SPEED_OF_LIGHT_M_PER_NS / (2 * np.sqrt(EPS))
+    surface = ls.ref.surface_rows()
+    for i, (layer, z0) in enumerate(LAYERS.items(), 1):
+        depth = z0 + 0.004 * e - 0.002 * north  # a gently sloping layer, the same for all files
+        rows = np.round(surface + depth / metres_per_row).astype(int) + shift_rows
+        ls.insert(Layer(id=i, picks=rows, name=layer))
+    return ls, metres_per_row
+
+
+@pytest.fixture(scope="module")
+def crossing_files():
+    # A runs west to east with trace 120 on P; B runs south to north, P half-way between
+    # its traces 80 and 81 (traces every 2 m)
+    a, dz = make_file(1, (-240, 0), (358, 0), 300, "a.DZT")
+    b, _ = make_file(2, (0, -161), (0, 337), 250, "b.DZT")
+    return a, b, dz
+
+
+def test_crossing_found_within_a_trace_spacing(crossing_files):
+    a, b, _ = crossing_files
+    (crossing,) = find_crossings(a, b)
+    assert abs(crossing.trace_a - 120) <= 1 and crossing.trace_b in (80, 81)
+    dist = GEOD.inv(P_LON, P_LAT, crossing.lon, crossing.lat)[2]
+    assert dist < 2.0 and crossing.separation_m <= 2.0 * np.sqrt(2)
+
+
+def test_shared_layers_have_zero_misfit_within_a_sample(crossing_files):
+    a, b, dz = crossing_files
+    rows, notes = crossovers([("a.DZT", a), ("b.DZT", b)])
+    assert notes == [] and [r.name for r in rows] == list(LAYERS)
+    for row in rows:
+        assert row.depth_a_m == pytest.approx(LAYERS[row.name], abs=dz)
+        assert abs(row.misfit_m) <= dz
+
+
+def test_known_shift_is_reported(crossing_files, tmp_path):
+    a, _, dz = crossing_files
+    b, _ = make_file(2, (0, -161), (0, 337), 250, "b.DZT", shift_rows=7)
+    rows, _ = crossovers([("a.DZT", a), ("b.DZT", b)])
+    for row in rows:
+        assert row.misfit_m == pytest.approx(-7 * dz, abs=dz)
+
+
+def test_cli_table_columns_and_skipped_file_without_gps(crossing_files, tmp_path, capsys):
+    a, b, dz = crossing_files
+    save_session(tmp_path / "a.h5", a)
+    save_session(tmp_path / "b.h5", b)
+    rg, _ = synthetic_firn(512, 40, seed=3, layers=2, pairs=0, gps=False)
+    rg.sources = ("nogps.DZT",)
+    save_session(tmp_path / "c.h5", LayerSet(radargram=rg))
+    out = tmp_path / "crossovers.csv"
+    assert main(["crossovers", str(tmp_path / "a.h5"), str(tmp_path / "b.h5"),
+                 str(tmp_path / "c.h5"), "--out", str(out)]) == 0  # fmt: skip
+    assert "note: nogps.DZT: no GPS positions, skipped" in capsys.readouterr().out
+    with open(out, newline="") as fh:
+        reader = csv.reader(fh)
+        header = next(reader)
+        table = list(reader)
+    assert tuple(header) == CROSSOVER_COLUMNS
+    assert len(table) == len(LAYERS)
+    for line in table:
+        row = dict(zip(header, line))
+        assert (row["file_a"], row["file_b"]) == ("a.DZT", "b.DZT")
+        misfit = float(row["depth_a_m"]) - float(row["depth_b_m"])
+        assert float(row["misfit_m"]) == pytest.approx(misfit) and abs(misfit) <= dz
+    # tracks 1 m apart at best do not cross within 0.5 m
+    assert main(["crossovers", str(tmp_path / "a.h5"), str(tmp_path / "b.h5"),
+                 "--out", str(out), "--max-distance", "0.5"]) == 0  # fmt: skip
+    assert out.read_text().strip() == ",".join(CROSSOVER_COLUMNS)
+
+
+def test_a_track_crossing_itself():
+    # east 200 m, north 100 m, then back south-west through (100, 0) on the first leg
+    legs = [track((0, 0), (200, 0), 101), track((200, 2), (200, 100), 50),
+            track((198, 98), (0, -100), 140)]  # fmt: skip
+    lat = np.concatenate([leg[0] for leg in legs])
+    lon = np.concatenate([leg[1] for leg in legs])
+    rg, _ = synthetic_firn(512, lat.size, seed=4, layers=2, pairs=0, gps=False)
+    rg.lat, rg.lon = lat, lon
+    ls = LayerSet(radargram=rg)
+    (crossing,) = find_crossings(ls)
+    assert abs(crossing.trace_a - 50) <= 1  # (100, 0) on the first leg
+    # on the third leg (100, 0) is half-way: trace 151 + 69.5
+    assert abs(crossing.trace_b - (151 + 69.5)) <= 1.5
