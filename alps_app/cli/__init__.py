@@ -26,6 +26,7 @@ _COMMAND_MODULES = (
     "propagate",
     "export",
     "crossovers",
+    "map",
     "demo",
 )
 

@@ -141,3 +141,15 @@ def test_several_sessions_need_a_gis_output(tmp_path, capsys):
     assert main(["export", str(tmp_path / "a.h5"), str(tmp_path / "b.h5"),
                  "--out", str(tmp_path / "x.csv")]) == 1  # fmt: skip
     assert ".gpkg" in capsys.readouterr().err
+
+
+def test_map_of_a_geopackage(tmp_path, capsys):
+    import matplotlib.image
+
+    gpkg = export_layers(tmp_path / "layers.gpkg", make_layerset(), "auto")
+    png = tmp_path / "map.png"
+    assert main(["map", str(gpkg), "--out", str(png), "--layer", "deep"]) == 0
+    image = matplotlib.image.imread(png)
+    assert np.ptp(image[..., :3]) > 0.5
+    assert main(["map", str(gpkg), "--out", str(png), "--layer", "nope"]) == 1
+    assert "no layer 'nope'" in capsys.readouterr().err
