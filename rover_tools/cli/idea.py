@@ -20,6 +20,7 @@ from pathlib import Path
 from rover_tools.cli.arguments import add_force_argument, check_outputs
 from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import default_bank, load_bank, save_bank
+from rover_tools.idea.detector import DetectorSettings
 from rover_tools.idea.identify import identify_bank, parse_segments
 from rover_tools.idea.plots import bank_figure, replay_figure, save_figure
 from rover_tools.idea.replay import replay
@@ -43,7 +44,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rep.add_argument("--threshold", type=float, default=0.0, help="pair threshold (0)")
     rep.add_argument("--gate-speed", type=float, default=1.0, help="gate speed, m/s (1)")
     rep.add_argument("--arm-speed", type=float, default=0.3, help="arming speed, m/s (0.3)")
-    rep.add_argument("--average", type=int, default=1, help="trailing samples averaged (1)")
+    rep.add_argument(
+        "--average",
+        type=int,
+        default=DetectorSettings.average,
+        help="trailing samples the pair values are averaged over (2: reproduces the published "
+        "detections best; 1: none)",
+    )
     rep.set_defaults(func=run_replay)
 
     ide = sub.add_parser("identify", help="identify a hypothesis bank from log segments")

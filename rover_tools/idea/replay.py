@@ -66,9 +66,10 @@ class Replay:
     flags
         Immobilization flag of each sample, shape ``(n,)``.
     detections
-        First sample of each run of flags.
+        First sample of each run of flags: every detection of the log.
     metrics
-        Table 7.1 metrics of the log.
+        Table 7.1 metrics of the detection that belongs to the log's immobilization, the
+        others as alarms (:func:`~rover_tools.idea.metrics.event_metrics`).
     """
 
     log: RoverLog
@@ -99,6 +100,8 @@ class Replay:
             "distance_to_stop_m",
             "time_to_stop_s",
             "early",
+            "detection_index",
+            "alarms",
         )
         return {
             "log": self.log.source if name is None else name,
@@ -176,5 +179,5 @@ def replay(log: RoverLog, bank: HypothesisBank | None = None, **settings: float)
         pairs=pairs,
         flags=flags,
         detections=detections,
-        metrics=event_metrics(log, [d.index for d in detections]),
+        metrics=event_metrics(log, [d.index for d in detections], flags),
     )

@@ -5,11 +5,17 @@ JSON layout::
     {"logs": [{"log": PATH, "n_samples": N,
                "detections": [{"index": I, "t_s": T, "v_mps": V, "pair": NAME}, ...],
                "metrics": {"stop_distance_m", "stop_time_s", "velocity_at_detect_mps",
-                           "distance_to_stop_m", "time_to_stop_s", "early"}}, ...],
+                           "distance_to_stop_m", "time_to_stop_s", "early",
+                           "detection_index",
+                           "alarms": [{"index", "t_s", "v_mps", "distance_to_stop_m",
+                                       "time_to_stop_s", "kind"}, ...]}}, ...],
      "summary": {FIELD: {"avg", "min", "max", "n"}, ...}}
 
-``index`` is 0-based; undefined metrics are ``null``. The CSV has one row per log with the same
-metrics, the number of detections and their 0-based indices separated by spaces.
+``detections`` lists every detection of the log; the metrics are those of the detection that
+belongs to the immobilization (``detection_index``), the others are ``alarms``
+(:mod:`rover_tools.idea.metrics`). ``index`` is 0-based; undefined metrics are ``null``. The
+CSV has one row per log with the same metrics, the number of detections and their 0-based
+indices separated by spaces, and the alarms as ``index@speed_m_s`` separated by spaces.
 """
 
 from __future__ import annotations
@@ -36,6 +42,8 @@ CSV_COLUMNS = (
     "distance_to_stop_m",
     "time_to_stop_s",
     "early",
+    "detection_index",
+    "alarms",
 )
 
 
@@ -69,7 +77,8 @@ def metrics_csv(replays: Sequence[Replay], names: Sequence[str] | None = None) -
                 row["n_samples"],
                 len(r.detections),
                 " ".join(str(i) for i in r.detection_indices),
-                *("" if m[k] is None else m[k] for k in CSV_COLUMNS[4:]),
+                *("" if m[k] is None else m[k] for k in CSV_COLUMNS[4:-1]),
+                " ".join(f"{a['index']}@{a['v_mps']:.3g}" for a in m["alarms"]),
             ]
         )
     return out.getvalue()

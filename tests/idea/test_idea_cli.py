@@ -24,6 +24,8 @@ def test_replay_json_to_stdout(capsys):
     assert [d["index"] for d in first["detections"]] == expected.detection_indices
     assert set(first["detections"][0]) == {"index", "t_s", "v_mps", "pair"}
     assert set(first["metrics"]) == {
+        "detection_index",
+        "alarms",
         "stop_distance_m",
         "stop_time_s",
         "velocity_at_detect_mps",

@@ -36,26 +36,44 @@ def test_in_bounds_detection():
     assert m.outside_detections == (45,)
 
 
-def test_early_detection_and_no_detection():
+def test_an_earlier_flag_is_an_alarm_and_a_run_into_the_window_is_early():
     log = _log({"start": 10, "stop": 40})
     m = event_metrics(log, [4, 20])
-    assert m.early is True and m.detection_index == 4
-    assert m.distance_to_stop_m is None and m.time_to_stop_s is None
-    assert m.outside_detections == (4,)
+    assert m.early is False and m.detection_index == 20
+    assert m.time_to_stop_s == pytest.approx(2.0)
+    (alarm,) = m.alarms
+    assert (alarm.index, alarm.kind) == (4, "before")
+    assert alarm.v_mps == pytest.approx(2.0 - 0.05 * 4)
+    assert alarm.distance_to_stop_m == pytest.approx(log.distance[40] - log.distance[4])
+    assert alarm.time_to_stop_s == pytest.approx(3.6)
+    flags = np.zeros(50, bool)
+    flags[4:15] = True  # the run of sample 4 lasts into the event window: an early detection
+    flags[20:25] = True
+    early = event_metrics(log, [4, 20], flags)
+    assert early.early is True and early.detection_index == 4
+    assert early.distance_to_stop_m is None and early.time_to_stop_s is None
+    assert early.outside_detections == (20,)
     none = event_metrics(log, [])
     assert none.velocity_at_detect_mps is None and none.early is None
     assert none.stop_time_s == pytest.approx(3.0)
 
 
-def test_log_without_bounds():
-    m = event_metrics(_log({}), [7])
+def test_log_without_bounds_uses_the_stop_the_detection_precedes():
+    """No annotations: the rover stops at sample 40 (v < 0.02 m/s); the detection is the last
+    one before it, earlier ones are alarms and later ones are after the stop."""
+    m = event_metrics(_log({}), [7, 30, 45])
     assert m.stop_distance_m is None and m.early is None
-    assert m.velocity_at_detect_mps == pytest.approx(2.0 - 0.35)
+    assert m.detection_index == 30
+    assert m.velocity_at_detect_mps == pytest.approx(2.0 - 0.05 * 30)
+    assert m.time_to_stop_s == pytest.approx(1.0)
+    assert [(a.index, a.kind) for a in m.alarms] == [(7, "before"), (45, "after")]
 
 
 def test_summary_skips_undefined_values():
     log = _log({"start": 10, "stop": 40})
-    rows = [event_metrics(log, [30]), event_metrics(log, [20]), event_metrics(log, [4])]
+    flags = np.zeros(50, bool)
+    flags[4:12] = True
+    rows = [event_metrics(log, [30]), event_metrics(log, [20]), event_metrics(log, [4], flags)]
     summary = summarize(rows)
     speeds = [2.0 - 0.05 * 30, 2.0 - 0.05 * 20, 2.0 - 0.05 * 4]
     assert summary["velocity_at_detect_mps"]["avg"] == pytest.approx(np.mean(speeds))

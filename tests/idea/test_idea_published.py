@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from rover_tools.idea import replay
+from rover_tools.idea import event_metrics, replay
 
 # Thesis table 7.1, rows of the events in the reference data: stop distance [m], stop time [s],
 # velocity at detection [m/s], distance and time to v_x = 0 ([m], [s]; None = "early").
@@ -73,20 +73,55 @@ def test_no_higher_gate_reproduces_every_published_detection(frostyboy_logs, gat
     assert set(missed) - GATED_LATE
 
 
+# Table 7.1 took each log's first detection: for these events an earlier flag that ended before
+# the event window (its speed is the table's "velocity at detection"); the per-event metrics use
+# the final published detection, in the window, and list the earlier flags as alarms.
+FIRST_FLAG_EARLY = ("event_1_3", "event_1_4", "event_1_9")
+
+
 @pytest.mark.shared
 @pytest.mark.parametrize("name", sorted(TABLE_7_1))
-def test_table_7_1_rows(frostyboy_logs, name):
+def test_table_7_1_rows_from_the_published_detections(frostyboy_logs, name):
     stop_d, stop_t, speed, to_stop_d, to_stop_t = TABLE_7_1[name]
-    m = replay(frostyboy_logs[name]).metrics
+    log = frostyboy_logs[name]
+    published = sorted(_published(log).values())
+    if name == "event_1_9":
+        published = [66, *published]  # the table's early flag (0.99 m/s), not in Appendix A
+    m = event_metrics(log, published)
     assert m.stop_distance_m == pytest.approx(stop_d, abs=DISTANCE_TOL_M)
     assert m.stop_time_s == pytest.approx(stop_t, abs=TIME_TOL_S)
-    assert m.velocity_at_detect_mps == pytest.approx(speed, abs=SPEED_TOL_MPS)
-    assert m.early is (to_stop_d is None)
-    if to_stop_d is None:
-        assert m.distance_to_stop_m is None and m.time_to_stop_s is None
+    assert m.detection_index == published[-1]
+    assert m.early is False
+    if name in FIRST_FLAG_EARLY:
+        first = m.alarms[0]
+        assert first.kind == "before" and first.index == published[0]
+        assert first.v_mps == pytest.approx(speed, abs=SPEED_TOL_MPS)
+        assert first.distance_to_stop_m > m.distance_to_stop_m
     else:
+        assert m.alarms == ()
+        assert m.velocity_at_detect_mps == pytest.approx(speed, abs=SPEED_TOL_MPS)
         assert m.distance_to_stop_m == pytest.approx(to_stop_d, abs=DISTANCE_TOL_M)
         assert m.time_to_stop_s == pytest.approx(to_stop_t, abs=TIME_TOL_S)
+
+
+@pytest.mark.shared
+def test_replay_metrics_come_from_the_final_published_detection(frostyboy_logs):
+    """With the default 2-sample trailing mean, 7 of the 9 final published detections are found
+    at their sample (average 1: 6), and every event's detection is within 2 samples of it."""
+    exact = {1: 0, 2: 0}
+    for name, log in frostyboy_logs.items():
+        final = max(_published(log).values())
+        for average in exact:
+            m = replay(log, average=average).metrics
+            assert abs(m.detection_index - final) <= 2, (name, average)
+            exact[average] += m.detection_index == final
+        default = replay(log).metrics
+        assert default.early is False
+        for alarm in default.alarms:
+            before = alarm.index < default.detection_index
+            assert alarm.kind == ("before" if before else "repeat"), name
+            assert before == (alarm.index < log.events["start"]), name
+    assert exact == {1: 6, 2: 7}
 
 
 @pytest.mark.shared

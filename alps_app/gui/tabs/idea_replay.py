@@ -5,7 +5,8 @@ truth-model simulator) or the shipped sample logs; each is replayed with
 :func:`rover_tools.idea.replay` in a worker thread. The selected log is shown as the timeline
 of thesis figure 7.2 (ground speed, each wheel's speed, torque and slip, ``xi`` per wheel and
 the four pair values, event bounds in black and detections as dashed red lines); the table
-lists the table 7.1 metrics of every log. Plots export as PNG, the table as CSV. The tab only
+lists the table 7.1 metrics of every log (from the detection that belongs to its immobilization,
+the other detections as alarms). Plots export as PNG, the table as CSV. The tab only
 displays what the core computes.
 """
 
@@ -66,6 +67,7 @@ TABLE_COLUMNS = (
     ("distance_to_stop_m", "Distance to v=0 [m]"),
     ("time_to_stop_s", "Time to v=0 [s]"),
     ("early", "Early"),
+    ("alarms", "Other alarms (sample @ m/s)"),
 )
 _WHEEL_PENS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
 _PANELS = (
@@ -362,6 +364,8 @@ class IdeaReplayTab(QWidget):
                     text = Path(name).name
                 elif key == "n":
                     text = str(len(r.detections))
+                elif key == "alarms":
+                    text = ", ".join(f"{a.index} @ {a.v_mps:.2f}" for a in r.metrics.alarms)
                 else:
                     text = _cell(metrics[key])
                 item = QTableWidgetItem(text)
