@@ -14,14 +14,16 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
 from rover_tools.cli.arguments import add_force_argument, check_outputs
 from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import default_bank, load_bank, save_bank
+from rover_tools.idea.compare import compare_banks
 from rover_tools.idea.detector import DetectorSettings
-from rover_tools.idea.identify import identify_bank, parse_segments
+from rover_tools.idea.identify import auto_segments, identify_bank, parse_segments
 from rover_tools.idea.plots import bank_figure, replay_figure, save_figure
 from rover_tools.idea.replay import replay
 from rover_tools.idea.report import document_json, metrics_csv, write_text
@@ -60,10 +62,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="append",
         required=True,
         metavar="SPEC",
-        help="GROUP:START:STOP[,...], e.g. nominal:20:80,immobilization:start-20:stop",
+        help="GROUP:START:STOP[,...], e.g. nominal:20:80,immobilization:start-20:stop, or "
+        "'auto': from the log's start/stop annotations (nominal: from rest through the ramp "
+        "to 90 %% of the cruise speed and 50 samples more, one model per wheel; "
+        "immobilization: start through stop, one model of the wheels' mean)",
     )
     ide.add_argument("--out", type=Path, required=True, help="bank JSON to write")
-    ide.add_argument("--no-refine", action="store_true", help="least squares only")
+    ide.add_argument(
+        "--no-refine", action="store_true", help="least squares only (implies --unconstrained)"
+    )
+    ide.add_argument(
+        "--unconstrained",
+        action="store_true",
+        help="fit without the bounds 0 < Phi <= 1 and the published Gamma signs of each group",
+    )
+    ide.add_argument(
+        "--compare",
+        metavar="BANK",
+        help="compare with a reference bank ('published' for the thesis bank): parameter "
+        "distances and detection agreement over the logs",
+    )
+    ide.add_argument("--report", type=Path, help="JSON file of the comparison to write")
     ide.add_argument("--tolerance", type=float, default=0.05, help="duplicate tolerance (0.05)")
     ide.add_argument("--plot", type=Path, metavar="DIR", help="write the Phi-Gamma scatter")
     add_force_argument(ide, "bank file")
@@ -105,7 +124,9 @@ def run_replay(args: argparse.Namespace) -> int:
 
 def run_identify(args: argparse.Namespace) -> int:
     """Identify a bank from the logs' segments and write it."""
-    outputs = [("--out", args.out)]
+    outputs = [("--out", args.out), ("--report", args.report)]
+    if args.report and not args.compare:
+        raise ParameterError("--report needs --compare BANK")
     if args.plot:
         outputs.append(("--plot", args.plot / f"{args.out.stem}.png"))
     check_outputs(outputs, args.logs, recorded={"--out": "bank file"}, force=args.force)
@@ -113,15 +134,29 @@ def run_identify(args: argparse.Namespace) -> int:
     specs = args.segments * len(logs) if len(args.segments) == 1 else args.segments
     if len(specs) != len(logs):
         raise ParameterError(f"{len(args.segments)} --segments for {len(logs)} logs")
-    segments = [parse_segments(spec, log) for spec, log in zip(specs, logs)]
+    segments = [
+        auto_segments(log) if spec.strip() == "auto" else parse_segments(spec, log)
+        for spec, log in zip(specs, logs)
+    ]
     bank = identify_bank(
-        logs, segments, refine=not args.no_refine, tolerance=args.tolerance, name=args.out.stem
+        logs,
+        segments,
+        refine=not args.no_refine,
+        tolerance=args.tolerance,
+        name=args.out.stem,
+        constrained=not (args.unconstrained or args.no_refine),
     )
     save_bank(args.out, bank)
     print(
         f"{args.out}: {bank.n_nominal} nominal and {bank.n_immobilization} immobilization "
         "hypotheses"
     )
+    if args.compare:
+        reference = default_bank() if args.compare == "published" else load_bank(args.compare)
+        comparison = compare_banks(bank, reference, logs, [str(p) for p in args.logs])
+        print(comparison.text())
+        if args.report:
+            write_text(args.report, json.dumps(comparison.as_dict(), indent=2) + "\n")
     if args.plot:
         save_figure(bank_figure(bank), args.plot / f"{args.out.stem}.png")
     return 0

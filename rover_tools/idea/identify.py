@@ -12,6 +12,17 @@ simulated from the segment's first speed, the criterion of prediction-error iden
 with H = 1. Each model is scored with the normalised-RMSE fit of its simulated output,
 ``100 (1 - |x - x_sim| / |x - mean(x)|)`` [%]; near-duplicates within a group are removed and
 the rest form a :class:`~rover_tools.idea.bank.HypothesisBank`.
+
+Constraints (the default): every model is stable or an integrator, ``0 < phi <= 1``, and keeps
+the Gamma signs of its group in the published bank (:data:`GROUP_BOUNDS`): nominal mobility
+speeds the rover up with torque and wheel speed (``gamma[0] > 0``, ``gamma[1] > 0``); in an
+immobilization more torque goes with less speed (``gamma[0] < 0``). The output-error refinement
+is then a bounded least-squares problem. Unconstrained, 8 of 27 nominal and 9 of 21
+immobilization models of the nine site-1 events had ``phi > 1`` and the sign of ``gamma[0]`` no
+longer separated the groups.
+
+Segments are given by hand (``GROUP:START:STOP``, :func:`parse_segments`) or chosen from the
+log's annotations by :func:`auto_segments`.
 """
 
 from __future__ import annotations
@@ -23,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from alps_app.progress import Task, ensure_task
 from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import IMMOBILIZATION, NOMINAL, HypothesisBank
 from rover_tools.logs import WHEELS, RoverLog
@@ -32,13 +44,74 @@ _BOUND = re.compile(
 )
 
 
+POSITIVE = 1e-6
+"""Smallest magnitude of a constrained coefficient: ``phi`` and the signed Gammas stay at least
+this far from zero, so that the sign pattern holds strictly."""
+
+GROUP_BOUNDS = {
+    NOMINAL: ((POSITIVE, POSITIVE, POSITIVE), (1.0, np.inf, np.inf)),
+    IMMOBILIZATION: ((POSITIVE, -np.inf, -np.inf), (1.0, -POSITIVE, np.inf)),
+}
+"""Bounds ``(lower, upper)`` on ``(phi, gamma[0], gamma[1])`` of each group's models."""
+
+AUTO_RAMP_FRACTION = 0.9
+"""Fraction of the cruise speed that ends the nominal ramp of :func:`auto_segments`."""
+
+AUTO_STEADY_SAMPLES = 50
+"""Samples of steady cruise after the ramp in the nominal segment of :func:`auto_segments`."""
+
+
 @dataclass(frozen=True)
 class Segment:
-    """A slice of samples ``[start, stop)`` of a log, identified as one hypothesis group."""
+    """A slice of samples ``[start, stop)`` of a log, identified as one hypothesis group.
+
+    ``mean_wheels``: one model from the mean torque and wheel speed of the four wheels instead
+    of one model per wheel.
+    """
 
     group: str
     start: int
     stop: int
+    mean_wheels: bool = False
+
+
+def auto_segments(log: RoverLog) -> list[Segment]:
+    """The identification segments of a log from its ``start`` and ``stop`` annotations.
+
+    The rule (the segments of thesis section 7.2: a nominal ramp to steady state, and the
+    loss of mobility before the stop):
+
+    * nominal: from the first sample through the ramp, up to the first sample where the speed
+      reaches :data:`AUTO_RAMP_FRACTION` of the cruise speed (the median speed before
+      ``start`` of the samples faster than 0.3 m/s), and :data:`AUTO_STEADY_SAMPLES` samples of
+      cruise after it, ending at ``start`` at the latest; one model per wheel;
+    * immobilization: ``start`` through ``stop`` (inclusive), one model of the four wheels'
+      mean torque and speed (one hypothesis per event, as the published bank's nine).
+
+    Raises
+    ------
+    ParameterError
+        When the log lacks ``start`` or ``stop``, or never moves before ``start``.
+    """
+    missing = [k for k in ("start", "stop") if k not in log.events]
+    if missing:
+        raise ParameterError(
+            f"{log.source or 'log'}: --segments auto needs the annotations start and stop "
+            f"(missing: {', '.join(missing)})"
+        )
+    start, stop = log.events["start"], log.events["stop"]
+    before = log.v_x[:start]
+    moving = before[before > 0.3]
+    if start < 4 or moving.size == 0 or not 0 < start < stop < log.n_samples:
+        raise ParameterError(
+            f"{log.source or 'log'}: no nominal drive before start={start} (stop={stop})"
+        )
+    ramp = int(np.argmax(before >= AUTO_RAMP_FRACTION * np.median(moving)))
+    end = max(min(start, ramp + AUTO_STEADY_SAMPLES), 4)
+    return [
+        Segment(NOMINAL, 0, end),
+        Segment(IMMOBILIZATION, start, stop + 1, mean_wheels=True),
+    ]
 
 
 @dataclass(frozen=True)
@@ -84,7 +157,9 @@ def fit_percent(measured: np.ndarray, simulated: np.ndarray) -> float:
     return float(100.0 * (1.0 - np.linalg.norm(measured - simulated) / spread))
 
 
-def fit_first_order(v_x: np.ndarray, inputs: np.ndarray, refine: bool = True) -> FirstOrderFit:
+def fit_first_order(
+    v_x: np.ndarray, inputs: np.ndarray, refine: bool = True, group: str | None = None
+) -> FirstOrderFit:
     """Fit one first-order model to a segment.
 
     Parameters
@@ -95,6 +170,9 @@ def fit_first_order(v_x: np.ndarray, inputs: np.ndarray, refine: bool = True) ->
         Torque [Nm] and wheel speed [rad/s], shape ``(n, 2)``.
     refine
         Refine the least-squares estimate by output-error minimisation.
+    group
+        Constrain the model to the bounds of this group (:data:`GROUP_BOUNDS`); None fits
+        without constraints.
 
     Returns
     -------
@@ -108,11 +186,17 @@ def fit_first_order(v_x: np.ndarray, inputs: np.ndarray, refine: bool = True) ->
         raise ParameterError("a segment holds non-finite samples")
     regressors = np.column_stack((v_x[:-1], inputs[1:]))
     theta = np.linalg.lstsq(regressors, v_x[1:], rcond=None)[0]
-    if refine:
 
-        def output_error(params: np.ndarray) -> np.ndarray:
-            return simulate(params[0], params[1:], v_x[0], inputs) - v_x
+    def output_error(params: np.ndarray) -> np.ndarray:
+        return simulate(params[0], params[1:], v_x[0], inputs) - v_x
 
+    if group is not None:
+        lower, upper = (np.array(b, dtype=float) for b in GROUP_BOUNDS[group])
+        inside = np.clip(theta, lower, upper)
+        margin = 1e-3 * np.maximum(np.abs(inside), 1e-3)
+        theta = np.minimum(np.maximum(inside, lower + margin), upper - margin)
+        theta = least_squares(output_error, theta, bounds=(lower, upper), method="trf").x
+    elif refine:
         theta = least_squares(output_error, theta, method="lm").x
     simulated = simulate(theta[0], theta[1:], v_x[0], inputs)
     return FirstOrderFit(
@@ -190,8 +274,11 @@ def identify_bank(
     refine: bool = True,
     tolerance: float = 0.05,
     name: str = "identified",
+    constrained: bool = True,
+    task: Task | None = None,
 ) -> HypothesisBank:
-    """Identify a bank: one model per segment and wheel, near-duplicates removed per group.
+    """Identify a bank: one model per segment and wheel (or per segment on the wheels' mean),
+    near-duplicates removed per group.
 
     Parameters
     ----------
@@ -205,17 +292,34 @@ def identify_bank(
         Relative duplicate tolerance of :func:`remove_duplicates`.
     name
         Name of the bank.
+    constrained
+        Fit within the bounds of each group (:data:`GROUP_BOUNDS`, always refined).
+    task
+        Progress (one step per log) and cancellation (:class:`alps_app.progress.Task`).
     """
+    task = ensure_task(task)
     if len(logs) != len(segments):
         raise ParameterError(f"{len(logs)} logs but {len(segments)} segment lists")
     rows: dict[str, list[tuple[float, float, float, float]]] = {NOMINAL: [], IMMOBILIZATION: []}
-    for log, log_segments in zip(logs, segments):
+    for n, (log, log_segments) in enumerate(zip(logs, segments)):
+        task.check("identification")
+        task.progress(n / len(logs), f"identifying {log.source or 'log'}")
         for seg in log_segments:
             sl = slice(seg.start, seg.stop)
-            for w in range(len(WHEELS)):
-                inputs = np.column_stack((log.torque[sl, w], log.wheel_speed[sl, w]))
-                fit = fit_first_order(log.v_x[sl], inputs, refine=refine)
+            torque, speed = log.torque[sl], log.wheel_speed[sl]
+            if seg.mean_wheels:
+                channels = [(torque.mean(axis=1), speed.mean(axis=1))]
+            else:
+                channels = [(torque[:, w], speed[:, w]) for w in range(len(WHEELS))]
+            for wheel_torque, wheel_speed in channels:
+                fit = fit_first_order(
+                    log.v_x[sl],
+                    np.column_stack((wheel_torque, wheel_speed)),
+                    refine=refine,
+                    group=seg.group if constrained else None,
+                )
                 rows[seg.group].append((fit.phi, *fit.gamma, fit.fit_percent))
+    task.progress(1.0, "identified")
     if not rows[NOMINAL] or not rows[IMMOBILIZATION]:
         raise ParameterError("a bank needs at least one nominal and one immobilization segment")
     kept = []

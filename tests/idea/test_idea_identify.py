@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 
 from rover_tools.errors import ParameterError
-from rover_tools.idea.bank import IMMOBILIZATION, NOMINAL
+from rover_tools.idea.bank import IMMOBILIZATION, NOMINAL, default_bank
+from rover_tools.idea.compare import compare_banks
 from rover_tools.idea.identify import (
     Segment,
+    auto_segments,
     fit_first_order,
     fit_percent,
     identify_bank,
@@ -102,3 +104,68 @@ def test_parse_segments_offsets_and_errors():
     ]:
         with pytest.raises(ParameterError, match=reason):
             parse_segments(spec, log)
+
+
+def test_constrained_fit_stays_within_its_groups_bounds():
+    """An unstable system (phi = 1.05) and a torque that slows it: the constrained nominal fit
+    keeps 0 < phi <= 1 and positive Gammas, the immobilization fit a negative torque gain."""
+    u = _excitation(200, 5)
+    x = simulate(1.05, np.array([-0.001, 0.02]), 0.2, u)
+    free = fit_first_order(x, u)
+    assert free.phi > 1
+    nominal = fit_first_order(x, u, group=NOMINAL)
+    assert 0 < nominal.phi <= 1 and np.all(nominal.gamma > 0)
+    stuck = fit_first_order(x, u, group=IMMOBILIZATION)
+    assert 0 < stuck.phi <= 1 and stuck.gamma[0] < 0
+
+
+def test_auto_segments_follow_the_documented_rule():
+    n = 300
+    v = np.concatenate([np.linspace(0, 1.5, 30), np.full(170, 1.5), np.linspace(1.5, 0, 40)])
+    v = np.concatenate([v, np.zeros(n - v.size)])
+    log = RoverLog(
+        t=np.arange(n) * 0.1,
+        v_x=v,
+        wheel_speed=np.ones((n, 4)),
+        torque=np.ones((n, 4)),
+        events={"start": 200, "stop": 240},
+    )
+    nominal, immobilization = auto_segments(log)
+    ramp_end = int(np.argmax(v >= 0.9 * 1.5))
+    assert (nominal.group, nominal.start, nominal.stop) == (NOMINAL, 0, ramp_end + 50)
+    assert not nominal.mean_wheels
+    assert (immobilization.start, immobilization.stop) == (200, 241)
+    assert immobilization.mean_wheels
+    with pytest.raises(ParameterError, match="start and stop"):
+        auto_segments(RoverLog(t=log.t, v_x=v, wheel_speed=log.wheel_speed, torque=log.torque))
+
+
+@pytest.mark.shared
+def test_identification_from_the_site1_logs_recovers_the_published_bank(frostyboy_logs):
+    """Acceptance: only 0 < Phi <= 1 and the published sign pattern (nominal Gamma_1 > 0,
+    immobilization Gamma_1 < 0); replaying the nine logs with the bank finds at least 8 of
+    their final published detections within 2 samples, as the published bank does (9)."""
+    logs = list(frostyboy_logs.values())
+    bank = identify_bank(logs, [auto_segments(log) for log in logs])
+    assert np.all((bank.phi > 0) & (bank.phi <= 1))
+    nominal = np.array(bank.groups) == NOMINAL
+    assert np.all(bank.gamma[nominal, 0] > 0) and np.all(bank.gamma[nominal, 1] > 0)
+    assert np.all(bank.gamma[~nominal, 0] < 0)
+    published = default_bank()
+    assert np.all(published.gamma[: published.n_nominal, 0] > 0)
+    assert np.all(published.gamma[published.n_nominal :, 0] < 0)
+    comparison = compare_banks(bank, published, logs)
+    assert comparison.found("identified") >= 8
+    assert comparison.found("reference") >= comparison.found("identified") - 1
+    assert comparison.agreeing >= 8
+    report = comparison.as_dict()
+    assert len(report["hypotheses"]) == bank.size
+    assert report["summary"]["max_distance"] < 1.0
+
+
+def test_a_bank_compared_with_itself_agrees_everywhere(sample_logs):
+    bank = default_bank()
+    logs = list(sample_logs.values())
+    comparison = compare_banks(bank, bank, logs)
+    assert all(h.distance == 0 and h.reference_index == h.index for h in comparison.hypotheses)
+    assert comparison.agreeing == sum(a.reference is not None for a in comparison.logs)
