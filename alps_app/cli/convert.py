@@ -1,4 +1,5 @@
-"""``alps-cli convert IN OUT``: convert a radargram between DZT, MATLAB and HDF5 (by suffix)."""
+"""``alps-cli convert IN OUT``: convert a radargram of any readable format to DZT, MATLAB, HDF5
+or SEG-Y (the output format by suffix)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from alps_app.cli.info import add_selection_arguments
 from alps_app.io import read_radargram, write_radargram
 from alps_app.io.dzt import SUPPORTED_BITS, write_dzt
 from alps_app.output_paths import refuse_input_as_output
@@ -13,7 +15,7 @@ from alps_app.output_paths import refuse_input_as_output
 
 def run(args: argparse.Namespace) -> int:
     refuse_input_as_output([("OUT", args.output)], [args.input])
-    rg = read_radargram(args.input, channel=args.channel)
+    rg = read_radargram(args.input, channel=args.channel, line=args.line, component=args.component)
     if Path(args.output).suffix.lower() == ".dzt":
         write_dzt(args.output, rg, bits=args.bits)
     else:
@@ -24,11 +26,11 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     p = subparsers.add_parser(
-        "convert", help="convert a radargram between .DZT, .mat and .h5 (format by suffix)"
+        "convert", help="convert a radargram to .DZT, .mat, .h5 or .sgy (format by suffix)"
     )
-    p.add_argument("input", help="radargram to read (.DZT, .mat, .h5/.hdf5)")
-    p.add_argument("output", help="file to write (.DZT, .mat, .h5/.hdf5)")
-    p.add_argument("--channel", type=int, default=0, help="channel of a multi-channel DZT (0)")
+    p.add_argument("input", help="radargram to read (any format alps-cli info reads)")
+    p.add_argument("output", help="file to write (.DZT, .mat, .h5/.hdf5, .sgy/.segy)")
+    add_selection_arguments(p)
     p.add_argument(
         "--bits",
         type=int,

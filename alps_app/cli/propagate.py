@@ -5,6 +5,9 @@ transect (:meth:`~alps_app.picking.transect.Transect.propagate_following`). Each
 is written where the app looks for it (:func:`~alps_app.picking.transect.session_path`:
 ``<file stem>_layers.h5`` beside the radargram, or in ``DIR``), so opening a propagated file in
 ``alps`` shows its layers. By default each next file is processed like the session's data.
+The depth model (``--depth-model``, else the session's) is carried into every file, and
+``--gis OUT.gpkg|OUT.shp`` writes all files of the transect into one GeoPackage/Shapefile
+(in ``--crs``).
 """
 
 from __future__ import annotations
@@ -13,10 +16,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from alps_app.errors import ALPSParameterError
 from alps_app.output_paths import refuse_input_as_output, refuse_replacing
+from alps_app.picking.export import GIS_SUFFIXES
 from alps_app.progress import Task
 
 from .export import add_force_argument
+from .geo_options import add_geo_arguments, apply_depth_model
 from .trace import layer_summary, read_processed
 
 SESSION_RECIPE = "session"
@@ -30,26 +36,39 @@ def run(args: argparse.Namespace) -> int:
     from alps_app.picking.session import load_session, save_session
     from alps_app.picking.transect import Transect, session_path
 
+    if args.crs is not None and args.gis is None:
+        raise ALPSParameterError("--crs applies to the --gis export of the transect; add --gis")
+    if args.gis is not None and Path(args.gis).suffix.lower() not in GIS_SUFFIXES:
+        raise ALPSParameterError(f"--gis must end in {' or '.join(GIS_SUFFIXES)}")
     paths = [Path(p) for p in args.next_files]
     out_dir = Path(args.out_dir) if args.out_dir else None
-    inputs = [args.session, *args.next_files, args.recipe]
+    inputs = [args.session, *args.next_files, args.recipe, args.depth_model]
+    refuse_input_as_output([("--gis", args.gis)], inputs)
     for path in paths:
         target = session_path(path, out_dir)
         refuse_input_as_output([("--out-dir", target)], inputs)
         refuse_replacing("--out-dir", target, "picking session", force=args.force)
     first = load_session(args.session)
+    apply_depth_model(args, [first])
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
     transect = Transect.continuing(first, paths, use_sessions=False)
     reader = None if args.recipe == SESSION_RECIPE else lambda p: read_processed(p, args.recipe)
-    results = transect.propagate_following(
+    propagated = transect.propagate_following(
         range(1, len(transect.files)), Task(_print_progress), keep_radargrams=False, reader=reader
     )
-    for path, result in zip(paths, results):
-        written = save_session(session_path(path, out_dir), result.layerset)
-        print(f"{path}: {len(result.layerset)} layer(s) -> {written}")
-        for layer in result.layerset:
+    results = [p.layerset for p in propagated]
+    for path, layerset in zip(paths, results):
+        written = save_session(session_path(path, out_dir), layerset)
+        print(f"{path}: {len(layerset)} layer(s) -> {written}")
+        for layer in layerset:
             print(layer_summary(layer))
+    if args.gis is not None:
+        from alps_app.picking.gis_export import transect_crs, write_gis
+
+        layersets = [first, *results]
+        written = write_gis(args.gis, layersets, transect_crs(layersets, args.crs))
+        print(f"transect of {len(layersets)} file(s) -> {written}")
     return 0
 
 
@@ -73,5 +92,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="processing of the next files: the session's own history (default), none, "
         "a preset name or a recipe file",
     )
+    parser.add_argument(
+        "--gis",
+        metavar="OUT.gpkg|OUT.shp",
+        help="also write the first and every propagated file into one GeoPackage/Shapefile",
+    )
+    add_geo_arguments(parser)
     add_force_argument(parser)
     parser.set_defaults(func=run)

@@ -40,11 +40,11 @@ from pathlib import Path
 import numpy as np
 from psygnal import Signal
 
-from alps_app.errors import ALPSError, ALPSFormatError, ALPSParameterError
+from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import ProcessingStep, Radargram
 from alps_app.picking.commands import Command, CommandStack, ImportLayers
-from alps_app.picking.export import read_alps_mat
+from alps_app.picking.layer_sources import read_layer_source
 from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.propagation import PropagationCancelled, propagate_layerset
 from alps_app.picking.session import RecoveryEntry, RecoveryStore, load_session, save_session
@@ -68,23 +68,6 @@ def session_path(
     """The session file of ``radargram_path``: ``<stem>_layers.h5`` beside it or in ``folder``."""
     p = Path(radargram_path)
     return (Path(folder) if folder is not None else p.parent) / f"{p.stem}{SESSION_SUFFIX}"
-
-
-def find_session(path: str | os.PathLike[str]) -> LayerSet:
-    """The layers of the session of a radargram file (beside it), or of a session file itself.
-
-    Raises
-    ------
-    ALPSFormatError
-        Neither a session beside ``path`` nor ``path`` itself is a readable session.
-    """
-    p = Path(path)
-    own = session_path(p)
-    if own.is_file():
-        return load_session(own)
-    if p.suffix.lower() not in (".h5", ".hdf5"):
-        raise ALPSFormatError(p, f"no session {own.name} beside it (save or propagate first)")
-    return load_session(p)
 
 
 def _same_kind(path: Path) -> list[Path]:
@@ -206,7 +189,7 @@ class FileState:
 
 
 def read_layers_file(path: str | os.PathLike[str], layerset: LayerSet) -> tuple[Layer, ...]:
-    """The layers of a session (.h5) or ALPS layer file (*_layers.mat), to import into ``layerset``.
+    """The layers of a session, ALPS layer file or ImpDAR file, to import into ``layerset``.
 
     Raises
     ------
@@ -214,7 +197,7 @@ def read_layers_file(path: str | os.PathLike[str], layerset: LayerSet) -> tuple[
         Unreadable file, or layers over another number of traces than ``layerset``.
     """
     p = Path(path)
-    source = read_alps_mat(p, layerset.radargram) if p.suffix.lower() == ".mat" else load_session(p)
+    source = read_layer_source(p, layerset.radargram)
     if source.n_traces != layerset.n_traces:
         raise ALPSParameterError(
             f"{p.name} has layers over {source.n_traces} traces, "

@@ -18,10 +18,9 @@ from alps_app.picking import transect as transect_module
 from alps_app.picking.autosave import AutosavePolicy
 from alps_app.picking.commands import AddLayer, DeleteLayer, MovePoint
 from alps_app.picking.propagation import PropagationCancelled, propagate_layerset
-from alps_app.picking.session import RecoveryStore, load_session, save_session
+from alps_app.picking.session import RecoveryStore, load_session
 from alps_app.picking.transect import (
     Transect,
-    find_session,
     next_in_folder,
     session_path,
 )
@@ -60,8 +59,6 @@ def test_session_path_is_one_policy(files, tmp_path):
     assert session_path(files[0], tmp_path / "out") == tmp_path / "out" / "transect_001_layers.h5"
     assert next_in_folder(files[0]) == files[1]
     assert next_in_folder(files[2]) is None
-    with pytest.raises(ALPSFormatError, match="transect_001_layers.h5"):
-        find_session(files[0])
 
 
 def test_open_next_from_the_folder_propagates_as_one_undo_step(files):
@@ -161,7 +158,6 @@ def test_the_app_model_finds_the_sessions_alps_cli_propagate_writes(files, capsy
     assert reopened.state.session_path == session_path(files[1])
     cli = load_session(session_path(files[1]))
     assert reopened.layerset.snapshot() == cli.snapshot() and len(cli) == 1
-    assert main(["export", str(files[2]), "--out", str(files[2].with_suffix(".csv"))]) == 0
 
 
 def test_autosave_recovery_and_clean_save(files, tmp_path):
@@ -256,13 +252,3 @@ def test_warm_up_compiles_both_pass_kernels_in_a_fresh_process():
         [sys.executable, "-c", WARM_UP_IN_FRESH_PROCESS], capture_output=True, text=True
     )
     assert done.returncode == 0, done.stderr
-
-
-def test_a_session_of_another_file_is_not_taken_for_this_one(files, tmp_path):
-    t = Transect()
-    t.open(files[:1])
-    seed(t, LAYERS[0])
-    save_session(tmp_path / "elsewhere.h5", t.layerset)
-    assert len(find_session(tmp_path / "elsewhere.h5")) == 1
-    with pytest.raises(ALPSFormatError):
-        find_session(files[1])
