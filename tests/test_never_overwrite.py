@@ -85,7 +85,7 @@ def test_propagate_does_not_replace_an_existing_session_without_force(inputs, tm
     out_dir = tmp_path / "out"
     argv = ["propagate", str(session), str(inputs["mat"]), "--out-dir", str(out_dir)]
     assert alps_cli(argv) == 0
-    _refused(alps_cli, argv, out_dir / "rg_session.h5", capsys, word="--force")
+    _refused(alps_cli, argv, out_dir / "rg_layers.h5", capsys, word="--force")
 
 
 def test_convert_onto_its_input_is_refused(inputs, capsys):

@@ -71,7 +71,9 @@ def test_depth_model_is_kept_in_the_session_and_propagated(tmp_path, sample_file
     out_dir, gis = tmp_path / "next", tmp_path / "transect.gpkg"
     assert main(["propagate", str(first), *map(str, sample_files[1:]), "--out-dir",
                  str(out_dir), "--gis", str(gis), "--crs", "EPSG:3413"]) == 0  # fmt: skip
-    for session in sorted(out_dir.glob("*_session.h5")):
+    sessions = sorted(out_dir.glob("*_layers.h5"))
+    assert len(sessions) == len(sample_files) - 1
+    for session in sessions:
         assert "measured" in load_session(session).depth_model.description
     meta, _, _, values = read(gis, layer="picks")
     f = dict(zip(meta["fields"], values))

@@ -30,7 +30,7 @@ def test_import_impdar_picks_as_layers(qtbot, make_window, monkeypatch, tmp_path
     assert [layer.name for layer in layers] == ["ImpDAR pick 3", "ImpDAR pick 8"]
     expected = np.where(np.isnan(IMPDAR_PICK_ROWS[1]), -1, IMPDAR_PICK_ROWS[1]).astype(int)
     np.testing.assert_array_equal(layers[1].picks, expected)
-    tab.state.undo.undo()
+    tab.state.stack.undo()
     assert len(tab.current_layerset()) == 0
 
 
