@@ -3,18 +3,25 @@
 The format is chosen by the file suffix.
 
 CSV (``.csv``)
-    Optional comment lines starting with ``#`` come first, then one header row of column names
+    A plain table: the first line is the header row of column names
     (:meth:`RoverLog.column_names`: ``t, v_X, dist, wfl, wfr, wrl, wrr, T_fl, ..., slip_fl, ...``
-    and any extra channel), then one comma-separated row per sample. Slips are in percent as in
-    the FrostyBoy logs. Two comment forms carry metadata::
+    and any extra channel), then one comma-separated row per sample, so that
+    ``pandas.read_csv(path)`` reads it as it is. Slips are in percent as in the FrostyBoy logs.
+    The metadata are in a JSON sidecar next to it, the file name with ``.json`` appended
+    (``run.csv.json``)::
+
+        {"source": "simulated nominal run", "events": {"start": 12, "stop": 40}}
+
+    Event indices are 0-based sample indices. Without a sidecar the log has no events. Older
+    files (and hand-written ones) may instead start with comment lines, which are read too (in
+    pandas: ``read_csv(path, comment="#")``)::
 
         # source: simulated nominal run
         # event start=12
-        # event stop=40
 
-    Event indices are 0-based sample indices. Other comment lines are ignored. The columns
-    ``t``, ``v_X`` and the four wheel speeds and torques are required and must be finite;
-    ``dist`` and the slips may be absent or NaN.
+    Other comment lines are ignored; a sidecar's values win over comments. The columns ``t``,
+    ``v_X`` and the four wheel speeds and torques are required and must be finite; ``dist`` and
+    the slips may be absent or NaN.
 
 HDF5 (``.h5``, ``.hdf5``)
     One 1-D dataset per column at the root, named as in the CSV header (slips in percent), a
@@ -32,6 +39,7 @@ Writes are atomic: the file is written next to its destination and renamed into 
 from __future__ import annotations
 
 import io
+import json
 from collections.abc import Callable
 from os import PathLike
 from pathlib import Path
@@ -109,11 +117,33 @@ def write_log(path: str | PathLike[str], log: RoverLog) -> Path:
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in _CSV_SUFFIXES:
+        metadata = {"source": log.source, "events": dict(log.events)}
+        text = json.dumps(metadata, indent=2) + "\n"
+        atomic_write(csv_sidecar(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
         return atomic_write(path, lambda tmp: _write_csv(tmp, log))
     if suffix in _H5_SUFFIXES:
         _write_h5(path, log)
         return path
     raise LogFormatError(path, "unknown log format (write .csv, .h5 or .hdf5)")
+
+
+def csv_sidecar(path: str | PathLike[str]) -> Path:
+    """The JSON metadata file of a CSV log: its name with ``.json`` appended."""
+    path = Path(path)
+    return path.with_name(path.name + ".json")
+
+
+def _read_sidecar(path: Path) -> tuple[dict[str, int], str | None]:
+    sidecar = csv_sidecar(path)
+    if not sidecar.is_file():
+        return {}, None
+    try:
+        document = json.loads(sidecar.read_text(encoding="utf-8"))
+        events = {str(k): int(v) for k, v in dict(document.get("events", {})).items()}
+        source = document.get("source")
+    except (OSError, UnicodeDecodeError, ValueError, TypeError, AttributeError) as exc:
+        raise LogFormatError(sidecar, f"not a metadata file of a rover log ({exc})") from None
+    return events, None if source is None else str(source)
 
 
 def check_log_suffix(option: str, path: str | PathLike[str]) -> None:
@@ -205,6 +235,9 @@ def _read_csv(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
                 raise LogFormatError(path, reason) from None
     if header_at is None:
         raise LogFormatError(path, "no header row of column names")
+    side_events, side_source = _read_sidecar(path)
+    events.update(side_events)
+    source = side_source if side_source is not None else source
     names = [c.strip() for c in lines[header_at].split(",")]
     if len(set(names)) != len(names):
         raise LogFormatError(path, "duplicate column names in the header row")
@@ -225,13 +258,7 @@ def _read_csv(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
 def _write_csv(path: Path, log: RoverLog) -> None:
     names = log.column_names()
     table = np.column_stack([log.column(name) for name in names])
-    header = []
-    if log.source:
-        header.append(f"# source: {' '.join(log.source.splitlines())}")
-    header += [f"# event {name}={index}" for name, index in log.events.items()]
     with path.open("w", encoding="utf-8", newline="\n") as fh:
-        for line in header:
-            fh.write(line + "\n")
         fh.write(",".join(names) + "\n")
         np.savetxt(fh, table, delimiter=",", fmt="%.12g")
 

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import csv
+import json
+
 import h5py
 import numpy as np
 import pytest
@@ -47,11 +50,31 @@ def test_round_trip(tmp_path, suffix):
 
 
 def test_csv_layout_is_documented_form(tmp_path):
+    """A plain header row first (what pandas.read_csv expects), the metadata in a sidecar."""
     path = write_log(tmp_path / "run.csv", _log(3))
     lines = path.read_text().splitlines()
-    assert lines[:3] == ["# source: unit-test log", "# event start=5", "# event stop=20"]
-    assert lines[3].split(",")[:7] == ["t", "v_X", "dist", "wfl", "wfr", "wrl", "wrr"]
-    assert len(lines) == 4 + 3
+    assert lines[0].split(",")[:7] == ["t", "v_X", "dist", "wfl", "wfr", "wrl", "wrr"]
+    assert len(lines) == 1 + 3 and not any(line.startswith("#") for line in lines)
+    sidecar = json.loads((tmp_path / "run.csv.json").read_text(encoding="utf-8"))
+    assert sidecar == {"source": "unit-test log", "events": {"start": 5, "stop": 20}}
+    rows = list(csv.DictReader(path.open(encoding="utf-8")))
+    assert len(rows) == 3 and float(rows[1]["t"]) == pytest.approx(0.1)
+
+
+def test_old_csv_with_comment_lines_still_reads(tmp_path):
+    path = write_log(tmp_path / "run.csv", _log(3))
+    (tmp_path / "run.csv.json").unlink()
+    text = path.read_text(encoding="utf-8")
+    path.write_text("# source: old writer\n# event stop=2\n" + text, encoding="utf-8")
+    log = read_log(path)
+    assert (log.source, log.events) == ("old writer", {"stop": 2})
+
+
+def test_a_damaged_sidecar_is_named(tmp_path):
+    path = write_log(tmp_path / "run.csv", _log(3))
+    (tmp_path / "run.csv.json").write_text("{not json", encoding="utf-8")
+    with pytest.raises(LogFormatError, match=r"run\.csv\.json"):
+        read_log(path)
 
 
 def test_minimal_handwritten_csv(tmp_path):

@@ -34,7 +34,11 @@ def test_shipped_logs_are_what_the_generator_writes(tmp_path):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     module.main(tmp_path)
-    for path in sorted(tmp_path.iterdir()):
+    sidecars = sorted(p.name for p in tmp_path.glob("*.json"))
+    assert sidecars == ["immobilization_run.csv.json", "nominal_run.csv.json"]
+    for name in sidecars:
+        assert (tmp_path / name).read_text() == (folder / name).read_text()
+    for path in sorted(p for p in tmp_path.iterdir() if p.suffix != ".json"):
         shipped, fresh = read_log(folder / path.name), read_log(path)
         for name in shipped.column_names():
             np.testing.assert_allclose(shipped.column(name), fresh.column(name), atol=1e-9)
