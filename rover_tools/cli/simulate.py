@@ -7,6 +7,7 @@ import sys
 
 from alps_app.interrupts import INTERRUPTED_EXIT
 from alps_app.output_paths import same_file
+from alps_app.progress import Task
 from rover_tools.cli.arguments import (
     MAX_RUNS,
     add_force_argument,
@@ -99,8 +100,9 @@ def run_monte_carlo(args: argparse.Namespace) -> int:
     check_outputs([("--out", args.out)], [args.scenario])
     scenario = load_scenario(args.scenario)
 
-    def progress(done: int, total: int) -> None:
-        print(f"\r{done}/{total} runs", end="", file=sys.stderr, flush=True)
+    task = Task(
+        lambda _fraction, message: print(f"\r{message}", end="", file=sys.stderr, flush=True)
+    )
 
     try:
         summaries = run_montecarlo(
@@ -109,7 +111,7 @@ def run_monte_carlo(args: argparse.Namespace) -> int:
             seed=args.seed,
             workers=args.workers,
             scheduler=args.scheduler,
-            progress=progress,
+            task=task,
         )
     except MonteCarloInterrupted as stop:
         print(file=sys.stderr)

@@ -23,7 +23,7 @@ setting shared with the calculator (default ``"thesis-code"``: kPa added to N/m^
 
 from rover_tools.simulation.chassis import SinkageModel
 from rover_tools.simulation.commands import DriveCommand, SideCommand
-from rover_tools.simulation.engine import SimulationCancelled, direct_model, simulate
+from rover_tools.simulation.engine import direct_model, simulate
 from rover_tools.simulation.montecarlo import RunSummary, run_montecarlo, summarize
 from rover_tools.simulation.motor import MotorModel
 from rover_tools.simulation.plotting import plot_result
@@ -42,7 +42,6 @@ __all__ = [
     "RunSummary",
     "Scenario",
     "SideCommand",
-    "SimulationCancelled",
     "SimulationResult",
     "SinkageModel",
     "TerrainField",

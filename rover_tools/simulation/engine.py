@@ -25,12 +25,11 @@ resistances).
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from rover_tools.errors import RoverToolsError
+from alps_app.progress import Task, ensure_task
 from rover_tools.simulation.chassis import distribute
 from rover_tools.simulation.kinematics import LEFT, axle_loads, pitch_angle, side_speeds, slip_ratio
 from rover_tools.simulation.motor import SpeedController
@@ -55,13 +54,6 @@ STOP = "stop"
 
 COMMANDED_STOP = "commanded_stop"
 """Event of a commanded stop: the speed below the stop speed when the command asks for it."""
-
-ProgressCallback = Callable[[float], bool | None]
-"""Called with the fraction of the run done; returning ``True`` cancels the run."""
-
-
-class SimulationCancelled(RoverToolsError):
-    """The progress callback asked to stop the run."""
 
 
 def sinkage_axis(radius_m: float, n: int) -> np.ndarray:
@@ -169,8 +161,8 @@ def simulate(
     scenario: Scenario,
     seed: int | None = None,
     model: WheelTerrainModel | None = None,
-    progress: ProgressCallback | None = None,
     detector: object | None = None,
+    task: Task | None = None,
 ) -> SimulationResult:
     """Run one scenario.
 
@@ -186,12 +178,13 @@ def simulate(
         :class:`~rover_tools.simulation.wheel_model.GridWheelTerrain` on a
         :class:`WheelForceTable` built for the scenario; :func:`direct_model` gives the direct
         solver.
-    progress
-        Called about a hundred times with the fraction done; returning ``True`` cancels.
     detector
         A streaming immobilization detector with ``update(torques, speeds, v)`` returning an
         object with a boolean ``flag``; by default :class:`rover_tools.idea.Detector` when
         ``scenario.detector`` is set. It runs at ``scenario.output_rate_Hz``.
+    task
+        Progress (about a hundred reports of the simulated fraction) and cancellation
+        (:class:`alps_app.progress.Task`).
 
     Returns
     -------
@@ -200,8 +193,8 @@ def simulate(
 
     Raises
     ------
-    SimulationCancelled
-        When ``progress`` returned ``True``.
+    alps_app.progress.Cancelled
+        When the task was cancelled.
     """
     rng = np.random.default_rng(scenario.seed if seed is None else seed)
     field = terrain_field(scenario, rng)
@@ -213,7 +206,7 @@ def simulate(
         from rover_tools.idea import Detector
 
         detector = Detector()
-    return _Integrator(scenario, field, model, rng, detector).run(progress)
+    return _Integrator(scenario, field, model, rng, detector).run(ensure_task(task))
 
 
 class _Integrator:
@@ -273,7 +266,7 @@ class _Integrator:
         ground_speed = np.max(np.abs(wheel_speed)) * sc.rover.wheel_radius_m
         return bool(ground_speed < sc.stop_speed_m_s)
 
-    def run(self, progress: ProgressCallback | None) -> SimulationResult:
+    def run(self, task: Task) -> SimulationResult:
         sc, rover = self.sc, self.sc.rover
         dt = sc.dt_s
         n = int(round(sc.duration_s / dt)) + 1
@@ -343,8 +336,9 @@ class _Integrator:
             )
             if t > STOP_AFTER_S and v < sc.stop_speed_m_s:
                 events.setdefault(COMMANDED_STOP if self.stop_commanded(t, react) else STOP, step)
-            if progress is not None and step % progress_stride == 0 and progress(step / n):
-                raise SimulationCancelled(f"simulation of {sc.name} cancelled at t = {t:.2f} s")
+            if step % progress_stride == 0:
+                task.check(f"simulation of {sc.name} at t = {t:.2f} s")
+                task.progress(step / n, f"simulating {sc.name}")
             force_accel = float(np.sum(pull)) / rover.mass_kg
             yaw_accel = (
                 0.5 * track * (np.sum(pull[~LEFT]) - np.sum(pull[LEFT]))
@@ -364,8 +358,7 @@ class _Integrator:
             x += v * np.cos(heading) * dt
             y += v * np.sin(heading) * dt
             distance += v * dt
-        if progress is not None:
-            progress(1.0)
+        task.progress(1.0, f"simulated {sc.name}")
         return rec.result(n, events, f"simulated: {sc.name}")
 
 

@@ -14,7 +14,7 @@ import dataclasses
 import os
 import signal
 import threading
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from os import PathLike
@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from alps_app.atomic import atomic_write
+from alps_app.progress import Task, ensure_task
 from rover_tools.errors import ParameterError, RoverToolsError
 from rover_tools.simulation.engine import simulate
 from rover_tools.simulation.result import SimulationResult
@@ -141,7 +142,7 @@ def run_montecarlo(
     workers: int | None = None,
     scheduler: str | None = None,
     backend: str = "auto",
-    progress: Callable[[int, int], None] | None = None,
+    task: Task | None = None,
 ) -> list[RunSummary]:
     """Run ``runs`` simulations of ``scenario`` with independent random terrains.
 
@@ -159,8 +160,10 @@ def run_montecarlo(
         Address of a running ``dask.distributed`` scheduler; ``None`` starts a local cluster.
     backend
         ``"dask"``, ``"processes"`` (a process pool) or ``"auto"`` (dask when importable).
-    progress
-        Called with ``(done, runs)`` as results come in.
+    task
+        Progress (``"done of runs"`` as results come in) and cancellation
+        (:class:`alps_app.progress.Task`): a cancelled Monte Carlo stops its workers and raises
+        :class:`alps_app.progress.Cancelled`.
 
     Returns
     -------
@@ -187,13 +190,14 @@ def run_montecarlo(
     if scheduler is not None and not use_dask:
         raise ParameterError("a scheduler address needs dask.distributed")
     seeds = run_seeds(seed, runs)
+    task = ensure_task(task)
     n_workers = min(workers or os.cpu_count() or 1, runs)
     finished: dict[int, RunSummary] = {}
     try:
         if use_dask:
-            _run_dask(scenario, seeds, n_workers, scheduler, progress, finished)
+            _run_dask(scenario, seeds, n_workers, scheduler, task, finished)
         else:
-            _run_pool(scenario, seeds, n_workers, progress, finished)
+            _run_pool(scenario, seeds, n_workers, task, finished)
     except KeyboardInterrupt:
         raise MonteCarloInterrupted([finished[i] for i in sorted(finished)], runs) from None
     return [finished[i] for i in range(runs)]
@@ -218,20 +222,24 @@ def _workers_ignore_interrupts() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
-def _run_pool(scenario, seeds, n_workers, progress, finished) -> None:
+def _collected(summary: RunSummary, finished: dict, total: int, task: Task) -> None:
+    """Keep one finished run and report it; raise if the Monte Carlo was cancelled."""
+    finished[summary.run] = summary
+    task.progress(len(finished) / total, f"{len(finished)} of {total} runs")
+    task.check("Monte Carlo")
+
+
+def _run_pool(scenario, seeds, n_workers, task, finished) -> None:
     pool = ProcessPoolExecutor(max_workers=n_workers, initializer=_ignore_interrupts)
     try:
         futures = [pool.submit(run_one, scenario, i, s) for i, s in enumerate(seeds)]
         for future in as_completed(futures):
-            summary = future.result()
-            finished[summary.run] = summary
-            if progress is not None:
-                progress(len(finished), len(seeds))
+            _collected(future.result(), finished, len(seeds), task)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _run_dask(scenario, seeds, n_workers, scheduler, progress, finished) -> None:
+def _run_dask(scenario, seeds, n_workers, scheduler, task, finished) -> None:
     import dask
     from distributed import Client, LocalCluster
     from distributed import as_completed as dask_completed
@@ -252,10 +260,7 @@ def _run_dask(scenario, seeds, n_workers, scheduler, progress, finished) -> None
         scattered = client.scatter(scenario, broadcast=True)
         futures = [client.submit(run_one, scattered, i, s, pure=False) for i, s in enumerate(seeds)]
         for future in dask_completed(futures):
-            summary = future.result()
-            finished[summary.run] = summary
-            if progress is not None:
-                progress(len(finished), len(seeds))
+            _collected(future.result(), finished, len(seeds), task)
     finally:
         client.close()
         if cluster is not None:

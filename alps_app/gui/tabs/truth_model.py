@@ -37,12 +37,12 @@ from alps_app.gui.common import (
     make_plot_widget,
     show_error,
 )
+from alps_app.progress import Cancelled, Task
 from rover_tools.errors import RoverToolsError
 from rover_tools.logio import write_log
 from rover_tools.logs import WHEELS, RoverLog
 from rover_tools.simulation import (
     Scenario,
-    SimulationCancelled,
     SimulationResult,
     plot_result,
     scenario_names,
@@ -190,13 +190,15 @@ class TruthModelTab(QWidget):
         seed = None if self.seed.value() < 0 else self.seed.value()
 
         def work(progress: ProgressCallback, cancelled: CancelledCallback) -> SimulationResult:
-            def report(fraction: float) -> bool:
-                progress(fraction, f"Simulating {scenario.name}")
-                return cancelled()
+            def report(fraction: float, message: str) -> None:
+                progress(fraction, message)
+                if cancelled():
+                    task.cancel()
 
+            task = Task(report)
             try:
-                return simulate(scenario, seed=seed, progress=report)
-            except SimulationCancelled:
+                return simulate(scenario, seed=seed, task=task)
+            except Cancelled:
                 raise TaskCancelled(f"simulation of {scenario.name} cancelled") from None
 
         self.scenario = scenario
