@@ -268,8 +268,10 @@ def _write_h5(path: Path, log: RoverLog) -> None:
 def _read_mat(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
     try:
         mat = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
-    except (scipy.io.matlab.MatReadError, ValueError, NotImplementedError, TypeError) as exc:
-        raise LogFormatError(path, f"not a MATLAB v5 file ({exc})") from None
+    except OSError as exc:
+        raise LogFormatError(path, f"cannot read the file ({exc})") from None
+    except Exception as exc:  # MatReadError, ValueError, zlib.error... of a damaged file
+        raise LogFormatError(path, f"not a MATLAB v5 file ({type(exc).__name__}: {exc})") from None
     if "e" not in mat:
         raise LogFormatError(path, "no FrostyBoy event struct 'e'")
     record = mat["e"]
@@ -287,5 +289,9 @@ def _read_mat(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
             index = np.asarray(value)
             if index.shape != () or index.dtype.kind not in "iuf":
                 raise LogFormatError(path, f"annotation {name!r} is not a single sample index")
+            if not (np.isfinite(index) and 1 <= index <= max(n, 1) and index == np.round(index)):
+                raise LogFormatError(
+                    path, f"annotation {name!r} = {index} is not a sample index in [1, {n}]"
+                )
             events[name] = int(index) - 1
     return columns, events, str(path)

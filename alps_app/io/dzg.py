@@ -117,6 +117,10 @@ class _Fix:
         self.date = _date(f[9])
 
 
+MAX_SCAN = 2**31 - 1
+"""Largest scan number of a ``$GSSIS`` block (a block with a larger one is skipped)."""
+
+
 def _parse_lines(lines: list[str]) -> list[_Fix]:
     require_checksum = any("*" in ln for ln in lines if "GGA" in ln or "RMC" in ln)
     fixes: list[_Fix] = []
@@ -129,6 +133,8 @@ def _parse_lines(lines: list[str]) -> list[_Fix]:
         kind = fields[0]
         try:
             if kind == "GSSIS":
+                if len(fields[1]) > 12 or not 0 <= int(fields[1]) <= MAX_SCAN:
+                    raise ValueError(f"scan number {fields[1][:20]!r} out of range")
                 current = _Fix(int(fields[1]))
                 fixes.append(current)
             elif current is not None and kind.endswith("GGA"):

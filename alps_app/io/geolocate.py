@@ -62,6 +62,9 @@ def _dzg_track(dzg: Path, n_traces: int, has_kml: bool) -> GpsTrack | None:
     except ALPSFormatError as exc:
         _warn(f"{exc}; GPS record ignored")
         return None
+    except Exception as exc:  # damaged GPS never makes the radargram unreadable
+        _warn(f"{dzg}: unreadable GPS record ({type(exc).__name__}: {exc}); GPS record ignored")
+        return None
     last = float(track.index[-1])
     if last <= STACKED_SCAN_RATIO * n_traces:
         return track
@@ -80,6 +83,9 @@ def _kml_track(kml: Path, n_traces: int) -> GpsTrack | None:
         return spread_over_traces(read_kml_track(kml), n_traces)
     except ALPSFormatError as exc:
         _warn(f"{exc}; GPS record ignored")
+        return None
+    except Exception as exc:  # damaged GPS never makes the radargram unreadable
+        _warn(f"{kml}: unreadable GPS record ({type(exc).__name__}: {exc}); GPS record ignored")
         return None
 
 

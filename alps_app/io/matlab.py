@@ -20,8 +20,15 @@ import numpy as np
 
 from alps_app.atomic import atomic_target
 from alps_app.checked_hdf5 import open_file
-from alps_app.errors import ALPSFormatError
-from alps_app.io.radargram import ProcessingStep, Radargram
+from alps_app.errors import ALPSFormatError, ALPSParameterError
+from alps_app.io.radargram import (
+    MAX_FIRST_SAMPLE,
+    PERMITTIVITY_RANGE,
+    SAMPLE_INTERVAL_RANGE_NS,
+    ProcessingStep,
+    Radargram,
+    physical_value,
+)
 
 DATA_NAMES = ("data", "samp", "radargram")
 """Variable names taken as the radargram matrix, in order of preference."""
@@ -106,9 +113,26 @@ def _radargram_matrix(path: str | os.PathLike[str], variables: dict[str, Any]) -
 
 def _scalar(variables: dict[str, Any], name: str) -> float | None:
     value = variables.get(name)
-    if isinstance(value, np.ndarray) and value.size == 1 and np.isfinite(value).all():
+    if (
+        isinstance(value, np.ndarray)
+        and value.size == 1
+        and value.dtype.kind in "iuf"
+        and np.isfinite(value).all()
+    ):
         return float(value.ravel()[0])
     return None
+
+
+def _checked(
+    path: str | os.PathLike[str], name: str, value: float | None, low: float, high: float
+) -> float | None:
+    """``value`` of the variable ``name`` when in ``[low, high]``; a format error otherwise."""
+    if value is None:
+        return None
+    try:
+        return physical_value(name, value, low, high)
+    except ALPSParameterError as exc:
+        raise ALPSFormatError(path, str(exc)) from None
 
 
 def _per_trace(
@@ -157,14 +181,19 @@ def read_mat_radargram(path: str | os.PathLike[str]) -> Radargram:
     if data.size == 0 or not np.isfinite(data).all():
         raise ALPSFormatError(path, f"variable {key!r} is empty or holds non-finite values")
     n_samples, n_traces = data.shape
-    dt_ns = _scalar(variables, "sample_interval_ns")
-    range_ns = _scalar(variables, "range_ns")
-    if dt_ns is None and range_ns is not None:
-        dt_ns = range_ns / n_samples
-    if dt_ns is None or dt_ns <= 0:
+    low, high = SAMPLE_INTERVAL_RANGE_NS
+    dt_ns = _checked(
+        path, "sample_interval_ns", _scalar(variables, "sample_interval_ns"), low, high
+    )
+    range_ns = _checked(path, "range_ns", _scalar(variables, "range_ns"), 0.0, high * n_samples)
+    if dt_ns is None and range_ns is not None and range_ns > 0:
+        dt_ns = _checked(path, "range_ns / samples", range_ns / n_samples, low, high)
+    if dt_ns is None:
         dt_ns = 1.0
-    eps = _scalar(variables, "permittivity")
-    first = _scalar(variables, "first_sample")
+    eps = _checked(
+        path, "permittivity", _scalar(variables, "permittivity"), 0.0, PERMITTIVITY_RANGE[1]
+    )
+    first = _checked(path, "first_sample", _scalar(variables, "first_sample"), 0, MAX_FIRST_SAMPLE)
     return Radargram(
         data=data,
         sample_interval_ns=dt_ns,

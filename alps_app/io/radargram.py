@@ -18,6 +18,7 @@ Conventions (used by every reader, processing step and the picking core):
 from __future__ import annotations
 
 import copy
+import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -30,6 +31,36 @@ SPEED_OF_LIGHT_M_PER_NS = 0.299792458
 
 EARTH_RADIUS_M = 6_371_008.8
 """Mean Earth radius (IUGG), m, used by the haversine distance."""
+
+SAMPLE_INTERVAL_RANGE_NS = (1e-4, 1e4)
+"""Sample intervals accepted, ns: from 10 THz sampling to 100 kHz (a 1 MHz deep-ice radar
+samples at about 10 ns); outside, the value is damage, not a radar."""
+
+PERMITTIVITY_RANGE = (1.0, 100.0)
+"""Relative permittivities accepted: vacuum to above water (about 88 at 0 C)."""
+
+MAX_FIRST_SAMPLE = 1_000_000
+"""Largest ``first_sample`` accepted (rows dropped before the data; a GSSI trace has at most
+32,767 samples)."""
+
+
+def physical_value(name: str, value: object, low: float, high: float) -> float:
+    """``value`` as a float when it is a finite number in ``[low, high]``.
+
+    Raises
+    ------
+    ALPSParameterError
+        Not a number, not finite, or out of range; the message names ``name`` and the range.
+    """
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError, OverflowError):
+        raise ALPSParameterError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(number) and low <= number <= high):
+        raise ALPSParameterError(
+            f"{name} must be a finite number in [{low:g}, {high:g}], got {value!r}"
+        )
+    return number
 
 
 def haversine_m(
@@ -169,6 +200,10 @@ class Radargram:
             )
         if not (self.permittivity >= 1.0):
             raise ALPSParameterError(f"relative permittivity must be >= 1, got {self.permittivity}")
+        physical_value("sample_interval_ns", self.sample_interval_ns, *SAMPLE_INTERVAL_RANGE_NS)
+        physical_value("permittivity", self.permittivity, *PERMITTIVITY_RANGE)
+        physical_value("first_sample", self.first_sample, 0, MAX_FIRST_SAMPLE)
+        physical_value("time_zero_sample", self.time_zero_sample, -1e7, 1e7)
         for name in _PER_TRACE:
             v = getattr(self, name)
             if v is None:

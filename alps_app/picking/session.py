@@ -37,7 +37,13 @@ from alps_app import __version__
 from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from alps_app.errors import ALPSFormatError
 from alps_app.io.hdf5 import read_radargram_group, write_radargram_group
-from alps_app.io.radargram import ProcessingStep
+from alps_app.io.radargram import (
+    MAX_FIRST_SAMPLE,
+    PERMITTIVITY_RANGE,
+    SAMPLE_INTERVAL_RANGE_NS,
+    ProcessingStep,
+    physical_value,
+)
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
 
 SESSION_FORMAT = "ALPS session"
@@ -140,19 +146,26 @@ def _text(value: Any) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
+MAX_ROWS = 10_000_000
+"""Largest trace length (samples) and trace count a session may describe."""
+
+
 def _read_ref(group: h5py.Group) -> RadargramRef:
+    """The radargram reference, every number checked (ValueError naming the key and range)."""
     a = group.attrs
-    n_samples = int(a["n_samples"])
+    n_samples = int(physical_value("n_samples", a["n_samples"], -1, MAX_ROWS))
     dt = float(a["sample_interval_ns"])
+    if np.isfinite(dt):
+        physical_value("sample_interval_ns", dt, *SAMPLE_INTERVAL_RANGE_NS)
     per_trace = {name: group[name][()] for name in _PER_TRACE if name in group}
     return RadargramRef(
         source=_text(a["source"]),
-        n_traces=int(a["n_traces"]),
+        n_traces=int(physical_value("n_traces", a["n_traces"], 1, MAX_ROWS)),
         n_samples=None if n_samples < 0 else n_samples,
-        first_sample=int(a["first_sample"]),
+        first_sample=int(physical_value("first_sample", a["first_sample"], 0, MAX_FIRST_SAMPLE)),
         sample_interval_ns=None if not np.isfinite(dt) else dt,
-        time_zero_sample=float(a["time_zero_sample"]),
-        permittivity=float(a["permittivity"]),
+        time_zero_sample=physical_value("time_zero_sample", a["time_zero_sample"], -1e7, 1e7),
+        permittivity=physical_value("permittivity", a["permittivity"], *PERMITTIVITY_RANGE),
         history=tuple(ProcessingStep.from_dict(d) for d in json.loads(_text(a["history"]))),
         content_hash=_text(a["content_hash"]),
         **per_trace,
@@ -192,6 +205,17 @@ def read_session(h5: h5py.File) -> LayerSet:
         radargram = read_radargram_group(h5["radargram"]["data"])
     layers = h5["layers"]
     ordered = [_read_layer(layers[str(int(i))]) for i in layers.attrs["order"]]
+    rows = ref.n_samples or MAX_ROWS
+    for layer in ordered:
+        if layer.picks.size != ref.n_traces:
+            raise ValueError(
+                f"layer {layer.id} has {layer.picks.size} picks for {ref.n_traces} traces"
+            )
+        if layer.picks.size and int(layer.picks.max()) >= rows:
+            raise ValueError(
+                f"layer {layer.id} picks row {int(layer.picks.max())}, beyond the {rows} samples "
+                "of the radargram"
+            )
     link = None
     if "link" in h5:
         g = h5["link"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 
 from alps_app.errors import ALPSParameterError
 
@@ -41,3 +42,23 @@ def positive_int(name: str, value: object) -> int:
     if int(value) < 1:
         raise ALPSParameterError(f"{name} must be >= 1, got {value!r}")
     return int(value)
+
+
+def available_memory_bytes() -> int:
+    """Physical memory currently available to the process, bytes (a large default where the OS
+    does not tell)."""
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, ValueError, OSError):
+        return 1 << 40
+
+
+def allocation(what: str, n_bytes: float) -> None:
+    """Raise when an array of ``n_bytes`` would not fit in the available memory (before it is
+    allocated: a parameter such as ``spacing_m = 1e-12`` must not ask for petabytes)."""
+    free = available_memory_bytes()
+    if not n_bytes <= free:
+        raise ALPSParameterError(
+            f"{what} would need {n_bytes / 2**30:.3g} GiB, more than the {free / 2**30:.3g} GiB "
+            "of memory available"
+        )

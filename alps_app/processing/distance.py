@@ -12,7 +12,7 @@ import numpy as np
 
 from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import Radargram
-from alps_app.processing._validate import positive
+from alps_app.processing._validate import allocation, positive
 from alps_app.processing.windows import per_trace_window_means, window_mean
 
 
@@ -76,6 +76,12 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
         raise ALPSParameterError(
             "distance normalisation needs trace positions, but this radargram has no GPS"
         )
+    span = float(np.nanmax(dist) - np.nanmin(dist))
+    stations = span / spacing_m + 1
+    allocation(
+        f"distance normalisation at spacing_m = {spacing_m:g} ({stations:.3g} traces)",
+        stations * rg.n_samples * 4 * 2,
+    )
     if np.any(np.diff(dist[ok]) < 0):
         raise ALPSParameterError(
             "distance normalisation needs a non-decreasing along-track distance"

@@ -17,7 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from rover_tools.cli.arguments import add_force_argument, check_outputs
+from rover_tools.cli.arguments import add_force_argument, bounded_int, check_outputs, finite_float
 from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import default_bank, load_bank, save_bank
 from rover_tools.idea.identify import identify_bank, parse_segments
@@ -40,10 +40,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rep.add_argument("--json", dest="json_out", metavar="OUT", help="JSON report, '-' = stdout")
     rep.add_argument("--csv", dest="csv_out", type=Path, metavar="OUT", help="metrics CSV")
     rep.add_argument("--plot", type=Path, metavar="DIR", help="write PNG figures into DIR")
-    rep.add_argument("--threshold", type=float, default=0.0, help="pair threshold (0)")
-    rep.add_argument("--gate-speed", type=float, default=1.0, help="gate speed, m/s (1)")
-    rep.add_argument("--arm-speed", type=float, default=0.3, help="arming speed, m/s (0.3)")
-    rep.add_argument("--average", type=int, default=1, help="trailing samples averaged (1)")
+    rep.add_argument("--threshold", type=finite_float, default=0.0, help="pair threshold (0)")
+    rep.add_argument("--gate-speed", type=finite_float, default=1.0, help="gate speed, m/s (1)")
+    rep.add_argument("--arm-speed", type=finite_float, default=0.3, help="arming speed, m/s (0.3)")
+    rep.add_argument(
+        "--average", type=bounded_int(1, 100_000), default=1, help="trailing samples averaged (1)"
+    )
     rep.set_defaults(func=run_replay)
 
     ide = sub.add_parser("identify", help="identify a hypothesis bank from log segments")
@@ -57,7 +59,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     ide.add_argument("--out", type=Path, required=True, help="bank JSON to write")
     ide.add_argument("--no-refine", action="store_true", help="least squares only")
-    ide.add_argument("--tolerance", type=float, default=0.05, help="duplicate tolerance (0.05)")
+    ide.add_argument(
+        "--tolerance", type=finite_float, default=0.05, help="duplicate tolerance (0.05)"
+    )
     ide.add_argument("--plot", type=Path, metavar="DIR", help="write the Phi-Gamma scatter")
     add_force_argument(ide, "bank file")
     ide.set_defaults(func=run_identify)
