@@ -17,7 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from rover_tools.cli.arguments import add_force_argument, bounded_int, check_outputs, finite_float
+from rover_tools.cli.arguments import add_force_argument, check_outputs, finite_float
 from rover_tools.errors import ParameterError
 from rover_tools.idea.bank import default_bank, load_bank, save_bank
 from rover_tools.idea.detector import DetectorSettings
@@ -46,7 +46,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rep.add_argument("--arm-speed", type=finite_float, default=0.3, help="arming speed, m/s (0.3)")
     rep.add_argument(
         "--average",
-        type=bounded_int(1, 100_000),
+        type=int,
         default=DetectorSettings.average,
         help="trailing samples the pair values are averaged over (2: reproduces the published "
         "detections best; 1: none)",
