@@ -422,3 +422,127 @@ def synthetic_transect(
         files.append(replace(rg, data=data, **rg.select_traces(part)))
         truths.append(truth.select_traces(part))
     return files, truths
+
+
+CLOSE_GAP_ROWS = (10.0, 17.0)
+"""Range of the separation (rows) of adjacent layers within a close group of
+:func:`synthetic_close_firn`."""
+
+GROUP_GAP_ROWS = (24.0, 40.0)
+"""Range of the separation (rows) between close groups of :func:`synthetic_close_firn`."""
+
+
+def _steep_profile(rng: np.random.Generator, n_traces: int, n_steps: int) -> np.ndarray:
+    """Common layer shape: a smooth undulation plus ``n_steps`` steep ramps (tanh steps of
+    25-60 rows over 40-80 traces, at most 1.5 rows per trace)."""
+    x = np.arange(n_traces, dtype=float)
+    shape = 6.0 * smooth_undulation(rng, n_traces, (300.0, 1500.0))
+    for _ in range(n_steps):
+        centre = rng.uniform(0.1, 0.9) * n_traces
+        height = rng.choice([-1.0, 1.0]) * rng.uniform(25.0, 60.0)
+        width = rng.uniform(40.0, 80.0)
+        shape += 0.5 * height * np.tanh((x - centre) / (0.5 * width))
+    return shape
+
+
+def _fading(rng: np.random.Generator, n_traces: int, n_fades: int) -> np.ndarray:
+    """Along-track amplitude factor with ``n_fades`` dips to 10-30 % over 40-150 traces."""
+    x = np.arange(n_traces, dtype=float)
+    factor = np.ones(n_traces)
+    for _ in range(n_fades):
+        centre = rng.uniform(0.0, n_traces)
+        width = rng.uniform(40.0, 150.0)
+        depth = 1.0 - rng.uniform(0.1, 0.3)
+        factor *= 1.0 - depth * np.exp(-0.5 * ((x - centre) / (0.3 * width)) ** 2)
+    return factor
+
+
+def synthetic_close_firn(
+    n_samples: int = 1024,
+    n_traces: int = 2000,
+    *,
+    seed: int,
+    noise: float = 0.03,
+    bursts: int = 3,
+    steep_sections: int = 3,
+    fades_per_layer: float = 1.0,
+    diffractions: int = 2,
+    frequency_mhz: float = 400.0,
+    sample_interval_ns: float = DEFAULT_SAMPLE_INTERVAL_NS,
+) -> tuple[Radargram, FirnLayers]:
+    """A hard synthetic raw firn radargram: groups of close layers, fading, noise bursts and
+    steep sections.
+
+    The internal layers come in groups of 2-4 whose adjacent members are
+    :data:`CLOSE_GAP_ROWS` (10-17 rows, 0.8-1.3 periods of 400 MHz at the GreenTrACS sample
+    interval) apart, the groups :data:`GROUP_GAP_ROWS` apart. All layers share one shape (a
+    smooth undulation plus ``steep_sections`` ramps of up to about 1.5 rows per trace), so they
+    are nearly conformal and never cross; each gap breathes by about 10 % along track. Every
+    layer fades ``fades_per_layer`` times on average to 10-30 % of its strength over 40-150
+    traces; ``bursts`` sections carry 4-8 times stronger noise. Attenuation, the direct wave
+    and diffractions are as in :func:`synthetic_firn`.
+
+    A layer is ``resolvable`` when its median amplitude is at least :data:`RESOLVABLE_SNR`
+    times the background noise (all layers are at least 10 rows from their neighbours, where a
+    400 MHz Ricker still has a separate maximum).
+
+    Returns
+    -------
+    radargram, layers
+        The raw radargram (no GPS) and its layers.
+    """
+    period_rows = 1000.0 / frequency_mhz / sample_interval_ns
+    direct_row = 40.0
+    top_row = direct_row + 6 * period_rows + 30.0
+    bottom_row = n_samples - 8 * period_rows - 30.0
+    if bottom_row - top_row < 4 * GROUP_GAP_ROWS[1]:
+        raise ALPSParameterError(f"{n_samples} samples are too few for close layer groups")
+    rng = np.random.default_rng(seed)
+    gaps: list[float] = []
+    depth = 0.0
+    while True:
+        group = int(rng.integers(2, 5))
+        step = [rng.uniform(*GROUP_GAP_ROWS)] if gaps else [0.0]
+        step += list(rng.uniform(*CLOSE_GAP_ROWS, size=group - 1))
+        if depth + sum(step) > bottom_row - top_row:
+            break
+        gaps += step
+        depth += sum(step)
+    n_layers = len(gaps)
+    breathing = np.array(
+        [1.0 + 0.1 * smooth_undulation(rng, n_traces, (200.0, 1000.0)) for _ in range(n_layers)]
+    )
+    gap_rows = np.array(gaps)[:, None] * breathing
+    close = np.array(gaps)[:, None] <= CLOSE_GAP_ROWS[1]
+    gap_rows = np.where(close, np.clip(gap_rows, *CLOSE_GAP_ROWS), gap_rows)
+    gap_rows[0] = 0.0
+    rows = top_row + np.cumsum(gap_rows, axis=0) + _steep_profile(rng, n_traces, steep_sections)
+    rows = np.clip(rows, 0.0, n_samples - 1.0)
+    strength = rng.uniform(0.4, 1.0, size=(n_layers, 1))
+    fades = rng.poisson(fades_per_layer, size=n_layers)
+    amplitude = strength * np.array([_fading(rng, n_traces, int(k)) for k in fades])
+    amplitude *= 10.0 ** (-1.0 * (rows - direct_row) / (n_samples - direct_row))
+    data = np.zeros((n_samples, n_traces), dtype=np.float32)
+    for r, a in zip(rows, amplitude):
+        add_wavelets(data, r, a, sample_interval_ns, frequency_mhz)
+    _direct_wave(data, direct_row, sample_interval_ns, frequency_mhz)
+    peaks = peak_rows(data, rows)
+    _diffractions(
+        rng, data, diffractions, top_row, DIFFRACTION_AMPLITUDE, sample_interval_ns, frequency_mhz
+    )
+    data += _noise(rng, data.shape, noise, bursts)
+    truth = FirnLayers(
+        rows=rows,
+        peak_rows=peaks,
+        amplitude=amplitude,
+        names=tuple(f"L{i + 1:02d}" for i in range(n_layers)),
+        resolvable=np.median(amplitude, axis=1) >= RESOLVABLE_SNR * noise,
+    )
+    rg = Radargram(
+        data=data,
+        sample_interval_ns=sample_interval_ns,
+        frequency_mhz=frequency_mhz,
+        antenna="synthetic",
+        scans_per_s=1.5,
+    )
+    return rg, truth

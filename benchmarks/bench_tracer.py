@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/bench_tracer.py [--oracle PATH] [--traces 20000] [--samples 1024]
+    python benchmarks/bench_tracer.py [--oracle PATH] [--traces 30000] [--samples 2048]
 
 The oracle (the numpy reference implementation of the original tracer) is looked for at
 ``--oracle``, else at ``$ALPS_REFERENCE_TRACER``, else at
@@ -88,8 +88,8 @@ def load_oracle(path: str | None):
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--oracle", help="path of alps_reference_tracer.py")
-    ap.add_argument("--traces", type=int, default=20_000)
-    ap.add_argument("--samples", type=int, default=1024)
+    ap.add_argument("--traces", type=int, default=30_000)
+    ap.add_argument("--samples", type=int, default=2048)
     ap.add_argument("--layers", type=int, default=20)
     args = ap.parse_args(argv)
 

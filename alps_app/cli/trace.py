@@ -15,6 +15,7 @@ from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.layers import MODES, Layer, LayerSet
+from alps_app.picking.tracer import DEFAULT_MODE
 from alps_app.processing import apply_recipe, load_recipe
 
 from .export import OUTPUT_SUFFIXES, write_output
@@ -54,7 +55,12 @@ def add_window_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--N", type=int, default=200, help="search window, samples (200)")
     parser.add_argument("--H", type=int, default=20, help="shift window, samples (20)")
     parser.add_argument("--P", type=int, default=4, help="peak window, samples (4)")
-    parser.add_argument("--mode", choices=MODES, default="alps", help="tracing mode (alps)")
+    parser.add_argument(
+        "--mode",
+        choices=MODES,
+        default=DEFAULT_MODE,
+        help=f"tracing mode ({DEFAULT_MODE}; alps: the original ALPS algorithm)",
+    )
     parser.add_argument(
         "--polarity", type=int, choices=(1, -1), default=1, help="1: maxima, -1: minima"
     )

@@ -21,6 +21,7 @@ from superqt import QLabeledDoubleRangeSlider
 
 from alps_app.gui import dialogs
 from alps_app.gui.radargram_view import COLORMAPS
+from alps_app.picking.tracer import DEFAULT_MODE, MODES
 
 NHP_INFO = (
     "<b>Search window N</b> (samples): length of the trace segment compared between "
@@ -62,8 +63,12 @@ class TracingSettings(QGroupBox):
         self.spin_h = even_spin_box(h, 2, 400, "Shift window H (samples)", self)
         self.spin_p = even_spin_box(p, 2, 400, "Peak window P (samples)", self)
         self.combo_mode = QComboBox(self)
-        self.combo_mode.addItems(["alps", "global"])
-        self.combo_mode.setToolTip("alps: the original greedy tracer; global: jump-free path")
+        self.combo_mode.addItems(list(MODES))
+        self.combo_mode.setCurrentText(DEFAULT_MODE)
+        self.combo_mode.setToolTip(
+            "global (default): jump-free path through the whole file, picks on the raw peak; "
+            "alps: the original ALPS algorithm (greedy, trace by trace)"
+        )
         info = QToolButton(self)
         info.setText("?")
         info.setToolTip("What are N, H and P?")

@@ -20,7 +20,7 @@ from psygnal import Signal
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import EDITABLE_ATTRIBUTES, Layer, LayerSet
-from alps_app.picking.tracer import TraceResult, retrace, trace_layer
+from alps_app.picking.tracer import DEFAULT_MODE, TraceResult, retrace, trace_layer
 
 
 class Command(ABC):
@@ -87,7 +87,7 @@ class AddLayer(Command):
         N: int = 200,
         H: int = 20,
         P: int = 4,
-        mode: str = "alps",
+        mode: str = DEFAULT_MODE,
         *,
         polarity: int = 1,
         name: str | None = None,

@@ -28,7 +28,7 @@ from alps_app.io.radargram import (
     depth_from_twtt,
     twtt_from_rows,
 )
-from alps_app.picking.tracer import MODES, PreparedRadargram, validate_window_sizes
+from alps_app.picking.tracer import DEFAULT_MODE, MODES, PreparedRadargram, validate_window_sizes
 
 DEFAULT_COLOURS: tuple[tuple[float, float, float], ...] = (
     (0.0, 0.447, 0.741),
@@ -98,7 +98,7 @@ class Layer:
     N: int = 200
     H: int = 20
     P: int = 4
-    mode: str = "alps"
+    mode: str = DEFAULT_MODE
     polarity: int = 1
     seeds: list[tuple[int, int]] = field(default_factory=list)
     visible: bool = True

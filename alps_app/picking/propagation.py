@@ -5,7 +5,11 @@ there with the layer's own N, H, P, mode and polarity (thesis section 2.3.3). A 
 ended (-1) before the last trace of file k is seeded from its last valid pick's row; a layer
 without any pick is not propagated. The seed keeps the two-way time of that pick (files of a
 transect may be cropped by different time-zero corrections, so the same reflector can sit at
-different rows); seed rows outside the next file's data are clipped into it.
+different rows); seed rows outside the next file's data are clipped into it. The seed is then
+re-anchored on the next file: moved to the extremum of the layer's polarity of the raw data
+within ``P/2`` rows. In ``global`` mode the new picks carry the next file's own review flags
+(:mod:`alps_app.picking.confidence`), which mark the stretches where the carried-over layer may
+have left its reflector.
 """
 
 from __future__ import annotations
@@ -93,10 +97,6 @@ def propagate_layerset(
             mode=layer.mode,
             polarity=layer.polarity,
             prepared=prepared,
-            # A reflector is continuous across the file boundary: in global mode the first
-            # trace is pinned at the continuation row instead of snapping to a nearby peak,
-            # which may be noise where a file starts in a noisy section.
-            snap_seeds=layer.mode != "global",
         )
         nxt.insert(
             layer.copy(

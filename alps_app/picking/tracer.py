@@ -3,9 +3,9 @@
 Two modes share one interface (:func:`trace_layer`, :func:`trace_layers`, :func:`retrace`):
 
 ``"alps"``
-    The greedy tracer of the original ALPS (thesis section 2.3.3, eq. 2.1), reproduced pick for
-    pick. At each trace the pick is the first maximum of the 11-sample moving average within the
-    peak window ``P``; the shift to the next trace is the first minimum over ``h`` in
+    The original ALPS algorithm: its greedy tracer (thesis section 2.3.3, eq. 2.1), reproduced
+    pick for pick. At each trace the pick is the first maximum of the 11-sample moving average
+    within the peak window ``P``; the shift to the next trace is the first minimum over ``h`` in
     ``[-H/2, H/2]`` of the ASDF cost, the mean squared difference between the ``N``-sample
     search window of this trace and the next trace shifted by ``h`` (on the unsmoothed data). The
     tracer runs forward from the seed to the last trace, then backward to the first, with the
@@ -14,7 +14,7 @@ Two modes share one interface (:func:`trace_layer`, :func:`trace_layers`, :func:
     of the data, rows of the smoothed trace it never fills, more traces than samples, a seed in the
     last five traces), the pass ends at that edge: the remaining traces of that direction are -1,
     ``status`` says which direction stopped and ``warnings`` says where.
-``"global"``
+``"global"`` (the default)
     A jump-free dynamic-programming (Viterbi) path through a moving band of rows, see
     :mod:`alps_app.picking.viterbi`. It is anchored at the seed and at ``extra_seeds`` and cannot
     touch or cross ``barriers`` (rows of layers already picked).
@@ -38,9 +38,13 @@ import numpy as np
 from alps_app.errors import ALPSParameterError
 from alps_app.picking import _asdf_kernels as kern
 from alps_app.picking import viterbi
+from alps_app.picking.confidence import review_flags
 
 MODES = ("alps", "global")
-"""Tracing modes."""
+"""Tracing modes: ``"alps"``, the original ALPS algorithm; ``"global"``."""
+
+DEFAULT_MODE = "global"
+"""Tracing mode used unless another one is asked for (API, CLI and GUI)."""
 
 STATUSES = ("ok", "edge_forward", "edge_backward", "edge_both")
 """Values of :attr:`TraceResult.status`.
@@ -83,7 +87,10 @@ class TraceResult:
     warnings
         Human-readable notes on where and why a pass stopped.
     review_threshold
-        Confidence below which a traced trace is flagged for review.
+        ``alps`` mode: confidence below which a traced trace is flagged for review.
+    flags
+        ``global`` mode: bool ``[n_traces]`` review flags of
+        :func:`alps_app.picking.confidence.review_flags` (None in ``alps`` mode).
     """
 
     picks: np.ndarray
@@ -93,6 +100,7 @@ class TraceResult:
     status: str
     warnings: tuple[str, ...] = ()
     review_threshold: float = REVIEW_THRESHOLD
+    flags: np.ndarray | None = None
 
     @property
     def traced(self) -> np.ndarray:
@@ -101,7 +109,10 @@ class TraceResult:
 
     @property
     def low_confidence(self) -> np.ndarray:
-        """bool ``[n_traces]``: traced traces whose confidence is below ``review_threshold``."""
+        """bool ``[n_traces]``: traced traces flagged for review (``global``: :attr:`flags`;
+        ``alps``: confidence below ``review_threshold``)."""
+        if self.flags is not None:
+            return self.traced & self.flags
         return self.traced & (self.confidence < self.review_threshold)
 
 
@@ -327,7 +338,7 @@ def trace_layer(
     N: int = 200,
     H: int = 20,
     P: int = 4,
-    mode: str = "alps",
+    mode: str = DEFAULT_MODE,
     start: int | None = None,
     stop: int | None = None,
     *,
@@ -350,7 +361,8 @@ def trace_layer(
         Search window, shift window and peak window (samples, positive even integers; thesis
         section 2.3.3).
     mode
-        ``"alps"`` (the original greedy tracer) or ``"global"`` (jump-free Viterbi path).
+        ``"global"`` (default: jump-free Viterbi path, picks on the raw peak) or ``"alps"``
+        (the original ALPS algorithm, pick for pick).
     start, stop
         First and last trace (inclusive) to trace; the others stay -1. The seed must be inside.
     polarity
@@ -430,6 +442,7 @@ def _trace_global(
         confidence=np.where(traced, conf, 0.0),
         status=_status(path.forward_stopped, path.backward_stopped),
         warnings=path.warnings,
+        flags=review_flags(prep.traces, path.picks, path.coherence, polarity),
     )
 
 
@@ -448,7 +461,7 @@ def trace_layers(
     N: int | Sequence[int] = 200,
     H: int | Sequence[int] = 20,
     P: int | Sequence[int] = 4,
-    mode: str | Sequence[str] = "alps",
+    mode: str | Sequence[str] = DEFAULT_MODE,
     start: int | None = None,
     stop: int | None = None,
     *,
@@ -521,7 +534,7 @@ def retrace(
     N: int = 200,
     H: int = 20,
     P: int = 4,
-    mode: str = "alps",
+    mode: str = DEFAULT_MODE,
     *,
     confidence: np.ndarray | None = None,
     **kw: Any,
@@ -573,7 +586,10 @@ def retrace(
     t0, t1 = (int(v) for v in region)
     if not t0 <= int(seed[0]) <= t1:
         raise ALPSParameterError(f"the seed trace {seed[0]} is outside the region {t0}..{t1}")
-    new = trace_layer(prep, seed[0], seed[1], N, H, P, mode, t0, t1, **kw)
+    if mode == "global":
+        new = _retrace_pinned(prep, old, (t0, t1), seed, (N, H, P), kw)
+    else:
+        new = trace_layer(prep, seed[0], seed[1], N, H, P, mode, t0, t1, **kw)
     inside = np.zeros(prep.n_traces, dtype=bool)
     inside[t0 : t1 + 1] = True
     return TraceResult(
@@ -583,7 +599,40 @@ def retrace(
         confidence=np.where(inside, new.confidence, np.where(old >= 0, old_conf, 0.0)),
         status=new.status,
         warnings=new.warnings,
+        flags=None if new.flags is None else inside & new.low_confidence,
     )
+
+
+def _retrace_pinned(
+    prep: PreparedRadargram,
+    old: np.ndarray,
+    region: tuple[int, int],
+    seed: tuple[int, int],
+    windows: tuple[int, int, int],
+    kw: dict[str, Any],
+) -> TraceResult:
+    """``global`` retrace of ``region`` pinned to the old picks just outside it.
+
+    The traced range is widened by one trace on each side that has an old pick, and that pick
+    is pinned, so the new picks join the old ones without a step at the box edges. The seed is
+    moved to its raw peak within ``P/2`` rows first (the pins are kept as they are).
+    """
+    t0, t1 = region
+    polarity = kw.get("polarity", 1)
+    trace, row = _point(prep, seed, "the seed")
+    lo, hi = _row_bounds(prep, kw.get("barriers"), (trace, row))
+    row = int(viterbi.snap_row(prep.traces[trace], row, windows[2] // 2, lo[trace], hi[trace],
+                               polarity))  # fmt: skip
+    pins = list(kw.pop("extra_seeds", ()))
+    first, last = t0, t1
+    for edge in (t0 - 1, t1 + 1):
+        if 0 <= edge < prep.n_traces and old[edge] >= 0 and edge != trace:
+            reach = abs(int(old[edge]) - row) <= (windows[1] // 2) * abs(edge - trace)
+            if reach and lo[edge] <= old[edge] <= hi[edge]:
+                pins.append((edge, int(old[edge])))
+                first, last = min(first, edge), max(last, edge)
+    kw = {**kw, "snap_seeds": False, "extra_seeds": pins}
+    return trace_layer(prep, trace, row, *windows, "global", first, last, **kw)
 
 
 @functools.cache

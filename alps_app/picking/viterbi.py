@@ -12,29 +12,30 @@ trace ``t-1`` to row ``r = r' + h`` of trace ``t`` is
   (samples outside a trace count as 0), ``d = max_h rho - rho(h)``. ``1 - rho`` is half the
   ASDF of eq. 2.1 between the standardised windows; measuring it from the best shift removes
   the row-dependent noise floor, so that only the choice of shift is priced.
-* ``e``, peak cost at ``r`` on the smoothed trace ``s`` (11-sample moving average, window
-  truncated at the data edges, polarity applied), both in units of the reference amplitude
-  ``a`` (``REFERENCE_FRACTION`` of the smoothed amplitude at the anchor), each clipped to
-  [0, 1]: the deficit below the extremum within ``P/2`` rows, ``(max s - s(r)) / a``, plus the
-  missing strength ``1 - s(r) / a``. It is the negative normalised peak strength saturated at
-  ``a``: every crest at least as strong as ``a`` costs nothing, so a stronger neighbour does
-  not attract the path while noise between reflectors is avoided.
+* ``e``, phase-consistent peak cost at ``r`` on the raw trace ``x`` (polarity applied), in
+  units of the reference amplitude ``a`` (``REFERENCE_FRACTION`` of the amplitude at the
+  anchor, re-estimated along the committed path): the missing strength ``1 - x(r) / a``
+  clipped to [0, 2], plus how far ``x(r)`` lies below its larger neighbouring row (clipped to
+  1). The path sits on a crest of the chosen polarity of the data the user sees, so it cannot
+  slide onto an opposite lobe of the wavelet (the 11-sample smoothing of the ``alps`` peak
+  search merges reflectors 10 samples apart and shifts the pick off the raw peak); every crest
+  at least as strong as ``a`` costs nothing, so a stronger neighbour does not attract the path.
 * ``q = clip(max_h rho, 0, 1)``, the coherence of the step: where adjacent traces do not
   correlate at any shift (a noise burst) the data terms fade out and the path continues with
   the least total shift instead of wandering after noise.
 * The linear shift penalty prices the total vertical movement of the path, so drifting across
   to a neighbouring layer through a stretch without information costs what jumping would.
 
-Band: the states of trace ``t`` are the ``4 H + 1`` rows centred on the cheapest state of trace
-``t - 1``: a moving band re-centred at every trace, so it follows a layer wandering over the
-whole depth at up to ``H/2`` rows per trace, limited to the rows allowed by barriers. Towards a
-pinned point the band centre is kept inside the cone of rows from which the pin can still be
-reached. Horizon: each dynamic-programming chunk looks ``HORIZON`` traces ahead and commits
-``COMMIT`` of them (see :func:`_segment`). Anchors (the seed and the pinned points) split the
-layer into segments: a backward segment from the first anchor, pinned segments between anchors
-and a forward segment from the last one. Picks are the extremum of the smoothed trace within
-``P/2`` rows of the path, inside the barrier limits; anchors are picked exactly at their local
-peak.
+Band: the states of trace ``t`` are the ``2 BAND_HALF_WIDTH (H/2) + 1`` rows centred on the
+cheapest state of trace ``t - 1``: a moving band re-centred at every trace, so it follows a
+layer wandering over the whole depth at up to ``H/2`` rows per trace, limited to the rows
+allowed by barriers. Towards a pinned point the band centre is kept inside the cone of rows from
+which the pin can still be reached. Horizon: each dynamic-programming chunk looks ``HORIZON``
+traces ahead and commits ``COMMIT`` of them (see :func:`_segment`). Anchors (the seed and the
+pinned points) split the layer into segments: a backward segment from the first anchor, pinned
+segments between anchors and a forward segment from the last one. Picks are the extremum of the
+raw trace within ``P/2`` rows of the path, inside the barrier limits; anchors are picked exactly
+at their local raw peak.
 """
 
 from __future__ import annotations
@@ -56,16 +57,19 @@ JUMP_WEIGHT = 4.0
 """Cost of a shift of ``H/2 + P/2`` rows on top of the linear penalty (quadratic beyond ``P/2``)."""
 
 SNAP_COHERENCE = 0.5
-"""Below this step coherence the pick stays on the path instead of the nearest smoothed peak
+"""Below this step coherence the pick stays on the path instead of the nearest raw peak
 (where adjacent traces do not correlate, that peak is noise)."""
 
 REFERENCE_FRACTION = 0.5
-"""Fraction of the anchor's smoothed amplitude above which a crest counts as fully strong."""
+"""Fraction of the anchor's amplitude above which a crest counts as fully strong."""
+
+BAND_HALF_WIDTH = 2
+"""Half width of the band of states, in units of ``H/2`` rows."""
 
 HORIZON = 128
 """Traces a chunk of the path looks ahead (see :func:`trace_path`)."""
 
-COMMIT = 64
+COMMIT = 96
 """Traces of a chunk kept before the next chunk starts from its end."""
 
 _INF = np.inf
@@ -93,54 +97,37 @@ class Path:
 
 
 @njit(cache=True, nogil=True)
-def _smooth_rows(trace, r0, count, out):
-    """Clipped 11-sample moving average of ``trace`` at rows ``r0 .. r0 + count - 1``."""
-    n = trace.size
-    for i in range(count):
-        r = r0 + i
-        a = max(r - 5, 0)
-        b = min(r + 5, n - 1)
-        if a > b:
-            out[i] = np.nan
-            continue
-        s = 0.0
-        for k in range(a, b + 1):
-            s += trace[k]
-        out[i] = s / (b - a + 1)
-
-
-@njit(cache=True, nogil=True)
 def _local_peak(trace, row, half_p, lo, hi, polarity):
-    """Row of the first extremum of the smoothed trace within ``row +- P/2`` and ``lo..hi``."""
+    """Row of the first extremum of ``polarity * trace`` within ``row +- P/2`` and ``lo..hi``."""
     a = max(row - half_p, lo, 0)
     b = min(row + half_p, hi, trace.size - 1)
     if a > b:
         return min(max(row, lo), hi)
-    vals = np.empty(b - a + 1)
-    _smooth_rows(trace, a, b - a + 1, vals)
-    best = 0
-    for i in range(1, b - a + 1):
-        if polarity * vals[i] > polarity * vals[best]:
-            best = i
-    return a + best
+    best = a
+    for r in range(a + 1, b + 1):
+        if polarity * trace[r] > polarity * trace[best]:
+            best = r
+    return best
 
 
 @njit(cache=True, nogil=True)
-def _peak_cost(trace, offs, band, half_p, polarity, amp, out):
-    """Peak cost (see module docstring) of the ``band`` rows starting at ``offs``."""
-    sm = np.empty(band + 2 * half_p)
-    _smooth_rows(trace, offs - half_p, band + 2 * half_p, sm)
+def _peak_cost(trace, offs, band, polarity, amp, out):
+    """Phase-consistent peak cost (see module docstring) of the ``band`` rows from ``offs``."""
+    n = trace.size
+    inv = 1.0 / amp
     for i in range(band):
-        v = polarity * sm[i + half_p]
-        if np.isnan(v):
-            out[i] = 1.0
+        r = offs + i
+        if r < 0 or r >= n:
+            out[i] = 3.0
             continue
+        v = polarity * trace[r] * inv
+        c = min(max(1.0 - v, 0.0), 2.0)
         top = v
-        for k in range(i, i + 2 * half_p + 1):
-            w = polarity * sm[k]
-            if w > top:
-                top = w
-        out[i] = min((top - v) / amp, 1.0) + min(max(1.0 - v / amp, 0.0), 1.0)
+        if r > 0:
+            top = max(top, polarity * trace[r - 1] * inv)
+        if r < n - 1:
+            top = max(top, polarity * trace[r + 1] * inv)
+        out[i] = c + min(top - v, 1.0)
 
 
 @njit(cache=True, nogil=True)
@@ -244,7 +231,7 @@ def _chunk(
     """
     half_n = n // 2
     half_h = h // 2
-    width = 2 * h
+    width = BAND_HALF_WIDTH * half_h
     band = 2 * width + 1
     n_shift = h + 1
     acc = np.full((n_steps + 1, band), _INF)
@@ -275,7 +262,7 @@ def _chunk(
         offs[k] = centre - width
         delta = offs[k] - offs[k - 1]
         _dissimilarity(data[tp], data[t], offs[k - 1], band, half_n, half_h, bufs, dis, coh)
-        _peak_cost(data[t], offs[k], band, p // 2, polarity, amp, deficit)
+        _peak_cost(data[t], offs[k], band, polarity, amp, deficit)
         row = acc[k]
         choice = back[k]
         for ip in range(band):
@@ -361,24 +348,21 @@ def _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, am
 
 @njit(cache=True, nogil=True)
 def _path_reference(data, traces, rows, polarity, previous):
-    """``REFERENCE_FRACTION`` of the median smoothed amplitude along a path (``previous`` if the
+    """``REFERENCE_FRACTION`` of the median amplitude along a path (``previous`` if the
     median is not above 0)."""
     values = np.empty(traces.size)
-    one = np.empty(1)
     for i in range(traces.size):
-        _smooth_rows(data[traces[i]], rows[i], 1, one)
-        values[i] = polarity * one[0]
+        values[i] = polarity * data[traces[i], rows[i]]
     median = np.median(values) if values.size else 0.0
     return REFERENCE_FRACTION * median if median > 0.0 else previous
 
 
 def _anchor_amplitude(data: np.ndarray, trace: int, row: int, half_n: int, polarity: int) -> float:
-    """Reference amplitude ``a`` of the peak cost: ``REFERENCE_FRACTION`` of the anchor's smoothed
+    """Reference amplitude ``a`` of the peak cost: ``REFERENCE_FRACTION`` of the anchor's
     amplitude, or, where that is not above 0, the RMS of the anchor's search window."""
-    value = np.empty(1)
-    _smooth_rows(data[trace], row, 1, value)
-    if polarity * value[0] > 0.0:
-        return REFERENCE_FRACTION * polarity * float(value[0])
+    value = polarity * float(data[trace, row])
+    if value > 0.0:
+        return REFERENCE_FRACTION * value
     window = data[trace, max(row - half_n, 0) : row + half_n]
     rms = float(np.sqrt(np.mean(window**2)))
     return rms if rms > 0.0 else 1.0
@@ -477,8 +461,13 @@ def _snap_kernel(data, path, half_p, lo, hi, polarity, out):
             out[t] = _local_peak(data[t], path[t], half_p, lo[t], hi[t], polarity)
 
 
+def snap_row(trace: np.ndarray, row: int, half_p: int, lo: int, hi: int, polarity: int) -> int:
+    """Row of the extremum of ``polarity * trace`` within ``row +- P/2`` and ``lo..hi``."""
+    return int(_local_peak(trace, row, half_p, lo, hi, polarity))
+
+
 def _snap(data, path, half_p, lo, hi, polarity):
-    """Move every path row to the smoothed trace's extremum within ``P/2`` rows (barriers kept)."""
+    """Move every path row to the raw trace's extremum within ``P/2`` rows (barriers kept)."""
     out = np.full(path.size, -1, dtype=np.int64)
     _snap_kernel(data, path, half_p, lo, hi, polarity, out)
     return out

@@ -123,55 +123,59 @@ def _sample_truth(i: int) -> dict[int, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def sample_run():
+    """Every layer of the sample transect seeded on its true row at trace 500 of file 1 and
+    propagated through the three files: with the GUI defaults (raw data, N/H/P 200/20/4, the
+    default mode) as ``"global"``, and ``alps`` on the envelope, the original program's best
+    case."""
     paths = sorted(sample_data_path().glob("transect_*.DZT"))
     if len(paths) < 2:
         pytest.skip("the sample transect is not bundled")
     with open(sample_data_path("transect_layers.csv"), newline="") as fh:
         layers = [(int(r["layer_id"]), r["resolvable"] == "1") for r in csv.DictReader(fh)]
-    files = [envelope(read_radargram(p)) for p in paths]
+    raw = [read_radargram(p) for p in paths]
     truths = [_sample_truth(i + 1) for i in range(len(paths))]
     picks = {}
-    for mode in ("alps", "global"):
+    for mode, files in (("alps", [envelope(f) for f in raw]), ("global", raw)):
         first = LayerSet(radargram=files[0])
         for lid, _ in layers:
-            AddLayer(first, (0, int(truths[0][lid][0])), mode=mode).do()
+            seed = (500, int(truths[0][lid][500]))
+            (AddLayer(first, seed, mode="alps") if mode == "alps" else AddLayer(first, seed)).do()
         sets = [first, *propagate_transect(first, files[1:])]
-        picks[mode] = {
-            lid: np.concatenate([ls[k + 1].picks for ls in sets])
-            for k, (lid, _) in enumerate(layers)
-        }
-    truth = {lid: np.concatenate([t[lid] for t in truths]) for lid, _ in layers}
-    return layers, truth, picks
+        picks[mode] = {lid: [ls[k + 1].picks for ls in sets] for k, (lid, _) in enumerate(layers)}
+    return layers, truths, picks
 
 
 @pytest.mark.slow
-def test_global_mode_follows_every_resolvable_layer(sample_run):
-    layers, truth, picks = sample_run
+def test_default_mode_follows_every_resolvable_layer_on_every_file(sample_run):
+    layers, truths, picks = sample_run
     report = {}
     for lid, resolvable in layers:
-        if resolvable:
-            report[lid] = np.mean(np.abs(picks["global"][lid] - truth[lid]) <= 2)
+        for f, truth in enumerate(truths):
+            if resolvable:
+                report[lid, f + 1] = np.mean(np.abs(picks["global"][lid][f] - truth[lid]) <= 2)
     assert min(report.values()) >= 0.95, report
 
 
 @pytest.mark.slow
 def test_no_layer_jumps_to_a_neighbour(sample_run):
-    layers, truth, picks = sample_run
-    all_rows = np.array([truth[lid] for lid, _ in layers])
-    for k, (lid, resolvable) in enumerate(layers):
-        if not resolvable:
-            continue
-        p = picks["global"][lid]
-        own = np.abs(p - truth[lid])
-        others = np.abs(np.delete(all_rows, k, axis=0) - p).min(axis=0)
-        assert not np.any(others < own), f"layer {lid} jumps to a neighbour"
+    layers, truths, picks = sample_run
+    for f, truth in enumerate(truths):
+        all_rows = np.array([truth[lid] for lid, _ in layers])
+        for k, (lid, resolvable) in enumerate(layers):
+            if not resolvable:
+                continue
+            p = picks["global"][lid][f]
+            own = np.abs(p - truth[lid])
+            others = np.abs(np.delete(all_rows, k, axis=0) - p).min(axis=0)
+            assert not np.any(others < own), f"layer {lid} jumps to a neighbour in file {f + 1}"
 
 
 @pytest.mark.slow
 def test_alps_mode_follows_the_clean_shallow_layers(sample_run):
-    layers, truth, picks = sample_run
+    layers, truths, picks = sample_run
     for lid in (1, 2):
-        assert np.mean(np.abs(picks["alps"][lid] - truth[lid]) <= 2) >= 0.95
+        p, truth = np.concatenate(picks["alps"][lid]), np.concatenate([t[lid] for t in truths])
+        assert np.mean(np.abs(p - truth) <= 2) >= 0.95
 
 
 def test_without_a_time_axis_the_full_trace_index_is_kept(transect):

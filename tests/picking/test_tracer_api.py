@@ -104,10 +104,10 @@ def test_trace_layers_matches_single_calls(two_layers):
     assert trace_layers(data, []) == []
 
 
-@pytest.mark.parametrize("mode", MODES)
-def test_retrace_replaces_only_the_region(two_layers, mode):
+def test_retrace_replaces_only_the_region(two_layers):
     data, upper, lower = two_layers
     old = upper.copy()
+    mode = "alps"
     res = retrace(data, old, (100, 180), (140, lower[140]), 40, 10, 4, mode=mode)
     alone = trace_layer(data, 140, lower[140], 40, 10, 4, mode=mode, start=100, stop=180)
     np.testing.assert_array_equal(res.picks[100:181], alone.picks[100:181])
@@ -119,6 +119,20 @@ def test_retrace_replaces_only_the_region(two_layers, mode):
         retrace(data, old, (100, 180), (90, 150))
     with pytest.raises(ALPSParameterError):
         retrace(data, old[:-1], (100, 180), (140, 150))
+
+
+def test_global_retrace_joins_the_picks_outside_the_box(two_layers):
+    """A layer that hopped to its neighbour in 100..180 is retraced from a click on its own
+    reflector: the box is pinned to the old picks at traces 99 and 181, so no step at its edges."""
+    data, upper, lower = two_layers
+    old = lower.copy()
+    old[100:181] = upper[100:181]
+    res = retrace(data, old, (100, 180), (140, lower[140] + 1), 40, 10, 4, mode="global")
+    np.testing.assert_array_equal(res.picks[:100], old[:100])
+    np.testing.assert_array_equal(res.picks[181:], old[181:])
+    assert np.abs(res.picks[100:181] - lower[100:181]).max() <= 1
+    assert abs(res.picks[100] - res.picks[99]) <= 1 and abs(res.picks[181] - res.picks[180]) <= 1
+    assert not res.low_confidence[:100].any() and not res.low_confidence[181:].any()
 
 
 def test_global_barrier_is_never_touched(two_layers):
@@ -146,7 +160,7 @@ def test_barrier_gap_and_side(two_layers):
 def test_alps_stops_before_a_barrier(two_layers):
     data, upper, lower = two_layers
     barrier = (upper + np.where(np.arange(300) < 200, 9, -4))[None, :]
-    res = trace_layer(data, 100, upper[100], 40, 10, 4, barriers=barrier)
+    res = trace_layer(data, 100, upper[100], 40, 10, 4, mode="alps", barriers=barrier)
     assert res.status == "edge_forward" and res.warnings
     assert (res.picks[200:] == -1).all() and (res.picks[:200] >= 0).all()
 
@@ -165,7 +179,7 @@ def test_global_passes_through_pinned_points(two_layers):
     with pytest.raises(ALPSParameterError):
         trace_layer(data, 50, 140, mode="global", extra_seeds=[(50, 150)])
     with pytest.raises(ALPSParameterError):
-        trace_layer(data, 50, 140, extra_seeds=[(250, 150)])
+        trace_layer(data, 50, 140, mode="alps", extra_seeds=[(250, 150)])
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -192,4 +206,4 @@ def test_unsnapped_seed_is_kept_as_given(two_layers):
     assert given.picks[100] == row
     assert np.abs(given.picks[110:] - upper[110:]).max() <= 1
     with pytest.raises(ALPSParameterError):
-        trace_layer(data, 100, row, snap_seeds=False)
+        trace_layer(data, 100, row, mode="alps", snap_seeds=False)

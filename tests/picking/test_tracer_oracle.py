@@ -77,7 +77,7 @@ def assert_agrees(ours, ref):
 @given(case=random_case())
 def test_alps_matches_oracle_on_random_radargrams(reference_tracer, case):
     data, seed, windows = case
-    ours = trace_layer(data, *seed, *windows)
+    ours = trace_layer(data, *seed, *windows, mode="alps")
     ref = oracle_picks(reference_tracer, data, seed, windows)
     assert ((ours.picks >= -1) & (ours.picks < data.shape[0])).all()
     if ref is not None:
@@ -108,7 +108,7 @@ def test_alps_matches_oracle_on_layered_radargrams(reference_tracer, case):
     data, seed, windows = case
     ref = oracle_picks(reference_tracer, data, seed, windows)
     assume(ref is not None and ref.status == "ok")
-    ours = trace_layer(data, *seed, *windows)
+    ours = trace_layer(data, *seed, *windows, mode="alps")
     np.testing.assert_array_equal(ours.picks, ref.picks)
     assert ours.status == "ok" and ours.warnings == ()
 
@@ -118,13 +118,13 @@ def test_batch_matches_oracle_batch(reference_tracer):
     data = layered(300, 400, rng, n_layers=12)
     seeds = [(0, 100), (0, 150), (37, 120), (200, 180), (399 - 6, 200)]
     windows = ([40, 60, 40, 80, 20], [10, 10, 6, 20, 4], [4, 2, 6, 4, 2])
-    ours = trace_layers(data, seeds, *windows, workers=2)
+    ours = trace_layers(data, seeds, *windows, mode="alps", workers=2)
     xs, ys = zip(*seeds)
     refs = reference_tracer.trace_layers(data, xs, ys, *windows)
     for o, r in zip(ours, refs):
         assert_agrees(o, r)
     for k, (o, s) in enumerate(zip(ours, seeds)):
-        single = trace_layer(data, *s, *(w[k] for w in windows))
+        single = trace_layer(data, *s, *(w[k] for w in windows), mode="alps")
         np.testing.assert_array_equal(o.picks, single.picks)
 
 
@@ -135,7 +135,7 @@ def test_more_traces_than_samples_does_not_crash(reference_tracer):
     failed = 0
     for y in range(30, 60, 3):
         ref = reference_tracer.trace_layer(data, 150, y, 40, 6, 4)
-        ours = trace_layer(prep, 150, y, 40, 6, 4)
+        ours = trace_layer(prep, 150, y, 40, 6, 4, mode="alps")
         assert_agrees(ours, ref)
         if ref.status != "ok":
             failed += 1
@@ -152,7 +152,7 @@ def test_seed_in_last_five_traces_is_traced(reference_tracer, offset):
     seed = (data.shape[1] - offset, 130)
     original = oracle_picks(reference_tracer, data, seed, (40, 10, 4))
     assert original is None or original.status != "ok"
-    ours = trace_layer(data, *seed, 40, 10, 4)
+    ours = trace_layer(data, *seed, 40, 10, 4, mode="alps")
     extended = np.concatenate([data, layered(260, 10, rng)], axis=1)
     ref = reference_tracer.trace_layer(extended, *seed, 40, 10, 4)
     assert ref.status == "ok"
@@ -163,7 +163,7 @@ def test_seed_in_last_five_traces_is_traced(reference_tracer, offset):
 def test_seed_on_last_trace_is_traced_backward():
     rng = np.random.default_rng(9)
     data = layered(260, 80, rng)
-    res = trace_layer(data, 79, 130, 40, 10, 4)
+    res = trace_layer(data, 79, 130, 40, 10, 4, mode="alps")
     assert res.status == "ok"
     assert (res.picks >= 0).all()
 
@@ -173,7 +173,7 @@ def test_window_reaching_the_top_ends_the_layer(reference_tracer):
     data = layered(200, 100, rng)
     ref = reference_tracer.trace_layer(data, 50, 30, 100, 10, 4)
     assert ref.status.startswith("oob")
-    ours = trace_layer(data, 50, 30, 100, 10, 4)
+    ours = trace_layer(data, 50, 30, 100, 10, 4, mode="alps")
     assert_agrees(ours, ref)
     assert ours.status.startswith("edge") and ours.warnings
 
@@ -182,4 +182,4 @@ def test_window_reaching_the_top_ends_the_layer(reference_tracer):
 def test_odd_or_empty_windows_are_rejected(windows):
     data = np.zeros((300, 10), dtype=np.float32)
     with pytest.raises(ALPSParameterError):
-        trace_layer(data, 5, 150, *windows)
+        trace_layer(data, 5, 150, *windows, mode="alps")

@@ -67,8 +67,8 @@ def test_alps_range_restriction_is_a_truncation(case):
     data, seed, windows = case
     n_traces = data.shape[1]
     start, stop = max(seed[0] - 7, 0), min(seed[0] + 5, n_traces - 1)
-    full = trace_layer(data, *seed, *windows)
-    part = trace_layer(data, *seed, *windows, start=start, stop=stop)
+    full = trace_layer(data, *seed, *windows, mode="alps")
+    part = trace_layer(data, *seed, *windows, mode="alps", start=start, stop=stop)
     inside = np.zeros(n_traces, bool)
     inside[start : stop + 1] = True
     np.testing.assert_array_equal(part.picks[inside], full.picks[inside])
@@ -123,11 +123,13 @@ def test_shifted_radargram_gives_shifted_picks(seed, shift, mode):
 @SETTINGS
 @given(seed=st.integers(0, 2**32 - 1), mode=st.sampled_from(["alps", "global"]))
 def test_flat_layer_gives_flat_trace(seed, mode):
-    """Identical traces: the layer through a local maximum of the smoothed trace stays there."""
+    """Identical traces: the layer through a local maximum of the trace the mode peaks on (the
+    11-sample moving average in ``alps``, the raw trace in ``global``) stays there."""
     rng = np.random.default_rng(seed)
     profile = np.convolve(rng.standard_normal(300), np.ones(5) / 5, mode="same")
     data = np.repeat(profile[:, None], 50, axis=1).astype(np.float32)
-    smooth = np.convolve(data[:, 0].astype(np.float64), np.ones(11) / 11, mode="same")
+    width = 11 if mode == "alps" else 1
+    smooth = np.convolve(data[:, 0].astype(np.float64), np.ones(width) / width, mode="same")
     row = 120 + int(np.argmax(smooth[120:180]))
     assume(smooth[row] > max(smooth[row - 3 : row].max(), smooth[row + 1 : row + 4].max()))
     x = int(rng.integers(0, 50))
@@ -151,7 +153,7 @@ def test_global_does_not_jump_where_alps_does():
     jumped = 0
     for k in np.flatnonzero(truth.resolvable):
         rows = np.rint(truth.rows[k]).astype(int)
-        alps = trace_layer(prep, 500, rows[500], 200, 20, 4)
+        alps = trace_layer(prep, 500, rows[500], 200, 20, 4, mode="alps")
         err, _ = _errors(alps.picks, rows)
         if err.max() <= 10:
             continue

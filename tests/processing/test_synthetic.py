@@ -103,3 +103,22 @@ def test_transect_files_continue_each_other():
     for a, b in zip(truths[:-1], truths[1:]):
         assert np.all(np.abs(b.rows[:, 0] - a.rows[:, -1]) < 1.0)
     assert files[1].trace_time[0] > files[0].trace_time[-1]
+
+
+def test_close_firn_is_deterministic_with_close_conformal_layers():
+    from alps_app.synthetic import CLOSE_GAP_ROWS, synthetic_close_firn
+
+    rg, truth = synthetic_close_firn(1024, 600, seed=4)
+    again, same = synthetic_close_firn(1024, 600, seed=4)
+    np.testing.assert_array_equal(rg.data, again.data)
+    np.testing.assert_array_equal(truth.peak_rows, same.peak_rows)
+    gaps = np.diff(truth.rows, axis=0)
+    assert (gaps >= CLOSE_GAP_ROWS[0] - 1e-9).all()  # never closer than 10 rows, never crossing
+    close = gaps.max(axis=1) <= CLOSE_GAP_ROWS[1]
+    assert close.sum() >= truth.n_layers // 3  # most layers sit in close groups
+    # steep sections: ramps of 0.3-1.5 rows per trace (plus the undulation)
+    slope = np.abs(np.diff(truth.rows, axis=1)).max()
+    assert 0.5 <= slope <= 2.0
+    # fading: some layer drops to below 40 % of its median amplitude somewhere
+    fade = truth.amplitude.min(axis=1) / np.median(truth.amplitude, axis=1)
+    assert (fade < 0.4).any()
