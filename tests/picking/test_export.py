@@ -93,7 +93,7 @@ def test_geojson_linestrings_in_lon_lat_order(tmp_path, layerset):
     props = feature["properties"]
     assert props == {
         "id": 1, "name": "L, one", "colour": "#ff8000", "N": 100, "H": 20, "P": 4,
-        "mode": "alps", "n_picks": N_TRACES - 1,
+        "mode": "global", "n_picks": N_TRACES - 1,
     }  # fmt: skip
 
 
