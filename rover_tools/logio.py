@@ -3,18 +3,25 @@
 The format is chosen by the file suffix.
 
 CSV (``.csv``)
-    Optional comment lines starting with ``#`` come first, then one header row of column names
+    A plain table: the first line is the header row of column names
     (:meth:`RoverLog.column_names`: ``t, v_X, dist, wfl, wfr, wrl, wrr, T_fl, ..., slip_fl, ...``
-    and any extra channel), then one comma-separated row per sample. Slips are in percent as in
-    the FrostyBoy logs. Two comment forms carry metadata::
+    and any extra channel), then one comma-separated row per sample, so that
+    ``pandas.read_csv(path)`` reads it as it is. Slips are in percent as in the FrostyBoy logs.
+    The metadata are in a JSON sidecar next to it, the file name with ``.json`` appended
+    (``run.csv.json``)::
+
+        {"source": "simulated nominal run", "events": {"start": 12, "stop": 40}}
+
+    Event indices are 0-based sample indices. Without a sidecar the log has no events. Older
+    files (and hand-written ones) may instead start with comment lines, which are read too (in
+    pandas: ``read_csv(path, comment="#")``)::
 
         # source: simulated nominal run
         # event start=12
-        # event stop=40
 
-    Event indices are 0-based sample indices. Other comment lines are ignored. The columns
-    ``t``, ``v_X`` and the four wheel speeds and torques are required and must be finite;
-    ``dist`` and the slips may be absent or NaN.
+    Other comment lines are ignored; a sidecar's values win over comments. The columns ``t``,
+    ``v_X`` and the four wheel speeds and torques are required and must be finite; ``dist`` and
+    the slips may be absent or NaN.
 
 HDF5 (``.h5``, ``.hdf5``)
     One 1-D dataset per column at the root, named as in the CSV header (slips in percent), a
@@ -32,6 +39,7 @@ Writes are atomic: the file is written next to its destination and renamed into 
 from __future__ import annotations
 
 import io
+import json
 from collections.abc import Callable
 from os import PathLike
 from pathlib import Path
@@ -109,12 +117,39 @@ def write_log(path: str | PathLike[str], log: RoverLog) -> Path:
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in _CSV_SUFFIXES:
-        writer = _write_csv
-    elif suffix in _H5_SUFFIXES:
-        writer = _write_h5
-    else:
-        raise LogFormatError(path, "unknown log format (write .csv, .h5 or .hdf5)")
-    return atomic_write(path, lambda tmp: writer(tmp, log))
+        metadata = {"source": log.source, "events": dict(log.events)}
+        text = json.dumps(metadata, indent=2) + "\n"
+        atomic_write(csv_sidecar(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
+        return atomic_write(path, lambda tmp: _write_csv(tmp, log))
+    if suffix in _H5_SUFFIXES:
+        _write_h5(path, log)
+        return path
+    raise LogFormatError(path, "unknown log format (write .csv, .h5 or .hdf5)")
+
+
+def csv_sidecar(path: str | PathLike[str]) -> Path:
+    """The JSON metadata file of a CSV log: its name with ``.json`` appended."""
+    path = Path(path)
+    return path.with_name(path.name + ".json")
+
+
+def _read_sidecar(path: Path) -> tuple[dict[str, int], str | None]:
+    sidecar = csv_sidecar(path)
+    if not sidecar.is_file():
+        return {}, None
+    try:
+        document = json.loads(sidecar.read_text(encoding="utf-8"))
+        events = {str(k): int(v) for k, v in dict(document.get("events", {})).items()}
+        source = document.get("source")
+    except (OSError, UnicodeDecodeError, ValueError, TypeError, AttributeError) as exc:
+        raise LogFormatError(sidecar, f"not a metadata file of a rover log ({exc})") from None
+    return events, None if source is None else str(source)
+
+
+def check_log_suffix(option: str, path: str | PathLike[str]) -> None:
+    """Raise :class:`ParameterError` when :func:`write_log` cannot write ``path`` (its suffix)."""
+    if Path(path).suffix.lower() not in (*_CSV_SUFFIXES, *_H5_SUFFIXES):
+        raise ParameterError(f"{option} {path}: unknown log format (write .csv, .h5 or .hdf5)")
 
 
 def _reader_for(path: Path) -> Callable[[Path], tuple[dict, dict, str]]:
@@ -200,6 +235,9 @@ def _read_csv(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
                 raise LogFormatError(path, reason) from None
     if header_at is None:
         raise LogFormatError(path, "no header row of column names")
+    side_events, side_source = _read_sidecar(path)
+    events.update(side_events)
+    source = side_source if side_source is not None else source
     names = [c.strip() for c in lines[header_at].split(",")]
     if len(set(names)) != len(names):
         raise LogFormatError(path, "duplicate column names in the header row")
@@ -220,13 +258,7 @@ def _read_csv(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
 def _write_csv(path: Path, log: RoverLog) -> None:
     names = log.column_names()
     table = np.column_stack([log.column(name) for name in names])
-    header = []
-    if log.source:
-        header.append(f"# source: {' '.join(log.source.splitlines())}")
-    header += [f"# event {name}={index}" for name, index in log.events.items()]
     with path.open("w", encoding="utf-8", newline="\n") as fh:
-        for line in header:
-            fh.write(line + "\n")
         fh.write(",".join(names) + "\n")
         np.savetxt(fh, table, delimiter=",", fmt="%.12g")
 
@@ -263,8 +295,10 @@ def _write_h5(path: Path, log: RoverLog) -> None:
 def _read_mat(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
     try:
         mat = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
-    except (scipy.io.matlab.MatReadError, ValueError, NotImplementedError, TypeError) as exc:
-        raise LogFormatError(path, f"not a MATLAB v5 file ({exc})") from None
+    except OSError as exc:
+        raise LogFormatError(path, f"cannot read the file ({exc})") from None
+    except Exception as exc:  # MatReadError, ValueError, zlib.error... of a damaged file
+        raise LogFormatError(path, f"not a MATLAB v5 file ({type(exc).__name__}: {exc})") from None
     if "e" not in mat:
         raise LogFormatError(path, "no FrostyBoy event struct 'e'")
     record = mat["e"]
@@ -282,5 +316,9 @@ def _read_mat(path: Path) -> tuple[dict[str, np.ndarray], dict[str, int], str]:
             index = np.asarray(value)
             if index.shape != () or index.dtype.kind not in "iuf":
                 raise LogFormatError(path, f"annotation {name!r} is not a single sample index")
+            if not (np.isfinite(index) and 1 <= index <= max(n, 1) and index == np.round(index)):
+                raise LogFormatError(
+                    path, f"annotation {name!r} = {index} is not a sample index in [1, {n}]"
+                )
             events[name] = int(index) - 1
     return columns, events, str(path)

@@ -20,8 +20,16 @@ import numpy as np
 
 from alps_app.atomic import atomic_target
 from alps_app.checked_hdf5 import open_file
-from alps_app.errors import ALPSFormatError
-from alps_app.io.radargram import ProcessingStep, Radargram
+from alps_app.errors import ALPSFormatError, ALPSParameterError
+from alps_app.io.mat5_check import check_mat5
+from alps_app.io.radargram import (
+    MAX_FIRST_SAMPLE,
+    PERMITTIVITY_RANGE,
+    SAMPLE_INTERVAL_RANGE_NS,
+    ProcessingStep,
+    Radargram,
+    physical_value,
+)
 
 DATA_NAMES = ("data", "samp", "radargram")
 """Variable names taken as the radargram matrix, in order of preference."""
@@ -48,6 +56,7 @@ def _load_v73(path: Path) -> dict[str, Any]:
 def _load_v5(path: Path) -> dict[str, Any]:
     import scipy.io
 
+    check_mat5(path)  # scipy crashes on some damaged tags instead of raising
     raw = scipy.io.loadmat(path, squeeze_me=False, mat_dtype=False)
     out: dict[str, Any] = {}
     for name, value in raw.items():
@@ -100,15 +109,37 @@ def _radargram_matrix(path: str | os.PathLike[str], variables: dict[str, Any]) -
         if isinstance(v, np.ndarray) and v.ndim == 2 and min(v.shape) > 1
     ]
     if not matrices:
-        raise ALPSFormatError(path, "no 2-D numeric matrix in the MATLAB file")
+        found = ", ".join(sorted(variables)) or "none"
+        raise ALPSFormatError(
+            path,
+            f"not a format ALPS reads: a MATLAB file without a 2-D numeric matrix "
+            f"(numeric/text variables found: {found})",
+        )
     return max(matrices)[1]
 
 
 def _scalar(variables: dict[str, Any], name: str) -> float | None:
     value = variables.get(name)
-    if isinstance(value, np.ndarray) and value.size == 1 and np.isfinite(value).all():
+    if (
+        isinstance(value, np.ndarray)
+        and value.size == 1
+        and value.dtype.kind in "iuf"
+        and np.isfinite(value).all()
+    ):
         return float(value.ravel()[0])
     return None
+
+
+def _checked(
+    path: str | os.PathLike[str], name: str, value: float | None, low: float, high: float
+) -> float | None:
+    """``value`` of the variable ``name`` when in ``[low, high]``; a format error otherwise."""
+    if value is None:
+        return None
+    try:
+        return physical_value(name, value, low, high)
+    except ALPSParameterError as exc:
+        raise ALPSFormatError(path, str(exc)) from None
 
 
 def _per_trace(
@@ -149,7 +180,11 @@ def read_mat_radargram(path: str | os.PathLike[str]) -> Radargram:
         Unreadable file, an ALPS layer file, no 2-D matrix, or per-trace arrays that do not
         match the traces.
     """
-    variables = load_mat_variables(path)
+    return radargram_from_variables(path, load_mat_variables(path))
+
+
+def radargram_from_variables(path: str | os.PathLike[str], variables: dict[str, Any]) -> Radargram:
+    """The radargram matrix of the variables of a MATLAB file (see :func:`read_mat_radargram`)."""
     if "final_layers" in variables:
         raise ALPSFormatError(path, "this is an ALPS layer file, not a radargram")
     key = _radargram_matrix(path, variables)
@@ -157,14 +192,19 @@ def read_mat_radargram(path: str | os.PathLike[str]) -> Radargram:
     if data.size == 0 or not np.isfinite(data).all():
         raise ALPSFormatError(path, f"variable {key!r} is empty or holds non-finite values")
     n_samples, n_traces = data.shape
-    dt_ns = _scalar(variables, "sample_interval_ns")
-    range_ns = _scalar(variables, "range_ns")
-    if dt_ns is None and range_ns is not None:
-        dt_ns = range_ns / n_samples
-    if dt_ns is None or dt_ns <= 0:
+    low, high = SAMPLE_INTERVAL_RANGE_NS
+    dt_ns = _checked(
+        path, "sample_interval_ns", _scalar(variables, "sample_interval_ns"), low, high
+    )
+    range_ns = _checked(path, "range_ns", _scalar(variables, "range_ns"), 0.0, high * n_samples)
+    if dt_ns is None and range_ns is not None and range_ns > 0:
+        dt_ns = _checked(path, "range_ns / samples", range_ns / n_samples, low, high)
+    if dt_ns is None:
         dt_ns = 1.0
-    eps = _scalar(variables, "permittivity")
-    first = _scalar(variables, "first_sample")
+    eps = _checked(
+        path, "permittivity", _scalar(variables, "permittivity"), 0.0, PERMITTIVITY_RANGE[1]
+    )
+    first = _checked(path, "first_sample", _scalar(variables, "first_sample"), 0, MAX_FIRST_SAMPLE)
     return Radargram(
         data=data,
         sample_interval_ns=dt_ns,

@@ -20,15 +20,19 @@ from typing import Any
 import numpy as np
 from psygnal import Signal
 
+from alps_app.depth import ConstantPermittivity, DepthModel
 from alps_app.errors import ALPSParameterError
+from alps_app.geodesy import along_track_distance_m
 from alps_app.io.radargram import (
     ProcessingStep,
     Radargram,
-    along_track_distance_m,
-    depth_from_twtt,
     twtt_from_rows,
 )
 from alps_app.picking.tracer import DEFAULT_MODE, MODES, PreparedRadargram, validate_window_sizes
+from alps_app.processing.surface import (
+    detect_surface_rows,
+    twtt_below_surface_ns,
+)
 
 DEFAULT_COLOURS: tuple[tuple[float, float, float], ...] = (
     (0.0, 0.447, 0.741),
@@ -179,6 +183,9 @@ class RadargramRef:
         Per-trace position (decimal degrees, m) and along-track distance (m), or None.
     history
         Processing steps applied to the data the layers were picked on.
+    surface_row
+        Row of the snow surface (the direct-wave pick) in every trace, from which two-way time
+        and depth are measured (:mod:`alps_app.processing.surface`); None: ``time_zero_sample``.
     content_hash
         BLAKE2b digest of the picked-on data ("" until :meth:`LayerSet.content_hash` computes
         it).
@@ -196,11 +203,19 @@ class RadargramRef:
     elevation: np.ndarray | None = None
     distance: np.ndarray | None = None
     history: tuple[ProcessingStep, ...] = ()
+    surface_row: np.ndarray | None = None
     content_hash: str = ""
 
     @classmethod
-    def from_radargram(cls, rg: Radargram) -> RadargramRef:
-        """Reference to ``rg``, including its geolocation (the data hash is computed lazily)."""
+    def from_radargram(cls, rg: Radargram, surface_row: np.ndarray | None = None) -> RadargramRef:
+        """Reference to ``rg``, including its geolocation (the data hash is computed lazily)
+        and its surface (``surface_row``; detected when None, ``time_zero_sample`` for data
+        without a direct wave)."""
+        if surface_row is None:
+            try:
+                surface_row = detect_surface_rows(rg)
+            except ALPSParameterError:
+                surface_row = None
         return cls(
             source=rg.sources[0] if rg.sources else "",
             n_traces=rg.n_traces,
@@ -214,6 +229,7 @@ class RadargramRef:
             elevation=rg.elevation,
             distance=rg.distance,
             history=rg.history,
+            surface_row=surface_row,
         )
 
     def _per_trace(self, values: np.ndarray | None) -> np.ndarray:
@@ -226,9 +242,18 @@ class RadargramRef:
             return np.full(rows.shape, np.nan)
         return twtt_from_rows(rows, self.sample_interval_ns, self.time_zero_sample)
 
-    def depth_m(self, rows: np.ndarray) -> np.ndarray:
-        """Depth (m) of ``rows`` below the time-zero surface, ``twtt c / (2 sqrt(eps_r))``."""
-        return depth_from_twtt(self.twtt_ns(rows), self.permittivity)
+    def surface_rows(self) -> np.ndarray:
+        """Row of the surface in every trace (``time_zero_sample`` where none was picked)."""
+        if self.surface_row is None:
+            return np.full(self.n_traces, float(self.time_zero_sample))
+        return np.asarray(self.surface_row, dtype=float)
+
+    def twtt_below_surface_ns(self, rows: np.ndarray, traces: np.ndarray) -> np.ndarray:
+        """Two-way time (ns) of ``rows`` of ``traces`` below the surface of their trace."""
+        rows = np.asarray(rows, float)
+        if self.sample_interval_ns is None:
+            return np.full(rows.shape, np.nan)
+        return twtt_below_surface_ns(rows, self.surface_rows(), self.sample_interval_ns, traces)
 
     def latitudes(self) -> np.ndarray:
         """Per-trace latitude (decimal degrees), NaN where unknown."""
@@ -243,7 +268,7 @@ class RadargramRef:
         return self._per_trace(self.elevation)
 
     def distance_m(self) -> np.ndarray:
-        """Per-trace along-track distance (m): stored, else haversine from lat/lon, else NaN."""
+        """Per-trace along-track distance (m): stored, else geodesic from lat/lon, else NaN."""
         if self.distance is not None:
             return np.asarray(self.distance, float)
         return along_track_distance_m(self.latitudes(), self.longitudes())
@@ -292,6 +317,9 @@ class LayerSet:
         Link to the previous file's layer set of a transect.
     uid
         Unique identifier of this layer set (a new random one by default).
+    depth_model
+        The session's depth model (:mod:`alps_app.depth`); None: a constant permittivity of
+        the radargram's ``permittivity`` (see :attr:`depth_model`).
 
     Signals
     -------
@@ -316,10 +344,12 @@ class LayerSet:
         layers: Iterable[Layer] = (),
         link: TransectLink | None = None,
         uid: str | None = None,
+        depth_model: DepthModel | None = None,
     ) -> None:
         if ref is None and radargram is None:
             raise ALPSParameterError("a LayerSet needs a radargram or a radargram reference")
         self.ref = RadargramRef.from_radargram(radargram) if ref is None else ref
+        self.chosen_depth_model = depth_model
         self.radargram: Radargram | None = None
         self.link = link
         self.uid = uid or uuid.uuid4().hex
@@ -351,7 +381,9 @@ class LayerSet:
             raise ALPSParameterError(
                 f"radargram has {radargram.n_traces} traces, the layers {self.ref.n_traces}"
             )
-        new = ref or RadargramRef.from_radargram(radargram)
+        shift = self.ref.first_sample - radargram.first_sample
+        kept = None if self.ref.surface_row is None else self.ref.surface_rows() + shift
+        new = ref or RadargramRef.from_radargram(radargram, surface_row=kept)
         if not radargram.has_gps and self.ref.lat is not None:
             new.lat, new.lon = self.ref.lat, self.ref.lon
         if not new.source:
@@ -370,6 +402,25 @@ class LayerSet:
                 layer.picks[layer.valid] += shift
                 layer.seeds = [(t, s + shift) for t, s in layer.seeds]
             self.layer_changed.emit(self.ids, 0, self.n_traces - 1)
+
+    @property
+    def depth_model(self) -> DepthModel:
+        """The depth model of the session: the chosen one (:attr:`chosen_depth_model`), else a
+        constant permittivity of the radargram's ``permittivity`` (the behaviour before depth
+        models existed)."""
+        if self.chosen_depth_model is not None:
+            return self.chosen_depth_model
+        return ConstantPermittivity(self.ref.permittivity)
+
+    def depth_m(self, rows: np.ndarray, traces: np.ndarray) -> np.ndarray:
+        """Depth (m) of ``rows`` of ``traces`` below the surface of their trace, through
+        :attr:`depth_model`."""
+        return self.depth_model.depth_m(self.ref.twtt_below_surface_ns(rows, traces))
+
+    def depth_sigma_m(self, rows: np.ndarray, traces: np.ndarray) -> np.ndarray | None:
+        """1-sigma depth uncertainty (m) of ``rows`` of ``traces``, None when the depth model
+        has none."""
+        return self.depth_model.depth_sigma_m(self.ref.twtt_below_surface_ns(rows, traces))
 
     def detach(self) -> None:
         """Drop the loaded radargram (and the tracer's cache); the reference stays."""

@@ -12,7 +12,7 @@ import numpy as np
 
 from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import Radargram
-from alps_app.processing._validate import positive
+from alps_app.processing._validate import allocation, positive
 from alps_app.processing.windows import per_trace_window_means, window_mean
 
 
@@ -47,7 +47,7 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
     """Average traces into stations spaced ``spacing_m`` apart along the track.
 
     Each output trace is the mean of all input traces within +/- ``spacing_m``/2 of its
-    station (haversine along-track distance from :meth:`Radargram.distance_m`); a station with
+    station (geodesic along-track distance from :meth:`Radargram.distance_m`); a station with
     no trace in its window (the vehicle moved more than d between two traces) takes the
     nearest trace. Per-trace time, position and elevation are averaged the same way and the
     output's ``distance`` is the station position. Thesis section 2.3.2 (d = 5 m).
@@ -76,6 +76,12 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
         raise ALPSParameterError(
             "distance normalisation needs trace positions, but this radargram has no GPS"
         )
+    span = float(np.nanmax(dist) - np.nanmin(dist))
+    stations = span / spacing_m + 1
+    allocation(
+        f"distance normalisation at spacing_m = {spacing_m:g} ({stations:.3g} traces)",
+        stations * rg.n_samples * 4 * 2,
+    )
     if np.any(np.diff(dist[ok]) < 0):
         raise ALPSParameterError(
             "distance normalisation needs a non-decreasing along-track distance"
