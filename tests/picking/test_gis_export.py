@@ -90,7 +90,7 @@ def test_geopackage_matches_the_csv(tmp_path, crs):
     ]
     meta, lines, g = read_layer(gpkg, "isochrones")
     assert list(g["name"]) == ["L, one", "deep"] and list(g["N"]) == [100, 200]
-    assert list(g["colour"]) == ["#0072bd", "#0000ff"] and list(g["mode"]) == ["alps", "alps"]
+    assert list(g["colour"]) == ["#0072bd", "#0000ff"] and list(g["mode"]) == ["global", "global"]
     for j, layer_id in enumerate(("1", "5")):
         depths = [float(r["depth_m"]) for r in rows if r["layer"] == layer_id]
         assert g["mean_depth_m"][j] == pytest.approx(np.mean(depths))
