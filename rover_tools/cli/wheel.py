@@ -18,9 +18,13 @@ Departures from the thesis that change its numbers (README, "Departures from the
   (eq. 3.14 as printed: on the table 6.2 snow FrostyBoy then has about -260 N of drawbar pull at
   every slip) or ``none``; ``--bulldozing`` overrides it.
 * The rear region of the Bekker wheel uses theta_2 as eq. 3.5 states (the thesis' code ignores
-  it). This reverses the conclusion of fig. 3.6b: with it, widening the wheel lowers the
-  compaction resistance more than enlarging its radius.
-* The grouser criterion (eq. 3.16) with its two square roots the right way round.
+  it). This reverses the conclusion of fig. 3.6b: in the well-bonded snow of table 3.3,
+  widening a 60 kg rover's wheel 0.1 -> 0.4 m lowers its compaction resistance by 60 %,
+  enlarging the radius 0.2 -> 0.5 m by 47 % (the thesis: radius more effective). Fig. 3.6a
+  (poorly bonded snow) keeps its conclusion.
+* Eq. 3.6 with the factor zm, so that k keeps its unit kPa/m (figs 3.4-3.8 in SI).
+* The grouser criterion (eq. 3.16) with its two square roots the right way round: FrostyBoy's
+  68 grousers suffice only above about 26 % slip.
 """
 
 from __future__ import annotations

@@ -38,3 +38,16 @@ def test_larger_radius_cuts_compaction_resistance_more_than_wider_wheel(
     assert np.all(result.status == "ok")
     compaction = result.compaction_resistance_N[0]
     assert compaction[0, 1] < compaction[1, 0] < compaction[0, 0]
+
+
+def test_in_well_bonded_snow_a_wider_wheel_cuts_compaction_more(well_bonded: Terrain) -> None:
+    """Departure from fig. 3.6b, documented in the README: with the Bekker rear region of
+    eq. 3.5 as printed (theta_2 = -15 deg), widening the wheel 0.1 -> 0.4 m lowers the compaction
+    resistance of a 60 kg rover more (60 %) than enlarging its radius 0.2 -> 0.5 m (47 %); the
+    thesis' figure shows the opposite."""
+    result = sweep(well_bonded, [0.1, 0.4], [0.2, 0.5], [60.0], 0.25)
+    assert np.all(result.status == "ok")
+    c = result.compaction_resistance_N[0]
+    wider, larger = 1 - c[1, 0] / c[0, 0], 1 - c[0, 1] / c[0, 0]
+    assert wider == pytest.approx(0.60, abs=0.02)
+    assert larger == pytest.approx(0.47, abs=0.02)
