@@ -12,14 +12,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from alps_app.errors import ALPSParameterError
-from alps_app.picking.tracer import MODES
+from alps_app.picking.tracer import DEFAULT_MODE, MODES
+
+from .export import OUTPUT_SUFFIXES, add_force_argument, check_output, write_output
+from .geo_options import add_geo_arguments, apply_depth_model
 
 if TYPE_CHECKING:
     from alps_app.io.radargram import Radargram
     from alps_app.picking.layers import Layer
-
-from .export import OUTPUT_SUFFIXES, add_force_argument, check_output, write_output
-from .geo_options import add_geo_arguments, apply_depth_model
 
 NO_RECIPE = "none"
 
@@ -59,7 +59,12 @@ def add_window_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--N", type=int, default=200, help="search window, samples (200)")
     parser.add_argument("--H", type=int, default=20, help="shift window, samples (20)")
     parser.add_argument("--P", type=int, default=4, help="peak window, samples (4)")
-    parser.add_argument("--mode", choices=MODES, default="alps", help="tracing mode (alps)")
+    parser.add_argument(
+        "--mode",
+        choices=MODES,
+        default=DEFAULT_MODE,
+        help=f"tracing mode ({DEFAULT_MODE}; alps: the original ALPS algorithm)",
+    )
     parser.add_argument(
         "--polarity", type=int, choices=(1, -1), default=1, help="1: maxima, -1: minima"
     )

@@ -18,7 +18,7 @@ import json
 import sys
 from pathlib import Path
 
-from rover_tools.cli.arguments import add_force_argument, check_outputs
+from rover_tools.cli.arguments import add_force_argument, check_outputs, finite_float
 from rover_tools.errors import ParameterError
 from rover_tools.idea.detector import DetectorSettings
 
@@ -36,9 +36,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rep.add_argument("--json", dest="json_out", metavar="OUT", help="JSON report, '-' = stdout")
     rep.add_argument("--csv", dest="csv_out", type=Path, metavar="OUT", help="metrics CSV")
     rep.add_argument("--plot", type=Path, metavar="DIR", help="write PNG figures into DIR")
-    rep.add_argument("--threshold", type=float, default=0.0, help="pair threshold (0)")
-    rep.add_argument("--gate-speed", type=float, default=1.0, help="gate speed, m/s (1)")
-    rep.add_argument("--arm-speed", type=float, default=0.3, help="arming speed, m/s (0.3)")
+    rep.add_argument("--threshold", type=finite_float, default=0.0, help="pair threshold (0)")
+    rep.add_argument("--gate-speed", type=finite_float, default=1.0, help="gate speed, m/s (1)")
+    rep.add_argument("--arm-speed", type=finite_float, default=0.3, help="arming speed, m/s (0.3)")
     rep.add_argument(
         "--average",
         type=int,
@@ -76,7 +76,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "distances and detection agreement over the logs",
     )
     ide.add_argument("--report", type=Path, help="JSON file of the comparison to write")
-    ide.add_argument("--tolerance", type=float, default=0.05, help="duplicate tolerance (0.05)")
+    ide.add_argument(
+        "--tolerance", type=finite_float, default=0.05, help="duplicate tolerance (0.05)"
+    )
     ide.add_argument("--plot", type=Path, metavar="DIR", help="write the Phi-Gamma scatter")
     add_force_argument(ide, "bank file")
     ide.set_defaults(func=run_identify)
@@ -135,7 +137,9 @@ def run_identify(args: argparse.Namespace) -> int:
         raise ParameterError("--report needs --compare BANK")
     if args.plot:
         outputs.append(("--plot", args.plot / f"{args.out.stem}.png"))
-    check_outputs(outputs, args.logs, recorded={"--out": "bank file"}, force=args.force)
+    check_outputs(
+        outputs, [*args.logs, args.compare], recorded={"--out": "bank file"}, force=args.force
+    )
     logs = [read_log(path) for path in args.logs]
     specs = args.segments * len(logs) if len(args.segments) == 1 else args.segments
     if len(specs) != len(logs):

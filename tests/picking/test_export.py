@@ -95,7 +95,7 @@ def test_geojson_linestrings_in_lon_lat_order(tmp_path, layerset):
     per_vertex = {k: props.pop(k) for k in ("trace", "twtt_ns", "depth_m")}
     assert props == {
         "id": 1, "name": "L, one", "colour": "#ff8000", "N": 100, "H": 20, "P": 4,
-        "mode": "alps", "n_picks": N_TRACES - 1,
+        "mode": "global", "n_picks": N_TRACES - 1,
     }  # fmt: skip
     # per vertex: trace, twtt = (row - 10) * 0.25 ns, depth = twtt c / (2 * 1.5)
     traces = np.array([0, 1, 3, *range(5, N_TRACES)])

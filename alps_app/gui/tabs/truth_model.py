@@ -34,13 +34,12 @@ from alps_app.gui.common import (
     make_plot_widget,
     show_error,
 )
-from alps_app.progress import Cancelled, Task
+from alps_app.progress import Task
 from rover_tools.errors import RoverToolsError
 from rover_tools.logio import write_log
 from rover_tools.logs import WHEELS, RoverLog
 from rover_tools.simulation import (
     Scenario,
-    SimulationCancelled,
     SimulationResult,
     plot_result,
     scenario_names,
@@ -188,14 +187,7 @@ class TruthModelTab(QWidget):
         seed = None if self.seed.value() < 0 else self.seed.value()
 
         def work(task: Task) -> SimulationResult:
-            def report(fraction: float) -> bool:
-                task.progress(fraction, f"Simulating {scenario.name}")
-                return task.cancelled
-
-            try:
-                return simulate(scenario, seed=seed, progress=report)
-            except SimulationCancelled:
-                raise Cancelled(f"simulation of {scenario.name} cancelled") from None
+            return simulate(scenario, seed=seed, task=task)
 
         self.scenario = scenario
         return self.tasks.run(work, self.show_result, label=f"Simulating {scenario.name}")
