@@ -77,10 +77,10 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
             "distance normalisation needs trace positions, but this radargram has no GPS"
         )
     span = float(np.nanmax(dist) - np.nanmin(dist))
-    stations = span / spacing_m + 1
+    n_stations = span / spacing_m + 1
     allocation(
-        f"distance normalisation at spacing_m = {spacing_m:g} ({stations:.3g} traces)",
-        stations * rg.n_samples * 4 * 2,
+        f"distance normalisation at spacing_m = {spacing_m:g} ({n_stations:.3g} traces)",
+        n_stations * rg.n_samples * 4 * 2,
     )
     if np.any(np.diff(dist[ok]) < 0):
         raise ALPSParameterError(
