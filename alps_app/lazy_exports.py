@@ -9,6 +9,8 @@ which module holds each name and imports that module when the name is first read
 from __future__ import annotations
 
 import importlib
+import sys
+import types
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -18,7 +20,23 @@ def lazy_exports(
 ) -> tuple[Callable[[str], Any], list[str]]:
     """``__getattr__`` and ``__all__`` for ``package``, whose name ``n`` lives in the module
     ``package + "." + exports[n]``."""
-    namespace = importlib.import_module(package).__dict__
+    module_object = sys.modules[package]
+    namespace = module_object.__dict__
+
+    class _Package(types.ModuleType):
+        def __setattr__(self, name: str, value: Any) -> None:
+            # Importing a submodule binds it on the package; where an exported function has
+            # the submodule's name (``envelope``), the function keeps the name, as with eager
+            # re-exports.
+            if (
+                isinstance(value, types.ModuleType)
+                and name in exports
+                and value.__name__ == f"{package}.{name}"
+            ):
+                return
+            super().__setattr__(name, value)
+
+    module_object.__class__ = _Package
 
     def __getattr__(name: str) -> Any:
         module = exports.get(name)
