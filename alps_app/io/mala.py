@@ -13,9 +13,10 @@ Layout (MALA GeoScience file formats, as written by RAMAC and ProEx):
   by the trace size.
 * ``NAME.cor`` (optional): one fix per line, whitespace separated: trace number (1-based),
   date ``YYYY-MM-DD``, time ``HH:MM:SS[.s]`` (UTC), latitude, ``N``/``S``, longitude, ``E``/``W``
-  (decimal degrees), altitude, unit ``M``, and a quality figure. Positions and times are
-  interpolated linearly between fixes; traces before the first or after the last fix have no
-  position (NaN), none is invented.
+  (decimal degrees; NMEA ``ddmm.mmmm`` in files whose values exceed 90/180), altitude, unit
+  ``M``, and a quality figure. Lines that are not such a fix are skipped (counted in the
+  header). Positions and times are interpolated linearly between fixes; traces before the first
+  or after the last fix have no position (NaN), none is invented.
 """
 
 from __future__ import annotations
@@ -88,41 +89,66 @@ def antenna_frequency_mhz(name: str) -> float | None:
     return float(m.group(1)) if m and float(m.group(1)) > 0 else None
 
 
-def _cor_fixes(path: Path, n_traces: int) -> dict[str, np.ndarray]:
-    """Per-trace lat, lon, elevation, time interpolated from a ``.cor`` file."""
+def _cor_time(date: str, time: str) -> float:
+    """POSIX time of a ``.cor`` date and UTC time, NaN when they are not a valid time."""
+    try:
+        return dt.datetime.fromisoformat(f"{date}T{time}").replace(tzinfo=dt.UTC).timestamp()
+    except ValueError:
+        return np.nan
+
+
+def _nmea_degrees(value: np.ndarray) -> np.ndarray:
+    degrees = np.floor(value / 100.0)
+    return degrees + (value - 100.0 * degrees) / 60.0
+
+
+def _cor_fixes(path: Path, n_traces: int) -> tuple[dict[str, np.ndarray], int]:
+    """Per-trace lat, lon, elevation, time interpolated from a ``.cor`` file, and the number
+    of lines that are not a fix (skipped).
+
+    Positions are decimal degrees; a file whose latitudes exceed 90 or longitudes 180 holds
+    NMEA ``ddmm.mmmm`` values (older recorders) and is converted.
+    """
     rows = []
+    skipped = 0
     try:
         text = path.read_bytes().decode("latin-1")
     except OSError as exc:
         raise ALPSFormatError(path, f"cannot read MALA GPS file ({exc.strerror})") from exc
-    for number, line in enumerate(text.splitlines(), start=1):
+    for line in text.splitlines():
         f = line.split()
         if not f:
             continue
         try:
-            trace = int(f[0])
-            when = dt.datetime.fromisoformat(f"{f[1]}T{f[2]}").replace(tzinfo=dt.UTC)
-            lat, lon = float(f[3]), float(f[5])
+            trace, lat, lon = int(f[0]), float(f[3]), float(f[5])
             hemi_lat, hemi_lon = f[4].upper(), f[6].upper()
             alt = float(f[7]) if len(f) > 7 else np.nan
         except (IndexError, ValueError):
-            raise ALPSFormatError(path, f"line {number} is not a MALA GPS fix") from None
-        if hemi_lat not in "NS" or hemi_lon not in "EW" or not (0 <= lat <= 90 and 0 <= lon <= 180):
-            raise ALPSFormatError(path, f"line {number}: position out of range")
-        rows.append(
-            (
-                trace - 1,
-                -lat if hemi_lat == "S" else lat,
-                -lon if hemi_lon == "W" else lon,
-                alt,
-                when.timestamp(),
-            )
-        )
+            skipped += 1
+            continue
+        if (
+            trace < 1
+            or hemi_lat not in ("N", "S")
+            or hemi_lon not in ("E", "W")
+            or not (0 <= lat < 9000 and 0 <= lon < 18000)
+        ):
+            skipped += 1
+            continue
+        sign_lat, sign_lon = (-1 if hemi_lat == "S" else 1), (-1 if hemi_lon == "W" else 1)
+        rows.append((trace - 1, sign_lat, lat, sign_lon, lon, alt, _cor_time(f[1], f[2])))
     if not rows:
         raise ALPSFormatError(path, "no GPS fix in the file")
     a = np.array(rows, dtype=float)
-    track = make_track(a[:, 0], a[:, 1], a[:, 2], a[:, 3], a[:, 4], has_date=True)
-    return interpolate_to_traces(track, n_traces)
+    lat, lon = a[:, 2], a[:, 4]
+    if lat.max() > 90 or lon.max() > 180:
+        lat, lon = _nmea_degrees(lat), _nmea_degrees(lon)
+    ok = (lat <= 90) & (lon <= 180)
+    a, lat, lon = a[ok], lat[ok], lon[ok]
+    skipped += int((~ok).sum())
+    if not len(a):
+        raise ALPSFormatError(path, "no GPS fix with a position in range")
+    track = make_track(a[:, 0], a[:, 1] * lat, a[:, 3] * lon, a[:, 5], a[:, 6], has_date=True)
+    return interpolate_to_traces(track, n_traces), skipped
 
 
 def read_mala(path: str | os.PathLike[str]) -> Radargram:
@@ -173,7 +199,9 @@ def read_mala(path: str | os.PathLike[str]) -> Radargram:
     sources = [str(data_file), str(rad)]
     cor = _sibling(p, ".cor")
     if cor is not None:
-        fixes = _cor_fixes(cor, n_traces)
+        fixes, skipped = _cor_fixes(cor, n_traces)
+        if skipped:
+            header["cor_note"] = f"{skipped} line(s) of {cor.name} are not a GPS fix; skipped"
         positions = {k: fixes[k] for k in ("lat", "lon", "elevation")}
         times = fixes["time"]
         sources.append(str(cor))

@@ -170,7 +170,8 @@ def read_pulseekko(path: str | os.PathLike[str]) -> Radargram:
         note = f"NUMBER OF TRACES = {stated}, the .DT1 holds {n_traces} traces"
     records = raw.reshape(n_traces, trace_bytes)
     words = records[:, : 25 * 4].copy().view("<f4")
-    if not np.all(words[:, 2] == n_samples):
+    stated_points = words[:, 2]
+    if np.any((stated_points != 0) & (stated_points != n_samples)):
         raise ALPSFormatError(dt1, "trace headers disagree with NUMBER OF PTS/TRC of the .HD")
     samples = records[:, TRACE_HEADER_BYTES:].copy().view("<i2" if bytes_per_point == 2 else "<i4")
     units = fields.get("POSITION UNITS", "m").strip().lower()

@@ -323,3 +323,16 @@ def test_cresis_surface_is_the_surface_pick(tmp_path):
     assert RadargramRef.from_radargram(rg).surface_rows()[0] == pytest.approx(30.0)
     processed = rg.with_step("crop", rg.data[5:])
     assert detect_surface_rows(processed)[0] != pytest.approx(30.0)  # rows moved: not used
+
+
+def test_mala_cor_in_nmea_degrees_and_with_a_bad_line(tmp_path):
+    path = files.write_mala(tmp_path)
+    (tmp_path / "prof.cor").write_text(
+        "2\t2020-01-02\t10:00:00\t7000.000000\tN\t4000.000000\tW\t100.0\tM\t1.0\n"
+        "garbage line\n"
+        "6\t2020-01-02\t10:00:04\t7000.024000\tN\t4000.048000\tW\t104.0\tM\t1.0\n"
+    )
+    rg = read_radargram(path)
+    np.testing.assert_allclose(rg.lat[1:6], 70 + 0.0001 * np.arange(5))  # 0.024' = 0.0004 deg
+    np.testing.assert_allclose(rg.lon[1:6], -40 - 0.0002 * np.arange(5))
+    assert "1 line(s)" in rg.header["cor_note"]
