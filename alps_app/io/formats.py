@@ -103,10 +103,8 @@ def _mat_names(path: Path) -> list[str]:
         return []
 
 
-def _read_mat(
-    path: Path, variables: dict[str, object] | None = None
-) -> tuple[Radargram, FileFormat]:
-    variables = load_mat_variables(path) if variables is None else variables
+def _read_mat(path: Path) -> tuple[Radargram, FileFormat]:
+    variables = load_mat_variables(path)
     if impdar.is_impdar(variables):
         return impdar.read_impdar_variables(path, variables), FileFormat("ImpDAR")
     if cresis.is_cresis_mat(variables):
@@ -154,6 +152,8 @@ def _read_hdf5(
             raise ALPSFormatError(path, f"damaged file ({type(exc).__name__}: {exc})") from exc
     if all(k in names for k in cresis.MAT_KEYS):
         return _read_mat(path)
+    if fmt == "ALPS session":  # alps_app.picking.session.SESSION_FORMAT
+        raise ALPSFormatError(path, "an ALPS picking session, not a radargram (Import Layers)")
     kind = f"an HDF5 file with format attribute {fmt!r}" if fmt else "an HDF5 file"
     raise not_alps_format(path, kind, names)
 

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from alps_app.errors import ALPSFormatError
+from alps_app.io.geolocate import sibling_file
 from alps_app.io.gps_track import interpolate_to_traces, make_track
 from alps_app.io.radargram import Radargram
 
@@ -40,13 +41,6 @@ SUFFIXES = (*DATA_SUFFIXES, ".rad", ".cor")
 
 MAX_SAMPLES = 1 << 20
 """Largest ``SAMPLES`` accepted (a header beyond it is damaged)."""
-
-
-def _sibling(path: Path, suffix: str) -> Path | None:
-    for candidate in (path.with_suffix(suffix), path.with_suffix(suffix.upper())):
-        if candidate.is_file():
-            return candidate
-    return None
 
 
 def read_rad_header(path: str | os.PathLike[str]) -> dict[str, str]:
@@ -168,13 +162,13 @@ def read_mala(path: str | os.PathLike[str]) -> Radargram:
         a whole number of traces, a malformed ``.cor`` line.
     """
     p = Path(path)
-    rad = _sibling(p, ".rad")
+    rad = sibling_file(p, ".rad")
     if rad is None:
         raise ALPSFormatError(path, "MALA profile without its .rad header")
     if p.suffix.lower() in DATA_SUFFIXES and p.is_file():
         data_file: Path | None = p
     else:
-        data_file = next((f for s in DATA_SUFFIXES if (f := _sibling(p, s)) is not None), None)
+        data_file = next((f for s in DATA_SUFFIXES if (f := sibling_file(p, s)) is not None), None)
     if data_file is None:
         raise ALPSFormatError(path, "MALA profile without its .rd3/.rd7 trace file")
     fields = read_rad_header(rad)
@@ -197,7 +191,7 @@ def read_mala(path: str | os.PathLike[str]) -> Radargram:
     positions: dict[str, np.ndarray | None] = {"lat": None, "lon": None, "elevation": None}
     times = None
     sources = [str(data_file), str(rad)]
-    cor = _sibling(p, ".cor")
+    cor = sibling_file(p, ".cor")
     if cor is not None:
         fixes, skipped = _cor_fixes(cor, n_traces)
         if skipped:

@@ -33,6 +33,7 @@ import numpy as np
 
 from alps_app.errors import ALPSFormatError
 from alps_app.io.dzg import _Fix, _split_sentence
+from alps_app.io.geolocate import sibling_file
 from alps_app.io.gps_track import interpolate_to_traces, make_track
 from alps_app.io.radargram import Radargram
 
@@ -43,13 +44,6 @@ TRACE_HEADER_BYTES = 128
 
 FEET_M = 0.3048
 MAX_SAMPLES = 1 << 20
-
-
-def _sibling(path: Path, suffix: str) -> Path | None:
-    for candidate in (path.with_suffix(suffix.upper()), path.with_suffix(suffix.lower())):
-        if candidate.is_file():
-            return candidate
-    return None
 
 
 def read_hd_header(path: str | os.PathLike[str]) -> dict[str, str]:
@@ -147,7 +141,7 @@ def read_pulseekko(path: str | os.PathLike[str]) -> Radargram:
         header says or whose trace headers disagree with it.
     """
     p = Path(path)
-    hd, dt1 = _sibling(p, ".hd"), _sibling(p, ".dt1")
+    hd, dt1 = sibling_file(p, ".hd"), sibling_file(p, ".dt1")
     if hd is None or dt1 is None:
         raise ALPSFormatError(path, "pulseEKKO profile needs both its .HD and .DT1 files")
     fields = read_hd_header(hd)
@@ -184,7 +178,7 @@ def read_pulseekko(path: str | os.PathLike[str]) -> Radargram:
     midnight = _survey_midnight(fields)
     gps = {}
     sources = [str(dt1), str(hd)]
-    gps_file = _sibling(p, ".gps")
+    gps_file = sibling_file(p, ".gps")
     if gps_file is not None:
         gps = _gps(gps_file, n_traces)
         sources.append(str(gps_file))

@@ -336,3 +336,13 @@ def test_mala_cor_in_nmea_degrees_and_with_a_bad_line(tmp_path):
     np.testing.assert_allclose(rg.lat[1:6], 70 + 0.0001 * np.arange(5))  # 0.024' = 0.0004 deg
     np.testing.assert_allclose(rg.lon[1:6], -40 - 0.0002 * np.arange(5))
     assert "1 line(s)" in rg.header["cor_note"]
+
+
+def test_a_session_given_as_radargram_says_what_it_is(tmp_path):
+    from alps_app.picking.layers import LayerSet
+    from alps_app.picking.session import save_session
+
+    rg = read_radargram(files.write_mala(tmp_path))
+    save_session(tmp_path / "prof_layers.h5", LayerSet(radargram=rg))
+    with pytest.raises(ALPSFormatError, match="an ALPS picking session, not a radargram"):
+        read_radargram(tmp_path / "prof_layers.h5")
