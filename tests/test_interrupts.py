@@ -83,3 +83,41 @@ def test_ctrl_c_of_a_monte_carlo_writes_the_finished_runs_and_exits_cleanly(tmp_
     assert rows[0].startswith("run,seed,")
     assert 2 <= len(rows) - 1 < 200
     assert f"interrupted after {len(rows) - 1} of 200 runs" in stdout
+
+
+def test_a_mat_write_is_interrupted_between_pieces_and_keeps_the_old_file(tmp_path, monkeypatch):
+    """Ctrl-C reaches Python between two compressed pieces of the data (one zlib call on a whole
+    radargram ignored it for a minute); the old file stays and no temporary is left."""
+    import numpy as np
+
+    from alps_app.io import matlab
+    from alps_app.io.radargram import Radargram
+
+    path = tmp_path / "rg.mat"
+    old = Radargram(np.ones((8, 4), np.float32), 0.5)
+    matlab.write_mat_radargram(path, old)
+    before = path.read_bytes()
+    monkeypatch.setattr(matlab, "_COMPRESS_CHUNK_BYTES", 4096)
+    pieces = []
+    real = matlab.zlib.compressobj
+
+    class Interrupted:
+        def __init__(self):
+            self.inner = real()
+
+        def compress(self, data):
+            pieces.append(len(data))
+            if len(pieces) == 3:
+                raise KeyboardInterrupt
+            return self.inner.compress(data)
+
+        def flush(self):
+            return self.inner.flush()
+
+    monkeypatch.setattr(matlab.zlib, "compressobj", Interrupted)
+    big = Radargram(np.random.default_rng(0).normal(size=(256, 64)).astype(np.float32), 0.5)
+    with pytest.raises(KeyboardInterrupt):
+        matlab.write_mat_radargram(path, big)
+    assert pieces == [4096, 4096, 4096]
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["rg.mat"]

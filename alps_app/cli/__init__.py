@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from alps_app import __version__
 from alps_app.errors import ALPSError
-from alps_app.interrupts import run_command
+from alps_app.interrupts import INTERRUPTED_EXIT, run_command
 
 _COMMAND_MODULES = (
     "info",
@@ -51,8 +51,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except KeyboardInterrupt:  # while the commands' modules are imported
+        print("alps-cli: interrupted", file=sys.stderr)
+        return INTERRUPTED_EXIT
 
     def command() -> int:
         try:

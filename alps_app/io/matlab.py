@@ -11,10 +11,13 @@ the sample count, else 1 ns so that the time axis counts samples); ``permittivit
 
 from __future__ import annotations
 
+import io
 import json
 import os
+import struct
+import zlib
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
@@ -217,17 +220,50 @@ def radargram_from_variables(path: str | os.PathLike[str], variables: dict[str, 
     )
 
 
+MAT_HEADER_BYTES = 128
+"""Length of the descriptive header of a MATLAB v5 file."""
+
+MI_COMPRESSED = 15
+"""Data type of a zlib-compressed element of a MATLAB v5 file (MAT-file format, table 1-1)."""
+
+_COMPRESS_CHUNK_BYTES = 1 << 22
+
+
+def _write_compressed_element(fh: BinaryIO, element: memoryview) -> None:
+    """Append ``element`` (a complete uncompressed data element) as a compressed element.
+
+    The element is compressed in pieces of :data:`_COMPRESS_CHUNK_BYTES`, so that Ctrl-C
+    stops a large write within a fraction of a second (one ``zlib.compress`` of a whole
+    radargram ignores it for a minute); its byte count is written once known.
+    """
+    tag_at = fh.tell()
+    fh.write(struct.pack("=II", MI_COMPRESSED, 0))
+    compressor = zlib.compressobj()
+    size = 0
+    for start in range(0, len(element), _COMPRESS_CHUNK_BYTES):
+        piece = compressor.compress(element[start : start + _COMPRESS_CHUNK_BYTES])
+        size += fh.write(piece)
+    size += fh.write(compressor.flush())
+    if size >= 2**32:
+        raise ALPSParameterError("the radargram is too large for a MATLAB v5 file (4 GiB)")
+    end = fh.tell()
+    fh.seek(tag_at)
+    fh.write(struct.pack("=II", MI_COMPRESSED, size))
+    fh.seek(end)
+
+
 def write_mat_radargram(path: str | os.PathLike[str], rg: Radargram) -> None:
     """Write ``rg`` as a MATLAB v5 file that :func:`read_mat_radargram` and MATLAB read.
 
     Variables: ``data`` (single, samples x traces), ``sample_interval_ns``, ``permittivity``,
     ``first_sample``, ``history`` (JSON text) and, when positions exist, ``latlon`` (traces x 2)
-    and ``elevation``.
+    and ``elevation``, each a compressed element. The data element is laid out by
+    :func:`scipy.io.savemat` and compressed here in pieces (:func:`_write_compressed_element`),
+    so the write can be interrupted.
     """
     import scipy.io
 
     variables: dict[str, Any] = {
-        "data": rg.data,
         "sample_interval_ns": float(rg.sample_interval_ns),
         "permittivity": float(rg.permittivity),
         "first_sample": float(rg.first_sample),
@@ -237,7 +273,17 @@ def write_mat_radargram(path: str | os.PathLike[str], rg: Radargram) -> None:
         variables["latlon"] = np.column_stack([rg.lat, rg.lon])
     if rg.elevation is not None:
         variables["elevation"] = rg.elevation[:, None]
-    with atomic_target(path) as tmp:
-        scipy.io.savemat(
-            tmp, variables, appendmat=False, format="5", do_compression=True, oned_as="column"
-        )
+    options = {"format": "5", "oned_as": "column"}
+    head = io.BytesIO()
+    scipy.io.savemat(head, variables, do_compression=True, **options)
+    matrix = io.BytesIO()
+    scipy.io.savemat(matrix, {"data": rg.data}, do_compression=False, **options)
+    with (
+        atomic_target(path) as tmp,
+        open(tmp, "wb") as fh,
+        head.getbuffer() as small,
+        matrix.getbuffer() as element,
+    ):
+        fh.write(small[:MAT_HEADER_BYTES])
+        _write_compressed_element(fh, element[MAT_HEADER_BYTES:])
+        fh.write(small[MAT_HEADER_BYTES:])

@@ -16,7 +16,7 @@ import sys
 from collections.abc import Sequence
 
 from alps_app.errors import ALPSError
-from alps_app.interrupts import run_command
+from alps_app.interrupts import INTERRUPTED_EXIT, run_command
 from rover_tools import __version__
 from rover_tools.errors import RoverToolsError
 
@@ -36,8 +36,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except KeyboardInterrupt:  # while the commands' modules are imported
+        print("rover-tools: interrupted", file=sys.stderr)
+        return INTERRUPTED_EXIT
 
     def command() -> int:
         try:
