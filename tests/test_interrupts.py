@@ -4,6 +4,7 @@ a Monte Carlo keeps the runs that finished."""
 from __future__ import annotations
 
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -67,7 +68,9 @@ def test_ctrl_c_of_a_monte_carlo_writes_the_finished_runs_and_exits_cleanly(tmp_
     )
     seen = ""
     try:
-        while "2/200" not in seen:
+        while "2 of 200 runs" not in seen:
+            ready, _, _ = select.select([child.stderr], [], [], 300)
+            assert ready, f"no progress from the Monte Carlo: {seen}"
             char = child.stderr.read(1)
             assert char, f"the Monte Carlo ended early: {seen}"
             seen += char
