@@ -36,8 +36,6 @@ from typing import Any
 import numpy as np
 
 from alps_app.errors import ALPSParameterError
-from alps_app.picking import _asdf_kernels as kern
-from alps_app.picking import viterbi
 from alps_app.picking.confidence import review_flags
 
 MODES = ("alps", "global")
@@ -286,6 +284,8 @@ def _trace_alps(
     sim = np.full(m, np.nan)
     seed_trace, seed_row = seed
     args = (n, h, p)
+    from alps_app.picking import _asdf_kernels as kern  # numba: imported when first traced
+
     fw = kern.forward_pass(
         prep.traces, seed_trace, seed_row, *args, last, polarity, picks, cost, margin, sim
     )
@@ -430,6 +430,8 @@ def _trace_global(
     for t, r in [seed, *pins]:
         if not lo[t] <= r <= hi[t]:
             raise ALPSParameterError(f"seed (trace {t}, sample {r}) is across a barrier")
+    from alps_app.picking import viterbi  # numba: imported when first traced
+
     path = viterbi.trace_path(
         prep.traces, seed, pins, *windows, first, last, polarity, lo, hi, snap
     )
@@ -617,6 +619,8 @@ def _retrace_pinned(
     is pinned, so the new picks join the old ones without a step at the box edges. The seed is
     moved to its raw peak within ``P/2`` rows first (the pins are kept as they are).
     """
+    from alps_app.picking import viterbi  # numba: imported when first traced
+
     t0, t1 = region
     polarity = kw.get("polarity", 1)
     trace, row = _point(prep, seed, "the seed")
