@@ -371,7 +371,7 @@ class WheelDesignTab(QWidget):
             self._pending_curves = True
             return
         self.tasks.run(
-            lambda progress, cancelled: compute_curves(inputs, progress, cancelled),
+            lambda task: compute_curves(inputs, task),
             self._show_curves,
             label="Curves",
             on_error=lambda exc: self.message.setText(f"curves: {exc}"),
