@@ -124,17 +124,28 @@ def _add_rover_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--grouser-height", type=float, help="grouser height [m]")
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the wheel-design sub-commands to the ``rover-tools`` parser."""
+def _design_parser(
+    subparsers: argparse._SubParsersAction, name: str, summary: str, title: str
+) -> argparse.ArgumentParser:
+    """A calculator sub-command whose help states the departures from the thesis, with the
+    ``--bulldozing`` option."""
     departures = "Departures" + __doc__.split("Departures", 1)[1]
-    wheel = subparsers.add_parser(
-        "wheel",
-        help="one wheel operating point",
-        description=f"One wheel operating point of the calculator.\n\n{departures}",
+    parser = subparsers.add_parser(
+        name,
+        help=summary,
+        description=f"{title}\n\n{departures}",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    _add_bulldozing_option(parser)
+    return parser
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the wheel-design sub-commands to the ``rover-tools`` parser."""
+    wheel = _design_parser(
+        subparsers, "wheel", "one wheel operating point", "One operating point of the calculator."
+    )
     _add_rover_options(wheel)
-    _add_bulldozing_option(wheel)
     wheel.add_argument("--snow", required=True, help="snow preset or terrain TOML file")
     wheel.add_argument("--slip", type=float, default=0.2, help="slip ratio in [-1, 1]")
     wheel.add_argument("--gear-ratio", type=float, help="gearbox ratio (motor turns per wheel)")
@@ -142,13 +153,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     wheel.add_argument("--json", action="store_true", help="print the results as JSON")
     wheel.set_defaults(func=run_wheel)
 
-    sweep_parser = subparsers.add_parser(
+    sweep_parser = _design_parser(
+        subparsers,
         "sweep",
-        help="width x radius x mass sweep",
-        description=f"Width x radius x mass sweep (thesis figs 3.6-3.8).\n\n{departures}",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        "width x radius x mass sweep",
+        "Width x radius x mass sweep (figs 3.6-3.8).",
     )
-    _add_bulldozing_option(sweep_parser)
     sweep_parser.add_argument("--width", type=number_list, required=True, help="widths [m]")
     sweep_parser.add_argument("--radius", type=number_list, required=True, help="radii [m]")
     sweep_parser.add_argument("--mass", type=number_list, required=True, help="masses [kg]")
@@ -159,14 +169,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sweep_parser.add_argument("--plot", help="PNG file to write")
     sweep_parser.set_defaults(func=run_sweep)
 
-    curve = subparsers.add_parser(
+    curve = _design_parser(
+        subparsers,
         "slip-curve",
-        help="forces against slip for one or more snows",
-        description=f"Forces against slip (thesis fig. 3.4).\n\n{departures}",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        "forces against slip for one or more snows",
+        "Forces against slip (thesis fig. 3.4).",
     )
     _add_rover_options(curve)
-    _add_bulldozing_option(curve)
     curve.add_argument(
         "--snow",
         action="append",
