@@ -28,8 +28,10 @@ The thesis' MATLAB implementation departs from its own equations in a few places
 follows the equations, in SI units:
 
 * The Bekker rear region uses ``theta_2`` as eq. 3.5 states (the code's Bekker branch ignores it).
-* Bulldozing (eq. 3.14) takes cohesion in Pa and specific weight in N/m^3; the code adds cohesion
-  in kPa to a weight term in N/m^3, so its cohesion part is 1000 times too small.
+* Bulldozing (eq. 3.14): the code adds cohesion in kPa to a weight term in N/m^3, so its
+  cohesion part is 1000 times smaller than in SI. Both are available as the terrain's
+  ``bulldozing_model`` (``"thesis-code"``, ``"si"``, or ``"none"``); the default is
+  ``"thesis-code"``, the one the FrostyBoy logs support (``rover-tools validate``).
 * The grouser criterion (eq. 3.16) has the two square roots of its denominator swapped as printed;
   with them the right way round, FrostyBoy needs ``n_g > 92.4 (1 - i)`` grousers, so its 68
   suffice only above about 26 % slip.
