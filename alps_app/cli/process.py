@@ -14,26 +14,35 @@ from pathlib import Path
 
 from alps_app.cli.info import add_selection_arguments
 from alps_app.errors import ALPSParameterError
-from alps_app.io import read_radargram, write_radargram
 from alps_app.output_paths import refuse_input_as_output
-from alps_app.processing import apply_recipe, list_presets, load_recipe
+from alps_app.progress import Task
+from alps_app.resources import recipe_presets
 
 OUT_SUFFIXES = (".h5", ".hdf5", ".sgy", ".segy")
 """Suffixes accepted for the output (lower case)."""
 
 
-def _progress(i: int, n: int, name: str) -> None:
-    print(f"[{i + 1}/{n}] {name}", file=sys.stderr, flush=True)
+def _step_printer(n: int) -> Task:
+    """A task printing ``[i/n] step`` on standard error before each of the ``n`` steps."""
+
+    def show(fraction: float, name: str) -> None:
+        if fraction < 1.0:
+            print(f"[{round(fraction * n) + 1}/{n}] {name}", file=sys.stderr, flush=True)
+
+    return Task(show)
 
 
 def run(args: argparse.Namespace) -> int:
     """Read ``args.input``, apply ``args.recipe`` and write ``args.out``."""
+    from alps_app.io import read_radargram, write_radargram
+    from alps_app.processing import apply_recipe, load_recipe
+
     if Path(args.out).suffix.lower() not in OUT_SUFFIXES:
         raise ALPSParameterError(f"--out must be an HDF5 or SEG-Y file ({', '.join(OUT_SUFFIXES)})")
     refuse_input_as_output([("--out", args.out)], [args.input, args.recipe])
     recipe = load_recipe(args.recipe)
     rg = read_radargram(args.input, channel=args.channel, line=args.line, component=args.component)
-    out = apply_recipe(rg, recipe, progress=_progress)
+    out = apply_recipe(rg, recipe, task=_step_printer(len(recipe)))
     write_radargram(args.out, out)
     print(
         f"wrote {args.out}: {out.n_samples} samples x {out.n_traces} traces, "
@@ -54,7 +63,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--recipe",
         default="default",
-        help=f"preset ({', '.join(list_presets())}) or TOML/JSON recipe file (default: default)",
+        help=f"preset ({', '.join(recipe_presets())}) or TOML/JSON recipe file (default: default)",
     )
     parser.add_argument("--out", type=Path, required=True, help="output HDF5 or SEG-Y file")
     add_selection_arguments(parser)

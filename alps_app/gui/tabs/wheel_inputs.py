@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from alps_app.gui.common import CancelledCallback, ProgressCallback
+from alps_app.progress import Task
 from rover_tools.errors import RoverToolsError
 from rover_tools.terramechanics import Terrain, Wheel
 from rover_tools.terramechanics.presets import PRESSURE_MODELS, SHEAR_MODELS, model_parameters
@@ -76,16 +76,14 @@ class Inputs:
     slip: float
 
 
-def compute_curves(
-    inputs: Inputs, progress: ProgressCallback, cancelled: CancelledCallback
-) -> dict[str, Any]:
+def compute_curves(inputs: Inputs, task: Task) -> dict[str, Any]:
     """Force-slip curve and width/radius design paths for the current inputs (worker thread)."""
     load = wheel_load_N(inputs.mass_kg, inputs.n_wheels)
-    progress(0.1, "Force-slip curve")
+    task.progress(0.1, "Force-slip curve")
     curve = slip_curve(inputs.wheel, inputs.terrain, load, CURVE_SLIPS)
-    if cancelled():
+    if task.cancelled:
         return {}
-    progress(0.5, "Design paths")
+    task.progress(0.5, "Design paths")
     b, r = inputs.wheel.width_m, inputs.wheel.radius_m
     widths = np.linspace(b, b + 0.4, SWEEP_POINTS)
     radii = np.linspace(r, r + 0.3, SWEEP_POINTS)
