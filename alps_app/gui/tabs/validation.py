@@ -26,6 +26,7 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.common import TaskPanel, add_legend, make_plot_widget, show_error
+from alps_app.progress import Task
 from rover_tools.errors import RoverToolsError
 from rover_tools.terramechanics import list_presets, load_terrain
 from rover_tools.wheel_design import list_rovers, load_rover
@@ -118,7 +119,7 @@ class ValidationTab(QWidget):
             self.rover_combo.currentText(),
         )
 
-        def work(task) -> Validation:
+        def work(task: Task) -> Validation:
             from rover_tools.logio import read_log
 
             logs = []
