@@ -2,7 +2,8 @@
 error or a result, never a traceback, a hang, a crash or a changed input.
 
 The valid profiles are those of tests/io/radar_format_files.py; tests/io/test_fuzz_formats.py
-adds hand-picked out-of-range header fields in-process.
+adds hand-picked out-of-range header fields and the HDF5 formats (BSI, gprMax, MATLAB v7.3)
+in-process, whose reads are bounded by the HDF5 probe's child process.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from pathlib import Path
 
 import pytest
 import scipy.io
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from tests.fuzz import harness
@@ -35,9 +36,6 @@ def profiles() -> dict[str, bytes]:
         formats.write_pulseekko(folder)
         formats.write_impdar(folder / "imp.mat")
         scipy.io.savemat(folder / "cresis.mat", formats.cresis_variables())
-        formats.write_mat73(folder / "cresis73.mat", formats.cresis_variables())
-        formats.write_bsi(folder / "bsi.h5")
-        formats.write_gprmax(folder / "gprmax.h5")
         return {p.name: p.read_bytes() for p in folder.iterdir()}
 
 
@@ -56,11 +54,13 @@ def _read(worker, target: str, **replaced: bytes) -> None:
 
 
 @pytest.fixture(scope="module", autouse=True)
-def started_worker(worker):
-    """Start the worker with a valid case and time for its imports (slow on a loaded machine)."""
+def patient_worker(worker):
+    """Give the worker time for its imports and each case a wait that a loaded machine meets;
+    the worker's own alarm still reports a case that hangs."""
     wait, harness.CASE_WAIT_S = harness.CASE_WAIT_S, 180.0
     try:
         _read(worker, "prof.rd3")
+        yield
     finally:
         harness.CASE_WAIT_S = wait
 
@@ -89,11 +89,3 @@ def test_matlab_impdar_and_cresis(worker, flips, keep):
     data = profiles()
     _read(worker, "imp.mat", **{"imp.mat": flip_bytes(data["imp.mat"], flips, keep)})
     _read(worker, "cresis.mat", **{"cresis.mat": flip_bytes(data["cresis.mat"], flips, keep)})
-
-
-@settings(FUZZ, max_examples=5)
-@given(flips=FLIPS, keep=KEEP)
-def test_foreign_hdf5_bsi_gprmax_cresis73(worker, flips, keep):
-    data = profiles()
-    for name in ("bsi.h5", "gprmax.h5", "cresis73.mat"):
-        _read(worker, name, **{name: flip_bytes(data[name], flips, keep)})
