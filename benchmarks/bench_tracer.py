@@ -98,13 +98,13 @@ def main(argv: list[str] | None = None) -> int:
     prep_s = best_time(lambda: PreparedRadargram(data), 1)
     prep = PreparedRadargram(data)
     seeds = [(0, int(r)) for r in np.linspace(0.2, 0.8, args.layers) * args.samples]
-    trace_layer(prep, 0, seeds[0][1], N, H, P, stop=300)
+    trace_layer(prep, 0, seeds[0][1], N, H, P, mode="alps", stop=300)
     trace_layer(prep, 0, seeds[0][1], N, H, P, mode="global", stop=300)
 
-    alps_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P))
+    alps_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="alps"))
     global_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="global"))
-    many_1 = best_time(lambda: trace_layers(prep, seeds, N, H, P, workers=1))
-    many_s = best_time(lambda: trace_layers(PreparedRadargram(data), seeds, N, H, P))
+    many_1 = best_time(lambda: trace_layers(prep, seeds, N, H, P, mode="alps", workers=1))
+    many_s = best_time(lambda: trace_layers(PreparedRadargram(data), seeds, N, H, P, mode="alps"))
 
     rows = [
         ("prepare radargram (s)", prep_s, ""),
@@ -116,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     n_py = 300
     py_s = best_time(lambda: python_forward(data, 0, seeds[0][1], n_py - 1), 1)
     ok = python_forward(data, 0, seeds[0][1], 99) == list(
-        trace_layer(prep, *seeds[0], N, H, P, stop=99).picks[:100]
+        trace_layer(prep, *seeds[0], N, H, P, mode="alps", stop=99).picks[:100]
     )
     rows.append(
         ("plain Python loop: traces/s", n_py / py_s, f"alps is {m / alps_s / (n_py / py_s):.0f}x")

@@ -69,6 +69,12 @@ class TracingSettings(QGroupBox):
             "global (default): jump-free path through the whole file, picks on the raw peak; "
             "alps: the original ALPS algorithm (greedy, trace by trace)"
         )
+        self.combo_polarity = QComboBox(self)
+        self.combo_polarity.addItem("maxima (+)", 1)
+        self.combo_polarity.addItem("minima (-)", -1)
+        self.combo_polarity.setToolTip(
+            "Polarity of the reflector a click snaps to and the tracer follows"
+        )
         info = QToolButton(self)
         info.setText("?")
         info.setToolTip("What are N, H and P?")
@@ -81,6 +87,7 @@ class TracingSettings(QGroupBox):
         row.addWidget(self.combo_mode, 1)
         row.addWidget(info)
         form.addRow("Tracer", row)
+        form.addRow("Follow", self.combo_polarity)
         for spin in (self.spin_n, self.spin_h, self.spin_p):
             spin.valueChanged.connect(lambda _v: self.changed.emit())
 
@@ -89,9 +96,11 @@ class TracingSettings(QGroupBox):
         return self.spin_n.value(), self.spin_h.value(), self.spin_p.value()
 
     def parameters(self) -> dict[str, Any]:
-        """Keyword arguments of a new layer: ``N``, ``H``, ``P`` and the tracer ``mode``."""
+        """Keyword arguments of a new layer: ``N``, ``H``, ``P``, the tracer ``mode`` and the
+        ``polarity`` (+1 maxima, -1 minima)."""
         n, h, p = self.nhp()
-        return {"N": n, "H": h, "P": p, "mode": self.combo_mode.currentText()}
+        mode, polarity = self.combo_mode.currentText(), int(self.combo_polarity.currentData())
+        return {"N": n, "H": h, "P": p, "mode": mode, "polarity": polarity}
 
 
 class DisplaySettings(QGroupBox):

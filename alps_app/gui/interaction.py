@@ -26,6 +26,7 @@ from alps_app.picking.commands import (
     SmoothLayer,
 )
 from alps_app.picking.layers import LayerSet
+from alps_app.picking.seeding import snap_radius, snap_to_reflector
 
 
 class Mode(StrEnum):
@@ -64,6 +65,10 @@ INSTRUCTIONS = {
 
 PICK_TOLERANCE_PX = 12.0
 """How close (screen pixels) a click must be to a layer to select it."""
+
+SNAP_PIXELS = 4.0
+"""A seed click snaps to the strongest reflector of the chosen polarity within this many screen
+pixels (at least 2 samples), so the radius in samples follows the zoom."""
 
 NEIGHBOUR_TRACES = 2
 """A click also selects a layer whose pick is missing at the clicked trace but present within
@@ -211,9 +216,17 @@ class PickingInteraction(QObject):
         elif self.mode == Mode.MOVE:
             self._start_move(*point)
 
+    def snap_radius(self) -> int:
+        """Radius (samples) a click snaps within: :data:`SNAP_PIXELS` screen pixels at the
+        current zoom."""
+        _, px_rows = self.view.pixel_size()
+        return snap_radius(px_rows, SNAP_PIXELS)
+
     def _add(self, trace: int, row: int) -> None:
         layerset = self.host.current_layerset()
         params = self.host.tracing_parameters()
+        data = layerset.require_radargram().data
+        row = snap_to_reflector(data, trace, row, self.snap_radius(), params.get("polarity", 1))
         if self.host.push(AddLayer(layerset, (trace, row), **params)):
             self.host.say(f"Layer traced from trace {trace}, sample {row}.")
 

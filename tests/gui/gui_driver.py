@@ -74,5 +74,7 @@ def seed_by_click(qtbot, tab, files, layer=LAYER, trace=SEED_TRACE):
     layerset = tab.current_layerset()
     assert len(layerset) >= 1
     new = layerset[layerset.ids[-1]]
-    assert new.seeds == [(trace, clicked)]
+    # the click snaps to the strongest crest within a few screen pixels
+    (seed_trace, seed_row), radius = new.seeds[0], tab.interaction.snap_radius()
+    assert seed_trace == trace and abs(seed_row - clicked) <= radius
     return new, truth

@@ -33,6 +33,7 @@ from alps_app.gui import dialogs
 from alps_app.gui.common import CancelledCallback, ProgressCallback, TaskPanel, show_error
 from alps_app.gui.control_panel import DisplaySettings, TracingSettings
 from alps_app.gui.demo import demo_seeds
+from alps_app.gui.flag_navigation import FlagTarget, next_flag_target, show_stretch
 from alps_app.gui.interaction import MODE_TITLES, Mode, PickingInteraction
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
 from alps_app.gui.loading import gps_track, load_file_with_layers, read_processed_like
@@ -85,6 +86,7 @@ class PickingTab(QWidget):
         self.task_panel.busyChanged.connect(self._on_busy)
         self.view = RadargramView(self)
         self.interaction = PickingInteraction(self.view, self, self)
+        self._flag_cursor = -1  # first trace of the flagged stretch shown last (F key)
         self.interaction.modeChanged.connect(self._on_mode)
         self.table_model = LayerTableModel(self.push, self)
         self.table = LayerTable(self.table_model, self)
@@ -146,7 +148,13 @@ class PickingTab(QWidget):
         self.act_escape = a("Cancel Mode", self.interaction.cancel, "Esc")
         self.act_apply = a("Retrace Region", self.interaction.apply, ["Return", "Enter"])
         self.act_delete = a("Delete Selected Layer", self.delete_selected, "Delete")
-        for action in (self.act_escape, self.act_apply, self.act_delete):
+        self.act_next_flag = a(
+            "Next Flagged Stretch",
+            self.next_flag,
+            "F",
+            tip="Zoom to the next stretch where a layer is flagged for review",
+        )
+        for action in (self.act_escape, self.act_apply, self.act_delete, self.act_next_flag):
             action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
             self.addAction(action)
 
@@ -168,7 +176,17 @@ class PickingTab(QWidget):
                     self.act_propagate_all,
                 ],
             ),
-            ("&Edit", [self.act_undo, self.act_redo, None, *self.mode_actions.values()]),
+            (
+                "&Edit",
+                [
+                    self.act_undo,
+                    self.act_redo,
+                    None,
+                    *self.mode_actions.values(),
+                    None,
+                    self.act_next_flag,
+                ],
+            ),  # fmt: skip
             ("&Processing", [self.act_process, self.act_process_file]),
         ]
 
@@ -312,6 +330,24 @@ class PickingTab(QWidget):
         """Enter a picking mode (``"view"``, ``"add"``, ``"delete"``, ``"modify"``, ...)."""
         self.interaction.set_mode(mode)
         self.view.setFocus()
+
+    def next_flag(self) -> FlagTarget | None:
+        """F key: zoom to the next flagged stretch of the current file's layers (after the one
+        shown last, wrapping round) and highlight its layer."""
+        layerset = self.current_layerset()
+        if layerset is None:
+            return None
+        offset = self.current_offset()
+        target = next_flag_target(layerset, self._flag_cursor)
+        if target is None:
+            self.say("No layer of this file is flagged for review.")
+            return None
+        show_stretch(self.view, layerset, target, offset)
+        self._flag_cursor = target.first
+        self.set_highlight(target.layer_id)
+        name = layerset[target.layer_id].name
+        self.say(f"{name}: flagged for review at traces {target.first} to {target.last}.")
+        return target
 
     def delete_selected(self) -> None:
         """Delete key: the layer selected in the view, else the one selected in the table."""

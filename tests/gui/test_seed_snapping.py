@@ -1,0 +1,62 @@
+"""A seed click snaps to the reflector within a few screen pixels: radius from the zoom, polarity
+from the Settings group."""
+
+from __future__ import annotations
+
+from alps_app.gui.interaction import SNAP_PIXELS
+from tests.gui.gui_driver import LAYER, SEED_TRACE, click, open_first, tab_of, truth_rows
+
+
+def _zoom_rows(qtbot, tab, top: float, bottom: float) -> None:
+    x0 = tab.current_offset()
+    tab.view.getPlotItem().setRange(
+        xRange=(x0, x0 + tab.current_layerset().n_traces), yRange=(top, bottom), padding=0
+    )
+    qtbot.wait(20)
+
+
+def test_click_snaps_to_the_reflector_at_two_zoom_levels(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    truth = truth_rows(transect[0], LAYER)[SEED_TRACE]
+    tab.set_mode("add")
+
+    # full file: about 2-3 rows per screen pixel, so a click 7 rows off is a near miss
+    full_radius = tab.interaction.snap_radius()
+    _, px_rows = tab.view.pixel_size()
+    assert full_radius >= 7 and full_radius <= SNAP_PIXELS * px_rows + 1
+    clicked = click(qtbot, tab, SEED_TRACE, truth - 7)
+    assert abs(clicked - (truth - 7)) <= 2
+    layer = tab.current_layerset()[tab.current_layerset().ids[-1]]
+    assert abs(layer.seeds[0][1] - truth) <= 1
+    assert abs(layer.picks[SEED_TRACE] - truth) <= 1
+
+    # zoomed in to 80 rows: the radius shrinks to a few samples, the same miss stays a miss
+    _zoom_rows(qtbot, tab, truth - 40, truth + 40)
+    near_radius = tab.interaction.snap_radius()
+    assert 2 <= near_radius < 7 < full_radius
+    tab.interaction.set_mode("add")
+    clicked = click(qtbot, tab, SEED_TRACE, truth - 7)
+    second = tab.current_layerset()[tab.current_layerset().ids[-1]]
+    assert second.id != layer.id
+    assert abs(second.seeds[0][1] - clicked) <= near_radius
+    assert abs(second.seeds[0][1] - truth) > 1
+
+
+def test_minima_polarity_snaps_to_the_trough(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    truth = truth_rows(transect[0], LAYER)[SEED_TRACE]
+    tab.tracing.combo_polarity.setCurrentIndex(tab.tracing.combo_polarity.findData(-1))
+    assert tab.tracing_parameters()["polarity"] == -1
+    tab.set_mode("add")
+    clicked = click(qtbot, tab, SEED_TRACE, truth)
+    layer = tab.current_layerset()[tab.current_layerset().ids[-1]]
+    data = tab.state.radargram.data
+    seed_row = layer.seeds[0][1]
+    assert layer.polarity == -1
+    assert data[seed_row, SEED_TRACE] < 0 < data[truth, SEED_TRACE]
+    # the trough is the deepest sample within the radius: no sample there is lower
+    r = tab.interaction.snap_radius()
+    window = data[max(clicked - r, 0) : clicked + r + 1, SEED_TRACE]
+    assert data[seed_row, SEED_TRACE] == window.min()
