@@ -9,6 +9,7 @@ and :func:`show_stretch` zooms the view onto it so that the user can fix it ther
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from alps_app.gui.radargram_view import RadargramView
 from alps_app.picking.confidence import next_flagged
@@ -61,3 +62,32 @@ def show_stretch(view: RadargramView, layerset: LayerSet, target: FlagTarget, of
         yRange=(max(top - CONTEXT_ROWS, 0) - 0.5, bottom + CONTEXT_ROWS + 0.5),
         padding=0,
     )
+
+
+class FlagNavigator:
+    """The F key of the picking tab: visits the flagged stretches of the current file in turn.
+
+    ``tab`` provides ``view``, ``current_layerset()``, ``current_offset()``,
+    ``set_highlight(layer_id)`` and ``say(message)``.
+    """
+
+    def __init__(self, tab: Any) -> None:
+        self.tab = tab
+        self.cursor = -1
+        """First trace of the stretch shown last (the next one starts after it)."""
+
+    def next(self) -> FlagTarget | None:
+        """Zoom onto the next flagged stretch (wrapping round) and highlight its layer."""
+        layerset = self.tab.current_layerset()
+        if layerset is None:
+            return None
+        target = next_flag_target(layerset, self.cursor)
+        if target is None:
+            self.tab.say("No layer of this file is flagged for review.")
+            return None
+        show_stretch(self.tab.view, layerset, target, self.tab.current_offset())
+        self.cursor = target.first
+        self.tab.set_highlight(target.layer_id)
+        name = layerset[target.layer_id].name
+        self.tab.say(f"{name}: flagged for review at traces {target.first} to {target.last}.")
+        return target

@@ -18,9 +18,13 @@ Departures from the thesis that change its numbers (README, "Departures from the
   (eq. 3.14 as printed: on the table 6.2 snow FrostyBoy then has about -260 N of drawbar pull at
   every slip) or ``none``; ``--bulldozing`` overrides it.
 * The rear region of the Bekker wheel uses theta_2 as eq. 3.5 states (the thesis' code ignores
-  it). This reverses the conclusion of fig. 3.6b: with it, widening the wheel lowers the
-  compaction resistance more than enlarging its radius.
-* The grouser criterion (eq. 3.16) with its two square roots the right way round.
+  it). This reverses the conclusion of fig. 3.6b: in the well-bonded snow of table 3.3,
+  widening a 60 kg rover's wheel 0.1 -> 0.4 m lowers its compaction resistance by 60 %,
+  enlarging the radius 0.2 -> 0.5 m by 47 % (the thesis: radius more effective). Fig. 3.6a
+  (poorly bonded snow) keeps its conclusion.
+* Eq. 3.6 with the factor zm, so that k keeps its unit kPa/m (figs 3.4-3.8 in SI).
+* The grouser criterion (eq. 3.16) with its two square roots the right way round: FrostyBoy's
+  68 grousers suffice only above about 26 % slip.
 """
 
 from __future__ import annotations
@@ -36,18 +40,7 @@ import numpy as np
 from rover_tools.cli.arguments import check_outputs, check_plot
 from rover_tools.terramechanics import Terrain, Wheel, list_presets, load_terrain
 from rover_tools.terramechanics.terrain import BULLDOZING_MODELS
-from rover_tools.wheel_design import (
-    Drivetrain,
-    design_point,
-    list_rovers,
-    load_rover,
-    plot_slip_curves,
-    plot_sweep,
-    slip_curve,
-    slip_curves_to_csv,
-    sweep,
-    wheel_load_N,
-)
+from rover_tools.wheel_design.rovers import Drivetrain, list_rovers, load_rover
 
 JSON_KEYS = (
     "normal_load_N",
@@ -222,6 +215,8 @@ def _text_value(value: object) -> str:
 
 
 def run_wheel(args: argparse.Namespace) -> int:
+    from rover_tools.wheel_design import design_point
+
     mass, wheels, wheel, drive = _rover_setup(args)
     point = design_point(mass, wheels, wheel, _terrain(args, args.snow), args.slip, drive)
     values = point.as_dict()
@@ -236,6 +231,8 @@ def run_wheel(args: argparse.Namespace) -> int:
 
 
 def run_sweep(args: argparse.Namespace) -> int:
+    from rover_tools.wheel_design import plot_sweep, sweep
+
     check_plot("--plot", args.plot)
     check_outputs([("--out", args.out), ("--plot", args.plot)], [args.snow])
     result = sweep(
@@ -258,6 +255,13 @@ def run_sweep(args: argparse.Namespace) -> int:
 
 
 def run_slip_curve(args: argparse.Namespace) -> int:
+    from rover_tools.wheel_design import (
+        plot_slip_curves,
+        slip_curve,
+        slip_curves_to_csv,
+        wheel_load_N,
+    )
+
     snows = args.snow or list(DEFAULT_CURVE_SNOWS)
     check_plot("--plot", args.plot)
     check_outputs([("--out", args.out), ("--plot", args.plot)], [*snows, args.rover])

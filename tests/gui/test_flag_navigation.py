@@ -41,5 +41,5 @@ def test_f_key_without_flags_says_so(qtbot, make_window, transect):
     layer, _ = seed_by_click(qtbot, tab, transect)
     layer.low_confidence[:] = False
     before = tab.view.getPlotItem().viewRange()
-    assert tab.next_flag() is None
+    assert tab.flag_navigator.next() is None
     np.testing.assert_allclose(tab.view.getPlotItem().viewRange(), before)

@@ -118,14 +118,14 @@ class ValidationTab(QWidget):
             self.rover_combo.currentText(),
         )
 
-        def work(progress, cancelled) -> Validation:
+        def work(task) -> Validation:
             from rover_tools.logio import read_log
 
             logs = []
             for n, path in enumerate(paths):
-                progress(n / (len(paths) + 1), f"Reading {path.name}")
+                task.progress(n / (len(paths) + 1), f"Reading {path.name}")
                 logs.append(read_log(path))
-            progress(len(paths) / (len(paths) + 1), "Solving the wheel")
+            task.progress(len(paths) / (len(paths) + 1), "Solving the wheel")
             return validate(logs, load_terrain(snow), load_rover(rover))
 
         self.tasks.run(work, self.show_result, label="Validation", on_error=self._failed)
