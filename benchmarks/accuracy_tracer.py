@@ -1,0 +1,121 @@
+"""Accuracy of the tracer and its review flags against ground truth (the issue 11 figures).
+
+Usage::
+
+    python benchmarks/accuracy_tracer.py [--mode global|alps] [--hard-seeds 4]
+
+Sample transect: every layer seeded on its true row at trace 500 of ``transect_001.DZT`` with
+the GUI defaults (raw data, N/H/P 200/20/4) and propagated through the three files; per file,
+the fraction of traces within 2 rows of the truth of the worst resolvable layer and the number
+of resolvable layers that ever sit closer to a neighbour's truth than to their own.
+
+Hard synthetic (:func:`alps_app.synthetic.synthetic_close_firn`, seeds ``0..K-1``, 2000 traces):
+every layer seeded on its true peak at trace 1000; over the resolvable layers, the fraction of
+traces within 2 samples, and the layers following a neighbour (at least 20 traces within 2
+samples of another layer while more than 4 from their own).
+
+Flags: the share of wrong traces (more than 4 off, or untraced) that ``low_confidence`` flags,
+and the share of correct traces (within 2) it flags.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from alps_app.io import read_radargram
+from alps_app.picking.commands import AddLayer
+from alps_app.picking.layers import LayerSet
+from alps_app.picking.propagation import propagate_transect
+from alps_app.picking.tracer import PreparedRadargram, trace_layers
+from alps_app.sample_truth import read_truth, read_truth_layers, sample_files
+from alps_app.synthetic import synthetic_close_firn
+
+
+class Flags:
+    """Running counts of flagged wrong and flagged correct traces."""
+
+    def __init__(self) -> None:
+        self.wrong = self.caught = self.correct = self.false = 0
+
+    def add(self, picks: np.ndarray, truth: np.ndarray, flags: np.ndarray) -> None:
+        err = np.abs(picks - truth)
+        wrong, correct = (picks < 0) | (err > 4), (picks >= 0) & (err <= 2)
+        self.wrong += int(wrong.sum())
+        self.caught += int((flags & wrong).sum())
+        self.correct += int(correct.sum())
+        self.false += int((flags & correct).sum())
+
+    def __str__(self) -> str:
+        hit = self.caught / self.wrong if self.wrong else float("nan")
+        return (
+            f"flags catch {self.caught}/{self.wrong} wrong traces ({hit:.1%}), "
+            f"flag {self.false}/{self.correct} correct ones ({self.false / self.correct:.1%})"
+        )
+
+
+def sample_transect(mode: str) -> None:
+    files = sample_files()
+    layers = read_truth_layers()
+    radargrams = [read_radargram(p) for p in files]
+    truths = [read_truth(p, rg.n_traces).rows for p, rg in zip(files, radargrams)]
+    first = LayerSet(radargram=radargrams[0])
+    for layer in layers:
+        AddLayer(first, (500, int(truths[0][layer.id][500])), mode=mode, name=layer.name).do()
+    sets = [first, *propagate_transect(first, radargrams[1:])]
+    flags = Flags()
+    for f, (ls, truth) in enumerate(zip(sets, truths)):
+        by_name = {layer.name: layer for layer in ls}
+        worst, jumps = 1.0, 0
+        for layer in layers:
+            if not layer.resolvable:
+                continue
+            picked = by_name[layer.name]
+            own = np.abs(picked.picks - truth[layer.id])
+            others = np.array([truth[o.id] for o in layers if o.id != layer.id])
+            worst = min(worst, float(np.mean(own <= 2)))
+            jumps += bool(np.any(np.abs(others - picked.picks).min(axis=0) < own))
+            flags.add(picked.picks, truth[layer.id], picked.low_confidence)
+        print(f"  file {f + 1}: worst resolvable layer {worst:.1%} within 2 rows, "
+              f"{jumps} layer(s) nearer a neighbour")  # fmt: skip
+    print(f"  resolvable layers: {flags}")
+
+
+def hard_synthetic(mode: str, n_seeds: int) -> None:
+    within, n_layers, following = [], 0, 0
+    flags = Flags()
+    for seed in range(n_seeds):
+        rg, truth = synthetic_close_firn(seed=seed)
+        centre = rg.n_traces // 2
+        seeds = [(centre, int(truth.peak_rows[k, centre])) for k in range(truth.n_layers)]
+        results = trace_layers(PreparedRadargram(rg.data), seeds, mode=mode)
+        for k in np.flatnonzero(truth.resolvable):
+            picks, own = results[k].picks, truth.peak_rows[k]
+            err = np.abs(picks - own)
+            others = np.delete(truth.peak_rows, k, axis=0)
+            on_neighbour = (np.abs(others - picks).min(axis=0) <= 2) & (err > 4)
+            within.append(float(np.mean((picks >= 0) & (err <= 2))))
+            following += int(on_neighbour.sum() >= 20)
+            n_layers += 1
+            flags.add(picks, own, results[k].low_confidence)
+    print(f"  {n_layers} resolvable layers: {np.mean(within):.1%} of traces within 2 samples "
+          f"(worst layer {min(within):.1%}), {following} follow a neighbour "
+          f"({following / n_layers:.1%})")  # fmt: skip
+    print(f"  {flags}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--mode", default="global", choices=("global", "alps"))
+    ap.add_argument("--hard-seeds", type=int, default=4)
+    args = ap.parse_args(argv)
+    print(f"sample transect, mode {args.mode}, GUI defaults, seeded at trace 500:")
+    sample_transect(args.mode)
+    print(f"hard synthetic (synthetic_close_firn seeds 0..{args.hard_seeds - 1}), {args.mode}:")
+    hard_synthetic(args.mode, args.hard_seeds)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
