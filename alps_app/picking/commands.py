@@ -318,6 +318,54 @@ class SetLayerParams(Command):
         self.layerset.set_attributes(self.layer_id, **self._old)
 
 
+TRACING_ATTRIBUTES = ("N", "H", "P", "mode", "polarity")
+"""Layer attributes the tracer depends on (a change of one of them can retrace the layer)."""
+
+
+class RetraceWithSettings(_TraceEdit):
+    """Change a layer's tracing settings and retrace it from its first seed: one undo step.
+
+    Parameters
+    ----------
+    layerset, layer_id
+        The layer.
+    **changes
+        New values of some of :data:`TRACING_ATTRIBUTES`.
+    """
+
+    def __init__(self, layerset: LayerSet, layer_id: int, **changes: Any) -> None:
+        layer = layerset[layer_id]
+        super().__init__(layerset, layer_id, f"Retrace {layer.name} with new settings")
+        unknown = set(changes) - set(TRACING_ATTRIBUTES)
+        if unknown:
+            raise ALPSParameterError(f"{sorted(unknown)} are not tracing settings")
+        if not layer.seeds:
+            raise ALPSParameterError(f"{layer.name} has no seed to retrace from")
+        self.settings = SetLayerParams(layerset, layer_id, **changes)
+        self.result: TraceResult | None = None
+
+    def do(self) -> None:
+        self.settings.do()
+        if self._new is None:
+            layer = self.layerset[self.layer_id]
+            seed = layer.seeds[0]
+            self.result = trace_layer(
+                self.layerset.require_radargram().data,
+                seed[0],
+                seed[1],
+                **_trace_kwargs(layer),
+                polarity=layer.polarity,
+                prepared=self.layerset.prepared(),
+            )
+            new = (self.result.picks, self.result.confidence, self.result.low_confidence)
+            self._remember(np.arange(self.layerset.n_traces), new)
+        super().do()
+
+    def undo(self) -> None:
+        super().undo()
+        self.settings.undo()
+
+
 class ImportLayers(Command):
     """Add layers from elsewhere (an ALPS file, another session); ids are renumbered on clash."""
 

@@ -15,6 +15,7 @@ from alps_app.picking.commands import (
     ImportLayers,
     MovePoint,
     RetraceRegion,
+    RetraceWithSettings,
     SetLayerParams,
     SmoothLayer,
 )
@@ -267,3 +268,29 @@ def test_random_edits_undo_and_redo_exactly(small_firn, sequence):
         stack.redo()
         assert layerset.snapshot() == states[stack.index]
     assert layerset.snapshot() == states[-1]
+
+
+def test_retrace_with_settings_is_one_undoable_step(small_firn):
+    """A layer traced with a too small shift window loses a sloping layer; retraced with a
+    larger H it follows it; undo restores both the settings and the picks."""
+    rg, rows = small_firn
+    layerset = LayerSet(radargram=rg)
+    stack = CommandStack()
+    seed_row = int(round(rows[0, 80]))
+    stack.push(AddLayer(layerset, (80, seed_row), N=60, H=2, P=4, mode="alps"))
+    layer_id = layerset.ids[-1]
+    before = layerset[layer_id].picks.copy()
+    stack.push(RetraceWithSettings(layerset, layer_id, H=12, mode="global"))
+    layer = layerset[layer_id]
+    assert (layer.H, layer.mode) == (12, "global")
+    direct = trace_layer(rg.data, 80, seed_row, 60, 12, 4, mode="global")
+    np.testing.assert_array_equal(layer.picks, direct.picks)
+    assert not np.array_equal(layer.picks, before)
+    stack.undo()
+    layer = layerset[layer_id]
+    assert (layer.H, layer.mode) == (2, "alps")
+    np.testing.assert_array_equal(layer.picks, before)
+    stack.redo()
+    np.testing.assert_array_equal(layerset[layer_id].picks, direct.picks)
+    with pytest.raises(ALPSParameterError):
+        RetraceWithSettings(layerset, layer_id, name="x")
