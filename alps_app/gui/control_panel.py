@@ -70,10 +70,10 @@ class TracingSettings(QGroupBox):
             "alps: the original ALPS algorithm (greedy, trace by trace)"
         )
         self.combo_polarity = QComboBox(self)
-        self.combo_polarity.addItem("maxima (+)", 1)
-        self.combo_polarity.addItem("minima (-)", -1)
+        self.combo_polarity.addItem("+", 1)
+        self.combo_polarity.addItem("-", -1)
         self.combo_polarity.setToolTip(
-            "Polarity of the reflector a click snaps to and the tracer follows"
+            "Polarity the tracer follows and a click snaps to: + maxima, - minima"
         )
         info = QToolButton(self)
         info.setText("?")
@@ -85,9 +85,9 @@ class TracingSettings(QGroupBox):
         form.addRow("Peak window P", self.spin_p)
         row = QHBoxLayout()
         row.addWidget(self.combo_mode, 1)
+        row.addWidget(self.combo_polarity)
         row.addWidget(info)
         form.addRow("Tracer", row)
-        form.addRow("Follow", self.combo_polarity)
         for spin in (self.spin_n, self.spin_h, self.spin_p):
             spin.valueChanged.connect(lambda _v: self.changed.emit())
 
