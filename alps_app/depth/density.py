@@ -114,7 +114,7 @@ class MeasuredDensity:
     @property
     def description(self) -> str:
         z_last, rho_last = self.depth_m[-1], self.density_kg_m3[-1]
-        where = f"measured density profile{f' {self.source}' if self.source else ''}"
+        where = f"measured density profile{f' {Path(self.source).name}' if self.source else ''}"
         head = f"{where} ({self.depth_m.size} rows to {z_last:g} m)"
         if self.slope_per_m > 0:
             return (

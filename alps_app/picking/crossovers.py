@@ -1,12 +1,15 @@
 """Crossovers: where the GPS tracks of two files (or two passes of one file) meet, and the misfit
 of the layers they share there.
 
-Tracks are compared in a common projected frame (:func:`alps_app.geodesy.resolve_crs` ``auto``
-of all positions); trace pairs closer than ``max_distance_m`` form candidate regions, and each
-region (a run of pairs whose traces stay within a few trace spacings of each other) gives one
-crossover at its closest pair, with the geodesic separation of the two traces. Within one file,
-traces less than :data:`SAME_PASS_FACTOR` ``max_distance_m`` apart along the track are the same
-pass, not a crossover.
+Tracks are polylines through the positioned traces, compared in a common projected frame
+(:func:`alps_app.geodesy.resolve_crs` ``auto`` of all positions), so tracks of sparse
+(stacked) traces that cross between two traces are found too. Segment pairs closer than
+``max_distance_m`` form candidate regions; each region (a run of pairs whose segments stay
+within a few trace spacings of each other) gives one crossover where the tracks come closest,
+reported at the trace of each file nearest to that point, with the geodesic separation of those
+two traces (at most half a trace spacing more than ``max_distance_m``). Within one file,
+segments less than :data:`SAME_PASS_FACTOR` ``max_distance_m`` apart along the track are the
+same pass, not a crossover.
 
 For every layer name found in both files, the crossover reports each file's depth at its trace
 (through that file's depth model, from the surface) and the misfit ``depth_a - depth_b``; a
@@ -22,7 +25,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from alps_app.atomic import atomic_write
 from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
@@ -87,19 +89,28 @@ class CrossoverRow:
         return self.depth_a_m - self.depth_b_m
 
 
-def _xy(layerset: LayerSet, crs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _xy(layerset: LayerSet, crs) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the positioned traces and their projected ``[k, 2]`` coordinates."""
     lat, lon = layerset.ref.latitudes(), layerset.ref.longitudes()
     ok = np.flatnonzero(np.isfinite(lat) & np.isfinite(lon))
     x, y = project(crs, lat[ok], lon[ok])
-    return ok, x, y
+    return ok, np.column_stack([x, y])
+
+
+def _segments(xy: np.ndarray) -> np.ndarray:
+    """Shapely line segments between consecutive points (a single point: a degenerate one)."""
+    import shapely
+
+    if len(xy) == 1:
+        return shapely.points(xy)
+    return shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1))
 
 
 def _regions(pairs: np.ndarray, window: int) -> list[np.ndarray]:
-    """Split ``pairs`` ``[k, 2]`` (sorted by trace of A) into runs of neighbouring pairs."""
+    """Split ``pairs`` ``[k, 2]`` (segment of A, segment of B) into runs of neighbours."""
     if len(pairs) == 0:
         return []
-    order = np.lexsort((pairs[:, 1], pairs[:, 0]))
-    pairs = pairs[order]
+    pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
     regions, start = [], 0
     for i in range(1, len(pairs)):
         da = pairs[i, 0] - pairs[i - 1, 0]
@@ -111,6 +122,12 @@ def _regions(pairs: np.ndarray, window: int) -> list[np.ndarray]:
     return regions
 
 
+def _nearest_trace(xy: np.ndarray, segment: int, point: np.ndarray) -> int:
+    """The end of ``segment`` (an index into ``xy``) nearest to ``point``."""
+    ends = [segment, min(segment + 1, len(xy) - 1)]
+    return min(ends, key=lambda k: float(np.hypot(*(xy[k] - point))))
+
+
 def find_crossings(
     a: LayerSet, b: LayerSet | None = None, max_distance_m: float = DEFAULT_MAX_DISTANCE_M
 ) -> list[Crossing]:
@@ -118,37 +135,37 @@ def find_crossings(
 
     Both files need positions (see :func:`crossovers`, which skips those without).
     """
+    import shapely
+
     same = b is None
     b = a if b is None else b
     lat = np.concatenate([a.ref.latitudes(), b.ref.latitudes()])
     lon = np.concatenate([a.ref.longitudes(), b.ref.longitudes()])
     crs = resolve_crs("auto", lat, lon)
-    ia, xa, ya = _xy(a, crs)
-    ib, xb, yb = _xy(b, crs)
-    tree = cKDTree(np.column_stack([xb, yb]))
-    near = tree.query_ball_point(np.column_stack([xa, ya]), r=max_distance_m)
-    pairs = np.array([(i, j) for i, js in enumerate(near) for j in js], np.int64).reshape(-1, 2)
+    ia, xya = _xy(a, crs)
+    ib, xyb = _xy(b, crs)
+    seg_a, seg_b = _segments(xya), _segments(xyb)
+    found = shapely.STRtree(seg_b).query(seg_a, predicate="dwithin", distance=max_distance_m)
+    pairs = found.T.astype(np.int64).reshape(-1, 2)
     if same and len(pairs):
-        dist = a.ref.distance_m()
-        da, db = dist[ia[pairs[:, 0]]], dist[ib[pairs[:, 1]]]
-        keep = (pairs[:, 0] < pairs[:, 1]) & (np.abs(da - db) > SAME_PASS_FACTOR * max_distance_m)
+        dist = a.ref.distance_m()[ia]
+        apart = np.abs(dist[pairs[:, 0]] - dist[pairs[:, 1]])
+        keep = (pairs[:, 1] - pairs[:, 0] >= 2) & (apart > SAME_PASS_FACTOR * max_distance_m)
         pairs = pairs[keep]
-    # traces (of the positioned ones) a track needs to pass through the crossing window
-    steps = np.hypot(np.diff(xa), np.diff(ya))
+    steps = np.hypot(*np.diff(xya, axis=0).T) if len(xya) > 1 else np.zeros(0)
     spacing = float(np.median(steps[steps > 0])) if np.any(steps > 0) else max_distance_m
     window = REGION_TRACES * max(1, int(np.ceil(2 * max_distance_m / spacing)))
     out = []
     for region in _regions(pairs, window):
-        gap = np.hypot(xa[region[:, 0]] - xb[region[:, 1]], ya[region[:, 0]] - yb[region[:, 1]])
+        gap = shapely.distance(seg_a[region[:, 0]], seg_b[region[:, 1]])
         i, j = region[int(np.argmin(gap))]
-        ta, tb = int(ia[i]), int(ib[j])
+        near = shapely.get_coordinates(shapely.shortest_line(seg_a[i], seg_b[j]))
+        ta = int(ia[_nearest_trace(xya, int(i), near[0])])
+        tb = int(ib[_nearest_trace(xyb, int(j), near[1])])
         la, lo = a.ref.latitudes()[ta], a.ref.longitudes()[ta]
         lb, lob = b.ref.latitudes()[tb], b.ref.longitudes()[tb]
-        out.append(
-            Crossing(
-                ta, tb, (la + lb) / 2, (lo + lob) / 2, float(geodesic_distance_m(la, lo, lb, lob))
-            )
-        )
+        separation = float(geodesic_distance_m(la, lo, lb, lob))
+        out.append(Crossing(ta, tb, (la + lb) / 2, (lo + lob) / 2, separation))
     return out
 
 

@@ -102,10 +102,28 @@ def test_cli_table_columns_and_skipped_file_without_gps(crossing_files, tmp_path
         assert (row["file_a"], row["file_b"]) == ("a.DZT", "b.DZT")
         misfit = float(row["depth_a_m"]) - float(row["depth_b_m"])
         assert float(row["misfit_m"]) == pytest.approx(misfit) and abs(misfit) <= dz
-    # tracks 1 m apart at best do not cross within 0.5 m
+    # the tracks intersect: they cross for any --max-distance, at the nearest traces
     assert main(["crossovers", str(tmp_path / "a.h5"), str(tmp_path / "b.h5"),
                  "--out", str(out), "--max-distance", "0.5"]) == 0  # fmt: skip
-    assert out.read_text().strip() == ",".join(CROSSOVER_COLUMNS)
+    with open(out, newline="") as fh:
+        crossing_traces = {(r["trace_a"], r["trace_b"]) for r in csv.DictReader(fh)}
+    assert crossing_traces == {(line[1], line[3]) for line in table}
+
+
+def test_tracks_within_max_distance_cross_sparse_ones_between_traces(crossing_files):
+    a, _, _ = crossing_files
+    # B runs north 22 m east of A's east end (A's last trace at 358 m east)
+    far, _ = make_file(2, (380, -161), (380, 337), 250, "far.DZT")
+    assert find_crossings(a, far, 10.0) == []
+    (crossing,) = find_crossings(a, far, 30.0)
+    assert crossing.trace_a == 299 and crossing.separation_m == pytest.approx(22.0, abs=1.0)
+    # sparse traces 40 m apart crossing half-way between traces: found although no two
+    # traces lie within 10 m of each other
+    sparse_a, _ = make_file(3, (-220, 0), (220, 0), 12, "sa.DZT")
+    sparse_b, _ = make_file(4, (0, -220), (0, 220), 12, "sb.DZT")
+    (crossing,) = find_crossings(sparse_a, sparse_b, 10.0)
+    assert crossing.trace_a in (5, 6) and crossing.trace_b in (5, 6)
+    assert crossing.separation_m == pytest.approx(np.hypot(20, 20), rel=1e-2)
 
 
 def test_a_track_crossing_itself():
