@@ -1,6 +1,7 @@
-"""``alps-cli export SESSION.h5... --out F``: write the layers of sessions as CSV, GeoJSON, KML,
-ALPS ``.mat``, GeoPackage, Shapefile or another session file, the format given by the suffix of
-``F``. Several sessions, or a folder of them, make a transect-wide GeoPackage/Shapefile."""
+"""``alps-cli export SOURCE... --out F``: write the layers of sessions (or of an ALPS layer file,
+or the picks of an ImpDAR ``.mat``) as CSV, GeoJSON, KML, ALPS ``.mat``, GeoPackage, Shapefile
+or another session file, the format given by the suffix of ``F``. Several sessions, or a folder
+of them, make a transect-wide GeoPackage/Shapefile."""
 
 from __future__ import annotations
 
@@ -11,12 +12,12 @@ from pathlib import Path
 from alps_app.errors import ALPSParameterError
 from alps_app.output_paths import refuse_input_as_output, refuse_replacing
 from alps_app.picking.export import EXPORT_SUFFIXES, GIS_SUFFIXES, export_layers
+from alps_app.picking.layer_sources import SESSION_SUFFIXES, read_layer_source
 from alps_app.picking.layers import LayerSet
-from alps_app.picking.session import RECOVERY_SUFFIX, load_session, save_session
+from alps_app.picking.session import RECOVERY_SUFFIX, save_session
 
 from .geo_options import add_geo_arguments, apply_depth_model
 
-SESSION_SUFFIXES = (".h5", ".hdf5")
 OUTPUT_SUFFIXES = (*EXPORT_SUFFIXES, *SESSION_SUFFIXES)
 """Suffixes accepted by :func:`write_output`."""
 
@@ -64,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     paths = session_files(args.session)
     out = Path(args.out)
     check_output(args, out, *paths, args.depth_model)
-    layersets = [load_session(p) for p in paths]
+    layersets = [read_layer_source(p) for p in paths]
     apply_depth_model(args, layersets)
     if len(layersets) > 1:
         if out.suffix.lower() not in GIS_SUFFIXES:
@@ -84,12 +85,16 @@ def run(args: argparse.Namespace) -> int:
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "export",
-        help="export the layers of session files",
-        description="Write the layers of a session as " + ", ".join(OUTPUT_SUFFIXES) + " file; "
+        help="export the layers of session files (or of an ALPS or ImpDAR .mat)",
+        description="Write the layers of a session, an ALPS *_layers.mat or the picks of an "
+        "ImpDAR .mat as " + ", ".join(OUTPUT_SUFFIXES) + " file; "
         "several sessions (or a folder of them) as one GeoPackage or Shapefile.",
     )
     parser.add_argument(
-        "session", nargs="+", metavar="SESSION.h5|DIR", help="session file(s) or folder(s)"
+        "session",
+        nargs="+",
+        metavar="SESSION.h5|DIR|LAYERS.mat",
+        help="session file(s) or folder(s), an ALPS *_layers.mat or an ImpDAR .mat with picks",
     )
     parser.add_argument(
         "--out", required=True, metavar="F", help="output file; the format follows its suffix"

@@ -21,6 +21,7 @@ import numpy as np
 from alps_app.atomic import atomic_target
 from alps_app.checked_hdf5 import open_file
 from alps_app.errors import ALPSFormatError
+from alps_app.io.mat5_check import check_mat5
 from alps_app.io.radargram import ProcessingStep, Radargram
 
 DATA_NAMES = ("data", "samp", "radargram")
@@ -48,6 +49,7 @@ def _load_v73(path: Path) -> dict[str, Any]:
 def _load_v5(path: Path) -> dict[str, Any]:
     import scipy.io
 
+    check_mat5(path)  # scipy crashes on some damaged tags instead of raising
     raw = scipy.io.loadmat(path, squeeze_me=False, mat_dtype=False)
     out: dict[str, Any] = {}
     for name, value in raw.items():
@@ -100,7 +102,12 @@ def _radargram_matrix(path: str | os.PathLike[str], variables: dict[str, Any]) -
         if isinstance(v, np.ndarray) and v.ndim == 2 and min(v.shape) > 1
     ]
     if not matrices:
-        raise ALPSFormatError(path, "no 2-D numeric matrix in the MATLAB file")
+        found = ", ".join(sorted(variables)) or "none"
+        raise ALPSFormatError(
+            path,
+            f"not a format ALPS reads: a MATLAB file without a 2-D numeric matrix "
+            f"(numeric/text variables found: {found})",
+        )
     return max(matrices)[1]
 
 
@@ -149,7 +156,11 @@ def read_mat_radargram(path: str | os.PathLike[str]) -> Radargram:
         Unreadable file, an ALPS layer file, no 2-D matrix, or per-trace arrays that do not
         match the traces.
     """
-    variables = load_mat_variables(path)
+    return radargram_from_variables(path, load_mat_variables(path))
+
+
+def radargram_from_variables(path: str | os.PathLike[str], variables: dict[str, Any]) -> Radargram:
+    """The radargram matrix of the variables of a MATLAB file (see :func:`read_mat_radargram`)."""
     if "final_layers" in variables:
         raise ALPSFormatError(path, "this is an ALPS layer file, not a radargram")
     key = _radargram_matrix(path, variables)
