@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (
 from superqt import QLabeledDoubleRangeSlider
 
 from alps_app.gui import dialogs
+from alps_app.gui.depth_control import DepthModelControl
 from alps_app.gui.radargram_view import COLORMAPS
 
 NHP_INFO = (
@@ -134,6 +135,8 @@ class DisplaySettings(QGroupBox):
         form.addRow("Horizontal", self.combo_x)
         form.addRow("Vertical", self.combo_y)
         form.addRow("Permittivity", self.spin_eps)
+        self.depth_model = DepthModelControl(self)
+        form.addRow("Depth model", self.depth_model)
         form.addRow(QLabel("Contrast (amplitude range shown)", self))
         form.addRow(self.contrast)
         self.combo_cmap.currentTextChanged.connect(self.colormapChanged)

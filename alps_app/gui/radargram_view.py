@@ -17,6 +17,7 @@ from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
+from alps_app.depth import DepthModel
 from alps_app.gui.decimated_image import DecimatedImage
 from alps_app.io.radargram import Radargram
 
@@ -203,6 +204,7 @@ class RadargramView(pg.PlotWidget):
         self._levels = (0.0, 1.0)
         self.x_mode = "trace"
         self.y_mode = "sample"
+        self.depth_model: DepthModel | None = None
         self.current: Section | None = None
         self._box = QGraphicsRectItem()
         self._box.setPen(pg.mkPen((255, 200, 0), width=2, style=Qt.PenStyle.DashLine))
@@ -353,14 +355,34 @@ class RadargramView(pg.PlotWidget):
             self.y_axis.set_mapping(None, None)
             item.setLabel("left", "Sample", color="k")
             return
+        t0 = rg.time_zero_sample
+        if self.y_mode == "depth" and self.depth_model is not None:
+            self._set_model_depth_axis(rg, t0)
+            return
         if self.y_mode == "twtt":
             scale, label = rg.sample_interval_ns, "Two-way travel time (ns)"
         else:
             scale = rg.sample_interval_ns * rg.velocity_m_per_ns / 2.0
             label = f"Depth (m, relative permittivity {rg.permittivity:g})"
-        t0 = rg.time_zero_sample
         self.y_axis.set_mapping(lambda v: (v - t0) * scale, lambda v: v / scale + t0)
         item.setLabel("left", label, color="k")
+
+    def set_depth_model(self, model: DepthModel | None) -> None:
+        """Label the depth axis through ``model`` (None: the radargram's permittivity)."""
+        self.depth_model = model
+        self._update_axes()
+
+    def _set_model_depth_axis(self, rg: Radargram, t0: float) -> None:
+        """Depth axis through :attr:`depth_model` (monotone: inverted by interpolation)."""
+        model, dt = self.depth_model, rg.sample_interval_ns
+        rows = np.arange(-rg.n_samples, 2 * rg.n_samples + 1, dtype=float)
+        depth = model.depth_m((rows - t0) * dt)
+        self.y_axis.set_mapping(
+            lambda v: model.depth_m((np.asarray(v, float) - t0) * dt),
+            lambda v: np.interp(v, depth, rows),
+        )
+        name = model.description.split(";")[0].split(" (")[0]
+        self.getPlotItem().setLabel("left", f"Depth (m, {name})", color="k")
 
     # --- coordinates --------------------------------------------------------------------------
     def has_distance(self) -> bool:

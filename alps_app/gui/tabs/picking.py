@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from alps_app.depth import DepthModel
 from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.gui import dialogs
 from alps_app.gui.common import CancelledCallback, ProgressCallback, TaskPanel, show_error
@@ -212,6 +213,9 @@ class PickingTab(QWidget):
         self.display.colormapChanged.connect(self._on_colormap)
         self.display.axesChanged.connect(self._on_axes)
         self.display.permittivityChanged.connect(self._on_permittivity)
+        self._depth_model: tuple[DepthModel | None, ...] = ()  # (model,) once chosen here
+        self.display.depth_model.modelChosen.connect(self.set_depth_model)
+        self.display.depth_model.failed.connect(lambda message: show_error(self, message))
         self.display.levelsChanged.connect(self.view.set_levels)
         self.view.set_colormap(self.display.combo_cmap.currentText())
 
@@ -446,6 +450,10 @@ class PickingTab(QWidget):
         self._watched = layerset
         rg = state.radargram
         self.display.show_permittivity(rg.permittivity)
+        if self._depth_model:  # chosen in this window: every file gets it
+            layerset.chosen_depth_model = self._depth_model[0]
+        self.display.depth_model.show_model(layerset.chosen_depth_model)
+        self.view.set_depth_model(layerset.chosen_depth_model)
         self._show_sections()
         self.interaction.set_mode(self.interaction.mode)
         self._init_contrast(rg)
@@ -863,6 +871,18 @@ class PickingTab(QWidget):
         state.radargram = rg
         state.layerset.attach(rg)
         self._show_sections()
+
+    def set_depth_model(self, model: DepthModel | None) -> None:
+        """Make ``model`` the depth model of every loaded file's session (None: the constant
+        permittivity), for the depth axis, the read-out and every export."""
+        self._depth_model = (model,)
+        for state in self.files:
+            if state.layerset is not None:
+                state.layerset.chosen_depth_model = model
+        self.display.depth_model.show_model(model)
+        self.view.set_depth_model(model)
+        if model is not None:
+            self.say(f"Depth model: {model.description}")
 
     def _on_nhp(self) -> None:
         self.settings.default_nhp = self.tracing.nhp()
