@@ -1,5 +1,6 @@
-"""The Depth model row of the Display panel: constant permittivity, or a density profile loaded
-from a CSV (``depth_m,density_kg_m3``) or a TOML model (:mod:`alps_app.depth`).
+"""The depth model control of the Display panel (beside the permittivity): constant
+permittivity, or a density profile loaded from a CSV (``depth_m,density_kg_m3``) or a TOML
+model (:mod:`alps_app.depth`).
 
 The control holds no model of its own beyond what it shows: it emits the model the user chose
 (``None``: back to the constant permittivity of the Permittivity box) and the picking tab gives
@@ -18,7 +19,19 @@ from alps_app.errors import ALPSError
 from alps_app.gui import dialogs
 
 DEPTH_MODEL_FILTER = "Density profile or depth model (*.csv *.toml);;All files (*)"
-CONSTANT_TEXT = "constant permittivity"
+CONSTANT_TEXT = "constant"
+
+
+def model_name(model: DepthModel) -> str:
+    """A short name of ``model``: the profile's file, or the kind of parametric profile."""
+    d = model.to_dict()
+    if d["model"] == "constant":
+        return f"permittivity {d['permittivity']:g}"
+    if d.get("source"):
+        return Path(d["source"]).name
+    return {"measured": "density profile", "exponential": "exponential"}.get(
+        d["profile"], "Herron-Langway"
+    )
 
 
 class DepthModelControl(QWidget):
@@ -39,7 +52,7 @@ class DepthModelControl(QWidget):
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.label = QLabel(CONSTANT_TEXT, self)
-        self.label.setMinimumWidth(60)
+        self.label.setMinimumWidth(40)
         self.button_load = QToolButton(self)
         self.button_load.setText("Load...")
         self.button_load.setToolTip(
@@ -78,6 +91,6 @@ class DepthModelControl(QWidget):
             self.label.setText(CONSTANT_TEXT)
             self.label.setToolTip("Depth at the relative permittivity of the Permittivity box")
         else:
-            self.label.setText(model.description.split(";")[0].split(" (")[0])
+            self.label.setText(model_name(model))
             self.label.setToolTip(model.description)
         self.button_clear.setEnabled(model is not None)

@@ -19,6 +19,7 @@ from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
 from alps_app.depth import DepthModel
 from alps_app.gui.decimated_image import DecimatedImage
+from alps_app.gui.depth_control import model_name
 from alps_app.io.radargram import Radargram
 
 COLORMAPS: dict[str, tuple[str, bool]] = {
@@ -381,8 +382,7 @@ class RadargramView(pg.PlotWidget):
             lambda v: model.depth_m((np.asarray(v, float) - t0) * dt),
             lambda v: np.interp(v, depth, rows),
         )
-        name = model.description.split(";")[0].split(" (")[0]
-        self.getPlotItem().setLabel("left", f"Depth (m, {name})", color="k")
+        self.getPlotItem().setLabel("left", f"Depth (m, {model_name(model)})", color="k")
 
     # --- coordinates --------------------------------------------------------------------------
     def has_distance(self) -> bool:
