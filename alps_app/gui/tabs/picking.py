@@ -874,7 +874,7 @@ class PickingTab(QWidget):
 
     def set_depth_model(self, model: DepthModel | None) -> None:
         """Make ``model`` the depth model of every loaded file's session (None: the constant
-        permittivity), for the depth axis, the read-out and every export."""
+        permittivity), for the depth axis and every export."""
         self._depth_model = (model,)
         for state in self.files:
             if state.layerset is not None:

@@ -1,0 +1,71 @@
+"""Cost of depth through a firn density profile, against the constant-permittivity formula.
+
+Run with ``python benchmarks/bench_depth.py``. Every figure is printed with the ratio to a
+baseline measured in the same run:
+
+* ``DensityDepthModel.depth_m`` (Herron-Langway profile, Kovacs) of the picks of one layer of a
+  20,000-trace file, and of the 10 ticks of the GUI's depth axis (one call per redraw), against
+  ``ConstantPermittivity.depth_m`` of the same times;
+* the GeoPackage export of a 9-layer x 20,000-trace layer set against its CSV export.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from alps_app.depth import ConstantPermittivity, DensityDepthModel
+from alps_app.depth.density import HerronLangwayDensity
+from alps_app.io.radargram import Radargram
+from alps_app.picking.export import export_layers
+from alps_app.picking.layers import Layer, LayerSet
+
+N_TRACES = 20_000
+
+
+def best_of(fn, repeat: int = 5) -> float:
+    """Smallest wall time (s) of ``repeat`` calls of ``fn``."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def report(name: str, seconds: float, baseline: float) -> None:
+    print(f"{name:<48} {seconds * 1e3:9.3f} ms   x{seconds / baseline:7.1f} of the baseline")
+
+
+def main() -> None:
+    rng = np.random.default_rng(1)
+    model = DensityDepthModel(HerronLangwayDensity(330.0, 244.0, 0.35))
+    constant = ConstantPermittivity(2.0)
+    picks = np.sort(rng.uniform(0, 800, N_TRACES))
+    ticks = np.linspace(0, 800, 10)
+    base = best_of(lambda: constant.depth_m(picks))
+    report("constant permittivity, 20,000 picks", base, base)
+    report("Herron-Langway profile, 20,000 picks", best_of(lambda: model.depth_m(picks)), base)
+    tick_base = best_of(lambda: constant.depth_m(ticks))
+    report("constant permittivity, 10 axis ticks", tick_base, tick_base)
+    report(
+        "Herron-Langway profile, 10 axis ticks", best_of(lambda: model.depth_m(ticks)), tick_base
+    )
+
+    lat = 72.5 + 1e-4 * np.arange(N_TRACES)
+    rg = Radargram(np.zeros((4, N_TRACES), np.float32), 0.2, lat=lat, lon=np.full(N_TRACES, -38.0))
+    layerset = LayerSet(radargram=rg, depth_model=model)
+    for i in range(9):
+        layerset.insert(Layer(id=i + 1, picks=np.full(N_TRACES, 1 + i % 3), name=f"L{i}"))
+    with tempfile.TemporaryDirectory() as tmp:
+        csv_time = best_of(lambda: export_layers(Path(tmp) / "l.csv", layerset), 2)
+        report("CSV export, 9 layers x 20,000 traces", csv_time, csv_time)
+        gpkg = best_of(lambda: export_layers(Path(tmp) / "l.gpkg", layerset, "auto"), 2)
+        report("GeoPackage export (EPSG:3413), same layers", gpkg, csv_time)
+
+
+if __name__ == "__main__":
+    main()
