@@ -9,22 +9,26 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from alps_app.errors import ALPSParameterError
-from alps_app.io import read_radargram
-from alps_app.io.radargram import Radargram
-from alps_app.picking.commands import AddLayer
-from alps_app.picking.layers import MODES, Layer, LayerSet
-from alps_app.processing import apply_recipe, load_recipe
+from alps_app.picking.tracer import DEFAULT_MODE, MODES
 
 from .export import OUTPUT_SUFFIXES, add_force_argument, check_output, write_output
 from .geo_options import add_geo_arguments, apply_depth_model
+
+if TYPE_CHECKING:
+    from alps_app.io.radargram import Radargram
+    from alps_app.picking.layers import Layer
 
 NO_RECIPE = "none"
 
 
 def read_processed(path: str | os.PathLike[str], recipe: str = NO_RECIPE) -> Radargram:
     """Read a radargram and apply a processing recipe (``"none"``: the data as stored)."""
+    from alps_app.io import read_radargram
+    from alps_app.processing import apply_recipe, load_recipe
+
     rg = read_radargram(path)
     if recipe == NO_RECIPE:
         return rg
@@ -55,13 +59,21 @@ def add_window_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--N", type=int, default=200, help="search window, samples (200)")
     parser.add_argument("--H", type=int, default=20, help="shift window, samples (20)")
     parser.add_argument("--P", type=int, default=4, help="peak window, samples (4)")
-    parser.add_argument("--mode", choices=MODES, default="alps", help="tracing mode (alps)")
+    parser.add_argument(
+        "--mode",
+        choices=MODES,
+        default=DEFAULT_MODE,
+        help=f"tracing mode ({DEFAULT_MODE}; alps: the original ALPS algorithm)",
+    )
     parser.add_argument(
         "--polarity", type=int, choices=(1, -1), default=1, help="1: maxima, -1: minima"
     )
 
 
 def run(args: argparse.Namespace) -> int:
+    from alps_app.picking.commands import AddLayer
+    from alps_app.picking.layers import LayerSet
+
     out = Path(args.out)
     if out.suffix.lower() not in OUTPUT_SUFFIXES:
         raise ALPSParameterError(f"--out must end in one of {', '.join(OUTPUT_SUFFIXES)}")

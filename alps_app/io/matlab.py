@@ -11,18 +11,28 @@ the sample count, else 1 ns so that the time axis counts samples); ``permittivit
 
 from __future__ import annotations
 
+import io
 import json
 import os
+import struct
+import zlib
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
 from alps_app.atomic import atomic_target
 from alps_app.checked_hdf5 import open_file
-from alps_app.errors import ALPSFormatError
+from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.mat5_check import check_mat5
-from alps_app.io.radargram import ProcessingStep, Radargram
+from alps_app.io.radargram import (
+    MAX_FIRST_SAMPLE,
+    PERMITTIVITY_RANGE,
+    SAMPLE_INTERVAL_RANGE_NS,
+    ProcessingStep,
+    Radargram,
+    physical_value,
+)
 
 DATA_NAMES = ("data", "samp", "radargram")
 """Variable names taken as the radargram matrix, in order of preference."""
@@ -113,9 +123,26 @@ def _radargram_matrix(path: str | os.PathLike[str], variables: dict[str, Any]) -
 
 def _scalar(variables: dict[str, Any], name: str) -> float | None:
     value = variables.get(name)
-    if isinstance(value, np.ndarray) and value.size == 1 and np.isfinite(value).all():
+    if (
+        isinstance(value, np.ndarray)
+        and value.size == 1
+        and value.dtype.kind in "iuf"
+        and np.isfinite(value).all()
+    ):
         return float(value.ravel()[0])
     return None
+
+
+def _checked(
+    path: str | os.PathLike[str], name: str, value: float | None, low: float, high: float
+) -> float | None:
+    """``value`` of the variable ``name`` when in ``[low, high]``; a format error otherwise."""
+    if value is None:
+        return None
+    try:
+        return physical_value(name, value, low, high)
+    except ALPSParameterError as exc:
+        raise ALPSFormatError(path, str(exc)) from None
 
 
 def _per_trace(
@@ -168,14 +195,19 @@ def radargram_from_variables(path: str | os.PathLike[str], variables: dict[str, 
     if data.size == 0 or not np.isfinite(data).all():
         raise ALPSFormatError(path, f"variable {key!r} is empty or holds non-finite values")
     n_samples, n_traces = data.shape
-    dt_ns = _scalar(variables, "sample_interval_ns")
-    range_ns = _scalar(variables, "range_ns")
-    if dt_ns is None and range_ns is not None:
-        dt_ns = range_ns / n_samples
-    if dt_ns is None or dt_ns <= 0:
+    low, high = SAMPLE_INTERVAL_RANGE_NS
+    dt_ns = _checked(
+        path, "sample_interval_ns", _scalar(variables, "sample_interval_ns"), low, high
+    )
+    range_ns = _checked(path, "range_ns", _scalar(variables, "range_ns"), 0.0, high * n_samples)
+    if dt_ns is None and range_ns is not None and range_ns > 0:
+        dt_ns = _checked(path, "range_ns / samples", range_ns / n_samples, low, high)
+    if dt_ns is None:
         dt_ns = 1.0
-    eps = _scalar(variables, "permittivity")
-    first = _scalar(variables, "first_sample")
+    eps = _checked(
+        path, "permittivity", _scalar(variables, "permittivity"), 0.0, PERMITTIVITY_RANGE[1]
+    )
+    first = _checked(path, "first_sample", _scalar(variables, "first_sample"), 0, MAX_FIRST_SAMPLE)
     return Radargram(
         data=data,
         sample_interval_ns=dt_ns,
@@ -188,17 +220,50 @@ def radargram_from_variables(path: str | os.PathLike[str], variables: dict[str, 
     )
 
 
+MAT_HEADER_BYTES = 128
+"""Length of the descriptive header of a MATLAB v5 file."""
+
+MI_COMPRESSED = 15
+"""Data type of a zlib-compressed element of a MATLAB v5 file (MAT-file format, table 1-1)."""
+
+_COMPRESS_CHUNK_BYTES = 1 << 22
+
+
+def _write_compressed_element(fh: BinaryIO, element: memoryview) -> None:
+    """Append ``element`` (a complete uncompressed data element) as a compressed element.
+
+    The element is compressed in pieces of :data:`_COMPRESS_CHUNK_BYTES`, so that Ctrl-C
+    stops a large write within a fraction of a second (one ``zlib.compress`` of a whole
+    radargram ignores it for a minute); its byte count is written once known.
+    """
+    tag_at = fh.tell()
+    fh.write(struct.pack("=II", MI_COMPRESSED, 0))
+    compressor = zlib.compressobj()
+    size = 0
+    for start in range(0, len(element), _COMPRESS_CHUNK_BYTES):
+        piece = compressor.compress(element[start : start + _COMPRESS_CHUNK_BYTES])
+        size += fh.write(piece)
+    size += fh.write(compressor.flush())
+    if size >= 2**32:
+        raise ALPSParameterError("the radargram is too large for a MATLAB v5 file (4 GiB)")
+    end = fh.tell()
+    fh.seek(tag_at)
+    fh.write(struct.pack("=II", MI_COMPRESSED, size))
+    fh.seek(end)
+
+
 def write_mat_radargram(path: str | os.PathLike[str], rg: Radargram) -> None:
     """Write ``rg`` as a MATLAB v5 file that :func:`read_mat_radargram` and MATLAB read.
 
     Variables: ``data`` (single, samples x traces), ``sample_interval_ns``, ``permittivity``,
     ``first_sample``, ``history`` (JSON text) and, when positions exist, ``latlon`` (traces x 2)
-    and ``elevation``.
+    and ``elevation``, each a compressed element. The data element is laid out by
+    :func:`scipy.io.savemat` and compressed here in pieces (:func:`_write_compressed_element`),
+    so the write can be interrupted.
     """
     import scipy.io
 
     variables: dict[str, Any] = {
-        "data": rg.data,
         "sample_interval_ns": float(rg.sample_interval_ns),
         "permittivity": float(rg.permittivity),
         "first_sample": float(rg.first_sample),
@@ -208,7 +273,17 @@ def write_mat_radargram(path: str | os.PathLike[str], rg: Radargram) -> None:
         variables["latlon"] = np.column_stack([rg.lat, rg.lon])
     if rg.elevation is not None:
         variables["elevation"] = rg.elevation[:, None]
-    with atomic_target(path) as tmp:
-        scipy.io.savemat(
-            tmp, variables, appendmat=False, format="5", do_compression=True, oned_as="column"
-        )
+    options = {"format": "5", "oned_as": "column"}
+    head = io.BytesIO()
+    scipy.io.savemat(head, variables, do_compression=True, **options)
+    matrix = io.BytesIO()
+    scipy.io.savemat(matrix, {"data": rg.data}, do_compression=False, **options)
+    with (
+        atomic_target(path) as tmp,
+        open(tmp, "wb") as fh,
+        head.getbuffer() as small,
+        matrix.getbuffer() as element,
+    ):
+        fh.write(small[:MAT_HEADER_BYTES])
+        _write_compressed_element(fh, element[MAT_HEADER_BYTES:])
+        fh.write(small[MAT_HEADER_BYTES:])

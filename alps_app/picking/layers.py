@@ -28,7 +28,7 @@ from alps_app.io.radargram import (
     Radargram,
     twtt_from_rows,
 )
-from alps_app.picking.tracer import MODES, PreparedRadargram, validate_window_sizes
+from alps_app.picking.tracer import DEFAULT_MODE, MODES, PreparedRadargram, validate_window_sizes
 from alps_app.processing.surface import (
     detect_surface_rows,
     twtt_below_surface_ns,
@@ -102,7 +102,7 @@ class Layer:
     N: int = 200
     H: int = 20
     P: int = 4
-    mode: str = "alps"
+    mode: str = DEFAULT_MODE
     polarity: int = 1
     seeds: list[tuple[int, int]] = field(default_factory=list)
     visible: bool = True

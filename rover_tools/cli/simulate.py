@@ -7,6 +7,7 @@ import sys
 
 from alps_app.interrupts import INTERRUPTED_EXIT
 from alps_app.output_paths import same_file
+from alps_app.progress import Task
 from rover_tools.cli.arguments import (
     MAX_RUNS,
     add_force_argument,
@@ -17,15 +18,6 @@ from rover_tools.cli.arguments import (
     worker_count,
 )
 from rover_tools.errors import ParameterError
-from rover_tools.logio import check_log_suffix, write_log
-from rover_tools.simulation.engine import simulate
-from rover_tools.simulation.montecarlo import (
-    MonteCarloInterrupted,
-    run_montecarlo,
-    write_summary_csv,
-)
-from rover_tools.simulation.plotting import plot_result
-from rover_tools.simulation.scenario import load_scenario
 
 SEED = bounded_int(0, 2**63 - 1)
 """argparse type of a random seed."""
@@ -73,6 +65,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_simulate(args: argparse.Namespace) -> int:
+    from rover_tools.logio import check_log_suffix, write_log
+    from rover_tools.simulation.engine import simulate
+    from rover_tools.simulation.plotting import plot_result
+    from rover_tools.simulation.scenario import load_scenario
+
     check_plot("--plot", args.plot)
     for option, path in (("--out", args.out), ("--csv", args.csv)):
         if path is not None:
@@ -96,11 +93,19 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 def run_monte_carlo(args: argparse.Namespace) -> int:
     """Run the Monte Carlo; on Ctrl-C write the runs that finished and exit with code 130."""
+    from rover_tools.simulation.montecarlo import (
+        MonteCarloInterrupted,
+        run_montecarlo,
+        write_summary_csv,
+    )
+    from rover_tools.simulation.scenario import load_scenario
+
     check_outputs([("--out", args.out)], [args.scenario])
     scenario = load_scenario(args.scenario)
 
-    def progress(done: int, total: int) -> None:
-        print(f"\r{done}/{total} runs", end="", file=sys.stderr, flush=True)
+    task = Task(
+        lambda _fraction, message: print(f"\r{message}", end="", file=sys.stderr, flush=True)
+    )
 
     try:
         summaries = run_montecarlo(
@@ -109,7 +114,7 @@ def run_monte_carlo(args: argparse.Namespace) -> int:
             seed=args.seed,
             workers=args.workers,
             scheduler=args.scheduler,
-            progress=progress,
+            task=task,
         )
     except MonteCarloInterrupted as stop:
         print(file=sys.stderr)

@@ -29,20 +29,17 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.common import (
-    CancelledCallback,
-    ProgressCallback,
-    TaskCancelled,
     TaskPanel,
     colour_key,
     make_plot_widget,
     show_error,
 )
+from alps_app.progress import Task
 from rover_tools.errors import RoverToolsError
 from rover_tools.logio import write_log
 from rover_tools.logs import WHEELS, RoverLog
 from rover_tools.simulation import (
     Scenario,
-    SimulationCancelled,
     SimulationResult,
     plot_result,
     scenario_names,
@@ -189,15 +186,8 @@ class TruthModelTab(QWidget):
             return False
         seed = None if self.seed.value() < 0 else self.seed.value()
 
-        def work(progress: ProgressCallback, cancelled: CancelledCallback) -> SimulationResult:
-            def report(fraction: float) -> bool:
-                progress(fraction, f"Simulating {scenario.name}")
-                return cancelled()
-
-            try:
-                return simulate(scenario, seed=seed, progress=report)
-            except SimulationCancelled:
-                raise TaskCancelled(f"simulation of {scenario.name} cancelled") from None
+        def work(task: Task) -> SimulationResult:
+            return simulate(scenario, seed=seed, task=task)
 
         self.scenario = scenario
         return self.tasks.run(work, self.show_result, label=f"Simulating {scenario.name}")
