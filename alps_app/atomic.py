@@ -137,7 +137,7 @@ def _commit(tmp: Path, final: Path) -> None:
 
 @contextlib.contextmanager
 def atomic_targets(
-    path: str | os.PathLike[str], *sidecars: str | os.PathLike[str] | None
+    path: str | os.PathLike[str], *sidecars: str | os.PathLike[str]
 ) -> Iterator[tuple[Path, ...]]:
     """Yield temporary paths for a file and its sidecars, moved onto them when the block succeeds.
 
@@ -145,10 +145,10 @@ def atomic_targets(
     on the same file system) and keep the destination's suffix (some writers choose the format
     from it). Each result gets the permissions of the file it replaces, or those of a newly
     created file (the temporary itself is private), and is flushed to disk (fsync) before the
-    rename. A temporary left empty by the block means "no such sidecar": the old sidecar is
-    removed. The old sidecars are removed before the main file is replaced, so a crash in
-    between can leave a file without its sidecar but never with the sidecar of its previous
-    content. ``None`` in ``sidecars`` yields None.
+    rename. A sidecar temporary left empty by the block means "no such sidecar": the old
+    sidecar is removed. The old sidecars are removed before the main file is replaced, so a
+    crash in between can leave a file without its sidecar but never with the sidecar of its
+    previous content.
 
     If the block raises (or is interrupted), every temporary is removed and the destinations are
     left untouched; an :class:`OSError` of the block (a full disk, a file-size limit) is raised
@@ -159,33 +159,30 @@ def atomic_targets(
     ALPSWriteError
         A temporary cannot be created, or a result cannot be flushed or renamed.
     """
-    finals = [Path(p) if p is not None else None for p in (path, *sidecars)]
-    temps: list[Path | None] = []
+    main, *others = finals = [Path(p) for p in (path, *sidecars)]
+    temps: list[Path] = []
     try:
         for final in finals:
-            temps.append(None if final is None else _new_temporary(final))
-        written = temps[0]
+            temps.append(_new_temporary(final))
         try:
             yield tuple(temps)
         except ALPSWriteError:
             raise
         except OSError as exc:  # a full disk, a file-size limit
-            raise ALPSWriteError(finals[0], f"could not be written ({exc})") from exc
-        for tmp, final in zip(temps[1:], finals[1:]):
-            if tmp is not None and final is not None and final.exists():
-                try:
-                    final.unlink()
-                except OSError as exc:
-                    raise ALPSWriteError(final, f"cannot remove the old file ({exc})") from exc
-        assert written is not None
-        _commit(written, finals[0])
-        for tmp, final in zip(temps[1:], finals[1:]):
-            if tmp is not None and final is not None and tmp.stat().st_size:
+            raise ALPSWriteError(main, f"could not be written ({exc})") from exc
+        for final in others:
+            try:
+                final.unlink(missing_ok=True)
+            except OSError as exc:
+                raise ALPSWriteError(final, f"cannot remove the old file ({exc})") from exc
+        _commit(temps[0], main)
+        for tmp, final in zip(temps[1:], others):
+            if tmp.stat().st_size:
                 _commit(tmp, final)
     finally:
         for tmp in temps:
-            if tmp is not None and tmp.exists():
-                tmp.unlink()
+            with contextlib.suppress(OSError):
+                tmp.unlink(missing_ok=True)
 
 
 @contextlib.contextmanager
