@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (
 from superqt import QLabeledDoubleRangeSlider
 
 from alps_app.gui import dialogs
+from alps_app.gui.depth_control import DepthModelControl
 from alps_app.gui.radargram_view import COLORMAPS
 from alps_app.picking.tracer import DEFAULT_MODE, MODES
 
@@ -147,7 +148,11 @@ class DisplaySettings(QGroupBox):
         form.addRow("Colour map", self.combo_cmap)
         form.addRow("Horizontal", self.combo_x)
         form.addRow("Vertical", self.combo_y)
-        form.addRow("Permittivity", self.spin_eps)
+        self.depth_model = DepthModelControl(self)
+        depth_row = QHBoxLayout()
+        depth_row.addWidget(self.spin_eps)
+        depth_row.addWidget(self.depth_model, 1)
+        form.addRow("Permittivity", depth_row)
         form.addRow(QLabel("Contrast (amplitude range shown)", self))
         form.addRow(self.contrast)
         self.combo_cmap.currentTextChanged.connect(self.colormapChanged)
