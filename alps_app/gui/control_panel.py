@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (
 from superqt import QLabeledDoubleRangeSlider
 
 from alps_app.gui import dialogs
+from alps_app.gui.depth_control import DepthModelControl
 from alps_app.gui.radargram_view import COLORMAPS
 from alps_app.picking.tracer import DEFAULT_MODE, MODES
 
@@ -69,6 +70,12 @@ class TracingSettings(QGroupBox):
             "global (default): jump-free path through the whole file, picks on the raw peak; "
             "alps: the original ALPS algorithm (greedy, trace by trace)"
         )
+        self.combo_polarity = QComboBox(self)
+        self.combo_polarity.addItem("+", 1)
+        self.combo_polarity.addItem("-", -1)
+        self.combo_polarity.setToolTip(
+            "Polarity the tracer follows and a click snaps to: + maxima, - minima"
+        )
         info = QToolButton(self)
         info.setText("?")
         info.setToolTip("What are N, H and P?")
@@ -79,6 +86,7 @@ class TracingSettings(QGroupBox):
         form.addRow("Peak window P", self.spin_p)
         row = QHBoxLayout()
         row.addWidget(self.combo_mode, 1)
+        row.addWidget(self.combo_polarity)
         row.addWidget(info)
         form.addRow("Tracer", row)
         for spin in (self.spin_n, self.spin_h, self.spin_p):
@@ -89,9 +97,11 @@ class TracingSettings(QGroupBox):
         return self.spin_n.value(), self.spin_h.value(), self.spin_p.value()
 
     def parameters(self) -> dict[str, Any]:
-        """Keyword arguments of a new layer: ``N``, ``H``, ``P`` and the tracer ``mode``."""
+        """Keyword arguments of a new layer: ``N``, ``H``, ``P``, the tracer ``mode`` and the
+        ``polarity`` (+1 maxima, -1 minima)."""
         n, h, p = self.nhp()
-        return {"N": n, "H": h, "P": p, "mode": self.combo_mode.currentText()}
+        mode, polarity = self.combo_mode.currentText(), int(self.combo_polarity.currentData())
+        return {"N": n, "H": h, "P": p, "mode": mode, "polarity": polarity}
 
 
 class DisplaySettings(QGroupBox):
@@ -138,7 +148,11 @@ class DisplaySettings(QGroupBox):
         form.addRow("Colour map", self.combo_cmap)
         form.addRow("Horizontal", self.combo_x)
         form.addRow("Vertical", self.combo_y)
-        form.addRow("Permittivity", self.spin_eps)
+        self.depth_model = DepthModelControl(self)
+        depth_row = QHBoxLayout()
+        depth_row.addWidget(self.spin_eps)
+        depth_row.addWidget(self.depth_model, 1)
+        form.addRow("Permittivity", depth_row)
         form.addRow(QLabel("Contrast (amplitude range shown)", self))
         form.addRow(self.contrast)
         self.combo_cmap.currentTextChanged.connect(self.colormapChanged)
