@@ -19,7 +19,10 @@ from hypothesis import HealthCheck, settings
 
 REPO = Path(__file__).resolve().parents[2]
 
-CASE_WAIT_S = 20.0
+START_WAIT_S = 300.0
+"""Time the worker may take to start (its imports, on a loaded machine), s."""
+
+CASE_WAIT_S = 30.0
 """Time the parent waits for the answer to one case, s (the worker's alarm is shorter)."""
 
 FUZZ = settings(
@@ -40,7 +43,7 @@ class Worker:
 
     def _start(self) -> subprocess.Popen:
         env = {**os.environ, "PYTHONPATH": str(REPO), "QT_QPA_PLATFORM": "offscreen"}
-        return subprocess.Popen(
+        proc = subprocess.Popen(
             [sys.executable, "-m", "tests.fuzz.worker"],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
@@ -49,6 +52,12 @@ class Worker:
             cwd=REPO,
             env=env,
         )
+        ready, _, _ = select.select([proc.stdout], [], [], START_WAIT_S)
+        if not ready or proc.stdout.readline().strip() != "ready":
+            proc.kill()
+            proc.wait()
+            raise AssertionError(f"the fuzz worker did not start in {START_WAIT_S:.0f} s")
+        return proc
 
     def run(self, case: dict) -> None:
         """Run ``case``; raise AssertionError describing the finding, if any."""

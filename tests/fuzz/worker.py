@@ -122,6 +122,8 @@ def main() -> None:
     signal.signal(signal.SIGALRM, _alarm)
     readers, typed = _readers(), _typed_errors()
     channel = sys.stdout
+    channel.write("ready\n")  # imports done: the parent's case timeout starts counting now
+    channel.flush()
     for line in sys.stdin:
         result = run_case(json.loads(line), readers, typed)
         channel.write(json.dumps(result) + "\n")
