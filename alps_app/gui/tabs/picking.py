@@ -17,6 +17,7 @@ import numpy as np
 from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, Signal
 from PySide6.QtWidgets import QWidget
 
+from alps_app.depth import DepthModel
 from alps_app.errors import ALPSError
 from alps_app.gui import dialogs
 from alps_app.gui.autosave_timer import AutosaveTimer
@@ -103,6 +104,9 @@ class PickingTab(QWidget):
         self.display.colormapChanged.connect(self._on_colormap)
         self.display.axesChanged.connect(self._on_axes)
         self.display.permittivityChanged.connect(self._on_permittivity)
+        self._depth_model: tuple[DepthModel | None, ...] = ()  # (model,) once chosen here
+        self.display.depth_model.modelChosen.connect(self.set_depth_model)
+        self.display.depth_model.failed.connect(lambda message: show_error(self, message))
         self.display.levelsChanged.connect(self.view.set_levels)
         self.view.cursorMoved.connect(self._on_cursor)
         self.transect.file_loaded.connect(self._on_file_loaded)
@@ -118,7 +122,17 @@ class PickingTab(QWidget):
         file_menu += [self.act_export, None, self.act_prev, self.act_next, self.act_propagate_all]
         return [
             ("&File", file_menu),
-            ("&Edit", [self.act_undo, self.act_redo, None, *self.mode_actions.values()]),
+            (
+                "&Edit",
+                [
+                    self.act_undo,
+                    self.act_redo,
+                    None,
+                    *self.mode_actions.values(),
+                    None,
+                    self.act_next_flag,
+                ],
+            ),
             ("&Processing", [self.act_process, self.act_process_file]),
         ]
 
@@ -276,6 +290,10 @@ class PickingTab(QWidget):
         self._watched = layerset
         rg = state.radargram
         self.display.show_permittivity(rg.permittivity)
+        if self._depth_model:  # chosen in this window: every file gets it
+            layerset.chosen_depth_model = self._depth_model[0]
+        self.display.depth_model.show_model(layerset.chosen_depth_model)
+        self.view.set_depth_model(layerset.chosen_depth_model)
         self._show_sections()
         self.interaction.set_mode(self.interaction.mode)
         self._init_contrast(rg)
@@ -346,6 +364,18 @@ class PickingTab(QWidget):
             return
         state.set_permittivity(value)
         self._show_sections()
+
+    def set_depth_model(self, model: DepthModel | None) -> None:
+        """Make ``model`` the depth model of every loaded file's session (None: the constant
+        permittivity), for the depth axis and every export."""
+        self._depth_model = (model,)
+        for state in self.files:
+            if state.layerset is not None:
+                state.layerset.chosen_depth_model = model
+        self.display.depth_model.show_model(model)
+        self.view.set_depth_model(model)
+        if model is not None:
+            self.say(f"Depth model: {model.description}")
 
     def _on_nhp(self) -> None:
         self.settings.default_nhp = self.tracing.nhp()
