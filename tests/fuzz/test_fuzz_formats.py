@@ -12,12 +12,10 @@ import functools
 import tempfile
 from pathlib import Path
 
-import pytest
 import scipy.io
 from hypothesis import given
 from hypothesis import strategies as st
 
-from tests.fuzz import harness
 from tests.fuzz.harness import FUZZ, files
 from tests.fuzz.samples import flip_bytes, replace_numbers
 from tests.io import radar_format_files as formats
@@ -51,18 +49,6 @@ def _read(worker, target: str, **replaced: bytes) -> None:
             "files": files(**{**base, **replaced}),
         }
     )
-
-
-@pytest.fixture(scope="module", autouse=True)
-def patient_worker(worker):
-    """Give the worker time for its imports and each case a wait that a loaded machine meets;
-    the worker's own alarm still reports a case that hangs."""
-    wait, harness.CASE_WAIT_S = harness.CASE_WAIT_S, 180.0
-    try:
-        _read(worker, "prof.rd3")
-        yield
-    finally:
-        harness.CASE_WAIT_S = wait
 
 
 @FUZZ
