@@ -7,7 +7,7 @@ Usage::
     alps --demo                # open the bundled sample transect
     alps --demo --screenshot OUT.png [--tab NAME] [--mode MODE]
                                # render the window offscreen (sample layers picked) and exit;
-                               # PNG screenshots use a 256-colour palette to stay small
+                               # the PNG keeps the window's full colour
 """
 
 from __future__ import annotations
@@ -96,15 +96,10 @@ def stop_workers(window: QWidget, timeout_s: float = 10.0) -> None:
 
 
 def save_screenshot(widget: QWidget, path: Path) -> bool:
-    """Save an image of ``widget``; PNGs get a 256-colour palette to stay small."""
-    from PySide6.QtCore import Qt
+    """Save an image of ``widget`` in full colour (24-bit RGB, no palette)."""
     from PySide6.QtGui import QImage
 
-    image = widget.grab().toImage()
-    if path.suffix.lower() == ".png":
-        image = image.convertToFormat(
-            QImage.Format.Format_Indexed8, Qt.ImageConversionFlag.ThresholdDither
-        )
+    image = widget.grab().toImage().convertToFormat(QImage.Format.Format_RGB888)
     return image.save(str(path))
 
 

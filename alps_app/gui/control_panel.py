@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
-import numpy as np
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (
     QComboBox,
@@ -13,14 +13,15 @@ from PySide6.QtWidgets import (
     QGroupBox,
     QHBoxLayout,
     QLabel,
+    QScrollArea,
     QSpinBox,
     QToolButton,
     QWidget,
 )
-from superqt import QLabeledDoubleRangeSlider
 
 from alps_app.gui import dialogs
 from alps_app.gui.radargram_view import COLORMAPS
+from alps_app.processing.display import BACKGROUNDS, GAINS, DisplayTransform, contrast_label
 
 NHP_INFO = (
     "<b>Search window N</b> (samples): length of the trace segment compared between "
@@ -32,6 +33,23 @@ NHP_INFO = (
     "the predicted position. Keep P small when layers are close together, so the tracer does "
     "not jump to a neighbour.<br><br>All three are even numbers and are kept per layer."
 )
+
+
+SIDE_PANEL_WIDTH = 330
+"""Width (pixels) of the picking tab's control panel."""
+
+
+def side_panel(panel: QWidget, parent: QWidget) -> QScrollArea:
+    """``panel`` in a vertical scroll area, so every control stays reachable on a short
+    screen (a 1366 x 768 field laptop)."""
+    scroll = QScrollArea(parent)
+    scroll.setWidget(panel)
+    scroll.setWidgetResizable(True)
+    scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+    scroll.setFrameShape(QScrollArea.Shape.NoFrame)
+    scroll.setFixedWidth(SIDE_PANEL_WIDTH + scroll.verticalScrollBar().sizeHint().width())
+    panel.setMaximumWidth(SIDE_PANEL_WIDTH)
+    return scroll
 
 
 def even_spin_box(value: int, lo: int, hi: int, tip: str, parent: QWidget) -> QSpinBox:
@@ -90,7 +108,10 @@ class TracingSettings(QGroupBox):
 
 
 class DisplaySettings(QGroupBox):
-    """The "Display" group: colour map, axis units, permittivity and contrast.
+    """The "Display" group: colour map, axis units, permittivity and the display transform.
+
+    The display transform (background removal, display gain, contrast) changes only the
+    picture, never the data the tracer sees (:mod:`alps_app.processing.display`).
 
     Signals
     -------
@@ -100,14 +121,14 @@ class DisplaySettings(QGroupBox):
         ``"depth"``) axis modes.
     permittivityChanged(float)
         Relative permittivity for the depth axis.
-    levelsChanged(float, float)
-        Amplitudes shown at the two ends of the colour map.
+    transformChanged(object)
+        The new :class:`~alps_app.processing.display.DisplayTransform`.
     """
 
     colormapChanged = Signal(str)
     axesChanged = Signal(str, str)
     permittivityChanged = Signal(float)
-    levelsChanged = Signal(float, float)
+    transformChanged = Signal(object)
 
     def __init__(self, colormap: str, parent: QWidget | None = None) -> None:
         super().__init__("Display", parent)
@@ -126,21 +147,56 @@ class DisplaySettings(QGroupBox):
         self.spin_eps.setDecimals(2)
         self.spin_eps.setSingleStep(0.05)
         self.spin_eps.setToolTip("Relative permittivity used to convert two-way time to depth")
-        self.contrast = QLabeledDoubleRangeSlider(Qt.Orientation.Horizontal, self)
-        self.contrast.setEdgeLabelMode(QLabeledDoubleRangeSlider.EdgeLabelMode.NoLabel)
-        self.contrast.setToolTip("Amplitudes shown as black and white")
+        self.combo_background = QComboBox(self)
+        for key, label in BACKGROUNDS.items():
+            self.combo_background.addItem(label, key)
+        self.combo_background.setToolTip(
+            "Display only: remove each trace's DC offset (median) or its running mean (dewow)"
+        )
+        self.combo_gain = QComboBox(self)
+        for key, label in GAINS.items():
+            self.combo_gain.addItem(label, key)
+        self.combo_gain.setToolTip(
+            "Display only: time-power gain t^p below the surface, or AGC over a window"
+        )
+        self.spin_gain = QDoubleSpinBox(self)
+        self.spin_gain.setDecimals(1)
+        self.combo_contrast = QComboBox(self)
+        self.combo_contrast.addItem("± k std. dev.", "sigma")
+        self.combo_contrast.addItem("percentile", "percentile")
+        self.combo_contrast.setToolTip(
+            "Black and white at k robust standard deviations, or at a percentile, "
+            "of the data below the direct wave"
+        )
+        self.spin_clip = QDoubleSpinBox(self)
+        self.spin_clip.setDecimals(1)
+        self.levels_label = QLabel(self)
+        self.levels_label.setWordWrap(True)
         form = QFormLayout(self)
         form.addRow("Colour map", self.combo_cmap)
         form.addRow("Horizontal", self.combo_x)
         form.addRow("Vertical", self.combo_y)
         form.addRow("Permittivity", self.spin_eps)
-        form.addRow(QLabel("Contrast (amplitude range shown)", self))
-        form.addRow(self.contrast)
+        form.addRow("Background", self.combo_background)
+        gain_row = QHBoxLayout()
+        gain_row.addWidget(self.combo_gain, 1)
+        gain_row.addWidget(self.spin_gain)
+        form.addRow("Gain", gain_row)
+        contrast_row = QHBoxLayout()
+        contrast_row.addWidget(self.combo_contrast, 1)
+        contrast_row.addWidget(self.spin_clip)
+        form.addRow("Contrast", contrast_row)
+        form.addRow(self.levels_label)
+        self._transform = DisplayTransform()
+        self.show_transform(self._transform)
         self.combo_cmap.currentTextChanged.connect(self.colormapChanged)
         self.combo_x.currentIndexChanged.connect(self._emit_axes)
         self.combo_y.currentIndexChanged.connect(self._emit_axes)
         self.spin_eps.valueChanged.connect(self.permittivityChanged)
-        self.contrast.valueChanged.connect(lambda v: self.levelsChanged.emit(*v))
+        for combo in (self.combo_background, self.combo_gain, self.combo_contrast):
+            combo.currentIndexChanged.connect(self._on_edit)
+        for spin in (self.spin_gain, self.spin_clip):
+            spin.valueChanged.connect(self._on_edit)
 
     def _emit_axes(self, _index: int) -> None:
         self.axesChanged.emit(*self.axis_modes())
@@ -155,13 +211,79 @@ class DisplaySettings(QGroupBox):
         self.spin_eps.setValue(value)
         self.spin_eps.blockSignals(False)
 
-    def reset_contrast(self, data_range: tuple[float, float], levels: tuple[float, float]) -> None:
-        """Set the slider's range to the data amplitudes and its handles to ``levels``."""
-        lo, hi = min(data_range[0], levels[0]), max(data_range[1], levels[1])
-        span = max(hi - lo, 1e-12)
-        self.contrast.blockSignals(True)
-        self.contrast.setDecimals(int(np.clip(3 - np.floor(np.log10(span)), 0, 6)))
-        self.contrast.setRange(lo, hi)
-        self.contrast.setSingleStep(span / 500)
-        self.contrast.setValue(levels)
-        self.contrast.blockSignals(False)
+    # --- the display transform ---------------------------------------------------------------
+    def transform(self) -> DisplayTransform:
+        """The display transform the widgets show."""
+        return self._transform
+
+    def show_transform(self, transform: DisplayTransform) -> None:
+        """Show ``transform`` in the widgets without emitting ``transformChanged``."""
+        widgets = (
+            self.combo_background,
+            self.combo_gain,
+            self.combo_contrast,
+            self.spin_gain,
+            self.spin_clip,
+        )
+        for w in widgets:
+            w.blockSignals(True)
+        self.combo_background.setCurrentIndex(self.combo_background.findData(transform.background))
+        self.combo_gain.setCurrentIndex(self.combo_gain.findData(transform.gain))
+        self.combo_contrast.setCurrentIndex(self.combo_contrast.findData(transform.contrast))
+        self._configure_spins(transform)
+        for w in widgets:
+            w.blockSignals(False)
+        self._transform = transform
+
+    def _configure_spins(self, t: DisplayTransform) -> None:
+        if t.gain == "agc":
+            self.spin_gain.setRange(1.0, 1000.0)
+            self.spin_gain.setSuffix(" ns")
+            self.spin_gain.setToolTip("AGC window, ns")
+            self.spin_gain.setValue(t.agc_ns)
+        else:
+            self.spin_gain.setRange(0.0, 4.0)
+            self.spin_gain.setSuffix("")
+            self.spin_gain.setToolTip("Exponent p of the time-power gain t^p")
+            self.spin_gain.setValue(t.tpow_exponent)
+        self.spin_gain.setEnabled(t.gain != "none")
+        if t.contrast == "sigma":
+            self.spin_clip.setRange(0.1, 50.0)
+            self.spin_clip.setSingleStep(0.5)
+            self.spin_clip.setPrefix("± ")
+            self.spin_clip.setSuffix(" σ")
+        else:
+            self.spin_clip.setRange(50.5, 100.0)
+            self.spin_clip.setSingleStep(0.5)
+            self.spin_clip.setPrefix("")
+            self.spin_clip.setSuffix(" %")
+        self.spin_clip.setValue(t.clip)
+
+    def _on_edit(self, *_args: object) -> None:
+        old = self._transform
+        gain = self.combo_gain.currentData()
+        contrast = self.combo_contrast.currentData()
+        clip = self.spin_clip.value()
+        if contrast != old.contrast:
+            clip = DisplayTransform().clip if contrast == "sigma" else 99.0
+        value = self.spin_gain.value()
+        new = replace(
+            old,
+            background=self.combo_background.currentData(),
+            gain=gain,
+            contrast=contrast,
+            clip=clip,
+            agc_ns=value if gain == "agc" and old.gain == "agc" else old.agc_ns,
+            tpow_exponent=value if gain == "tpow" and old.gain == "tpow" else old.tpow_exponent,
+        )
+        self.show_transform(new)
+        if new != old:
+            self.transformChanged.emit(new)
+
+    def show_levels(self, levels: tuple[float, float]) -> None:
+        """Say which amplitudes (after background removal and gain) end the colour map."""
+        lo, hi = levels
+        self.levels_label.setText(
+            f"{contrast_label(self._transform)} of the data below the direct wave: "
+            f"colour-map ends at {lo:.3g} and {hi:.3g}"
+        )

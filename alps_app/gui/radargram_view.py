@@ -17,8 +17,11 @@ from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
+from alps_app.errors import ALPSParameterError
 from alps_app.gui.decimated_image import DecimatedImage
 from alps_app.io.radargram import Radargram
+from alps_app.processing.display import DisplayTransform, display_image, display_levels
+from alps_app.processing.surface import surface_rows
 
 COLORMAPS: dict[str, tuple[str, bool]] = {
     "grey": ("", False),
@@ -43,23 +46,6 @@ def colormap(name: str) -> pg.ColorMap:
     if reverse:
         cmap.reverse()
     return cmap
-
-
-def robust_levels(
-    rg: Radargram, low_pct: float = 2.0, high_pct: float = 98.0
-) -> tuple[float, float]:
-    """Display levels (amplitude) from percentiles of the middle trace, as ALPS sets its contrast.
-
-    Falls back to the whole image when the middle trace is constant or not finite.
-    """
-    middle = rg.data[:, rg.n_traces // 2]
-    for values in (middle, rg.data):
-        finite = values[np.isfinite(values)]
-        if finite.size:
-            lo, hi = np.percentile(finite, [low_pct, high_pct])
-            if hi > lo:
-                return float(lo), float(hi)
-    return 0.0, 1.0
 
 
 @dataclass(frozen=True)
@@ -90,45 +76,91 @@ class LayerCurve:
     highlighted: bool = False
 
 
+Mapping = Callable[[np.ndarray], np.ndarray]
+Segment = tuple[float, float, Mapping, Mapping]
+"""A stretch ``[start, end)`` of scene coordinates with its own mapping to display units and
+back."""
+
+
 class MappedAxis(pg.AxisItem):
     """An axis whose ticks are placed and labelled in a display unit mapped from scene units.
 
-    ``forward`` maps scene coordinates to display values and ``inverse`` back; both must be
-    monotonically increasing. Ticks are chosen at round display values.
+    The scene is cut into segments (one per file for the file's own trace numbering), each
+    with a monotonically increasing ``forward`` (scene -> display) and ``inverse`` mapping.
+    Ticks are chosen at round display values within every visible segment. The view range may
+    arrive in either order (an inverted axis hands it over as (max, min)).
     """
 
     def __init__(self, orientation: str, **kwargs) -> None:
         super().__init__(orientation, **kwargs)
-        self._forward: Callable[[np.ndarray], np.ndarray] | None = None
-        self._inverse: Callable[[np.ndarray], np.ndarray] | None = None
+        self._segments: list[Segment] = []
         self.enableAutoSIPrefix(False)
 
-    def set_mapping(
-        self,
-        forward: Callable[[np.ndarray], np.ndarray] | None,
-        inverse: Callable[[np.ndarray], np.ndarray] | None,
-    ) -> None:
+    def set_mapping(self, forward: Mapping | None, inverse: Mapping | None) -> None:
         """Use ``forward``/``inverse`` to convert scene <-> display units (None: identity)."""
-        self._forward, self._inverse = forward, inverse
+        if forward is None or inverse is None:
+            self.set_segments([])
+        else:
+            self.set_segments([(-np.inf, np.inf, forward, inverse)])
+
+    def set_segments(self, segments: Sequence[Segment]) -> None:
+        """Label each scene stretch with its own mapping (empty: scene units as they are)."""
+        self._segments = list(segments)
         self.picture = None
         self.update()
 
     def tickValues(self, minVal: float, maxVal: float, size: float):
-        if self._forward is None:
-            return super().tickValues(minVal, maxVal, size)
-        lo, hi = self._forward(np.array([minVal, maxVal], dtype=float))
-        if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo:
-            return []
-        levels = super().tickValues(float(lo), float(hi), size)
-        return [(spacing, list(self._inverse(np.asarray(v, dtype=float)))) for spacing, v in levels]
+        lo_view, hi_view = sorted((float(minVal), float(maxVal)))
+        if not self._segments:
+            return super().tickValues(lo_view, hi_view, size)
+        merged: dict[int, tuple[float, list[float]]] = {}
+        for start, end, forward, inverse in self._segments:
+            a, b = max(lo_view, start), min(hi_view, end)
+            if not b > a:
+                continue
+            lo, hi = (float(v) for v in forward(np.array([a, b], dtype=float)))
+            if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo:
+                continue
+            # spacing from the whole view, so that every segment gets the same one
+            span = (hi - lo) * (hi_view - lo_view) / (b - a)
+            for i, (spacing, _values) in enumerate(super().tickValues(0.0, span, size)):
+                first = np.ceil(lo / spacing - 1e-9) * spacing
+                values = np.arange(first, hi + spacing * 1e-9, spacing)
+                scene = np.asarray(inverse(values), dtype=float)
+                scene = scene[(scene >= a) & (scene <= b)]
+                merged.setdefault(i, (spacing, []))[1].extend(float(v) for v in scene)
+        return [merged[i] for i in sorted(merged)]
+
+    def _forward_of(self, value: float) -> Mapping | None:
+        for start, end, forward, _inverse in self._segments:
+            if start <= value < end:
+                return forward
+        return self._segments[-1][2] if self._segments else None
+
+    def forward(self, values: np.ndarray) -> np.ndarray:
+        """Display values of scene coordinates ``values`` (each through its segment)."""
+        out = []
+        for v in np.asarray(values, dtype=float).ravel():
+            mapping = self._forward_of(float(v))
+            out.append(v if mapping is None else float(mapping(np.array([v]))[0]))
+        return np.asarray(out)
 
     def tickStrings(self, values, scale, spacing):
-        if self._forward is None or not len(values):
+        if not self._segments or not len(values):
             return super().tickStrings(values, scale, spacing)
-        shown = self._forward(np.asarray(values, dtype=float))
-        spacing_shown = np.diff(shown).min() if len(shown) > 1 else abs(shown[0]) or 1.0
-        decimals = int(max(0, np.ceil(-np.log10(max(spacing_shown, 1e-12)) + 0.3)))
-        return [f"{v:.{decimals}f}" for v in shown]
+        shown_values = self.forward(values)
+        step = shown_spacing(shown_values)
+        decimals = int(max(0, np.ceil(-np.log10(max(step, 1e-12)) - 1e-9)))
+        rounded = np.round(shown_values, decimals) + 0.0  # no "-0"
+        return ["" if not np.isfinite(v) else f"{v:.{decimals}f}" for v in rounded]
+
+
+def shown_spacing(values: np.ndarray) -> float:
+    """Smallest gap between distinct tick values (1 when there are fewer than two)."""
+    distinct = np.unique(np.round(values[np.isfinite(values)], 9))
+    gaps = np.diff(distinct)
+    gaps = gaps[gaps > 0]
+    return float(gaps.min()) if gaps.size else 1.0
 
 
 class PickViewBox(pg.ViewBox):
@@ -200,7 +232,11 @@ class RadargramView(pg.PlotWidget):
         self._borders: list[pg.InfiniteLine] = []
         self._curves: dict[object, tuple[pg.PlotDataItem, pg.ScatterPlotItem]] = {}
         self._colormap = colormap("grey")
-        self._levels = (0.0, 1.0)
+        self._display = DisplayTransform()
+        self._surfaces: list[np.ndarray] = []
+        self._levels: list[tuple[float, float]] = []
+        self._cache = DisplayCache()
+        self._surface_lines: list[pg.PlotDataItem] = []
         self.x_mode = "trace"
         self.y_mode = "sample"
         self.current: Section | None = None
@@ -221,37 +257,89 @@ class RadargramView(pg.PlotWidget):
         self.scene().sigMouseMoved.connect(self._on_move)
 
     # --- content ------------------------------------------------------------------------------
-    def set_sections(self, sections: Sequence[Section], current: Section) -> None:
-        """Show ``sections`` side by side; axes (time/depth) follow the ``current`` one."""
+    def set_sections(
+        self,
+        sections: Sequence[Section],
+        current: Section,
+        surfaces: Sequence[np.ndarray] | None = None,
+    ) -> None:
+        """Show ``sections`` side by side; axes (time/depth) follow the ``current`` one.
+
+        ``surfaces`` holds the surface row of every trace of each section (detected when
+        None); two-way time and depth count from it and it is drawn as a dashed line.
+        """
         for image in self._images:
             self.removeItem(image.item)
-        for line in self._borders:
-            self.removeItem(line)
-        self._images, self._borders = [], []
+        for item in (*self._borders, *self._surface_lines):
+            self.removeItem(item)
+        self._images, self._borders, self._surface_lines = [], [], []
         self.sections = list(sections)
         self.current = current
-        for section in self.sections:
-            image = DecimatedImage(section.radargram.data, section.x_offset)
-            image.item.setColorMap(self._colormap)
-            self.addItem(image.item, ignoreBounds=True)
-            self._images.append(image)
+        if surfaces is None:
+            surfaces = [self._cache.surface(s.radargram) for s in self.sections]
+        self._surfaces = [np.asarray(v, dtype=float) for v in surfaces]
+        for section, surface in zip(self.sections, self._surfaces):
             if section.x_offset > 0:
                 border = pg.InfiniteLine(
                     pos=section.x_offset - 0.5,
                     angle=90,
-                    pen=pg.mkPen((255, 80, 80), width=1, style=Qt.PenStyle.DashLine),
+                    pen=pg.mkPen((255, 80, 80), width=2, style=Qt.PenStyle.DashLine),
+                    label=section.radargram.sources[0].rsplit("/", 1)[-1]
+                    if section.radargram.sources
+                    else None,
+                    labelOpts={"position": 0.03, "color": (255, 80, 80), "movable": False},
                 )
                 self.addItem(border, ignoreBounds=True)
                 self._borders.append(border)
+            line = pg.PlotDataItem(
+                np.arange(section.radargram.n_traces, dtype=float) + section.x_offset,
+                surface,
+                pen=pg.mkPen((0, 200, 255), width=1, style=Qt.PenStyle.DashLine),
+            )
+            line.setZValue(4)
+            self.addItem(line, ignoreBounds=True)
+            self._surface_lines.append(line)
+        self._rebuild_images()
         self._update_axes()
+
+    def _rebuild_images(self) -> None:
+        for image in self._images:
+            self.removeItem(image.item)
+        self._images, self._levels = [], []
+        for section, surface in zip(self.sections, self._surfaces):
+            shown, levels = self._cache.image(section.radargram, self._display, surface)
+            image = DecimatedImage(shown, section.x_offset)
+            image.item.setColorMap(self._colormap)
+            self.addItem(image.item, ignoreBounds=True)
+            self._images.append(image)
+            self._levels.append(levels)
         self._update_images()
+
+    def set_display(self, transform: DisplayTransform) -> None:
+        """Draw every section through the display-only ``transform`` (data are not changed)."""
+        if transform == self._display:
+            return
+        self._display = transform
+        self._rebuild_images()
+
+    @property
+    def display(self) -> DisplayTransform:
+        return self._display
+
+    def _index_of(self, section: Section | None) -> int | None:
+        """Position of ``section`` (by identity) among the displayed ones, or None."""
+        return next((i for i, s in enumerate(self.sections) if s is section), None)
+
+    def surface_of(self, section: Section) -> np.ndarray:
+        """Surface row of every trace of a displayed section."""
+        return self._surfaces[self._index_of(section)]
 
     def _update_images(self, *_args: object) -> None:
         """Redraw the visible part of every section at screen resolution."""
         rect = self.viewbox.viewRect()
         px_w, px_h = self.pixel_size()
-        for image in self._images:
-            image.update(rect, px_w, px_h, self._levels)
+        for image, levels in zip(self._images, self._levels):
+            image.update(rect, px_w, px_h, levels)
 
     def show_current(self) -> None:
         """Zoom to the full extent of the current section."""
@@ -324,13 +412,9 @@ class RadargramView(pg.PlotWidget):
 
     @property
     def levels(self) -> tuple[float, float]:
-        """Amplitudes shown as the lowest and highest colour."""
-        return self._levels
-
-    def set_levels(self, low: float, high: float) -> None:
-        self._levels = (float(low), float(high))
-        for image in self._images:
-            image.item.setLevels(self._levels)
+        """Amplitudes (after the display transform) of the current section's colour-map ends."""
+        index = self._index_of(self.current)
+        return (0.0, 1.0) if index is None else self._levels[index]
 
     def set_axis_modes(self, x_mode: str, y_mode: str) -> None:
         """Label x as ``"trace"``/``"distance"`` and y as ``"sample"``/``"twtt"``/``"depth"``."""
@@ -346,27 +430,50 @@ class RadargramView(pg.PlotWidget):
             self.x_axis.set_mapping(lambda v: np.interp(v, xs, km), lambda v: np.interp(v, km, xs))
             item.setLabel("bottom", "Along-track distance (km)", color="k")
         else:
-            self.x_axis.set_mapping(None, None)
-            item.setLabel("bottom", "Trace number", color="k")
+            self.x_axis.set_segments(
+                [
+                    (
+                        -np.inf if i == 0 else s.x_offset - 0.5,
+                        np.inf if i == len(self.sections) - 1 else s.x_end - 0.5,
+                        lambda v, o=s.x_offset: v - o,
+                        lambda v, o=s.x_offset: v + o,
+                    )
+                    for i, s in enumerate(self.sections)
+                ]
+            )
+            item.setLabel("bottom", "Trace (of each file)", color="k")
         rg = None if self.current is None else self.current.radargram
         if rg is None or self.y_mode == "sample":
-            self.y_axis.set_mapping(None, None)
-            item.setLabel("left", "Sample", color="k")
+            self.y_axis.set_mapping(lambda v: v, lambda v: v)
+            item.setLabel("left", "Sample (row of the data)", color="k")
             return
         if self.y_mode == "twtt":
-            scale, label = rg.sample_interval_ns, "Two-way travel time (ns)"
+            scale, label = rg.sample_interval_ns, "Two-way time below the surface (ns)"
         else:
             scale = rg.sample_interval_ns * rg.velocity_m_per_ns / 2.0
-            label = f"Depth (m, relative permittivity {rg.permittivity:g})"
-        t0 = rg.time_zero_sample
+            label = f"Depth below the surface (m, relative permittivity {rg.permittivity:g})"
+        t0 = self.axis_surface_row()
         self.y_axis.set_mapping(lambda v: (v - t0) * scale, lambda v: v / scale + t0)
         item.setLabel("left", label, color="k")
 
+    def axis_surface_row(self) -> float:
+        """The row the vertical time/depth axis counts from: the current file's median surface
+        (the read-out and the exports use the surface of each trace)."""
+        index = self._index_of(self.current)
+        return 0.0 if index is None else float(np.median(self._surfaces[index]))
+
     # --- coordinates --------------------------------------------------------------------------
     def has_distance(self) -> bool:
-        """True when every displayed section has along-track distances."""
-        return bool(self.sections) and all(
-            np.isfinite(s.radargram.distance_m()).any() for s in self.sections
+        """True when every displayed section has along-track distances and the track moves
+        (a stationary recording has no distance axis)."""
+        return (
+            bool(self.sections)
+            and all(
+                np.nanmax(d) > np.nanmin(d)
+                for d in (s.radargram.distance_m() for s in self.sections)
+                if np.isfinite(d).any()
+            )
+            and all(np.isfinite(s.radargram.distance_m()).any() for s in self.sections)
         )
 
     def distance_table(self) -> tuple[np.ndarray, np.ndarray]:
@@ -407,3 +514,41 @@ class RadargramView(pg.PlotWidget):
         if self.viewbox.sceneBoundingRect().contains(scene_pos):
             p = self.viewbox.mapSceneToView(scene_pos)
             self.cursorMoved.emit(p.x(), p.y())
+
+
+class DisplayCache:
+    """Display images, levels and detected surfaces of recently shown radargrams.
+
+    Keyed by the radargram object (held, so its id stays unique) and the transform; the last
+    :attr:`size` images are kept (the two files shown side by side; a 4096 x 20,000 image
+    takes 330 MB).
+    """
+
+    size = 2
+
+    def __init__(self) -> None:
+        self._images: list[tuple[Radargram, DisplayTransform, bytes, tuple]] = []
+        self._surfaces: list[tuple[Radargram, np.ndarray]] = []
+
+    def surface(self, rg: Radargram) -> np.ndarray:
+        for held, surface in self._surfaces:
+            if held is rg:
+                return surface
+        try:
+            surface = surface_rows(rg)
+        except ALPSParameterError:
+            surface = np.full(rg.n_traces, float(rg.time_zero_sample))
+        self._surfaces = [*self._surfaces[-(self.size - 1) :], (rg, surface)]
+        return surface
+
+    def image(
+        self, rg: Radargram, transform: DisplayTransform, surface: np.ndarray
+    ) -> tuple[np.ndarray, tuple[float, float]]:
+        key = np.ascontiguousarray(surface, dtype=float).tobytes()
+        for held, t, k, value in self._images:
+            if held is rg and t == transform and k == key:
+                return value
+        shown = display_image(rg, transform, surface)
+        value = (shown, display_levels(shown, rg, transform, surface))
+        self._images = [*self._images[-(self.size - 1) :], (rg, transform, key, value)]
+        return value

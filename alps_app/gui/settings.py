@@ -7,11 +7,16 @@ folder, or in ``ALPS_RECOVERY_DIR``.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 from pathlib import Path
 
 import platformdirs
 from PySide6.QtCore import QSettings
+
+from alps_app.errors import ALPSParameterError
+from alps_app.processing.display import DisplayTransform
 
 APP_NAME = "alps"
 CONFIG_DIR_ENV = "ALPS_CONFIG_DIR"
@@ -75,6 +80,28 @@ class AppSettings:
         for key, value in zip("NHP", nhp):
             self._qs.setValue(f"picking/{key}", int(value))
 
+    def display_of(self, radargram_path: str | os.PathLike[str]) -> DisplayTransform | None:
+        """The display transform last used for a file (None: never shown, or unreadable)."""
+        text = self._qs.value(_display_key(radargram_path), "")
+        if not text:
+            return None
+        try:
+            return DisplayTransform.from_dict(json.loads(str(text)))
+        except (ValueError, TypeError, ALPSParameterError):
+            return None
+
+    def set_display_of(
+        self, radargram_path: str | os.PathLike[str], transform: DisplayTransform
+    ) -> None:
+        """Remember the display transform of a file."""
+        self._qs.setValue(_display_key(radargram_path), json.dumps(transform.to_dict()))
+
     def sync(self) -> None:
         """Write pending changes to disk."""
         self._qs.sync()
+
+
+def _display_key(radargram_path: str | os.PathLike[str]) -> str:
+    """Settings key of a file's display transform (a digest of its absolute path)."""
+    digest = hashlib.sha1(str(Path(radargram_path).resolve()).encode()).hexdigest()[:16]
+    return f"display/{digest}"

@@ -205,6 +205,11 @@ def test_demo_screenshot_renders_and_exits(qtbot, tmp_path, monkeypatch):
     assert main(["--demo", "--screenshot", str(out), "--mode", "add"]) == 0
     image = QImage(str(out))
     assert (image.width(), image.height()) == SCREENSHOT_SIZE
+    # full colour, not a 256-colour palette that speckles the radargram
+    assert image.format() != QImage.Format.Format_Indexed8
+    rgb = image.convertToFormat(QImage.Format.Format_RGB32)
+    pixels = np.frombuffer(rgb.constBits(), np.uint32, rgb.width() * rgb.height())
+    assert len(np.unique(pixels)) > 256
     assert not any((tmp_path / "recovery").glob("*")), "a screenshot leaves nothing behind"
 
 
@@ -215,15 +220,20 @@ def test_axes_label_distance_and_depth_from_the_radargram(qtbot, make_window, tr
     tab.display.combo_x.setCurrentIndex(tab.display.combo_x.findData("distance"))
     tab.display.combo_y.setCurrentIndex(tab.display.combo_y.findData("depth"))
     traces = np.array([0.0, 250.0, 999.0])
-    km = tab.view.x_axis._forward(traces)
+    km = tab.view.x_axis.forward(traces)
     np.testing.assert_allclose(km, rg.distance_m()[traces.astype(int)] / 1000.0, rtol=1e-9)
     rows = np.array([0.0, 500.0, 2000.0])
-    np.testing.assert_allclose(tab.view.y_axis._forward(rows), rg.depth_m(rows), rtol=1e-9)
+    # depth counts from the surface (the direct wave), not from row 0
+    surface = float(np.median(tab.state.layerset.ref.surface_rows()))
+    assert surface > 10
+
+    def depth(rows, eps):
+        return (rows - surface) * rg.sample_interval_ns * 0.299792458 / np.sqrt(eps) / 2
+
+    np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 2.0), rtol=1e-9)
     tab.display.spin_eps.setValue(3.0)
     assert tab.state.radargram.permittivity == 3.0
-    np.testing.assert_allclose(
-        tab.view.y_axis._forward(rows), tab.state.radargram.depth_m(rows), rtol=1e-9
-    )
+    np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 3.0), rtol=1e-9)
     assert "Depth" in tab.view.getPlotItem().getAxis("left").labelText
 
 
@@ -238,7 +248,8 @@ def test_cursor_readout_names_trace_sample_time_and_position(qtbot, make_window,
     p = tab.view.viewbox.mapSceneToView(scene)
     trace, row = int(round(p.x())), int(round(p.y()))
     assert f"trace {trace}" in text and f"sample {row}" in text
-    assert f"{float(rg.twtt_ns(row)):.1f} ns" in text
+    surface = tab.state.layerset.ref.surface_rows()[trace]
+    assert f"{(row - surface) * rg.sample_interval_ns:.1f} ns" in text  # below the surface
     assert f"{rg.lat[trace]:.5f}" in text and f"{rg.data[row, trace]:.4g}" in text
 
 

@@ -226,7 +226,7 @@ def test_next_file_comes_from_the_folder_on_one_distance_axis(
     assert tab.current == 1 and tab.state.path == transect[1]
     tab.display.combo_x.setCurrentIndex(tab.display.combo_x.findData("distance"))
     first, second = (f.radargram for f in tab.files)
-    km = tab.view.x_axis._forward(np.array([998.0, 999.0, 1000.0, 1001.0]))
+    km = tab.view.x_axis.forward(np.array([998.0, 999.0, 1000.0, 1001.0]))
     step_within = km[1] - km[0]
     assert km[2] > km[1] and km[2] - km[1] == pytest.approx(step_within, rel=0.5)
     assert km[1] == pytest.approx(first.distance_m()[999] / 1000, rel=1e-9)

@@ -31,13 +31,13 @@ from PySide6.QtWidgets import (
 from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.gui import dialogs
 from alps_app.gui.common import CancelledCallback, ProgressCallback, TaskPanel, show_error
-from alps_app.gui.control_panel import DisplaySettings, TracingSettings
+from alps_app.gui.control_panel import DisplaySettings, TracingSettings, side_panel
 from alps_app.gui.demo import demo_seeds
 from alps_app.gui.interaction import MODE_TITLES, Mode, PickingInteraction
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
 from alps_app.gui.loading import gps_track, load_file_with_layers, read_processed_like
 from alps_app.gui.map_view import TrackMap
-from alps_app.gui.radargram_view import LayerCurve, RadargramView, Section, robust_levels
+from alps_app.gui.radargram_view import LayerCurve, RadargramView, Section
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect import FileState, default_session_path, next_in_folder, sections
 from alps_app.gui.undo import push_command
@@ -48,6 +48,7 @@ from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import propagate_layerset, propagate_transect
 from alps_app.picking.session import RecoveryStore, load_session, save_session
 from alps_app.processing import apply_recipe, load_recipe
+from alps_app.processing.display import DisplayTransform
 
 log = logging.getLogger(__name__)
 
@@ -211,7 +212,7 @@ class PickingTab(QWidget):
         self.display.colormapChanged.connect(self._on_colormap)
         self.display.axesChanged.connect(self._on_axes)
         self.display.permittivityChanged.connect(self._on_permittivity)
-        self.display.levelsChanged.connect(self.view.set_levels)
+        self.display.transformChanged.connect(self._on_display_transform)
         self.view.set_colormap(self.display.combo_cmap.currentText())
 
         self.mode_label = QLabel(self)
@@ -243,7 +244,7 @@ class PickingTab(QWidget):
         pv.addLayout(process_row)
         pv.addWidget(self.history)
         pv.addStretch(1)
-        panel.setMaximumWidth(340)
+        side = side_panel(panel, self)
 
         bottom = QSplitter(Qt.Orientation.Horizontal, self)
         bottom.addWidget(self.table)
@@ -255,7 +256,7 @@ class PickingTab(QWidget):
         right.setSizes([620, 200])
         outer = QHBoxLayout(self)
         outer.setContentsMargins(4, 4, 4, 4)
-        outer.addWidget(panel)
+        outer.addWidget(side)
         outer.addWidget(right, 1)
 
     # --- PickingHost (used by the interaction) ---------------------------------------------
@@ -463,7 +464,8 @@ class PickingTab(QWidget):
         all_sections = sections(self.files)
         loaded = [i for i, f in enumerate(self.files) if f.loaded]
         by_index = dict(zip(loaded, all_sections))
-        self.view.set_sections([by_index[i] for i in shown], by_index[self.current])
+        surfaces = [self.files[i].layerset.ref.surface_rows() for i in shown]
+        self.view.set_sections([by_index[i] for i in shown], by_index[self.current], surfaces)
         self._draw_layers()
 
     def _section_of(self, index: int) -> Section:
@@ -481,12 +483,10 @@ class PickingTab(QWidget):
         self._watched = None
 
     def _init_contrast(self, rg: Radargram) -> None:
-        levels = robust_levels(rg)
-        vmin, vmax = float(np.nanmin(rg.data)), float(np.nanmax(rg.data))
-        if not (np.isfinite(vmin) and np.isfinite(vmax)):
-            vmin, vmax = levels
-        self.display.reset_contrast((vmin, vmax), levels)
-        self.view.set_levels(*levels)
+        transform = self.settings.display_of(self.state.path) or DisplayTransform()
+        self.display.show_transform(transform)
+        self.view.set_display(transform)
+        self.display.show_levels(self.view.levels)
 
     # --- layers on screen ----------------------------------------------------------------
     def _on_layers_changed(self, *_args: Any) -> None:
@@ -852,7 +852,10 @@ class PickingTab(QWidget):
 
     def _on_axes(self, x_mode: str, y_mode: str) -> None:
         if x_mode == "distance" and self.state is not None and not self.view.has_distance():
-            self.say("No GPS positions in this file: the distance axis is not available.")
+            self.say(
+                "No moving GPS track in this file (no positions, or a stationary recording): "
+                "the distance axis is not available."
+            )
             x_mode = "trace"
         self.view.set_axis_modes(x_mode, y_mode)
 
@@ -864,6 +867,13 @@ class PickingTab(QWidget):
         state.radargram = rg
         state.layerset.attach(rg)
         self._show_sections()
+
+    def _on_display_transform(self, transform: DisplayTransform) -> None:
+        """The Display group changed: redraw (display only) and remember it for this file."""
+        self.view.set_display(transform)
+        self.display.show_levels(self.view.levels)
+        if self.state is not None:
+            self.settings.set_display_of(self.state.path, transform)
 
     def _on_nhp(self) -> None:
         self.settings.default_nhp = self.tracing.nhp()
@@ -916,14 +926,16 @@ class PickingTab(QWidget):
         state = next(f for f in self.files if f.radargram is rg)
         trace = int(round(x)) - section.x_offset
         row = int(np.clip(round(y), 0, rg.n_samples - 1))
-        parts = [state.path.name, f"trace {trace}"]
+        parts = [state.path.name, f"trace {trace} (transect {int(round(x))})"]
         d = state.distance[trace]
         if np.isfinite(d):
             parts.append(f"{(d + section.distance_offset_m) / 1000:.3f} km")
+        ref = state.layerset.ref
+        at = np.array([trace])
         parts += [
             f"sample {row}",
-            f"{float(rg.twtt_ns(row)):.1f} ns",
-            f"{float(rg.depth_m(row)):.2f} m",
+            f"{float(ref.twtt_below_surface_ns(np.array([row]), at)[0]):.1f} ns",
+            f"{float(ref.depth_below_surface_m(np.array([row]), at)[0]):.2f} m below the surface",
         ]
         lat = rg.lat[trace] if rg.lat is not None else np.nan
         lon = rg.lon[trace] if rg.lon is not None else np.nan
