@@ -18,7 +18,16 @@ from alps_app import __version__
 from alps_app.errors import ALPSError
 from alps_app.interrupts import run_command
 
-_COMMAND_MODULES = ("info", "convert", "process", "trace", "propagate", "export", "demo")
+_COMMAND_MODULES = (
+    "info",
+    "convert",
+    "process",
+    "trace",
+    "propagate",
+    "export",
+    "demo",
+    "quicklook",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -16,6 +16,7 @@ from alps_app.io import read_radargram
 from alps_app.io.hdf5 import write_radargram_h5
 from alps_app.output_paths import refuse_input_as_output
 from alps_app.processing import apply_recipe, list_presets, load_recipe
+from alps_app.processing.summary import describe_change
 
 HDF5_SUFFIXES = (".h5", ".hdf5")
 """Suffixes accepted for the output (lower case)."""
@@ -36,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     write_radargram_h5(args.out, out)
     print(
         f"wrote {args.out}: {out.n_samples} samples x {out.n_traces} traces, "
-        f"{len(recipe)} step(s) of recipe {recipe.name!r}",
+        f"{len(recipe)} step(s) of recipe {recipe.name!r}\n{describe_change(rg, out)}",
         file=sys.stderr,
     )
     return 0

@@ -8,6 +8,12 @@ import numbers
 from alps_app.errors import ALPSParameterError
 
 
+class StepNotApplicable(ALPSParameterError):
+    """A processing step cannot run on this file because the file lacks what it needs (e.g.
+    distance normalisation without positions). A recipe skips the step with a note in the
+    history instead of failing."""
+
+
 def number(name: str, value: object) -> float:
     """Return ``value`` as a finite float, or raise naming the parameter."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):

@@ -12,7 +12,7 @@ import numpy as np
 
 from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import Radargram
-from alps_app.processing._validate import positive
+from alps_app.processing._validate import StepNotApplicable, positive
 from alps_app.processing.windows import per_trace_window_means, window_mean
 
 
@@ -66,15 +66,23 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
 
     Raises
     ------
+    StepNotApplicable
+        When the traces have no GPS position/distance, or the track is shorter than one
+        station spacing (a recording made standing still): a recipe skips the step then.
     ALPSParameterError
-        When the traces have no GPS position/distance or the distance decreases along the track.
+        When the distance decreases along the track.
     """
     spacing_m = positive("spacing_m", spacing_m)
     dist = rg.distance_m()
     ok = np.isfinite(dist)
     if not ok.any():
-        raise ALPSParameterError(
+        raise StepNotApplicable(
             "distance normalisation needs trace positions, but this radargram has no GPS"
+        )
+    if np.ptp(dist[ok]) < spacing_m:
+        raise StepNotApplicable(
+            f"the track is {np.ptp(dist[ok]):.3g} m long, less than one station spacing "
+            f"({spacing_m:g} m): a stationary recording is not distance-normalised"
         )
     if np.any(np.diff(dist[ok]) < 0):
         raise ALPSParameterError(

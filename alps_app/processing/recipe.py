@@ -32,6 +32,7 @@ import tomli_w
 from alps_app.atomic import atomic_write
 from alps_app.errors import ALPSError, ALPSFormatError, ALPSParameterError
 from alps_app.io.radargram import ProcessingStep, Radargram
+from alps_app.processing._validate import StepNotApplicable
 from alps_app.processing.background import background_removal
 from alps_app.processing.crop import crop_distance, crop_time
 from alps_app.processing.distance import distance_normalise
@@ -61,6 +62,9 @@ STEPS: dict[str, StepFunction] = {
 
 DERIVED_PREFIX = "derived_"
 """History parameters with this prefix were computed from the data, not given by the user."""
+
+SKIPPED_KEY = DERIVED_PREFIX + "skipped"
+"""History parameter holding why a step was skipped (the file lacks what it needs)."""
 
 
 class ProcessingCancelled(ALPSError):
@@ -198,6 +202,10 @@ def apply_recipe(
 ) -> Radargram:
     """Run the steps of ``recipe`` on ``rg`` in order and return the processed radargram.
 
+    A step that needs what the file lacks is skipped with a note in the history (its
+    ``derived_skipped`` parameter); a step with parameters that cannot work on the file
+    raises ``ALPSParameterError`` naming the step.
+
     Parameters
     ----------
     rg
@@ -221,7 +229,11 @@ def apply_recipe(
 
 
 def _run_step(rg: Radargram, step: ProcessingStep) -> Radargram:
+    """Run one step; a step the file cannot take (:class:`StepNotApplicable`) is recorded in
+    the history as skipped, with the reason, and leaves the data as they were."""
     try:
         return STEPS[step.name](rg, **step.params)
+    except StepNotApplicable as exc:
+        return rg.with_step(step.name, params={**step.params, SKIPPED_KEY: str(exc)})
     except ALPSParameterError as exc:
         raise ALPSParameterError(f"step {step.name!r}: {exc}") from None

@@ -38,13 +38,35 @@ def test_default_recipe_is_the_thesis_chain():
     assert steps == [
         ("distance_normalise", {"spacing_m": 5.0}),
         ("time_zero", {"offset_ns": 0.53}),
-        ("bandpass", {"low_mhz": 250.0, "high_mhz": 550.0}),
+        ("bandpass", {}),  # band from the antenna: 250-550 MHz at 400 MHz
         ("background_removal", {"window": 501}),
         ("point_gain", {"n_points": 8}),
         ("envelope", {}),
         ("stack", {"factor": 7}),
     ]
     assert {"default", "none"} <= set(list_presets())
+
+
+def test_default_band_follows_the_antenna(raw):
+    from dataclasses import replace
+
+    from alps_app.processing import bandpass
+
+    def band(rg):
+        p = bandpass(rg).history[-1].params
+        return p["derived_low_mhz"], p["derived_high_mhz"]
+
+    at_400 = replace(raw, frequency_mhz=400.0, sample_interval_ns=0.1)
+    assert band(at_400) == (250.0, 550.0)  # the thesis band on its 400 MHz antenna
+    assert band(replace(at_400, frequency_mhz=900.0)) == (562.5, 1237.5)
+    # 200 MHz sampled at 1.12 ns (Nyquist 445 MHz): 125-275 MHz
+    assert band(replace(raw, frequency_mhz=200.0, sample_interval_ns=1.123046875)) == (
+        125.0,
+        275.0,
+    )
+    # 900 MHz at 1 ns (Nyquist 500 MHz): the band would start above it
+    with pytest.raises(ALPSParameterError, match="Nyquist"):
+        bandpass(replace(raw, frequency_mhz=900.0, sample_interval_ns=1.0))
 
 
 def test_none_recipe_changes_nothing(raw):
