@@ -25,6 +25,8 @@ _COMMAND_MODULES = (
     "trace",
     "propagate",
     "export",
+    "crossovers",
+    "map",
     "demo",
     "quicklook",
 )
