@@ -9,8 +9,8 @@ are then measured from the surface row of its own trace:
 
 ``twtt = (row - surface_row) * dt`` (ns) and ``depth = twtt c / (2 sqrt(eps_r))`` (m).
 
-This is the one place that defines those times; the view, the layer table, the exports and the
-depth models (:mod:`alps_app.depth`) take ``surface_twtt_ns`` / :func:`twtt_below_surface_ns`.
+This is the one place that defines those times; the view, the exports and the depth models
+(:mod:`alps_app.depth`) take :func:`twtt_below_surface_ns`.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import numpy as np
 from scipy import ndimage
 
 from alps_app.errors import ALPSParameterError
-from alps_app.io.radargram import Radargram, depth_from_twtt
+from alps_app.io.radargram import Radargram
 from alps_app.processing._validate import positive
 from alps_app.processing.timezero import first_break_row
 
@@ -111,23 +111,3 @@ def twtt_below_surface_ns(
     idx = np.arange(surface.size) if traces is None else np.asarray(traces, dtype=np.int64)
     twtt = (rows - surface[idx]) * sample_interval_ns
     return np.where(rows >= 0, twtt, np.nan)
-
-
-def depth_below_surface_m(
-    rows: np.ndarray,
-    surface: np.ndarray,
-    sample_interval_ns: float,
-    permittivity: float,
-    traces: np.ndarray | None = None,
-) -> np.ndarray:
-    """Depth (m) of ``rows`` below the surface at one relative permittivity (constant
-    velocity); depth models with a density profile (:mod:`alps_app.depth`) take
-    :func:`twtt_below_surface_ns` instead."""
-    twtt = twtt_below_surface_ns(rows, surface, sample_interval_ns, traces)
-    return depth_from_twtt(twtt, permittivity)
-
-
-def surface_twtt_ns(rg: Radargram, surface: np.ndarray) -> np.ndarray:
-    """Two-way time (ns, from row ``time_zero_sample``) of the surface in every trace: what a
-    twtt measured from the top of the record must lose to be measured from the surface."""
-    return (np.asarray(surface, dtype=float) - rg.time_zero_sample) * rg.sample_interval_ns

@@ -8,10 +8,8 @@ import pytest
 from alps_app.io import read_radargram
 from alps_app.processing import time_zero
 from alps_app.processing.surface import (
-    depth_below_surface_m,
     detect_surface_rows,
     surface_rows,
-    surface_twtt_ns,
     twtt_below_surface_ns,
 )
 
@@ -30,17 +28,14 @@ def test_surface_follows_the_direct_wave_trace_by_trace(make_radargram):
     np.testing.assert_array_equal(detect_surface_rows(rg), rise)
 
 
-def test_times_and_depths_are_measured_from_the_surface(make_radargram):
+def test_times_are_measured_from_the_surface(make_radargram):
     rg, rise = _sloping_surface(make_radargram)
     surface = surface_rows(rg)
     rows = rise + 20
     twtt = twtt_below_surface_ns(rows, surface, rg.sample_interval_ns)
     np.testing.assert_allclose(twtt, 10.0)  # 20 rows of 0.5 ns below the surface
     # c / (2 sqrt(4)) = 0.0749 m/ns
-    depth = depth_below_surface_m(rows, surface, rg.sample_interval_ns, rg.permittivity)
-    np.testing.assert_allclose(depth, 10.0 * 0.299792458 / 4)
     assert np.isnan(twtt_below_surface_ns(np.array([-1]), surface, 0.5, np.array([3])))[0]
-    np.testing.assert_allclose(surface_twtt_ns(rg, surface), rise * 0.5)
 
 
 def test_a_picked_surface_overrides_the_detection(make_radargram):

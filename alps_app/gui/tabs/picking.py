@@ -936,7 +936,7 @@ class PickingTab(QWidget):
         parts += [
             f"sample {row}",
             f"{float(ref.twtt_below_surface_ns(np.array([row]), at)[0]):.1f} ns",
-            f"{float(ref.depth_below_surface_m(np.array([row]), at)[0]):.2f} m below the surface",
+            f"{float(state.layerset.depth_m(np.array([row]), at)[0]):.2f} m below the surface",
         ]
         lat = rg.lat[trace] if rg.lat is not None else np.nan
         lon = rg.lon[trace] if rg.lon is not None else np.nan
