@@ -8,16 +8,22 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtWidgets import QWidget
 
+from alps_app.gui.radargram_view import MappedAxis
+
+MIN_EXTENT_DEG = 0.004
+"""Smallest latitude extent shown (about 450 m), so a stationary track is not a blown-up dot."""
+
 
 class TrackMap(pg.PlotWidget):
     """Longitude/latitude plot of the files of a transect (equal metric scale on both axes).
 
-    The x axis is longitude scaled by ``cos(latitude)`` of the track's centre, so distances look
-    the same in both directions.
+    The plot's x coordinate is longitude scaled by ``cos(latitude)`` of the track's centre, so
+    distances look the same in both directions; the axis labels show the true longitude.
     """
 
     def __init__(self, parent: QWidget | None = None) -> None:
-        super().__init__(parent=parent, background="w")
+        self.lon_axis = MappedAxis("bottom")
+        super().__init__(parent=parent, background="w", axisItems={"bottom": self.lon_axis})
         item = self.getPlotItem()
         item.setAspectLocked(True)
         item.hideButtons()
@@ -25,7 +31,7 @@ class TrackMap(pg.PlotWidget):
         for side in ("bottom", "left"):
             item.getAxis(side).setPen("k")
             item.getAxis(side).setTextPen("k")
-        item.setLabel("bottom", "Longitude x cos(lat) (deg)", color="k")
+        item.setLabel("bottom", "Longitude (deg)", color="k")
         item.setLabel("left", "Latitude (deg)", color="k")
         self._coslat = 1.0
         self._tracks: list[pg.PlotDataItem] = []
@@ -44,6 +50,8 @@ class TrackMap(pg.PlotWidget):
         lats = [t[0][np.isfinite(t[0])] for t in tracks if t is not None]
         finite = np.concatenate(lats) if lats else np.zeros(0)
         self._coslat = float(np.cos(np.radians(finite.mean()))) if finite.size else 1.0
+        c = self._coslat
+        self.lon_axis.set_mapping(lambda v: v / c, lambda v: v * c)
         for i, track in enumerate(tracks):
             if track is None:
                 continue
@@ -56,7 +64,16 @@ class TrackMap(pg.PlotWidget):
             curve.setZValue(2 if is_current else 1)
             self.addItem(curve)
             self._tracks.append(curve)
-        self.getPlotItem().autoRange(padding=0.08)
+        xs = [np.asarray(t[1]) * c for t in tracks if t is not None]
+        x = np.concatenate(xs) if xs else np.zeros(0)
+        x = x[np.isfinite(x)]
+        if finite.size and x.size and max(np.ptp(finite), np.ptp(x)) < MIN_EXTENT_DEG:
+            cx, cy, half = float(np.mean(x)), float(np.mean(finite)), MIN_EXTENT_DEG / 2
+            self.getPlotItem().setRange(
+                xRange=(cx - half, cx + half), yRange=(cy - half, cy + half), padding=0
+            )
+        else:
+            self.getPlotItem().autoRange(padding=0.08)
 
     def set_cursor(self, lat: float, lon: float) -> None:
         """Mark the position under the radargram cursor (NaN hides the mark)."""

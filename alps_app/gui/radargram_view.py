@@ -178,8 +178,16 @@ class PickViewBox(pg.ViewBox):
         super().__init__(*args, **kwargs)
         self.drag_handler: Callable[[float, float], bool] | None = None
         self._dragging = False
+        self.box_zoom_armed = False
+        self._zooming = False
 
     def mouseDragEvent(self, ev, axis=None) -> None:
+        if ev.button() == Qt.MouseButton.LeftButton and axis is None:
+            if ev.isStart():
+                shift = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+                self._zooming = self.box_zoom_armed or shift
+            if self._zooming:
+                return self._box_zoom(ev)
         if ev.button() != Qt.MouseButton.LeftButton or self.drag_handler is None:
             return super().mouseDragEvent(ev, axis)
         start = self.mapSceneToView(ev.buttonDownScenePos())
@@ -195,6 +203,18 @@ class PickViewBox(pg.ViewBox):
             self.dragFinished.emit(*args)
         else:
             self.dragMoved.emit(*args)
+
+    def _box_zoom(self, ev) -> None:
+        """Draw the zoom rectangle while dragging; zoom to it on release (one shot when armed)."""
+        ev.accept()
+        if not ev.isFinish():
+            self.updateScaleBox(ev.buttonDownPos(), ev.pos())
+            return
+        self.rbScaleBox.hide()
+        rect = QRectF(QPointF(ev.buttonDownPos(ev.button())), QPointF(ev.pos())).normalized()
+        self._zooming = self.box_zoom_armed = False
+        if rect.width() > 2 and rect.height() > 2:
+            self.showAxRect(self.childGroup.mapRectFromParent(rect), padding=0)
 
 
 class RadargramView(pg.PlotWidget):
@@ -341,16 +361,18 @@ class RadargramView(pg.PlotWidget):
         for image, levels in zip(self._images, self._levels):
             image.update(rect, px_w, px_h, levels)
 
-    def show_current(self) -> None:
-        """Zoom to the full extent of the current section."""
+    def show_current(self, axes: str = "xy") -> None:
+        """Zoom to the full extent of the current section along ``axes`` (``"x"``, ``"y"`` or
+        both; the other axis keeps its zoom)."""
         if self.current is None:
             return
         rg = self.current.radargram
-        self.getPlotItem().setRange(
-            xRange=(self.current.x_offset - 0.5, self.current.x_end - 0.5),
-            yRange=(-0.5, rg.n_samples - 0.5),
-            padding=0,
-        )
+        ranges = {}
+        if "x" in axes:
+            ranges["xRange"] = (self.current.x_offset - 0.5, self.current.x_end - 0.5)
+        if "y" in axes:
+            ranges["yRange"] = (-0.5, rg.n_samples - 0.5)
+        self.getPlotItem().setRange(**ranges, padding=0)
 
     def set_layers(self, curves: Sequence[LayerCurve]) -> None:
         """Draw ``curves`` (replacing those drawn before)."""

@@ -33,10 +33,11 @@ from alps_app.gui import dialogs
 from alps_app.gui.common import CancelledCallback, ProgressCallback, TaskPanel, show_error
 from alps_app.gui.control_panel import DisplaySettings, TracingSettings, side_panel
 from alps_app.gui.demo import demo_seeds
-from alps_app.gui.interaction import MODE_TITLES, Mode, PickingInteraction
+from alps_app.gui.interaction import Mode, PickingInteraction
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
 from alps_app.gui.loading import gps_track, load_file_with_layers, read_processed_like
 from alps_app.gui.map_view import TrackMap
+from alps_app.gui.navigation import mode_action, shortcuts_html, view_actions
 from alps_app.gui.radargram_view import LayerCurve, RadargramView, Section
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect import FileState, default_session_path, next_in_folder, sections
@@ -98,6 +99,7 @@ class PickingTab(QWidget):
         self._autosave.setInterval(AUTOSAVE_DELAY_MS)
         self._autosave.timeout.connect(self.autosave)
         self._autosave_enabled = True
+        self._last_action = ""
         self._make_actions()
         self._build_ui()
         self.view.cursorMoved.connect(self._on_cursor)
@@ -140,9 +142,18 @@ class PickingTab(QWidget):
         self.act_redo = self.undo_group.createRedoAction(self, "&Redo")
         self.act_redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
         self.mode_actions = {
-            mode: a(MODE_TITLES[mode], lambda m=mode: self.set_mode(m))
-            for mode in (Mode.ADD, Mode.DELETE, Mode.MODIFY, Mode.MOVE, Mode.SMOOTH)
+            mode: mode_action(self, mode, lambda m=mode: self.set_mode(m)) for mode in Mode
         }
+        self.view_actions = view_actions(
+            self,
+            {
+                "fit": self.view.show_current,
+                "fit_width": lambda: self.view.show_current("x"),
+                "fit_height": lambda: self.view.show_current("y"),
+                "box_zoom": self.arm_box_zoom,
+            },
+        )
+        self.act_shortcuts = a("&Keyboard Shortcuts", self.show_shortcuts)
         self.act_escape = a("Cancel Mode", self.interaction.cancel, "Esc")
         self.act_apply = a("Retrace Region", self.interaction.apply, ["Return", "Enter"])
         self.act_delete = a("Delete Selected Layer", self.delete_selected, "Delete")
@@ -169,7 +180,9 @@ class PickingTab(QWidget):
                 ],
             ),
             ("&Edit", [self.act_undo, self.act_redo, None, *self.mode_actions.values()]),
+            ("&View", list(self.view_actions.values())),
             ("&Processing", [self.act_process, self.act_process_file]),
+            ("&Help", [self.act_shortcuts]),
         ]
 
     def _button(self, text: str, slot: Callable[[], Any]) -> QPushButton:
@@ -186,6 +199,7 @@ class PickingTab(QWidget):
             "delete": b("Delete Layer", lambda: self.set_mode(Mode.DELETE)),
             "modify": b("Modify Layer", lambda: self.set_mode(Mode.MODIFY)),
             "smooth": b("Smooth Layer", lambda: self.set_mode(Mode.SMOOTH)),
+            "move": b("Move Point", lambda: self.set_mode(Mode.MOVE)),
             "prev": b("Prev File", self.prev_file),
             "next": b("Next File", self.next_file),
             "save": b("Save Layers", self.save_layers),
@@ -199,8 +213,16 @@ class PickingTab(QWidget):
             ("modify", "smooth"),
             ("prev", "next"),
             ("save", "save_as"),
-            ("export", None),
+            ("export", "move"),
         ]
+        for key, mode in (
+            ("add", Mode.ADD),
+            ("delete", Mode.DELETE),
+            ("modify", Mode.MODIFY),
+            ("smooth", Mode.SMOOTH),
+            ("move", Mode.MOVE),
+        ):
+            self.btn[key].setToolTip(self.mode_actions[mode].toolTip())
         for row, pair in enumerate(order):
             for col, key in enumerate(pair):
                 if key is not None:
@@ -306,7 +328,22 @@ class PickingTab(QWidget):
             self.table.selectRow(layerset.index_of(layer_id))
 
     def say(self, message: str) -> None:
+        """Report the outcome of an action; it stays in the status line (after the cursor
+        read-out) until the next action."""
+        self._last_action = message
         self.statusMessage.emit(message)
+
+    def arm_box_zoom(self) -> None:
+        """The next left drag in the view zooms to the rectangle dragged (also: Shift+drag)."""
+        self.view.viewbox.box_zoom_armed = True
+        self.say("Box zoom: drag a rectangle over the radargram.")
+
+    def show_shortcuts(self) -> None:
+        """Help > Keyboard Shortcuts: every key and mouse gesture of the picking tab."""
+        actions = [*self.mode_actions.values(), *self.view_actions.values()]
+        actions += [self.act_escape, self.act_apply, self.act_delete, self.act_undo]
+        actions += [self.act_redo, self.act_open, self.act_save, self.act_prev, self.act_next]
+        dialogs.inform(self, "Keyboard shortcuts", shortcuts_html(actions))
 
     def set_mode(self, mode: Mode | str) -> None:
         """Enter a picking mode (``"view"``, ``"add"``, ``"delete"``, ``"modify"``, ...)."""
@@ -943,6 +980,8 @@ class PickingTab(QWidget):
         if np.isfinite(lat) and np.isfinite(lon):
             parts.append(f"{lat:.5f}, {lon:.5f}")
         parts.append(f"amplitude {rg.data[row, trace]:.4g}")
+        if self._last_action:
+            parts.append(f"|   {self._last_action}")
         self.statusMessage.emit("   ".join(parts))
         self.map.set_cursor(lat, lon)
 
