@@ -112,7 +112,7 @@ class ProcessingStep:
         return cls(str(d["name"]), dict(d.get("params", {})))
 
 
-_PER_TRACE = ("trace_time", "lat", "lon", "elevation", "distance")
+_PER_TRACE = ("trace_time", "lat", "lon", "elevation", "distance", "source_trace")
 
 RECORDED_SURFACE_KEY = "surface_row"
 """Header key under which a reader offers the surface row per trace that the file recorded
@@ -167,6 +167,11 @@ class Radargram:
         Raw header fields of the source format (for DZT the readgssi header, JSON-safe values).
     channel
         Channel read from a multi-channel file.
+    source_trace
+        Position of each trace among the traces it was processed from (mean index of the
+        input traces averaged into it), set before processing so layers can follow the traces
+        through stacking, distance normalisation and cropping; None when not tracked (not
+        saved in files).
     """
 
     data: np.ndarray
@@ -187,6 +192,7 @@ class Radargram:
     history: tuple[ProcessingStep, ...] = ()
     header: dict[str, Any] = field(default_factory=dict)
     channel: int = 0
+    source_trace: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.data = np.asarray(self.data, dtype=np.float32)

@@ -35,7 +35,7 @@ def test_processing_runs_in_a_worker_and_records_history(qtbot, make_window, tra
     assert [s.name for s in rg.history] == [s.name for s in expected.history]
     for step in recipe.steps:
         assert step.name in tab.history.toPlainText()
-    assert len(tab.current_layerset()) == 0, "layers of the raw traces were dropped"
+    assert len(tab.current_layerset()) == 1, "the layer follows the traces through processing"
     assert tab.current_layerset().ref.history == rg.history, "the history goes into the session"
 
 

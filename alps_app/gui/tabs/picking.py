@@ -18,6 +18,7 @@ import numpy as np
 from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence, QUndoGroup, QUndoStack
 from PySide6.QtWidgets import (
+    QCheckBox,
     QGridLayout,
     QHBoxLayout,
     QLabel,
@@ -38,6 +39,7 @@ from alps_app.gui.layer_table import LayerTable, LayerTableModel
 from alps_app.gui.loading import gps_track, load_file_with_layers, read_processed_like
 from alps_app.gui.map_view import TrackMap
 from alps_app.gui.navigation import mode_action, shortcuts_html, view_actions
+from alps_app.gui.processing_command import SwapData
 from alps_app.gui.radargram_view import LayerCurve, RadargramView, Section
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect import FileState, default_session_path, next_in_folder, sections
@@ -48,9 +50,11 @@ from alps_app.picking.export import export_layers
 from alps_app.picking.layer_sources import read_layer_source
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import propagate_layerset, propagate_transect
+from alps_app.picking.reprocess import map_layerset, with_source_traces
 from alps_app.picking.session import RecoveryStore, save_session
 from alps_app.processing import apply_recipe, load_recipe
 from alps_app.processing.display import DisplayTransform
+from alps_app.processing.summary import describe_change
 
 log = logging.getLogger(__name__)
 
@@ -101,6 +105,8 @@ class PickingTab(QWidget):
         self._autosave.timeout.connect(self.autosave)
         self._autosave_enabled = True
         self._last_action = ""
+        self._raw: dict[Path, Radargram] = {}
+        self._processed: dict[Path, Radargram] = {}
         self._make_actions()
         self._build_ui()
         self.view.cursorMoved.connect(self._on_cursor)
@@ -252,6 +258,9 @@ class PickingTab(QWidget):
         process_row = QHBoxLayout()
         process_row.addWidget(b("Process (default)", lambda: self.process("default")))
         process_row.addWidget(b("Recipe...", self.choose_recipe))
+        self.raw_toggle = QCheckBox("Show raw data", self)
+        self.raw_toggle.setToolTip("Switch between the data as read and as last processed")
+        self.raw_toggle.toggled.connect(self.show_raw)
 
         panel = QWidget(self)
         pv = QVBoxLayout(panel)
@@ -265,6 +274,7 @@ class PickingTab(QWidget):
         pv.addWidget(self.display)
         pv.addWidget(QLabel("Processing", self))
         pv.addLayout(process_row)
+        pv.addWidget(self.raw_toggle)
         pv.addWidget(self.history)
         pv.addStretch(1)
         side = side_panel(panel, self)
@@ -494,6 +504,10 @@ class PickingTab(QWidget):
             "\n".join(f"{i + 1}. {s.name} {s.params}" for i, s in enumerate(rg.history))
             or "(raw data: no processing)"
         )
+        self.raw_toggle.blockSignals(True)
+        self.raw_toggle.setChecked(not rg.history)
+        self.raw_toggle.setEnabled(state.path in self._processed)
+        self.raw_toggle.blockSignals(False)
         self._update_title()
         self._update_enabled()
 
@@ -782,8 +796,9 @@ class PickingTab(QWidget):
     def process(self, recipe_name_or_path: str) -> bool:
         """Apply a recipe (preset name or file) to the current file in a worker thread.
 
-        Processing changes the traces, so the file's layers are dropped (after confirmation)
-        and its undo history cleared.
+        Processing is one undoable step that keeps the layers: their picks are mapped
+        through the change of the trace axis (stacking, distance normalisation, cropping).
+        The status line says what changed ("1000 traces -> 143 traces, 20.9 m spacing").
         """
         state = self.state
         if state is None or self.task_panel.busy:
@@ -793,33 +808,57 @@ class PickingTab(QWidget):
         except ALPSError as exc:
             show_error(self, exc)
             return False
-        if len(state.layerset) and not self.confirm(
-            "Process radargram",
-            "Processing changes the traces: the layers of this file will be removed. Continue?",
-        ):
-            return False
-        rg = state.radargram
+        raw = self._raw_of(state)
+        before, layerset = state.radargram, state.layerset
 
         def work(progress: ProgressCallback, cancelled: CancelledCallback):
             n = max(len(recipe), 1)
             out = apply_recipe(
-                rg, recipe, progress=lambda i, _n, name: progress(i / n, name), cancel=cancelled
+                with_source_traces(raw),
+                recipe,
+                progress=lambda i, _n, name: progress(i / n, name),
+                cancel=cancelled,
             )
-            layerset = LayerSet(radargram=out)
-            layerset.prepared()
-            return out, layerset
+            mapped = map_layerset(layerset, before, out)
+            mapped.prepared()
+            return out, mapped
 
         def done(result: tuple[Radargram, LayerSet]) -> None:
-            out, layerset = result
-            self._disconnect_layerset()
-            state.set_data(out, layerset)
-            state.undo.clear()
-            state.session_path = None
-            self._tracks[self.current] = (out.lat, out.lon) if out.has_gps else None
-            self.show_file(self.current)
-            self.say(f"Processed with {recipe.name or 'recipe'} ({len(recipe)} steps)")
+            out, mapped = result
+            change = describe_change(raw, out)
+            self._processed[state.path] = out
+            self._swap(state, out, mapped, f"Process with {recipe.name or 'recipe'}")
+            self.say(f"Processed with {recipe.name or 'recipe'}: {change.replace(chr(10), '; ')}")
 
         return self.task_panel.run(work, done, label=f"Processing ({recipe.name})")
+
+    def _raw_of(self, state: FileState) -> Radargram:
+        """The file's data as read (kept when it is first processed)."""
+        return self._raw.setdefault(state.path, state.radargram)
+
+    def _swap(self, state: FileState, rg: Radargram, layerset: LayerSet, text: str) -> None:
+        self._disconnect_layerset()
+        self.push(SwapData(state, (rg, layerset), text, self._after_swap))
+
+    def _after_swap(self) -> None:
+        state = self.state
+        rg = state.radargram
+        self._tracks[self.current] = (rg.lat, rg.lon) if rg.has_gps else None
+        self.show_file(self.current)
+
+    def show_raw(self, raw: bool) -> bool:
+        """The raw/processed toggle: show the file as read, or as last processed (undoable;
+        the layers follow). False when there is nothing to switch to."""
+        state = self.state
+        if state is None or self.task_panel.busy:
+            return False
+        target = self._raw.get(state.path) if raw else self._processed.get(state.path)
+        if target is None or target is state.radargram:
+            return False
+        mapped = map_layerset(state.layerset, state.radargram, target)
+        self._swap(state, target, mapped, "Show raw data" if raw else "Show processed data")
+        self.say(("Raw data" if raw else "Processed data") + f": {target.n_traces} traces")
+        return True
 
     # --- data safety ---------------------------------------------------------------------
     def _edited(self, *_args: Any) -> None:
