@@ -8,7 +8,10 @@ mode; Enter in *modify* mode after a point and a 1,000-trace box were chosen) un
 back in the event loop with everything redrawn (``processEvents`` returned). Timings are printed
 with their ratio to an empty event-loop round trip measured in the same run; the target is
 under 100 ms per interaction. Panning and zooming are timed the same way on a
-4096 x 20,000-trace radargram view (each step: change the view range, repaint).
+4096 x 20,000-trace radargram view drawn through the default display transform (DC removal,
+AGC; each step: change the view range, repaint), and dragging a picked point in *move* mode on
+the 4096 x 5,000 file (each step: one mouse move of the drag, the point moved, layer redrawn);
+both have the interactive target of 30 ms per step.
 """
 
 from __future__ import annotations
@@ -27,6 +30,8 @@ N_TRACES = 5000
 REGION_TRACES = 1000
 REPEATS = 7
 TARGET_MS = 100.0
+STEP_TARGET_MS = 30.0
+DRAG_STEPS = 20
 BIG_TRACES = 20_000
 VIEW_STEPS = (
     (0, 20_000),
@@ -60,7 +65,6 @@ def _pan_zoom_ms(app) -> list[float]:
     view.resize(1100, 620)
     view.show()
     view.set_sections([section], section)
-    view.set_levels(-2.0, 2.0)
     view.show_current()
     app.processEvents()
     times = []
@@ -72,6 +76,30 @@ def _pan_zoom_ms(app) -> list[float]:
 
         times.append(_elapsed_ms(step, app))
     view.close()
+    return times
+
+
+def _drag_ms(app, tab, layer_id: int, trace: int) -> list[float]:
+    """Times (ms) of each mouse step of dragging the point of ``layer_id`` at ``trace``."""
+    from alps_app.gui.interaction import Mode
+
+    tab.set_mode(Mode.MOVE)
+    row = float(tab.current_layerset()[layer_id].picks[trace])
+    x = trace + tab.current_offset()
+    viewbox = tab.view.viewbox
+    assert viewbox.drag_handler(x, row), "the drag did not pick up the point"
+    times = []
+    for i in range(1, DRAG_STEPS + 1):
+
+        def step(i: int = i) -> None:
+            viewbox.dragMoved.emit(x, row, x, row + i)
+            tab.view.repaint()
+
+        times.append(_elapsed_ms(step, app))
+    viewbox.dragFinished.emit(x, row, x, row + DRAG_STEPS)
+    app.processEvents()
+    moved = int(tab.current_layerset()[layer_id].picks[trace])
+    assert moved == int(row) + DRAG_STEPS, "the drag did not move the point"
     return times
 
 
@@ -143,6 +171,7 @@ def main() -> int:
             retraces.append(_elapsed_ms(lambda: QTest.keyClick(tab.view, Qt.Key.Key_Return), app))
         assert tab.state.undo.undoText().startswith("Retrace"), "the retrace did not run"
         first_retrace, retraces = retraces[0], retraces[1:]
+        drags = _drag_ms(app, tab, layer_id, seed_trace)
         window.close()
     pan_zoom = _pan_zoom_ms(app)
 
@@ -152,14 +181,19 @@ def main() -> int:
     print(f"first seed after loading (tracer warmed up by the loader): {first_seed:.1f} ms")
     print(f"first retrace: {first_retrace:.1f} ms")
     ok = True
-    steps = (("seed layer", seeds), ("box retrace", retraces), ("pan/zoom 20k", pan_zoom))
-    for name, values in steps:
+    steps = (
+        ("seed layer", seeds, TARGET_MS),
+        ("box retrace", retraces, TARGET_MS),
+        ("pan/zoom 20k", pan_zoom, STEP_TARGET_MS),
+        ("point drag", drags, STEP_TARGET_MS),
+    )
+    for name, values, target in steps:
         med, worst = statistics.median(values), max(values)
-        ok &= worst < TARGET_MS
+        ok &= worst < target
         print(
             f"{name:12s}: median {med:7.1f} ms, max {worst:7.1f} ms, "
-            f"ratio to empty round trip {med / base:8.0f}x, target < {TARGET_MS:.0f} ms: "
-            f"{'met' if worst < TARGET_MS else 'NOT met'}"
+            f"ratio to empty round trip {med / base:8.0f}x, target < {target:.0f} ms: "
+            f"{'met' if worst < target else 'NOT met'}"
         )
     return 0 if ok else 1
 
