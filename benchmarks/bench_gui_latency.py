@@ -150,7 +150,7 @@ def main() -> int:
         first_seed = _elapsed_ms(seed, app)
         seeds = []
         for _ in range(REPEATS):
-            tab.state.undo.undo()
+            tab.state.stack.undo()
             app.processEvents()
             seeds.append(_elapsed_ms(seed, app))
         layer_id = layerset.ids[-1]
@@ -169,7 +169,7 @@ def main() -> int:
             tab.interaction.select_region(t0, t1)
             app.processEvents()
             retraces.append(_elapsed_ms(lambda: QTest.keyClick(tab.view, Qt.Key.Key_Return), app))
-        assert tab.state.undo.undoText().startswith("Retrace"), "the retrace did not run"
+        assert tab.state.stack.undo_text().startswith("Retrace"), "the retrace did not run"
         first_retrace, retraces = retraces[0], retraces[1:]
         drags = _drag_ms(app, tab, layer_id, seed_trace)
         window.close()

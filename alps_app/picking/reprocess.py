@@ -11,11 +11,14 @@ directions (raw -> processed and back), so processing never loses the layers.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
+from typing import Protocol
 
 import numpy as np
 
 from alps_app.io.radargram import Radargram
+from alps_app.picking.commands import Command
 from alps_app.picking.layers import Layer, LayerSet
 
 
@@ -84,3 +87,51 @@ def map_layerset(layerset: LayerSet, before: Radargram, after: Radargram) -> Lay
 
 def _moved(layer: Layer, picks: np.ndarray, seeds: list[tuple[int, int]]) -> Layer:
     return replace(layer, picks=picks, confidence=None, low_confidence=None, seeds=seeds)
+
+
+class HoldsData(Protocol):
+    """A file of a transect as :class:`ReplaceData` changes it."""
+
+    radargram: Radargram | None
+    layerset: LayerSet | None
+
+    def set_data(self, radargram: Radargram, layerset: LayerSet) -> None: ...
+
+
+class ReplaceData(Command):
+    """Replace a file's radargram and layers (processing, or the raw/processed switch) as one
+    undoable step; undo puts the earlier data and layers back exactly.
+
+    Parameters
+    ----------
+    file
+        The file (its ``set_data`` is called).
+    radargram, layerset
+        What the file shows after the step (layers mapped with :func:`map_layerset`).
+    text
+        For the undo menu ("Process with default").
+    changed
+        Called after every swap (the model announces the new data).
+    """
+
+    def __init__(
+        self,
+        file: HoldsData,
+        radargram: Radargram,
+        layerset: LayerSet,
+        text: str,
+        changed: Callable[[], None],
+    ) -> None:
+        super().__init__(layerset, text)
+        self.file = file
+        self.before = (file.radargram, file.layerset)
+        self.after = (radargram, layerset)
+        self._changed = changed
+
+    def do(self) -> None:
+        self.file.set_data(*self.after)
+        self._changed()
+
+    def undo(self) -> None:
+        self.file.set_data(*self.before)
+        self._changed()

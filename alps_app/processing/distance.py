@@ -85,10 +85,10 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
             f"the track is {span:.3g} m long, less than one station spacing "
             f"({spacing_m:g} m): a stationary recording is not distance-normalised"
         )
-    stations = span / spacing_m + 1
+    n_stations = span / spacing_m + 1
     allocation(
-        f"distance normalisation at spacing_m = {spacing_m:g} ({stations:.3g} traces)",
-        stations * rg.n_samples * 4 * 2,
+        f"distance normalisation at spacing_m = {spacing_m:g} ({n_stations:.3g} traces)",
+        n_stations * rg.n_samples * 4 * 2,
     )
     if np.any(np.diff(dist[ok]) < 0):
         raise ALPSParameterError(
