@@ -147,6 +147,11 @@ class MappedAxis(pg.AxisItem):
             out.append(v if mapping is None else float(mapping(np.array([v]))[0]))
         return np.asarray(out)
 
+    def inverse(self, shown: np.ndarray) -> np.ndarray:
+        """Scene coordinates of display values (through the first segment's mapping)."""
+        shown = np.asarray(shown, dtype=float)
+        return shown if not self._segments else np.asarray(self._segments[0][3](shown), float)
+
     def tickStrings(self, values, scale, spacing):
         if not self._segments or not len(values):
             return super().tickStrings(values, scale, spacing)

@@ -35,10 +35,11 @@ def test_density_profile_drives_depth_axis_and_exports(
     assert "core.csv" in control.label.text() and control.button_clear.isEnabled()
     assert all("core.csv" in s.layerset.depth_model.description for s in tab.files if s.layerset)
     rg = tab.state.radargram
-    rows = np.array([rg.time_zero_sample, 300.0, 900.0, 1200.0])  # above the last row, 30 m
-    t = (rows - rg.time_zero_sample) * rg.sample_interval_ns
-    np.testing.assert_allclose(tab.view.y_axis._forward(rows), two_layer_depth(t), atol=1e-9)
-    np.testing.assert_allclose(tab.view.y_axis._inverse(two_layer_depth(t)), rows, atol=1e-6)
+    surface = tab.view.axis_surface_row()  # the axis counts from the surface pick
+    rows = np.array([surface, 300.0, 900.0, 1200.0])  # above the last row, 30 m
+    t = (rows - surface) * rg.sample_interval_ns
+    np.testing.assert_allclose(tab.view.y_axis.forward(rows), two_layer_depth(t), atol=1e-9)
+    np.testing.assert_allclose(tab.view.y_axis.inverse(two_layer_depth(t)), rows, atol=1e-6)
     assert "core.csv" in tab.view.getPlotItem().getAxis("left").labelText
     # the exports of the session use the model too
     layer_csv = tmp_path / "layers.csv"
@@ -64,4 +65,5 @@ def test_density_profile_drives_depth_axis_and_exports(
     # back to the constant permittivity of the Permittivity box
     control.button_clear.click()
     assert tab.state.layerset.chosen_depth_model is None and "constant" in control.label.text()
-    np.testing.assert_allclose(tab.view.y_axis._forward(rows), rg.depth_m(rows), rtol=1e-9)
+    constant = (rows - surface) * rg.sample_interval_ns * rg.velocity_m_per_ns / 2
+    np.testing.assert_allclose(tab.view.y_axis.forward(rows), constant, rtol=1e-9)
