@@ -88,6 +88,12 @@ class TracingSettings(QGroupBox):
             "global (default): jump-free path through the whole file, picks on the raw peak; "
             "alps: the original ALPS algorithm (greedy, trace by trace)"
         )
+        self.combo_polarity = QComboBox(self)
+        self.combo_polarity.addItem("+", 1)
+        self.combo_polarity.addItem("-", -1)
+        self.combo_polarity.setToolTip(
+            "Polarity the tracer follows and a click snaps to: + maxima, - minima"
+        )
         info = QToolButton(self)
         info.setText("?")
         info.setToolTip("What are N, H and P?")
@@ -98,6 +104,7 @@ class TracingSettings(QGroupBox):
         form.addRow("Peak window P", self.spin_p)
         row = QHBoxLayout()
         row.addWidget(self.combo_mode, 1)
+        row.addWidget(self.combo_polarity)
         row.addWidget(info)
         form.addRow("Tracer", row)
         for spin in (self.spin_n, self.spin_h, self.spin_p):
@@ -108,9 +115,11 @@ class TracingSettings(QGroupBox):
         return self.spin_n.value(), self.spin_h.value(), self.spin_p.value()
 
     def parameters(self) -> dict[str, Any]:
-        """Keyword arguments of a new layer: ``N``, ``H``, ``P`` and the tracer ``mode``."""
+        """Keyword arguments of a new layer: ``N``, ``H``, ``P``, the tracer ``mode`` and the
+        ``polarity`` (+1 maxima, -1 minima)."""
         n, h, p = self.nhp()
-        return {"N": n, "H": h, "P": p, "mode": self.combo_mode.currentText()}
+        mode, polarity = self.combo_mode.currentText(), int(self.combo_polarity.currentData())
+        return {"N": n, "H": h, "P": p, "mode": mode, "polarity": polarity}
 
 
 class DisplaySettings(QGroupBox):

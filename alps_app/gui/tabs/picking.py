@@ -124,7 +124,17 @@ class PickingTab(QWidget):
         file_menu += [self.act_export, None, self.act_prev, self.act_next, self.act_propagate_all]
         return [
             ("&File", file_menu),
-            ("&Edit", [self.act_undo, self.act_redo, None, *self.mode_actions.values()]),
+            (
+                "&Edit",
+                [
+                    self.act_undo,
+                    self.act_redo,
+                    None,
+                    *self.mode_actions.values(),
+                    None,
+                    self.act_next_flag,
+                ],
+            ),
             ("&View", list(self.view_actions.values())),
             ("&Processing", [self.act_process, self.act_process_file]),
             ("&Help", [self.act_shortcuts]),
