@@ -81,3 +81,9 @@ _EXPORTS = {
 """Module of the package holding each public name (imported when the name is read)."""
 
 __getattr__, __all__ = lazy_exports(__name__, _EXPORTS)
+
+# The function shares its module's name: once any import loads the submodule, Python binds the
+# package attribute ``slip_sinkage`` to the module and the lazy lookup above is never asked.
+# Binding the function here (a numpy-only module) keeps ``terramechanics.slip_sinkage`` the
+# function whatever was imported first.
+from rover_tools.terramechanics.slip_sinkage import slip_sinkage as slip_sinkage  # noqa: E402
