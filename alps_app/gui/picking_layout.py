@@ -23,6 +23,7 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.control_panel import DisplaySettings, TracingSettings
+from alps_app.gui.flag_navigation import FlagNavigator
 from alps_app.gui.interaction import MODE_TITLES, Mode
 
 if TYPE_CHECKING:
@@ -72,7 +73,14 @@ def build_actions(tab: PickingTab) -> None:
     tab.act_escape = a("Cancel Mode", tab.interaction.cancel, "Esc")
     tab.act_apply = a("Retrace Region", tab.interaction.apply, ["Return", "Enter"])
     tab.act_delete = a("Delete Selected Layer", tab.delete_selected, "Delete")
-    for action in (tab.act_escape, tab.act_apply, tab.act_delete):
+    tab.flag_navigator = FlagNavigator(tab)
+    tab.act_next_flag = a(
+        "Next Flagged Stretch",
+        tab.flag_navigator.next,
+        "F",
+        tip="Zoom to the next stretch where a layer is flagged for review",
+    )
+    for action in (tab.act_escape, tab.act_apply, tab.act_delete, tab.act_next_flag):
         action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
         tab.addAction(action)
 
