@@ -28,6 +28,7 @@ _COMMAND_MODULES = (
     "crossovers",
     "map",
     "demo",
+    "quicklook",
 )
 
 

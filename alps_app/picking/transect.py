@@ -47,6 +47,7 @@ from alps_app.picking.commands import Command, CommandStack, ImportLayers
 from alps_app.picking.layer_sources import read_layer_source
 from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.propagation import PropagationCancelled, propagate_layerset
+from alps_app.picking.reprocess import ReplaceData, map_layerset, with_source_traces
 from alps_app.picking.session import RecoveryEntry, RecoveryStore, load_session, save_session
 from alps_app.picking.tracer import warm_up
 from alps_app.processing import Recipe, apply_recipe, recipe_from_history
@@ -286,6 +287,8 @@ class Transect:
         self.files: list[FileState] = []
         self.current = -1
         self._recovered: dict[str, LayerSet] = {}
+        self._raw: dict[Path, Radargram] = {}
+        self._processed: dict[Path, Radargram] = {}
 
     @classmethod
     def continuing(
@@ -589,28 +592,54 @@ class Transect:
         """Do ``command`` on file ``index`` (default: the current one) and record it for undo."""
         self._loaded(index).stack.push(command)
 
+    def raw_data(self, index: int | None = None) -> Radargram:
+        """The file's data as read (kept when the file is first processed)."""
+        f = self._loaded(index)
+        return self._raw.setdefault(f.path, f.data)
+
     def process(
         self, recipe: Recipe, index: int | None = None, task: Task | None = None
     ) -> OpenedFile:
-        """The file processed with ``recipe``, with new empty layers (does not change the model).
-
-        Processing changes the traces, so the layers picked on the old data do not carry over.
+        """The file's raw data processed with ``recipe``, with the layers mapped through the
+        change of the trace axis (:mod:`alps_app.picking.reprocess`); the model is not changed.
         """
-        rg = apply_recipe(self._loaded(index).data, recipe, task=task)
-        layerset = LayerSet(radargram=rg)
+        f = self._loaded(index)
+        rg = apply_recipe(with_source_traces(self.raw_data(index)), recipe, task=task)
+        layerset = map_layerset(f.layers, f.data, rg)
         layerset.prepared()
         return OpenedFile(rg, layerset)
 
     def attach_processed(self, opened: OpenedFile, index: int | None = None) -> None:
-        """Replace the file's data and layers by :meth:`process`'s; its undo history is cleared."""
+        """Show :meth:`process`'s data and layers, as one undoable step of the file."""
         i = self.current if index is None else index
         f = self._loaded(i)
-        f.set_data(opened.radargram, opened.layerset)
-        f.stack.clear()
-        f.session_path = None
-        f.recovered = False
-        self.file_loaded.emit(i)
-        self.file_state_changed.emit(i)
+        self._processed[f.path] = opened.radargram
+        self._replace(i, opened.radargram, opened.layerset, "Process the radargram")
+
+    def has_processed(self, index: int | None = None) -> bool:
+        """True when the file has been processed (the raw/processed switch has two sides)."""
+        return self._loaded(index).path in self._processed
+
+    def show_raw(self, raw: bool, index: int | None = None) -> bool:
+        """Switch the file to its data as read (``raw``) or as last processed, undoably, the
+        layers following; False when it shows that already or was never processed."""
+        i = self.current if index is None else index
+        f = self._loaded(i)
+        target = self._raw.get(f.path) if raw else self._processed.get(f.path)
+        if target is None or target is f.data:
+            return False
+        layerset = map_layerset(f.layers, f.data, target)
+        self._replace(i, target, layerset, "Show raw data" if raw else "Show processed data")
+        return True
+
+    def _replace(self, i: int, rg: Radargram, layerset: LayerSet, text: str) -> None:
+        f = self.files[i]
+
+        def changed() -> None:
+            self.file_loaded.emit(i)
+            self.file_state_changed.emit(i)
+
+        f.stack.push(ReplaceData(f, rg, layerset, text, changed))
 
     # --- saving and recovery ----------------------------------------------------------------------
     def save(self, index: int | None = None, path: str | os.PathLike[str] | None = None) -> Path:

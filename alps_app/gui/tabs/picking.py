@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, Signal
 from PySide6.QtWidgets import QWidget
 
@@ -26,8 +25,9 @@ from alps_app.gui.file_workflow import FileWorkflow
 from alps_app.gui.interaction import Mode, PickingInteraction
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
 from alps_app.gui.map_view import TrackMap
+from alps_app.gui.navigation import shortcuts_html
 from alps_app.gui.picking_layout import build_actions, build_layout, file_actions
-from alps_app.gui.radargram_view import RadargramView, robust_levels
+from alps_app.gui.radargram_view import RadargramView
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect_view import cursor_readout, layer_curves, sections
 from alps_app.gui.undo_actions import UndoActions
@@ -36,6 +36,7 @@ from alps_app.picking.commands import AddLayer, Command
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import RecoveryStore
 from alps_app.picking.transect import FileState, Transect
+from alps_app.processing.display import DisplayTransform
 from alps_app.sample_truth import truth_seeds
 
 TITLE = "Layer picking"
@@ -97,6 +98,7 @@ class PickingTab(QWidget):
         self.act_undo, self.act_redo = self.undo_actions.undo, self.undo_actions.redo
         self.autosave_timer = AutosaveTimer(self._autosave_due, parent=self)
         self._highlight: int | None = None
+        self._last_action = ""
         self._watched: LayerSet | None = None
         build_actions(self)
         build_layout(self)
@@ -104,10 +106,10 @@ class PickingTab(QWidget):
         self.display.colormapChanged.connect(self._on_colormap)
         self.display.axesChanged.connect(self._on_axes)
         self.display.permittivityChanged.connect(self._on_permittivity)
+        self.display.transformChanged.connect(self._on_display_transform)
         self._depth_model: tuple[DepthModel | None, ...] = ()  # (model,) once chosen here
         self.display.depth_model.modelChosen.connect(self.set_depth_model)
         self.display.depth_model.failed.connect(lambda message: show_error(self, message))
-        self.display.levelsChanged.connect(self.view.set_levels)
         self.view.cursorMoved.connect(self._on_cursor)
         self.transect.file_loaded.connect(self._on_file_loaded)
         self.transect.current_changed.connect(self._show_current)
@@ -133,7 +135,9 @@ class PickingTab(QWidget):
                     self.act_next_flag,
                 ],
             ),
+            ("&View", list(self.view_actions.values())),
             ("&Processing", [self.act_process, self.act_process_file]),
+            ("&Help", [self.act_shortcuts]),
         ]
 
     # --- the model, as the tests and the interaction see it --------------------------------
@@ -192,7 +196,31 @@ class PickingTab(QWidget):
             self.table.selectRow(layerset.index_of(layer_id))
 
     def say(self, message: str) -> None:
+        """Report the outcome of an action; it stays in the status line (after the cursor
+        read-out) until the next action."""
+        self._last_action = message
         self.statusMessage.emit(message)
+
+    def show_raw(self, raw: bool) -> bool:
+        """The raw/processed toggle: show the file as read or as last processed (undoable;
+        the layers follow)."""
+        if self.state is None or self.task_panel.busy or not self.transect.show_raw(raw):
+            return False
+        rg = self.state.radargram
+        self.say(("Raw data" if raw else "Processed data") + f": {rg.n_traces} traces")
+        return True
+
+    def arm_box_zoom(self) -> None:
+        """The next left drag in the view zooms to the rectangle dragged (also: Shift+drag)."""
+        self.view.viewbox.box_zoom_armed = True
+        self.say("Box zoom: drag a rectangle over the radargram.")
+
+    def show_shortcuts(self) -> None:
+        """Help > Keyboard Shortcuts: every key and mouse gesture of the picking tab."""
+        actions = [*self.mode_actions.values(), *self.view_actions.values()]
+        actions += [self.act_escape, self.act_apply, self.act_delete, self.act_undo]
+        actions += [self.act_redo, self.act_open, self.act_save, self.act_prev, self.act_next]
+        dialogs.inform(self, "Keyboard shortcuts", shortcuts_html(actions))
 
     def set_mode(self, mode: Mode | str) -> None:
         """Enter a picking mode (``"view"``, ``"add"``, ``"delete"``, ``"modify"``, ...)."""
@@ -304,6 +332,10 @@ class PickingTab(QWidget):
             "\n".join(f"{i + 1}. {s.name} {s.params}" for i, s in enumerate(rg.history))
             or "(raw data: no processing)"
         )
+        self.raw_toggle.blockSignals(True)
+        self.raw_toggle.setChecked(not rg.history)
+        self.raw_toggle.setEnabled(self.transect.has_processed())
+        self.raw_toggle.blockSignals(False)
         self._update_title()
         self._update_enabled()
 
@@ -316,8 +348,10 @@ class PickingTab(QWidget):
 
     def _show_sections(self) -> None:
         by_index = self._sections()
-        shown = [by_index[i] for i in (self.current - 1, self.current) if i in by_index]
-        self.view.set_sections(shown, by_index[self.current])
+        indices = [i for i in (self.current - 1, self.current) if i in by_index]
+        shown = [by_index[i] for i in indices]
+        surfaces = [self.files[i].layerset.ref.surface_rows() for i in indices]
+        self.view.set_sections(shown, by_index[self.current], surfaces)
         self._draw_layers()
 
     def _disconnect_layerset(self) -> None:
@@ -328,12 +362,17 @@ class PickingTab(QWidget):
         self._watched = None
 
     def _init_contrast(self, rg: Radargram) -> None:
-        levels = robust_levels(rg)
-        vmin, vmax = float(np.nanmin(rg.data)), float(np.nanmax(rg.data))
-        if not (np.isfinite(vmin) and np.isfinite(vmax)):
-            vmin, vmax = levels
-        self.display.reset_contrast((vmin, vmax), levels)
-        self.view.set_levels(*levels)
+        transform = self.settings.display_of(self.state.path) or DisplayTransform()
+        self.display.show_transform(transform)
+        self.view.set_display(transform)
+        self.display.show_levels(self.view.levels)
+
+    def _on_display_transform(self, transform: DisplayTransform) -> None:
+        """The Display group changed: redraw (display only) and remember it for this file."""
+        self.view.set_display(transform)
+        self.display.show_levels(self.view.levels)
+        if self.state is not None:
+            self.settings.set_display_of(self.state.path, transform)
 
     def _on_layers_changed(self, *_args: Any) -> None:
         self._draw_layers()
@@ -354,7 +393,10 @@ class PickingTab(QWidget):
 
     def _on_axes(self, x_mode: str, y_mode: str) -> None:
         if x_mode == "distance" and self.state is not None and not self.view.has_distance():
-            self.say("No GPS positions in this file: the distance axis is not available.")
+            self.say(
+                "No moving GPS track in this file (no positions, or a stationary recording): "
+                "the distance axis is not available."
+            )
             x_mode = "trace"
         self.view.set_axis_modes(x_mode, y_mode)
 
@@ -412,6 +454,8 @@ class PickingTab(QWidget):
         if section is None:
             return
         text, lat, lon = cursor_readout(self.files, section, x, y)
+        if self._last_action:
+            text += f"   |   {self._last_action}"
         self.statusMessage.emit(text)
         self.map.set_cursor(lat, lon)
 
