@@ -36,6 +36,7 @@ def run(args: argparse.Namespace) -> int:
     """Read ``args.input``, apply ``args.recipe`` and write ``args.out``."""
     from alps_app.io import read_radargram, write_radargram
     from alps_app.processing import apply_recipe, load_recipe
+    from alps_app.processing.summary import describe_change
 
     if Path(args.out).suffix.lower() not in OUT_SUFFIXES:
         raise ALPSParameterError(f"--out must be an HDF5 or SEG-Y file ({', '.join(OUT_SUFFIXES)})")
@@ -46,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     write_radargram(args.out, out)
     print(
         f"wrote {args.out}: {out.n_samples} samples x {out.n_traces} traces, "
-        f"{len(recipe)} step(s) of recipe {recipe.name!r}",
+        f"{len(recipe)} step(s) of recipe {recipe.name!r}\n{describe_change(rg, out)}",
         file=sys.stderr,
     )
     return 0

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (
+    QCheckBox,
     QGridLayout,
     QHBoxLayout,
     QLabel,
@@ -22,8 +23,10 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from alps_app.gui.control_panel import DisplaySettings, TracingSettings
-from alps_app.gui.interaction import MODE_TITLES, Mode
+from alps_app.gui.control_panel import DisplaySettings, TracingSettings, side_panel
+from alps_app.gui.flag_navigation import FlagNavigator
+from alps_app.gui.interaction import Mode
+from alps_app.gui.navigation import mode_action, view_actions
 
 if TYPE_CHECKING:
     from alps_app.gui.tabs.picking import PickingTab
@@ -66,13 +69,29 @@ def build_actions(tab: PickingTab) -> None:
     tab.act_process = a("Apply &Default Recipe", lambda: w.process("default"))
     tab.act_process_file = a("Apply Recipe &File...", w.choose_recipe)
     tab.mode_actions = {
-        mode: a(MODE_TITLES[mode], lambda m=mode: tab.set_mode(m))
-        for mode in (Mode.ADD, Mode.DELETE, Mode.MODIFY, Mode.MOVE, Mode.SMOOTH)
+        mode: mode_action(tab, mode, lambda m=mode: tab.set_mode(m)) for mode in Mode
     }
+    tab.view_actions = view_actions(
+        tab,
+        {
+            "fit": tab.view.show_current,
+            "fit_width": lambda: tab.view.show_current("x"),
+            "fit_height": lambda: tab.view.show_current("y"),
+            "box_zoom": tab.arm_box_zoom,
+        },
+    )
+    tab.act_shortcuts = a("&Keyboard Shortcuts", tab.show_shortcuts)
     tab.act_escape = a("Cancel Mode", tab.interaction.cancel, "Esc")
     tab.act_apply = a("Retrace Region", tab.interaction.apply, ["Return", "Enter"])
     tab.act_delete = a("Delete Selected Layer", tab.delete_selected, "Delete")
-    for action in (tab.act_escape, tab.act_apply, tab.act_delete):
+    tab.flag_navigator = FlagNavigator(tab)
+    tab.act_next_flag = a(
+        "Next Flagged Stretch",
+        tab.flag_navigator.next,
+        "F",
+        tip="Zoom to the next stretch where a layer is flagged for review",
+    )
+    for action in (tab.act_escape, tab.act_apply, tab.act_delete, tab.act_next_flag):
         action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
         tab.addAction(action)
 
@@ -113,6 +132,7 @@ def build_layout(tab: PickingTab) -> None:
         "delete": b("Delete Layer", lambda: tab.set_mode(Mode.DELETE)),
         "modify": b("Modify Layer", lambda: tab.set_mode(Mode.MODIFY)),
         "smooth": b("Smooth Layer", lambda: tab.set_mode(Mode.SMOOTH)),
+        "move": b("Move Point", lambda: tab.set_mode(Mode.MOVE)),
         "prev": b("Prev File", w.prev_file),
         "next": b("Next File", w.next_file),
         "save": b("Save Layers", w.save_layers),
@@ -126,8 +146,16 @@ def build_layout(tab: PickingTab) -> None:
         ("modify", "smooth"),
         ("prev", "next"),
         ("save", "save_as"),
-        ("export", None),
+        ("export", "move"),
     ]
+    for key, mode in (
+        ("add", Mode.ADD),
+        ("delete", Mode.DELETE),
+        ("modify", Mode.MODIFY),
+        ("smooth", Mode.SMOOTH),
+        ("move", Mode.MOVE),
+    ):
+        tab.btn[key].setToolTip(tab.mode_actions[mode].toolTip())
     for row, pair in enumerate(order):
         for col, key in enumerate(pair):
             if key is not None:
@@ -151,6 +179,9 @@ def build_layout(tab: PickingTab) -> None:
     process_row = QHBoxLayout()
     process_row.addWidget(b("Process (default)", lambda: w.process("default")))
     process_row.addWidget(b("Recipe...", w.choose_recipe))
+    tab.raw_toggle = QCheckBox("Show raw data", tab)
+    tab.raw_toggle.setToolTip("Switch between the data as read and as last processed (undoable)")
+    tab.raw_toggle.toggled.connect(tab.show_raw)
 
     panel = QWidget(tab)
     pv = QVBoxLayout(panel)
@@ -164,9 +195,10 @@ def build_layout(tab: PickingTab) -> None:
     pv.addWidget(tab.display)
     pv.addWidget(QLabel("Processing", tab))
     pv.addLayout(process_row)
+    pv.addWidget(tab.raw_toggle)
     pv.addWidget(tab.history)
     pv.addStretch(1)
-    panel.setMaximumWidth(340)
+    side = side_panel(panel, tab)
 
     bottom = QSplitter(Qt.Orientation.Horizontal, tab)
     bottom.addWidget(tab.table)
@@ -178,5 +210,5 @@ def build_layout(tab: PickingTab) -> None:
     right.setSizes([620, 200])
     outer = QHBoxLayout(tab)
     outer.setContentsMargins(4, 4, 4, 4)
-    outer.addWidget(panel)
+    outer.addWidget(side)
     outer.addWidget(right, 1)

@@ -83,20 +83,22 @@ def layer_curves(
 def cursor_readout(
     files: Sequence[FileState], section: Section, x: float, y: float
 ) -> tuple[str, float, float]:
-    """Status text at view point ``(x, y)`` of ``section`` (file, trace, km, sample, ns, m,
-    position, amplitude), and the latitude and longitude there (NaN: unknown)."""
+    """Status text at view point ``(x, y)`` of ``section`` (file, trace, km, sample, ns and m
+    below the surface of that trace, position, amplitude), and the latitude and longitude
+    there (NaN: unknown)."""
     rg = section.radargram
     state = next(f for f in files if f.radargram is rg)
     trace = int(np.clip(round(x) - section.x_offset, 0, rg.n_traces - 1))
     row = int(np.clip(round(y), 0, rg.n_samples - 1))
-    parts = [state.path.name, f"trace {trace}"]
+    parts = [state.path.name, f"trace {trace} (transect {int(round(x))})"]
     d = state.distance[trace]
     if np.isfinite(d):
         parts.append(f"{(d + section.distance_offset_m) / 1000:.3f} km")
+    at, rows = np.array([trace]), np.array([row])
     parts += [
         f"sample {row}",
-        f"{float(rg.twtt_ns(row)):.1f} ns",
-        f"{float(rg.depth_m(row)):.2f} m",
+        f"{float(state.layerset.ref.twtt_below_surface_ns(rows, at)[0]):.1f} ns",
+        f"{float(state.layerset.depth_m(rows, at)[0]):.2f} m below the surface",
     ]
     lat = float(rg.lat[trace]) if rg.lat is not None else np.nan
     lon = float(rg.lon[trace]) if rg.lon is not None else np.nan

@@ -12,7 +12,7 @@ import numpy as np
 
 from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import Radargram
-from alps_app.processing._validate import allocation, positive
+from alps_app.processing._validate import StepNotApplicable, allocation, positive
 from alps_app.processing.windows import per_trace_window_means, window_mean
 
 
@@ -66,17 +66,25 @@ def distance_normalise(rg: Radargram, spacing_m: float = 5.0) -> Radargram:
 
     Raises
     ------
+    StepNotApplicable
+        When the traces have no GPS position/distance, or the track is shorter than one
+        station spacing (a recording made standing still): a recipe skips the step then.
     ALPSParameterError
-        When the traces have no GPS position/distance or the distance decreases along the track.
+        When the distance decreases along the track.
     """
     spacing_m = positive("spacing_m", spacing_m)
     dist = rg.distance_m()
     ok = np.isfinite(dist)
     if not ok.any():
-        raise ALPSParameterError(
+        raise StepNotApplicable(
             "distance normalisation needs trace positions, but this radargram has no GPS"
         )
     span = float(np.nanmax(dist) - np.nanmin(dist))
+    if span < spacing_m:
+        raise StepNotApplicable(
+            f"the track is {span:.3g} m long, less than one station spacing "
+            f"({spacing_m:g} m): a stationary recording is not distance-normalised"
+        )
     n_stations = span / spacing_m + 1
     allocation(
         f"distance normalisation at spacing_m = {spacing_m:g} ({n_stations:.3g} traces)",
