@@ -32,3 +32,8 @@ _EXPORTS = {
 """Module of the package holding each public name (imported when the name is read)."""
 
 __getattr__, __all__ = lazy_exports(__name__, _EXPORTS)
+
+# The function shares its module's name: once any import loads the submodule, Python binds the
+# package attribute ``envelope`` to the module and the lazy lookup above is never asked.
+# Binding the function here keeps ``processing.envelope`` the function whatever came first.
+from alps_app.processing.envelope import envelope as envelope  # noqa: E402

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
 
 from alps_app.io.radargram import Radargram
 
@@ -18,6 +17,8 @@ def envelope(rg: Radargram) -> Radargram:
     axis (``scipy.signal.hilbert``). A wavelet becomes a single positive lobe whose maximum is
     at the wavelet's centre, which turns polarity-alternating reflections into one peak each.
     """
+    from scipy import signal  # imported on use: importing the package stays fast
+
     out = np.empty_like(rg.data)
     for t0 in range(0, rg.n_traces, _TRACE_BLOCK):
         block = rg.data[:, t0 : t0 + _TRACE_BLOCK]
