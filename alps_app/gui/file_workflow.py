@@ -27,6 +27,7 @@ from alps_app.picking.export import export_layers
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.transect import Transect, read_layers_file, session_path
 from alps_app.processing import load_recipe
+from alps_app.processing.summary import describe_change
 
 log = logging.getLogger(__name__)
 
@@ -303,8 +304,8 @@ class FileWorkflow:
     def process(self, recipe_name_or_path: str) -> bool:
         """Apply a recipe (preset name or file) to the current file in a worker thread.
 
-        Processing changes the traces, so the file's layers are dropped (after confirmation)
-        and its undo history cleared.
+        Processing is one undoable step that keeps the layers (mapped through the change of
+        the trace axis); the status line says what changed.
         """
         t = self.transect
         state = t.state
@@ -315,17 +316,13 @@ class FileWorkflow:
         except ALPSError as exc:
             show_error(self._parent, exc)
             return False
-        if len(state.layerset) and not dialogs.confirm(
-            self._parent,
-            "Process radargram",
-            "Processing changes the traces: the layers of this file will be removed. Continue?",
-        ):
-            return False
         index = t.current
+        raw = t.raw_data(index)
 
         def done(opened) -> None:
             t.attach_processed(opened, index)
-            self.host.say(f"Processed with {recipe.name or 'recipe'} ({len(recipe)} steps)")
+            change = describe_change(raw, opened.radargram).replace("\n", "; ")
+            self.host.say(f"Processed with {recipe.name or 'recipe'}: {change}")
 
         return self.tasks.run(
             lambda task: t.process(recipe, index, task), done, label=f"Processing ({recipe.name})"
