@@ -39,6 +39,9 @@ EXTENSIONS = ("herron-langway", "last")
 """How a measured profile continues below its last row."""
 
 _RHO_ICE = ICE_DENSITY_KG_M3 / 1000.0  # Mg/m^3, the unit of Herron and Langway
+_MIN_FIT_SPAN_M = 1e-3
+"""Shortest depth span of profile rows that a densification slope is fitted to, m (rows closer
+than a millimetre are one point: the fit would be ill-conditioned)."""
 
 
 def check_density(value: float, what: str) -> float:
@@ -102,7 +105,7 @@ class MeasuredDensity:
         object.__setattr__(self, "depth_m", z)
         object.__setattr__(self, "density_kg_m3", rho)
         slope = 0.0
-        if self.extend == "herron-langway" and np.ptp(z) > 0:
+        if self.extend == "herron-langway" and np.ptp(z) > _MIN_FIT_SPAN_M:
             slope = float(np.polyfit(z, _logit(rho), 1)[0])
         # a flat profile fits a slope of rounding noise: that is no densification
         object.__setattr__(self, "slope_per_m", slope if slope > 1e-9 else 0.0)
