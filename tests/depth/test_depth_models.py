@@ -222,3 +222,12 @@ def test_bad_values_are_refused():
         parse_depth_model("0.5")
     with pytest.raises(ALPSParameterError, match="FILE.csv"):
         parse_depth_model("core.xlsx")
+
+
+def test_rows_closer_than_a_millimetre_are_one_point_of_the_profile():
+    # found by the property test: a fit over rows 1e-300 m apart made LAPACK fail
+    profile = MeasuredDensity(np.array([0.0, 1e-300]), np.array([400.0, 400.0]), "herron-langway")
+    assert profile.slope_per_m == 0.0
+    t = np.array([0.0, 100.0, 500.0])
+    expected = t * C / (2 * kovacs_index(400.0))
+    np.testing.assert_allclose(DensityDepthModel(profile).depth_m(t), expected)
