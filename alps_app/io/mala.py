@@ -172,7 +172,10 @@ def read_mala(path: str | os.PathLike[str]) -> Radargram:
     if data_file is None:
         raise ALPSFormatError(path, "MALA profile without its .rd3/.rd7 trace file")
     fields = read_rad_header(rad)
-    n_samples = int(_number(rad, fields, "SAMPLES", 0, MAX_SAMPLES))
+    samples = _number(rad, fields, "SAMPLES", 0, MAX_SAMPLES)
+    if samples != int(samples):
+        raise ALPSFormatError(rad, f"header field SAMPLES = {samples:g} is not a whole number")
+    n_samples = int(samples)
     frequency = _number(rad, fields, "FREQUENCY", 0, 1e6)
     dtype = DATA_SUFFIXES[data_file.suffix.lower()]
     size = data_file.stat().st_size

@@ -127,7 +127,7 @@ def _edit_text(path: Path, key: str, value: str) -> None:
 
 
 TEXT_FIELDS = [
-    ("mala", "prof.rad", "SAMPLES", ["0", "-3", "99999999", "1e400", "x", "23", "25"]),
+    ("mala", "prof.rad", "SAMPLES", ["0", "0.5", "-3", "99999999", "1e400", "x", "23", "25"]),
     ("mala", "prof.rad", "FREQUENCY", ["0", "-500", "nan", "inf", "1e300"]),
     ("pulseekko", "line.HD", "NUMBER OF PTS/TRC", ["0", "-1", "4000000000", "x", "23"]),
     ("pulseekko", "line.HD", "TOTAL TIME WINDOW", ["0", "-100", "nan", "1e400"]),
