@@ -343,15 +343,19 @@ def synthetic_firn(
     )
     attenuation = 10.0 ** (-attenuation_db / 20.0 * (rows - direct_row) / (n_samples - direct_row))
     amplitude = strength * variation * attenuation
-    data = np.zeros((n_samples, n_traces), dtype=np.float32)
-    for r, a in zip(rows, amplitude):
-        add_wavelets(data, r, a, sample_interval_ns, frequency_mhz)
-    _direct_wave(data, direct_row, sample_interval_ns, frequency_mhz)
-    peaks = peak_rows(data, rows)
-    _diffractions(
-        rng, data, diffractions, top_row, DIFFRACTION_AMPLITUDE, sample_interval_ns, frequency_mhz
+    data, peaks = _render(
+        rng,
+        rows,
+        amplitude,
+        n_samples,
+        direct_row,
+        top_row,
+        sample_interval_ns,
+        frequency_mhz,
+        diffractions,
+        noise,
+        bursts,
     )
-    data += _noise(rng, data.shape, noise, bursts)
     truth = FirnLayers(
         rows=rows,
         peak_rows=peaks,
@@ -522,15 +526,19 @@ def synthetic_close_firn(
     fades = rng.poisson(fades_per_layer, size=n_layers)
     amplitude = strength * np.array([_fading(rng, n_traces, int(k)) for k in fades])
     amplitude *= 10.0 ** (-1.0 * (rows - direct_row) / (n_samples - direct_row))
-    data = np.zeros((n_samples, n_traces), dtype=np.float32)
-    for r, a in zip(rows, amplitude):
-        add_wavelets(data, r, a, sample_interval_ns, frequency_mhz)
-    _direct_wave(data, direct_row, sample_interval_ns, frequency_mhz)
-    peaks = peak_rows(data, rows)
-    _diffractions(
-        rng, data, diffractions, top_row, DIFFRACTION_AMPLITUDE, sample_interval_ns, frequency_mhz
+    data, peaks = _render(
+        rng,
+        rows,
+        amplitude,
+        n_samples,
+        direct_row,
+        top_row,
+        sample_interval_ns,
+        frequency_mhz,
+        diffractions,
+        noise,
+        bursts,
     )
-    data += _noise(rng, data.shape, noise, bursts)
     truth = FirnLayers(
         rows=rows,
         peak_rows=peaks,
@@ -546,3 +554,31 @@ def synthetic_close_firn(
         scans_per_s=1.5,
     )
     return rg, truth
+
+
+def _render(
+    rng: np.random.Generator,
+    rows: np.ndarray,
+    amplitude: np.ndarray,
+    n_samples: int,
+    direct_row: float,
+    top_row: float,
+    sample_interval_ns: float,
+    frequency_mhz: float,
+    diffractions: int,
+    noise: float,
+    bursts: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The radargram ``[sample, trace]`` of layers at ``rows`` with ``amplitude`` (both
+    ``[layer, trace]``), the direct wave, diffractions and noise; and the rows of the layers'
+    peaks before noise. Draws from ``rng`` in a fixed order (the sample data depend on it)."""
+    data = np.zeros((n_samples, rows.shape[1]), dtype=np.float32)
+    for r, a in zip(rows, amplitude):
+        add_wavelets(data, r, a, sample_interval_ns, frequency_mhz)
+    _direct_wave(data, direct_row, sample_interval_ns, frequency_mhz)
+    peaks = peak_rows(data, rows)
+    _diffractions(
+        rng, data, diffractions, top_row, DIFFRACTION_AMPLITUDE, sample_interval_ns, frequency_mhz
+    )
+    data += _noise(rng, data.shape, noise, bursts)
+    return data, peaks
