@@ -29,7 +29,7 @@ import numpy as np
 from alps_app.atomic import atomic_write
 from alps_app.errors import ALPSParameterError
 from alps_app.geodesy import WGS84, crs_code
-from alps_app.picking.export import SIGMA_COLUMN, colour_hex, depth_summary, layer_table
+from alps_app.picking.export import SIGMA_COLUMN, layer_properties, layer_table
 from alps_app.picking.layers import LayerSet
 
 if TYPE_CHECKING:
@@ -142,20 +142,9 @@ def isochrone_features(
             x, y = _positions(table["lat"], table["lon"], crs)
             ok = np.isfinite(x) & np.isfinite(y)
             lines.append(shapely.linestrings(x[ok], y[ok]) if ok.sum() >= 2 else None)
-            rows.append(
-                {
-                    "file": _file_name(ls),
-                    "layer": layer.id,
-                    "name": layer.name,
-                    "colour": colour_hex(layer.colour),
-                    **depth_summary(table["depth_m"]),
-                    "N": layer.N,
-                    "H": layer.H,
-                    "P": layer.P,
-                    "mode": layer.mode,
-                    "n_picks": int(layer.valid.sum()),
-                }
-            )
+            properties = layer_properties(layer, table["depth_m"])
+            properties["layer"] = properties.pop("id")
+            rows.append({"file": _file_name(ls), **properties})
     fields = {}
     for name in ISOCHRONE_FIELDS:
         values = [r[name] for r in rows]
