@@ -1,5 +1,5 @@
-"""The core packages never import Qt, and the ALPS packages are layered (import-linter
-contracts in pyproject.toml)."""
+"""The core packages never import Qt, the ALPS packages are layered (import-linter
+contracts in pyproject.toml), and no GUI module grows past 500 lines."""
 
 from __future__ import annotations
 
@@ -41,3 +41,13 @@ def test_core_import_does_not_load_qt() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=False
     )
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_no_gui_module_is_over_500_lines():
+    gui = REPO / "alps_app" / "gui"
+    long = {
+        str(p.relative_to(gui)): n
+        for p in gui.rglob("*.py")
+        if (n := len(p.read_text(encoding="utf-8").splitlines())) > 500
+    }
+    assert long == {}

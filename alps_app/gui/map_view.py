@@ -8,7 +8,7 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtWidgets import QWidget
 
-from alps_app.gui.radargram_view import MappedAxis
+from alps_app.gui.mapped_axis import MappedAxis
 
 MIN_EXTENT_DEG = 0.004
 """Smallest latitude extent shown (about 450 m), so a stationary track is not a blown-up dot."""

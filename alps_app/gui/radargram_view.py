@@ -8,7 +8,7 @@ along-track distance (km) horizontally, sample, two-way time (ns) or depth (m) v
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,12 +18,13 @@ from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
 from alps_app.depth import DepthModel
-from alps_app.errors import ALPSParameterError
 from alps_app.gui.decimated_image import DecimatedImage
 from alps_app.gui.depth_control import model_name
+from alps_app.gui.display_cache import DisplayCache
+from alps_app.gui.mapped_axis import MappedAxis
+from alps_app.gui.pick_viewbox import PickViewBox
 from alps_app.io.radargram import Radargram
-from alps_app.processing.display import DisplayTransform, display_image, display_levels
-from alps_app.processing.surface import surface_rows
+from alps_app.processing.display import DisplayTransform
 
 COLORMAPS: dict[str, tuple[str, bool]] = {
     "grey": ("", False),
@@ -76,152 +77,6 @@ class LayerCurve:
     low_confidence: np.ndarray
     visible: bool = True
     highlighted: bool = False
-
-
-Mapping = Callable[[np.ndarray], np.ndarray]
-Segment = tuple[float, float, Mapping, Mapping]
-"""A stretch ``[start, end)`` of scene coordinates with its own mapping to display units and
-back."""
-
-
-class MappedAxis(pg.AxisItem):
-    """An axis whose ticks are placed and labelled in a display unit mapped from scene units.
-
-    The scene is cut into segments (one per file for the file's own trace numbering), each
-    with a monotonically increasing ``forward`` (scene -> display) and ``inverse`` mapping.
-    Ticks are chosen at round display values within every visible segment. The view range may
-    arrive in either order (an inverted axis hands it over as (max, min)).
-    """
-
-    def __init__(self, orientation: str, **kwargs) -> None:
-        super().__init__(orientation, **kwargs)
-        self._segments: list[Segment] = []
-        self.enableAutoSIPrefix(False)
-
-    def set_mapping(self, forward: Mapping | None, inverse: Mapping | None) -> None:
-        """Use ``forward``/``inverse`` to convert scene <-> display units (None: identity)."""
-        if forward is None or inverse is None:
-            self.set_segments([])
-        else:
-            self.set_segments([(-np.inf, np.inf, forward, inverse)])
-
-    def set_segments(self, segments: Sequence[Segment]) -> None:
-        """Label each scene stretch with its own mapping (empty: scene units as they are)."""
-        self._segments = list(segments)
-        self.picture = None
-        self.update()
-
-    def tickValues(self, minVal: float, maxVal: float, size: float):
-        lo_view, hi_view = sorted((float(minVal), float(maxVal)))
-        if not self._segments:
-            return super().tickValues(lo_view, hi_view, size)
-        merged: dict[int, tuple[float, list[float]]] = {}
-        for start, end, forward, inverse in self._segments:
-            a, b = max(lo_view, start), min(hi_view, end)
-            if not b > a:
-                continue
-            lo, hi = (float(v) for v in forward(np.array([a, b], dtype=float)))
-            if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo:
-                continue
-            # spacing from the whole view, so that every segment gets the same one
-            span = (hi - lo) * (hi_view - lo_view) / (b - a)
-            for i, (spacing, _values) in enumerate(super().tickValues(0.0, span, size)):
-                first = np.ceil(lo / spacing - 1e-9) * spacing
-                values = np.arange(first, hi + spacing * 1e-9, spacing)
-                scene = np.asarray(inverse(values), dtype=float)
-                scene = scene[(scene >= a) & (scene <= b)]
-                merged.setdefault(i, (spacing, []))[1].extend(float(v) for v in scene)
-        return [merged[i] for i in sorted(merged)]
-
-    def _forward_of(self, value: float) -> Mapping | None:
-        for start, end, forward, _inverse in self._segments:
-            if start <= value < end:
-                return forward
-        return self._segments[-1][2] if self._segments else None
-
-    def forward(self, values: np.ndarray) -> np.ndarray:
-        """Display values of scene coordinates ``values`` (each through its segment)."""
-        out = []
-        for v in np.asarray(values, dtype=float).ravel():
-            mapping = self._forward_of(float(v))
-            out.append(v if mapping is None else float(mapping(np.array([v]))[0]))
-        return np.asarray(out)
-
-    def inverse(self, shown: np.ndarray) -> np.ndarray:
-        """Scene coordinates of display values (through the first segment's mapping)."""
-        shown = np.asarray(shown, dtype=float)
-        return shown if not self._segments else np.asarray(self._segments[0][3](shown), float)
-
-    def tickStrings(self, values, scale, spacing):
-        if not self._segments or not len(values):
-            return super().tickStrings(values, scale, spacing)
-        shown_values = self.forward(values)
-        step = shown_spacing(shown_values)
-        decimals = int(max(0, np.ceil(-np.log10(max(step, 1e-12)) - 1e-9)))
-        rounded = np.round(shown_values, decimals) + 0.0  # no "-0"
-        return ["" if not np.isfinite(v) else f"{v:.{decimals}f}" for v in rounded]
-
-
-def shown_spacing(values: np.ndarray) -> float:
-    """Smallest gap between distinct tick values (1 when there are fewer than two)."""
-    distinct = np.unique(np.round(values[np.isfinite(values)], 9))
-    gaps = np.diff(distinct)
-    gaps = gaps[gaps > 0]
-    return float(gaps.min()) if gaps.size else 1.0
-
-
-class PickViewBox(pg.ViewBox):
-    """A ViewBox that can hand left-button drags to the application instead of panning.
-
-    ``drag_handler`` is asked at the start of each left drag whether it takes it
-    (``drag_handler(x, y) -> bool``, data coordinates); if so the drag emits ``dragMoved`` and
-    ``dragFinished`` instead of panning the view.
-    """
-
-    dragMoved = Signal(float, float, float, float)
-    dragFinished = Signal(float, float, float, float)
-
-    def __init__(self, *args, **kwargs) -> None:
-        super().__init__(*args, **kwargs)
-        self.drag_handler: Callable[[float, float], bool] | None = None
-        self._dragging = False
-        self.box_zoom_armed = False
-        self._zooming = False
-
-    def mouseDragEvent(self, ev, axis=None) -> None:
-        if ev.button() == Qt.MouseButton.LeftButton and axis is None:
-            if ev.isStart():
-                shift = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
-                self._zooming = self.box_zoom_armed or shift
-            if self._zooming:
-                return self._box_zoom(ev)
-        if ev.button() != Qt.MouseButton.LeftButton or self.drag_handler is None:
-            return super().mouseDragEvent(ev, axis)
-        start = self.mapSceneToView(ev.buttonDownScenePos())
-        if ev.isStart():
-            self._dragging = bool(self.drag_handler(start.x(), start.y()))
-        if not self._dragging:
-            return super().mouseDragEvent(ev, axis)
-        ev.accept()
-        now = self.mapSceneToView(ev.scenePos())
-        args = (start.x(), start.y(), now.x(), now.y())
-        if ev.isFinish():
-            self._dragging = False
-            self.dragFinished.emit(*args)
-        else:
-            self.dragMoved.emit(*args)
-
-    def _box_zoom(self, ev) -> None:
-        """Draw the zoom rectangle while dragging; zoom to it on release (one shot when armed)."""
-        ev.accept()
-        if not ev.isFinish():
-            self.updateScaleBox(ev.buttonDownPos(), ev.pos())
-            return
-        self.rbScaleBox.hide()
-        rect = QRectF(QPointF(ev.buttonDownPos(ev.button())), QPointF(ev.pos())).normalized()
-        self._zooming = self.box_zoom_armed = False
-        if rect.width() > 2 and rect.height() > 2:
-            self.showAxRect(self.childGroup.mapRectFromParent(rect), padding=0)
 
 
 class RadargramView(pg.PlotWidget):
@@ -565,41 +420,3 @@ class RadargramView(pg.PlotWidget):
         if self.viewbox.sceneBoundingRect().contains(scene_pos):
             p = self.viewbox.mapSceneToView(scene_pos)
             self.cursorMoved.emit(p.x(), p.y())
-
-
-class DisplayCache:
-    """Display images, levels and detected surfaces of recently shown radargrams.
-
-    Keyed by the radargram object (held, so its id stays unique) and the transform; the last
-    :attr:`size` images are kept (the two files shown side by side; a 4096 x 20,000 image
-    takes 330 MB).
-    """
-
-    size = 2
-
-    def __init__(self) -> None:
-        self._images: list[tuple[Radargram, DisplayTransform, bytes, tuple]] = []
-        self._surfaces: list[tuple[Radargram, np.ndarray]] = []
-
-    def surface(self, rg: Radargram) -> np.ndarray:
-        for held, surface in self._surfaces:
-            if held is rg:
-                return surface
-        try:
-            surface = surface_rows(rg)
-        except ALPSParameterError:
-            surface = np.full(rg.n_traces, float(rg.time_zero_sample))
-        self._surfaces = [*self._surfaces[-(self.size - 1) :], (rg, surface)]
-        return surface
-
-    def image(
-        self, rg: Radargram, transform: DisplayTransform, surface: np.ndarray
-    ) -> tuple[np.ndarray, tuple[float, float]]:
-        key = np.ascontiguousarray(surface, dtype=float).tobytes()
-        for held, t, k, value in self._images:
-            if held is rg and t == transform and k == key:
-                return value
-        shown = display_image(rg, transform, surface)
-        value = (shown, display_levels(shown, rg, transform, surface))
-        self._images = [*self._images[-(self.size - 1) :], (rg, transform, key, value)]
-        return value

@@ -1,0 +1,62 @@
+"""The radargram's ViewBox: left drags go to the application (point drags) or zoom to a box."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import pyqtgraph as pg
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+
+
+class PickViewBox(pg.ViewBox):
+    """A ViewBox that can hand left-button drags to the application instead of panning.
+
+    ``drag_handler`` is asked at the start of each left drag whether it takes it
+    (``drag_handler(x, y) -> bool``, data coordinates); if so the drag emits ``dragMoved`` and
+    ``dragFinished`` instead of panning the view.
+    """
+
+    dragMoved = Signal(float, float, float, float)
+    dragFinished = Signal(float, float, float, float)
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.drag_handler: Callable[[float, float], bool] | None = None
+        self._dragging = False
+        self.box_zoom_armed = False
+        self._zooming = False
+
+    def mouseDragEvent(self, ev, axis=None) -> None:
+        if ev.button() == Qt.MouseButton.LeftButton and axis is None:
+            if ev.isStart():
+                shift = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+                self._zooming = self.box_zoom_armed or shift
+            if self._zooming:
+                return self._box_zoom(ev)
+        if ev.button() != Qt.MouseButton.LeftButton or self.drag_handler is None:
+            return super().mouseDragEvent(ev, axis)
+        start = self.mapSceneToView(ev.buttonDownScenePos())
+        if ev.isStart():
+            self._dragging = bool(self.drag_handler(start.x(), start.y()))
+        if not self._dragging:
+            return super().mouseDragEvent(ev, axis)
+        ev.accept()
+        now = self.mapSceneToView(ev.scenePos())
+        args = (start.x(), start.y(), now.x(), now.y())
+        if ev.isFinish():
+            self._dragging = False
+            self.dragFinished.emit(*args)
+        else:
+            self.dragMoved.emit(*args)
+
+    def _box_zoom(self, ev) -> None:
+        """Draw the zoom rectangle while dragging; zoom to it on release (one shot when armed)."""
+        ev.accept()
+        if not ev.isFinish():
+            self.updateScaleBox(ev.buttonDownPos(), ev.pos())
+            return
+        self.rbScaleBox.hide()
+        rect = QRectF(QPointF(ev.buttonDownPos(ev.button())), QPointF(ev.pos())).normalized()
+        self._zooming = self.box_zoom_armed = False
+        if rect.width() > 2 and rect.height() > 2:
+            self.showAxRect(self.childGroup.mapRectFromParent(rect), padding=0)
