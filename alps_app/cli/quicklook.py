@@ -22,10 +22,7 @@ from alps_app.errors import ALPSError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.layers import LayerSet
-from alps_app.processing import apply_recipe, list_presets, load_recipe
-from alps_app.processing.display import DisplayTransform, display_image, display_levels
-from alps_app.processing.summary import trace_spacing_m
-from alps_app.processing.surface import surface_rows
+from alps_app.resources import recipe_presets
 
 FIGURE_INCHES = (12.0, 6.0)
 DPI = 110
@@ -35,6 +32,8 @@ KM_ABOVE_M = 2000.0
 
 def _x_axis(rg: Radargram) -> tuple[np.ndarray, str]:
     """Horizontal coordinate of every trace and its label: distance when the track moves."""
+    from alps_app.processing.summary import trace_spacing_m
+
     d = rg.distance_m()
     ok = np.isfinite(d)
     if ok.sum() > 1 and np.nanmax(d) > np.nanmin(d) and np.isfinite(trace_spacing_m(rg)):
@@ -52,6 +51,10 @@ def render_quicklook(
     """Draw ``rg`` (and the layers of ``layerset``) into the PNG ``out``, atomically."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+
+    # the display chain imports scipy.signal: only when a quicklook is drawn, not on --help
+    from alps_app.processing.display import DisplayTransform, display_image, display_levels
+    from alps_app.processing.surface import surface_rows
 
     surface = layerset.ref.surface_rows() if layerset is not None else surface_rows(rg)
     transform = DisplayTransform()
@@ -114,6 +117,7 @@ def _layers_for(session: LayerSet | None, rg: Radargram, path: Path) -> LayerSet
 def run(args: argparse.Namespace) -> int:
     """Write one PNG per readable input file into ``args.out_dir``."""
     from alps_app.picking.session import load_session
+    from alps_app.processing import apply_recipe, load_recipe  # scipy.signal: not on --help
 
     recipe = load_recipe(args.recipe) if args.recipe else None
     session = load_session(args.layers) if args.layers else None
@@ -149,7 +153,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--out-dir", type=Path, required=True, help="folder for the PNGs")
     parser.add_argument(
         "--recipe",
-        help=f"process first: preset ({', '.join(list_presets())}) or TOML/JSON recipe file",
+        help=f"process first: preset ({', '.join(recipe_presets())}) or TOML/JSON recipe file",
     )
     parser.add_argument(
         "--layers", type=Path, metavar="SESSION", help="draw the layers of this session file"
