@@ -20,7 +20,6 @@ from pathlib import Path
 
 from rover_tools.cli.arguments import add_force_argument, check_outputs, finite_float
 from rover_tools.errors import ParameterError
-from rover_tools.idea.detector import DetectorSettings
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -42,9 +41,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rep.add_argument(
         "--average",
         type=int,
-        default=DetectorSettings.average,
-        help="trailing samples the pair values are averaged over (2: reproduces the published "
-        "detections best; 1: none)",
+        default=None,
+        help="trailing samples the pair values are averaged over (default 2: reproduces the "
+        "published detections best; 1: none)",
     )
     rep.set_defaults(func=run_replay)
 
@@ -102,8 +101,9 @@ def run_replay(args: argparse.Namespace) -> int:
         "threshold": args.threshold,
         "gate_speed": args.gate_speed,
         "arm_speed": args.arm_speed,
-        "average": args.average,
     }
+    if args.average is not None:  # else the detector's own default
+        settings["average"] = args.average
     replays = [replay(read_log(path), bank, **settings) for path in args.logs]
     names = [str(path) for path in args.logs]
     if args.json_out == "-":
