@@ -51,3 +51,19 @@ def test_no_gui_module_is_over_500_lines():
         if (n := len(p.read_text(encoding="utf-8").splitlines())) > 500
     }
     assert long == {}
+
+
+@pytest.mark.parametrize(
+    "parser", ["alps_app.cli:build_parser", "rover_tools.cli:build_parser"], ids=["alps", "rover"]
+)
+def test_command_line_help_imports_no_heavy_library(parser: str) -> None:
+    module, function = parser.split(":")
+    code = (
+        f"import sys, {module}; {module}.{function}();"
+        " heavy=('scipy.signal','numba','matplotlib','pandas','filterpy','PySide6');"
+        " bad=[m for m in heavy if m in sys.modules]; print(bad); sys.exit(1 if bad else 0)"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
