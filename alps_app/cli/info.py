@@ -1,5 +1,5 @@
 """``alps-cli info FILE [--json] [--line K]``: format, header, trace count, GPS coverage and
-length of a radargram."""
+length of a radargram (of a DZT only the header and the GPS sidecar are read)."""
 
 from __future__ import annotations
 
@@ -101,7 +101,11 @@ def add_selection_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     rg, fmt = read_radargram_and_format(
-        args.file, channel=args.channel, line=args.line, component=args.component
+        args.file,
+        channel=args.channel,
+        line=args.line,
+        component=args.component,
+        header_only=True,
     )
     summary = radargram_summary(rg, fmt)
     print(json.dumps(summary, indent=2) if args.json else _text(summary))

@@ -1,10 +1,16 @@
-"""GSSI ``.DZT`` radargrams: reading through readgssi and writing files readgssi reads back.
+"""GSSI ``.DZT`` radargrams: reading, and writing files that readgssi reads back.
 
-File layout (as read by readgssi 0.0.22): one 1024-byte header per channel, then the scans.
-Each scan holds ``rh_nsamp`` samples of channel 0, then of channel 1, ... as unsigned 8- or
-16-bit or signed 32-bit little-endian integers. Sample 0 of every trace is a header word
-(GSSI stores the trace number there); readgssi drops it, so a radargram read here has
-``first_sample = 1`` and ``rh_nsamp - 1`` rows.
+File layout (as documented by GSSI and read by readgssi 0.0.22): one 1024-byte header per
+channel, then the scans. Each scan holds ``rh_nsamp`` samples of channel 0, then of channel 1,
+... as unsigned 8- or 16-bit or signed 32-bit little-endian integers. Sample 0 of every trace
+is a header word (GSSI stores the trace number there); it is dropped, as readgssi does, so a
+radargram read here has ``first_sample = 1`` and ``rh_nsamp - 1`` rows.
+
+The header is parsed here (:func:`read_dzt_header`): only the channel headers are read to
+describe a file (``alps-cli info`` on a 2 GB file reads 4 kB and the GPS sidecar), and the
+samples of the channel read are mapped from the file, so reading holds that channel alone in
+memory. readgssi 0.0.22 divides by a zero permittivity and refuses an antenna name that is not
+UTF-8; here both fall back (below) and the file stays readable.
 
 Amplitudes: unsigned 8/16-bit words are centred by subtracting ``2**(bits - 1)`` so that zero
 amplitude is 0 for every bit depth; the writer adds the offset back. Values are exact in
@@ -12,23 +18,22 @@ float32 up to ``2**24`` counts.
 
 Header mapping: sample interval ``rhf_range / rh_nsamp`` (ns), permittivity ``rhf_epsr`` when
 it lies in [1, 100] (else 2.0, the firn value used in the thesis, section 2.3.1), antenna name
-and centre frequency (MHz) as readgssi decodes them, ``rhf_spm`` and ``rhf_sps`` (None when 0),
-per-trace time from the GPS record, else from the creation date ``rhb_cdt`` and ``rhf_sps``
-(the header clock is taken as UTC). Positions come from the ``.DZG`` (else ``.KML``) file next
-to the DZT (:mod:`alps_app.io.geolocate`).
+(bytes that are not UTF-8 replaced, with a warning) and centre frequency (MHz) from the name as
+readgssi derives it (its table of GSSI models, else the leading digits), ``rhf_spm`` and
+``rhf_sps`` (None when 0), per-trace time from the GPS record, else from the creation date
+``rhb_cdt`` and ``rhf_sps`` (the header clock is taken as UTC). Positions come from the
+``.DZG`` (else ``.KML``) file next to the DZT (:mod:`alps_app.io.geolocate`). User marks of a
+``.DZX`` sidecar are not read.
 """
 
 from __future__ import annotations
 
-import contextlib
 import datetime as dt
-import io
 import math
 import os
 import struct
-import threading
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -40,7 +45,7 @@ from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.dzg import dzg_text
 from alps_app.io.geolocate import TraceGeolocation, geolocate_traces, sibling_file
 from alps_app.io.jsonable import json_safe
-from alps_app.io.radargram import Radargram
+from alps_app.io.radargram import PERMITTIVITY_RANGE, Radargram
 
 HEADER_BYTES = 1024
 """Size of one channel header, bytes."""
@@ -53,7 +58,15 @@ SUPPORTED_BITS = (8, 16, 32)
 DEFAULT_PERMITTIVITY = 2.0
 """Relative permittivity of firn used when the header value is not plausible."""
 
-_BLOB_KEYS = ("INFOAREA", "header_extra", "rgain_bytes", "dzt_ant", "infile", "dtype")
+
+_SAMPLE_TYPES = {8: "<u1", 16: "<u2", 32: "<i4"}
+"""Sample word of each bit depth (unsigned 8/16-bit, signed 32-bit, little-endian)."""
+
+ANTENNA_OFFSET = 98
+"""Byte of a channel header where the 14-byte antenna name starts."""
+
+_SYSTEM_MINI_XT = 14
+"""``rh_system`` of the GSSI StructureScan Mini XT, whose 2.7 GHz antenna has no name."""
 
 
 @dataclass(frozen=True)
@@ -72,21 +85,51 @@ class DztLayout:
         return self.n_samples * self.n_channels * self.bits // 8
 
 
-def read_dzt_layout(path: str | os.PathLike[str]) -> DztLayout:
-    """Validate the header of a DZT file against its size, before readgssi parses it.
+@dataclass(frozen=True)
+class DztHeader:
+    """A DZT header as ALPS reads it: the layout, the acquisition settings and every field.
 
-    Raises
-    ------
-    ALPSFormatError
-        Empty or truncated header, unsupported sample size or channel count, non-positive
-        range, a data section that is empty or not a whole number of scans.
+    Attributes
+    ----------
+    layout
+        Where the samples are (checked against the file size).
+    permittivity
+        Relative permittivity to use: ``rhf_epsr`` when it lies in [1, 100], else
+        :data:`DEFAULT_PERMITTIVITY` (a recorded 0, NaN or 1e30 is not a medium).
+    antennas, frequencies_mhz
+        Antenna name and centre frequency (MHz, None when unknown) of each channel.
+    created
+        Creation time ``rhb_cdt`` (UTC), None when the field is not a valid date.
+    fields
+        The header fields by their GSSI names (JSON-safe), for :attr:`Radargram.header`.
     """
+
+    layout: DztLayout
+    permittivity: float
+    scans_per_m: float | None
+    scans_per_s: float | None
+    antennas: tuple[str, ...]
+    frequencies_mhz: tuple[float | None, ...]
+    created: dt.datetime | None
+    fields: dict[str, Any]
+
+
+def read_dzt_layout(path: str | os.PathLike[str]) -> DztLayout:
+    """Validate the header of a DZT file against its size (see :func:`read_dzt_header`)."""
+    return read_dzt_header(path).layout
+
+
+def _head_bytes(path: str | os.PathLike[str]) -> tuple[bytes, int]:
+    """The channel headers of ``path`` (at most :data:`MAX_CHANNELS` of them) and its size."""
     try:
         size = os.path.getsize(path)
         with open(path, "rb") as f:
-            head = f.read(HEADER_BYTES)
+            return f.read(HEADER_BYTES * MAX_CHANNELS), size
     except OSError as exc:
         raise ALPSFormatError(path, f"cannot read DZT file ({exc.strerror})") from exc
+
+
+def _layout(path: str | os.PathLike[str], head: bytes, size: int) -> DztLayout:
     if size == 0:
         raise ALPSFormatError(path, "empty file")
     if len(head) < HEADER_BYTES:
@@ -105,6 +148,8 @@ def read_dzt_layout(path: str | os.PathLike[str]) -> DztLayout:
     offset = HEADER_BYTES * rh_data if 0 < rh_data < HEADER_BYTES else HEADER_BYTES * nchan
     if offset < HEADER_BYTES * nchan:
         raise ALPSFormatError(path, f"invalid data offset rh_data={rh_data}")
+    if len(head) < HEADER_BYTES * nchan:
+        raise ALPSFormatError(path, f"truncated header: {nchan} channels announced")
     layout = DztLayout(nsamp, bits, nchan, offset, 0, float(range_ns))
     data_bytes = size - offset
     if data_bytes <= 0:
@@ -119,77 +164,143 @@ def read_dzt_layout(path: str | os.PathLike[str]) -> DztLayout:
     return DztLayout(nsamp, bits, nchan, offset, n_scans, float(range_ns))
 
 
-def _tolerant(reader: Callable[..., Any], empty: Any) -> Callable[..., Any]:
-    """``reader`` of an optional ``.DZX`` sidecar that warns and returns ``empty`` on failure."""
-
-    def read(path: str, *args: Any, **kwargs: Any) -> Any:
-        try:
-            return reader(path, *args, **kwargs)
-        except Exception as exc:  # xml, int() and index errors of a damaged sidecar
-            warnings.warn(f"{path}: unreadable DZX marks ignored ({exc})", UserWarning, 2)
-            return empty
-
-    return read
-
-
-_READGSSI_LOCK = threading.Lock()
-
-
-@contextlib.contextmanager
-def _guarded_readgssi() -> Iterator[Any]:
-    """readgssi's ``dzt`` module with its sidecar parsing made safe and its output silenced.
-
-    readgssi 0.0.22 parses a sibling ``.DZG`` on its own and crashes on real files (an empty
-    altitude field), so that step is disabled (GPS is read by :mod:`alps_app.io.dzg`); a
-    damaged ``.DZX`` (user marks) is ignored with a warning instead of failing the read. The
-    module attributes are swapped for the duration of the call, under a lock so that reads
-    from several threads (the GUI loads files in workers) never see each other's patches.
-    """
-    import pandas
-    import readgssi.dzt as rdzt
-
-    with _READGSSI_LOCK:
-        yield from _patched(rdzt, pandas)
-
-
-def _patched(rdzt: Any, pandas: Any) -> Iterator[Any]:
-    originals = {name: getattr(rdzt, name) for name in ("readdzg", "get_user_marks", "get_picks")}
-    rdzt.readdzg = lambda *args, **kwargs: pandas.DataFrame()
-    rdzt.get_user_marks = _tolerant(originals["get_user_marks"], [])
-    rdzt.get_picks = _tolerant(originals["get_picks"], {})
+def _date(word: int) -> dt.datetime | None:
+    """A GSSI packed date (see :func:`_dos_datetime`) as UTC, None when it is not a date."""
     try:
-        with contextlib.redirect_stdout(io.StringIO()):
-            yield rdzt
-    finally:
-        for name, value in originals.items():
-            setattr(rdzt, name, value)
+        return dt.datetime(
+            (word >> 25) + 1980,
+            (word >> 21) & 0xF,
+            (word >> 16) & 0x1F,
+            (word >> 11) & 0x1F,
+            (word >> 5) & 0x3F,
+            (word & 0x1F) * 2,
+            tzinfo=dt.UTC,
+        )
+    except ValueError:  # month 0 (an empty field), day 31 of a short month, second 60...
+        return None
 
 
-def _frequency(value: Any) -> float | None:
-    return float(value) if isinstance(value, int | float) and value > 0 else None
+def _antenna(path: str | os.PathLike[str], raw: bytes, channel: int) -> str:
+    """The antenna name of a channel; bytes that are not UTF-8 become U+FFFD, with a warning."""
+    raw = raw.split(b"\x00")[0]
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError:
+        name = raw.decode("utf-8", errors="replace")
+        warnings.warn(
+            f"{path}: antenna name of channel {channel} is not text ({raw!r}); read as {name!r}",
+            UserWarning,
+            4,
+        )
+        return name
 
 
-def _rate(value: Any) -> float | None:
+def read_dzt_header(path: str | os.PathLike[str]) -> DztHeader:
+    """Read and check the header of a DZT file (not its samples).
+
+    Only the channel headers are read (at most ``MAX_CHANNELS`` kB), whatever the size of the
+    file. A value ALPS does not need to place the samples never makes the file unreadable: an
+    implausible permittivity falls back to :data:`DEFAULT_PERMITTIVITY`, an antenna name that
+    is not UTF-8 is read with replacement characters (and no frequency unless its digits give
+    one), a creation date that is not a date is None.
+
+    Raises
+    ------
+    ALPSFormatError
+        Empty or truncated header, unsupported sample size or channel count, non-positive
+        range, a data section that is empty or not a whole number of scans.
+    """
+    head, size = _head_bytes(path)
+    layout = _layout(path, head, size)
+    tag, rh_data, nsamp, bits, zero = struct.unpack_from("<5h", head, 0)
+    sps, spm, mpm, position, range_ns = struct.unpack_from("<5f", head, 10)
+    (npass,) = struct.unpack_from("<h", head, 30)
+    created, modified = struct.unpack_from("<2I", head, 32)
+    epsr, top, depth = struct.unpack_from("<3f", head, 54)
+    system, version = head[113] >> 3, head[113] & 0x7
+    antennas = tuple(
+        _antenna(path, head[c * HEADER_BYTES + ANTENNA_OFFSET :][:14], c)
+        for c in range(layout.n_channels)
+    )
+    frequencies = [_antenna_frequency(name) for name in antennas]
+    if system == _SYSTEM_MINI_XT:
+        frequencies[0] = 2700.0
+    fields = {
+        "rh_tag": tag,
+        "rh_data": rh_data,
+        "rh_nsamp": nsamp,
+        "rh_bits": bits,
+        "rh_zero": zero,
+        "rhf_sps": sps,
+        "rhf_spm": spm,
+        "rhf_mpm": mpm,
+        "rhf_position": position,
+        "rhf_range": range_ns,
+        "rh_npass": npass,
+        "rhb_cdt": _date(created),
+        "rhb_mdt": _date(modified),
+        "rh_nchan": layout.n_channels,
+        "rhf_epsr": epsr,
+        "rhf_top": top,
+        "rhf_depth": depth,
+        "rh_system": system,
+        "rh_version": version,
+        "rh_ant": list(antennas),
+        "antfreq": frequencies,
+        "data_offset": layout.data_offset,
+    }
+    plausible = math.isfinite(epsr) and PERMITTIVITY_RANGE[0] <= epsr <= PERMITTIVITY_RANGE[1]
+    return DztHeader(
+        layout=layout,
+        permittivity=float(epsr) if plausible else DEFAULT_PERMITTIVITY,
+        scans_per_m=_rate(spm),
+        scans_per_s=_rate(sps),
+        antennas=antennas,
+        frequencies_mhz=tuple(frequencies),
+        created=_date(created),
+        fields=json_safe(fields),
+    )
+
+
+def _rate(value: float) -> float | None:
     """A header rate (scans per metre or second), None when not recorded (0 or non-finite)."""
     value = float(value)
     return value if math.isfinite(value) and value > 0 else None
 
 
-def _trace_times(header: dict[str, Any], n_traces: int) -> np.ndarray | None:
-    created, sps = header.get("rhb_cdt"), _rate(header.get("rhf_sps", 0.0))
-    if not isinstance(created, dt.datetime) or created.tzinfo is None or sps is None:
+def _trace_times(
+    created: dt.datetime | None, sps: float | None, n_traces: int
+) -> np.ndarray | None:
+    if created is None or sps is None:
         return None
     return created.timestamp() + np.arange(n_traces) / sps
 
 
-def _amplitudes(raw: np.ndarray, bits: int) -> np.ndarray:
-    out = raw.astype(np.float32)
-    if bits in (8, 16):
-        out -= np.float32(2 ** (bits - 1))
+def _channel_samples(path: str | os.PathLike[str], layout: DztLayout, channel: int) -> np.ndarray:
+    """Amplitudes of one channel, ``[sample, trace]`` float32, the header word dropped.
+
+    The samples are mapped from the file, so only the channel read is held in memory (as
+    float32). Unsigned 8/16-bit words are centred by subtracting ``2**(bits - 1)``.
+    """
+    scans = np.memmap(
+        path,
+        dtype=_SAMPLE_TYPES[layout.bits],
+        mode="r",
+        offset=layout.data_offset,
+        shape=(layout.n_scans, layout.n_channels, layout.n_samples),
+    )
+    try:
+        out = scans[:, channel, 1:].T.astype(np.float32)
+    finally:
+        del scans
+    if layout.bits in (8, 16):
+        out -= np.float32(2 ** (layout.bits - 1))
     return out
 
 
-def read_dzt(path: str | os.PathLike[str], channel: int = 0) -> Radargram:
+def read_dzt(
+    path: str | os.PathLike[str], channel: int = 0, *, header_only: bool = False
+) -> Radargram:
     """Read one channel of a GSSI DZT file (and its GPS sidecar) as a :class:`Radargram`.
 
     Parameters
@@ -198,6 +309,9 @@ def read_dzt(path: str | os.PathLike[str], channel: int = 0) -> Radargram:
         The ``.DZT`` file.
     channel
         0-based channel of a multi-channel file.
+    header_only
+        Read the header and the GPS sidecar only, to describe the file (``alps-cli info``):
+        ``data`` is then a read-only array of NaN of the file's shape that takes no memory.
 
     Returns
     -------
@@ -211,54 +325,57 @@ def read_dzt(path: str | os.PathLike[str], channel: int = 0) -> Radargram:
     ALPSParameterError
         ``channel`` not in the file.
     """
-    layout = read_dzt_layout(path)
+    head = read_dzt_header(path)
+    layout = head.layout
     if not 0 <= channel < layout.n_channels:
         raise ALPSParameterError(
             f"{path}: channel {channel} requested, the file has {layout.n_channels} channel(s)"
         )
-    try:
-        with _guarded_readgssi() as rdzt:
-            header, channels, _ = rdzt.readdzt(str(path), zero=[1] * MAX_CHANNELS)
-    except (Exception, SystemExit) as exc:  # anything from struct.error to sys.exit()
-        raise ALPSFormatError(path, f"readgssi cannot parse the header ({exc})") from exc
-    data = _amplitudes(channels[channel], layout.bits)
-    n_traces = data.shape[1]
+    shape = (layout.n_samples - 1, layout.n_scans)
+    if header_only:
+        data = np.broadcast_to(np.float32(np.nan), shape)
+    else:
+        try:
+            data = _channel_samples(path, layout, channel)
+        except (OSError, ValueError) as exc:
+            raise ALPSFormatError(path, f"cannot read the samples ({exc})") from exc
+        except MemoryError as exc:
+            raise ALPSFormatError(
+                path, f"{shape[0]} x {shape[1]} samples do not fit in memory"
+            ) from exc
+    n_traces = layout.n_scans
     geo = geolocate_traces(path, n_traces)
-    times = _times_from_gps(geo, header, n_traces)
-    epsr = header.get("rhf_epsr", math.nan)
-    clean = {k: v for k, v in header.items() if k not in _BLOB_KEYS}
-    clean["amplitude_offset"] = 2 ** (layout.bits - 1) if layout.bits in (8, 16) else 0
-    clean["gps_source"] = None if geo.source is None else str(geo.source)
+    header = dict(head.fields)
+    header["amplitude_offset"] = 2 ** (layout.bits - 1) if layout.bits in (8, 16) else 0
+    header["gps_source"] = None if geo.source is None else str(geo.source)
     return Radargram(
         data=data,
         sample_interval_ns=layout.range_ns / layout.n_samples,
-        permittivity=float(epsr) if 1.0 <= epsr <= 100.0 else DEFAULT_PERMITTIVITY,
+        permittivity=head.permittivity,
         first_sample=1,
-        frequency_mhz=_frequency(header["antfreq"][channel]),
-        antenna=str(header["rh_ant"][channel] or ""),
-        scans_per_m=_rate(header["rhf_spm"]),
-        scans_per_s=_rate(header["rhf_sps"]),
-        trace_time=times,
+        frequency_mhz=head.frequencies_mhz[channel],
+        antenna=head.antennas[channel],
+        scans_per_m=head.scans_per_m,
+        scans_per_s=head.scans_per_s,
+        trace_time=_times_from_gps(geo, head, n_traces),
         lat=geo.lat,
         lon=geo.lon,
         elevation=geo.elevation,
         sources=(str(path),),
-        header=json_safe(clean),
+        header=header,
         channel=channel,
     )
 
 
-def _times_from_gps(
-    geo: TraceGeolocation, header: dict[str, Any], n_traces: int
-) -> np.ndarray | None:
+def _times_from_gps(geo: TraceGeolocation, head: DztHeader, n_traces: int) -> np.ndarray | None:
     """Per-trace POSIX times: GPS clock (dated by RMC or the DZT creation date), else header."""
-    header_times = _trace_times(header, n_traces)
+    header_times = _trace_times(head.created, head.scans_per_s, n_traces)
     if not np.isfinite(geo.time).any():
         return header_times
     if geo.time_has_date:
         return geo.time
-    created = header.get("rhb_cdt")
-    if isinstance(created, dt.datetime) and created.tzinfo is not None:
+    created = head.created
+    if created is not None:
         midnight = dt.datetime(created.year, created.month, created.day, tzinfo=dt.UTC)
         return geo.time + midnight.timestamp()
     return header_times
@@ -280,6 +397,10 @@ def _dos_datetime(posix_s: float | None) -> int:
         | t.minute << 5
         | t.second // 2
     )
+
+
+def _frequency(value: Any) -> float | None:
+    return float(value) if isinstance(value, int | float) and value > 0 else None
 
 
 def _antenna_frequency(name: str) -> float | None:

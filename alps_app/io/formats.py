@@ -163,6 +163,8 @@ def read_radargram_and_format(
     channel: int = 0,
     line: int = 0,
     component: str | None = None,
+    *,
+    header_only: bool = False,
 ) -> tuple[Radargram, FileFormat]:
     """Read the radargram of ``path`` and say which format it was (see the module docstring).
 
@@ -174,6 +176,9 @@ def read_radargram_and_format(
         Line of a BSI file, receiver of a gprMax file (0-based); other formats hold one line.
     component
         Field component of a gprMax file (``Ez`` by default).
+    header_only
+        Only describe the file where the format allows it: a DZT's samples are then not read
+        (:func:`~alps_app.io.dzt.read_dzt` with ``header_only``); other formats are read whole.
 
     Raises
     ------
@@ -191,7 +196,7 @@ def read_radargram_and_format(
     if family == "MATLAB":
         return _read_mat(p)
     if family == "GSSI DZT":
-        return read_dzt(p, channel), FileFormat(family)
+        return read_dzt(p, channel, header_only=header_only), FileFormat(family)
     if family == "MALA RAMAC/ProEx":
         return mala.read_mala(p), FileFormat(family)
     if family == "Sensors & Software pulseEKKO":

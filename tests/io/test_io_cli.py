@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -81,3 +85,31 @@ def test_convert_refuses_amplitudes_that_do_not_fit(run, tmp_path, radargram):
     code, _, err = run("convert", str(src), str(tmp_path / "o.DZT"), "--bits", "8")
     assert code == 1 and "8-bit range" in err
     assert not (tmp_path / "o.DZT").exists()
+
+
+def test_info_on_a_2_gb_dzt_reads_its_header_only(tmp_path, radargram_factory):
+    """The file is sparse: reading its samples would take 2 GB (4 GB as float32) of memory."""
+    rg = radargram_factory(n_samples=2047, n_traces=2, gps=False)
+    path = tmp_path / "huge.DZT"
+    write_dzt(path, rg)
+    header = 1024
+    n_scans = 2**31 // (2048 * 2)
+    os.truncate(path, header + n_scans * 2048 * 2)
+    if path.stat().st_blocks * 512 > 2**24:
+        pytest.skip("the temporary folder does not hold sparse files")
+    code = (
+        "import resource, sys\n"
+        "from alps_app.cli import main\n"
+        f"status = main(['info', {str(path)!r}, '--json'])\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n"
+        "sys.exit(status)\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    info = json.loads(done.stdout)
+    assert (info["n_samples"], info["n_traces"]) == (2047, n_scans)
+    peak_mb = int(done.stderr.split()[-1]) / 1024  # ru_maxrss is in kB on Linux
+    assert peak_mb < 600, f"alps-cli info held {peak_mb:.0f} MB for a 2 GB file"

@@ -179,10 +179,94 @@ def test_impdar_positions_come_from_its_dzg(impdar):
 
 
 @pytest.mark.parametrize("content", [b"", b"garbage", b"<DZX><File><Profile><WayPt><scan>x"])
-def test_damaged_dzx_sidecar_is_ignored_with_a_warning(tmp_path, radargram, content):
+def test_damaged_dzx_sidecar_does_not_affect_the_read(tmp_path, radargram, content):
     path = tmp_path / "a.DZT"
     write_dzt(path, radargram)
     (tmp_path / "a.DZX").write_bytes(content)
-    with pytest.warns(UserWarning, match="DZX"):
-        back = read_dzt(path)
+    back = read_dzt(path)
     np.testing.assert_array_equal(back.data, radargram.data)
+
+
+# --- header values readgssi cannot parse fall back --------------------------------------------
+def _patched(path, offset, raw):
+    data = bytearray(path.read_bytes())
+    data[offset : offset + len(raw)] = raw
+    path.write_bytes(bytes(data))
+
+
+@pytest.mark.parametrize("epsr", [0.0, -3.0, float("nan"), float("inf"), 1e30])
+def test_a_permittivity_that_is_not_a_medium_falls_back_to_firn(tmp_path, radargram, epsr):
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram)
+    _patched(path, 54, struct.pack("<f", epsr))
+    back = read_dzt(path)
+    assert back.permittivity == 2.0
+    np.testing.assert_array_equal(back.data, radargram.data)
+
+
+def test_readgssi_itself_divides_by_a_zero_permittivity(tmp_path, radargram):
+    # the reason the header is parsed here: the file above is unreadable through readgssi
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram, gps=False)
+    _patched(path, 54, struct.pack("<f", 0.0))
+    with pytest.raises(ZeroDivisionError):
+        _readgssi_channels(path)
+
+
+@pytest.mark.parametrize(
+    ("raw", "name", "frequency"),
+    [
+        (b"\xff\xfe5103", "\ufffd\ufffd5103", None),  # digits after the damage: no frequency
+        (b"400\xffMHz", "400\ufffdMHz", 400.0),  # leading digits still give one
+    ],
+)
+def test_an_antenna_name_that_is_not_utf8_is_read_with_replacements(
+    tmp_path, radargram, raw, name, frequency
+):
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram)
+    _patched(path, 98, raw.ljust(14, b"\x00"))
+    with pytest.warns(UserWarning, match="antenna name of channel 0 is not text"):
+        back = read_dzt(path)
+    assert back.antenna == name
+    assert back.frequency_mhz == frequency
+    np.testing.assert_array_equal(back.data, radargram.data)
+
+
+@pytest.mark.parametrize("bits", [8, 32])
+def test_header_fields_agree_with_readgssi(tmp_path, radargram_factory, bits):
+    channels = [radargram_factory(bits=bits, seed=s, gps=False) for s in range(2)]
+    path = tmp_path / "line.DZT"
+    write_dzt(path, channels, bits=bits)
+    expected, _ = _readgssi_channels(path)
+    for ch in range(2):
+        back = read_dzt(path, channel=ch)
+        for key in ("rh_nsamp", "rh_bits", "rh_nchan", "rh_system", "rhf_range", "rhf_epsr"):
+            assert back.header[key] == pytest.approx(expected[key]), key
+        assert back.antenna == expected["rh_ant"][ch]
+        assert back.frequency_mhz == expected["antfreq"][ch]
+        created = expected["rhb_cdt"]  # readgssi gives a naive 1980-01-01 for "no date"
+        assert back.header["rhb_cdt"] == (created.isoformat() if created.tzinfo else None)
+
+
+@pytest.mark.shared
+def test_real_header_agrees_with_readgssi(impdar, tmp_path):
+    alone = tmp_path / impdar.name  # readgssi fails on the real file's DZG
+    alone.write_bytes(impdar.read_bytes())
+    expected, _ = _readgssi_channels(alone)
+    header = read_dzt(impdar).header
+    for key in ("rh_nsamp", "rh_bits", "rh_nchan", "rh_system", "rhf_sps", "rhf_spm", "rhf_epsr"):
+        assert header[key] == pytest.approx(expected[key]), key
+    assert header["rh_ant"][0] == expected["rh_ant"][0]
+    assert header["rhb_cdt"] == expected["rhb_cdt"].isoformat()
+
+
+def test_header_only_read_describes_the_file_without_its_samples(tmp_path, radargram):
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram)
+    full, described = read_dzt(path), read_dzt(path, header_only=True)
+    assert described.data.shape == full.data.shape
+    assert described.data.strides == (0, 0)  # no memory behind it
+    assert not described.data.flags.writeable
+    np.testing.assert_array_equal(described.lat, full.lat)
+    assert described.header == full.header
