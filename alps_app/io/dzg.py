@@ -20,11 +20,13 @@ present; RMC supplies the calendar date.
 from __future__ import annotations
 
 import datetime as dt
+import functools
 import math
 import os
+from array import array
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import reduce
-from pathlib import Path
 
 import numpy as np
 
@@ -80,6 +82,7 @@ def _time_of_day(value: str) -> float:
     return 3600.0 * h + 60.0 * m + s
 
 
+@functools.lru_cache(maxsize=1024)
 def _date(value: str) -> dt.date | None:
     try:
         return dt.datetime.strptime(value, "%d%m%y").date()
@@ -120,52 +123,140 @@ class _Fix:
 MAX_SCAN = 2**31 - 1
 """Largest scan number of a ``$GSSIS`` block (a block with a larger one is skipped)."""
 
+CHUNK_BYTES = 1 << 20
+"""Bytes of a DZG file parsed at a time (the memory of a read is this plus the fixes)."""
 
-def _parse_lines(lines: list[str]) -> list[_Fix]:
-    require_checksum = any("*" in ln for ln in lines if "GGA" in ln or "RMC" in ln)
-    fixes: list[_Fix] = []
-    current: _Fix | None = None
-    for line in lines:
-        is_gssis = line.lstrip().startswith("$GSSIS")
-        fields = _split_sentence(line, require_checksum and not is_gssis)
-        if not fields:
+_HEX = np.full(256, 255, dtype=np.uint8)
+_HEX[np.frombuffer(b"0123456789ABCDEFabcdef", np.uint8)] = [*range(16), *range(10, 16)]
+_SPACE = np.zeros(256, dtype=bool)
+_SPACE[np.frombuffer(b" \t\n\r\x0b\x0c", np.uint8)] = True
+
+
+def _sentences(chunk: bytes, require_checksum: bool) -> list[str]:
+    """Bodies (between ``$`` and ``*``) of the sound sentences of the chunk's lines, in order.
+
+    The checksums of the lines that start with ``$`` and end without blanks (all the lines of
+    a receiver) are checked at once with numpy: the XOR of a body is the XOR of two entries of
+    the running XOR of the chunk's bytes. Other lines go through :func:`_split_sentence`.
+    """
+    a = np.frombuffer(chunk, dtype=np.uint8)
+    breaks = np.flatnonzero((a == 10) | (a == 13))
+    starts = np.concatenate(([0], breaks + 1))
+    ends = np.concatenate((breaks, [a.size]))
+    keep = ends > starts
+    starts, ends = starts[keep], ends[keep]
+    first, last = a[starts], a[ends - 1]
+    plain = (first == ord("$")) & ~_SPACE[last]
+    odd = _SPACE[first] | ((first == ord("$")) & _SPACE[last])
+    stars = np.concatenate((np.flatnonzero(a == ord("*")), [a.size]))
+    star = stars[np.searchsorted(stars, starts)]
+    starred = plain & (star < ends)
+    running = np.bitwise_xor.accumulate(a)
+    s = star[starred]
+    given = _HEX[a[np.minimum(s + 1, a.size - 1)]].astype(np.int16) * 16
+    given += _HEX[a[np.minimum(s + 2, a.size - 1)]]
+    sound = plain.copy()
+    sound[starred] = (ends[starred] == s + 3) & (given == running[s - 1] ^ running[starts[starred]])
+    body_end = np.where(starred, star, ends)
+    bodies = []
+    for begin, stop, ok, checked, other in zip(
+        starts.tolist(), body_end.tolist(), sound.tolist(), starred.tolist(), odd.tolist()
+    ):
+        if other:
+            line = chunk[begin:stop].decode("ascii", errors="replace")
+            gssis = line.lstrip().startswith("$GSSIS")
+            fields = _split_sentence(line, require_checksum and not gssis)
+            if fields:
+                bodies.append(",".join(fields))
             continue
-        kind = fields[0]
+        if not ok:
+            continue
+        body = chunk[begin + 1 : stop]
+        if require_checksum and not checked and not body.startswith(b"GSSIS"):
+            continue  # a line cut short in a file whose sentences carry checksums
+        bodies.append(body.decode("ascii", errors="replace"))
+    return bodies
+
+
+def _chunks(path: str | os.PathLike[str]) -> Iterator[bytes]:
+    """The file in pieces of about :data:`CHUNK_BYTES` that end at a line break."""
+    rest = b""
+    with open(path, "rb") as fh:
+        while block := fh.read(CHUNK_BYTES):
+            block = rest + block
+            cut = max(block.rfind(b"\n"), block.rfind(b"\r")) + 1
+            rest = block[cut:]
+            if cut:
+                yield block[:cut]
+    if rest:
+        yield rest
+
+
+class _Fixes:
+    """The fixes of a DZG file as columns, filled block by block.
+
+    Only the first date is kept (the later ones follow from the unwrapped clock), so an RMC
+    sentence after a GGA is not parsed once a date is known.
+    """
+
+    def __init__(self) -> None:
+        self.scan, self.lat, self.lon = array("d"), array("d"), array("d")
+        self.elevation, self.time = array("d"), array("d")
+        self.first_date: tuple[int, dt.date] | None = None
+        self.current: _Fix | None = None
+
+    def flush(self) -> None:
+        fix, self.current = self.current, None
+        if fix is None or not (math.isfinite(fix.lat) and math.isfinite(fix.lon)):
+            return
+        if self.first_date is None and fix.date is not None and math.isfinite(fix.time):
+            self.first_date = (len(self.scan), fix.date)
+        self.scan.append(fix.scan)
+        self.lat.append(fix.lat)
+        self.lon.append(fix.lon)
+        self.elevation.append(fix.elevation)
+        self.time.append(fix.time)
+
+    def take(self, body: str) -> None:
+        fields = body.split(",")
+        kind, current = fields[0], self.current
         try:
             if kind == "GSSIS":
+                self.flush()
                 if len(fields[1]) > 12 or not 0 <= int(fields[1]) <= MAX_SCAN:
                     raise ValueError(f"scan number {fields[1][:20]!r} out of range")
-                current = _Fix(int(fields[1]))
-                fixes.append(current)
-            elif current is not None and kind.endswith("GGA"):
+                self.current = _Fix(int(fields[1]))
+            elif current is None:
+                return
+            elif kind.endswith("GGA"):
                 current.take_gga(fields)
-            elif current is not None and kind.endswith("RMC"):
+            elif kind.endswith("RMC") and not (current.from_gga and self.first_date):
                 current.take_rmc(fields)
         except (ValueError, IndexError):
             if kind == "GSSIS":
-                current = None
-            continue
-    return [f for f in fixes if math.isfinite(f.lat) and math.isfinite(f.lon)]
+                self.current = None
 
-
-def _absolute_times(fixes: list[_Fix]) -> tuple[np.ndarray, bool]:
-    """Fix times as POSIX seconds when a date is known, else unwrapped seconds of day."""
-    tod = np.array([f.time for f in fixes])
-    ok = np.isfinite(tod)
-    if ok.sum() > 1:
-        steps = np.diff(tod[ok])
-        tod[ok] = tod[ok] + 86400.0 * np.concatenate([[0], np.cumsum(steps < -43200.0)])
-    dated = [(i, f.date) for i, f in enumerate(fixes) if f.date is not None and ok[i]]
-    if not dated:
-        return tod, False
-    i0, d0 = dated[0]
-    midnight = dt.datetime(d0.year, d0.month, d0.day, tzinfo=dt.UTC).timestamp()
-    day0 = midnight - 86400.0 * math.floor(tod[i0] / 86400.0)
-    return tod + day0, True
+    def absolute_times(self) -> tuple[np.ndarray, bool]:
+        """Fix times as POSIX seconds when a date is known, else unwrapped seconds of day."""
+        tod = np.array(self.time)
+        ok = np.isfinite(tod)
+        if ok.sum() > 1:
+            steps = np.diff(tod[ok])
+            tod[ok] = tod[ok] + 86400.0 * np.concatenate([[0], np.cumsum(steps < -43200.0)])
+        if self.first_date is None:
+            return tod, False
+        i0, d0 = self.first_date
+        midnight = dt.datetime(d0.year, d0.month, d0.day, tzinfo=dt.UTC).timestamp()
+        day0 = midnight - 86400.0 * math.floor(tod[i0] / 86400.0)
+        return tod + day0, True
 
 
 def read_dzg(path: str | os.PathLike[str]) -> GpsTrack:
     """Read the GPS fixes of a GSSI ``.DZG`` file.
+
+    The file is parsed in pieces of :data:`CHUNK_BYTES`, so a long record (3 million lines,
+    a day of 10 Hz GPS) is read in a few seconds and the memory it takes is that of the fixes
+    (40 bytes each), not of its lines.
 
     Parameters
     ----------
@@ -184,21 +275,26 @@ def read_dzg(path: str | os.PathLike[str]) -> GpsTrack:
         When the file cannot be read or holds no usable position.
     """
     try:
-        raw = Path(path).read_bytes()
+        require_checksum = any(b"*" in chunk for chunk in _chunks(path))
+        fixes = _Fixes()
+        empty = True
+        for chunk in _chunks(path):
+            empty = empty and not chunk.strip()
+            for body in _sentences(chunk, require_checksum):
+                fixes.take(body)
+        fixes.flush()
     except OSError as exc:
         raise ALPSFormatError(path, f"cannot read GPS file ({exc.strerror})") from exc
-    if not raw.strip():
+    if empty:
         raise ALPSFormatError(path, "empty GPS file")
-    lines = raw.decode("ascii", errors="replace").splitlines()
-    fixes = _parse_lines(lines)
-    if not fixes:
+    if not fixes.scan:
         raise ALPSFormatError(path, "no $GSSIS block with a valid $GPGGA/$GPRMC position")
-    times, has_date = _absolute_times(fixes)
+    times, has_date = fixes.absolute_times()
     return make_track(
-        np.array([f.scan for f in fixes], dtype=float),
-        np.array([f.lat for f in fixes]),
-        np.array([f.lon for f in fixes]),
-        np.array([f.elevation for f in fixes]),
+        np.array(fixes.scan),
+        np.array(fixes.lat),
+        np.array(fixes.lon),
+        np.array(fixes.elevation),
         times,
         has_date=has_date,
     )

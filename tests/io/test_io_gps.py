@@ -47,7 +47,7 @@ def test_written_dzg_has_valid_checksums_and_round_trips(tmp_path):
     np.testing.assert_allclose(track.time, times, atol=0.011)
 
 
-def test_tolerant_parsing(tmp_path):
+def _tolerant_record() -> str:
     good = "GPGGA,120000.00,7330.0000,N,04945.0000,W,1,08,1.0,2400.0,M,0.0,M,,"
     no_alt = "GPGGA,120001.00,7330.0600,N,04945.0000,W,0,00,,,M,,M,,"
     bad = "GPGGA,120002.00,1111.0000,N,01111.0000,W,1,08,1.0,2400.0,M,0.0,M,,"
@@ -69,8 +69,12 @@ def test_tolerant_parsing(tmp_path):
             "$GPGGA,120005.00,7330.18",
         ]
     )
+    return text
+
+
+def test_tolerant_parsing(tmp_path):
     path = tmp_path / "a.DZG"
-    path.write_text(text)
+    path.write_text(_tolerant_record())
     track = read_dzg(path)
     np.testing.assert_array_equal(track.index, [0, 8, 32])
     np.testing.assert_allclose(track.lat, [73.5, 73.501, 73.502])
@@ -79,6 +83,21 @@ def test_tolerant_parsing(tmp_path):
     # the RMC date (14 June 2017) dates every fix of the file
     assert track.has_date
     assert track.time[0] == pytest.approx(1_497_441_600.0)
+
+
+@pytest.mark.parametrize("chunk", [7, 61, 256])
+@pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
+def test_reading_in_pieces_gives_the_whole_file_result(tmp_path, monkeypatch, chunk, newline):
+    # a long record is read in pieces; a piece boundary inside a line, a CR LF pair or a
+    # block changes nothing, whatever the line ends
+    path = tmp_path / "a.DZG"
+    path.write_bytes(("  " + _tolerant_record() + " \n").replace("\n", newline).encode())
+    whole = read_dzg(path)
+    monkeypatch.setattr("alps_app.io.dzg.CHUNK_BYTES", chunk)
+    pieces = read_dzg(path)
+    for name in ("index", "lat", "lon", "elevation", "time"):
+        np.testing.assert_array_equal(getattr(pieces, name), getattr(whole, name))
+    np.testing.assert_array_equal(whole.index, [0, 8, 32])
 
 
 def test_greentracs_short_form(tmp_path):
