@@ -6,11 +6,15 @@ baseline measured in the same run:
 * ``DensityDepthModel.depth_m`` (Herron-Langway profile, Kovacs) of the picks of one layer of a
   20,000-trace file, and of the 10 ticks of the GUI's depth axis (one call per redraw), against
   ``ConstantPermittivity.depth_m`` of the same times;
-* the GeoPackage export of a 9-layer x 20,000-trace layer set against its CSV export.
+* the CSV export of a 9-layer x 20,000-trace layer set (formatted column by column) against the
+  per-cell path it replaced (a ``csv.writer`` row per pick, each cell through ``csv_cell``),
+  rebuilt here as the baseline;
+* the GeoPackage export of the same layer set against its CSV export.
 """
 
 from __future__ import annotations
 
+import csv
 import tempfile
 import time
 from pathlib import Path
@@ -20,7 +24,7 @@ import numpy as np
 from alps_app.depth import ConstantPermittivity, DensityDepthModel
 from alps_app.depth.density import HerronLangwayDensity
 from alps_app.io.radargram import Radargram
-from alps_app.picking.export import export_layers
+from alps_app.picking.export import csv_cell, export_layers, layer_table, table_columns
 from alps_app.picking.layers import Layer, LayerSet
 
 N_TRACES = 20_000
@@ -38,6 +42,18 @@ def best_of(fn, repeat: int = 5) -> float:
 
 def report(name: str, seconds: float, baseline: float) -> None:
     print(f"{name:<48} {seconds * 1e3:9.3f} ms   x{seconds / baseline:7.1f} of the baseline")
+
+
+def per_cell_csv(path: Path, layerset: LayerSet) -> None:
+    """The CSV export as it was written before: one ``csv_cell`` call per cell (baseline)."""
+    columns = table_columns(layerset)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        out = csv.writer(fh)
+        out.writerow(columns)
+        for layer in layerset:
+            table = layer_table(layer, layerset)
+            for values in zip(*(table[c] for c in columns)):
+                out.writerow([csv_cell(v) for v in values])
 
 
 def main() -> None:
@@ -61,8 +77,13 @@ def main() -> None:
     for i in range(9):
         layerset.insert(Layer(id=i + 1, picks=np.full(N_TRACES, 1 + i % 3), name=f"L{i}"))
     with tempfile.TemporaryDirectory() as tmp:
+        old = best_of(lambda: per_cell_csv(Path(tmp) / "old.csv", layerset), 1)
+        report("CSV export per cell (old path), 9 x 20,000", old, old)
         csv_time = best_of(lambda: export_layers(Path(tmp) / "l.csv", layerset), 2)
-        report("CSV export, 9 layers x 20,000 traces", csv_time, csv_time)
+        report("CSV export by columns, same layers", csv_time, old)
+        print(f"{'  speed-up of the column-wise export':<48} {old / csv_time:9.1f} x")
+        same = (Path(tmp) / "old.csv").read_bytes() == (Path(tmp) / "l.csv").read_bytes()
+        print(f"{'  the two files are byte-identical':<48} {same}")
         gpkg = best_of(lambda: export_layers(Path(tmp) / "l.gpkg", layerset, "auto"), 2)
         report("GeoPackage export (EPSG:3413), same layers", gpkg, csv_time)
 

@@ -24,6 +24,7 @@ flushed to disk and then renamed over the destination.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 import xml.etree.ElementTree as ET
@@ -67,6 +68,9 @@ EXPORT_SUFFIXES = (".csv", ".geojson", ".json", ".kml", ".mat", *GIS_SUFFIXES)
 """File suffixes understood by :func:`export_layers`."""
 
 KML_NAMESPACE = "http://www.opengis.net/kml/2.2"
+
+CSV_LINE_END = "\r\n"
+"""Line end of every CSV row (the :mod:`csv` module's default)."""
 
 
 # --- the geolocated table ------------------------------------------------------------------
@@ -129,20 +133,50 @@ def session_crs(layerset: LayerSet, crs: str | None) -> pyproj.CRS | None:
     return resolve_crs(crs, layerset.ref.latitudes(), layerset.ref.longitudes())
 
 
+def csv_column(values: np.ndarray) -> list[str]:
+    """The CSV cells of one column at once (what :func:`csv_cell` gives for each value).
+
+    Floats are written in full precision (shortest round-trip repr) and non-finite ones as
+    empty cells; each distinct value is formatted once (a column of a whole export repeats its
+    positions in every layer, and its two-way times and depths in many traces); text is quoted
+    as the :mod:`csv` module does.
+    """
+    a = np.asarray(values)
+    if a.dtype.kind in "iubf":
+        distinct, inverse = np.unique(a, return_inverse=True)
+        if a.dtype.kind == "f":
+            cells = np.array(list(map(repr, distinct.astype(float).tolist())), dtype=object)
+            cells[~np.isfinite(distinct)] = ""
+        else:
+            cells = np.array(list(map(str, distinct.tolist())), dtype=object)
+        return cells[inverse.reshape(-1)].tolist()
+    quoted = {v: _quoted(str(v)) for v in set(a.tolist())}
+    return [quoted[v] for v in a.tolist()]
+
+
+def _quoted(text: str) -> str:
+    """``text`` as one CSV cell (quoted when it holds a comma, quote or line break)."""
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="").writerow([text])
+    return buffer.getvalue()
+
+
 def write_csv(
     path: str | os.PathLike[str], layerset: LayerSet, crs: pyproj.CRS | None = None
 ) -> Path:
-    """Write the geolocated picks of all layers as CSV with the header :func:`table_columns`."""
+    """Write the geolocated picks of all layers as CSV with the header :func:`table_columns`.
+
+    The columns of all layers are formatted at once (:func:`csv_column`) and the rows written
+    with one join, with the line ends of the :mod:`csv` module (``\\r\\n``).
+    """
     columns = table_columns(layerset, crs)
+    tables = [layer_table(layer, layerset, crs) for layer in layerset]
+    cells = [csv_column(np.concatenate([t[c] for t in tables] or [[]])) for c in columns]
+    lines = [",".join(_quoted(c) for c in columns), *map(",".join, zip(*cells)), ""]
 
     def write(tmp: Path) -> None:
         with open(tmp, "w", newline="", encoding="utf-8") as fh:
-            out = csv.writer(fh)
-            out.writerow(columns)
-            for layer in layerset:
-                table = layer_table(layer, layerset, crs)
-                for values in zip(*(table[c] for c in columns)):
-                    out.writerow([csv_cell(v) for v in values])
+            fh.write(CSV_LINE_END.join(lines))
 
     return atomic_write(path, write)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -17,6 +18,7 @@ from alps_app.picking.export import (
     CSV_COLUMNS,
     export_layers,
     kml_colour,
+    layer_table,
     read_alps_mat,
     write_alps_mat,
     write_csv,
@@ -234,3 +236,28 @@ def test_unusable_alps_layer_file_is_a_format_error_naming_it(tmp_path, change, 
     with pytest.raises(ALPSFormatError, match=match) as info:
         read_alps_mat(path, radargram)
     assert info.value.path == str(path)
+
+
+def test_csv_is_what_the_csv_module_writes_cell_by_cell(tmp_path, layerset):
+    """The column-wise writer gives the bytes of a plain csv.writer over the table, with floats
+    in full precision and unknown values empty (names that need quoting included)."""
+    layerset.insert(Layer(id=7, picks=np.full(N_TRACES, 55), name='say "hi"\nthere'))
+    layerset.insert(Layer(id=8, picks=np.full(N_TRACES, -1), name="empty"))
+    path = write_csv(tmp_path / "layers.csv", layerset)
+
+    def cell(v):
+        if isinstance(v, float | np.floating):
+            return repr(float(v)) if np.isfinite(v) else ""
+        return str(v)
+
+    expected = io.StringIO(newline="")
+    out = csv.writer(expected)
+    out.writerow(CSV_COLUMNS)
+    for layer in layerset:
+        table = layer_table(layer, layerset)
+        for i in range(table["trace"].size):
+            out.writerow([cell(table[c][i]) for c in CSV_COLUMNS])
+    assert path.read_bytes() == expected.getvalue().encode()
+    with open(path, newline="") as fh:
+        names = {r["name"] for r in csv.DictReader(fh)}
+    assert names == {"L, one", "deep", 'say "hi"\nthere'}
