@@ -20,6 +20,10 @@ Policies held here, once:
   continue from the current file into the next one, or through every following file of the
   transect and folder, opened or not. A file that already has layers (opened, or with a saved
   session) keeps them; only layers it does not have yet are added, as one undoable step.
+* **Depth model** (:attr:`Transect.depth_model`, :meth:`Transect.set_depth_model`): one per
+  transect, held by every opened file's layers (so each session saves it); the first file
+  opened brings the model of its session, every file opened after it gets the transect's, and
+  a change is one undoable step (:class:`SetDepthModel`).
 * **Recovery** (:meth:`Transect.autosave`, :meth:`Transect.recovered_layersets`): files with
   unsaved edits are written to a :class:`~alps_app.picking.session.RecoveryStore`; a clean save
   removes a file's recovery state. :mod:`alps_app.picking.autosave` says *when* to autosave.
@@ -40,6 +44,7 @@ from pathlib import Path
 import numpy as np
 from psygnal import Signal
 
+from alps_app.depth import DepthModel
 from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import ProcessingStep, Radargram
@@ -181,13 +186,6 @@ class FileState:
         self.layerset = layerset
         self.distance = radargram.distance_m()
 
-    def set_permittivity(self, value: float) -> None:
-        """Use relative permittivity ``value`` for depths of this file (display and exports)."""
-        if self.radargram is None or self.layerset is None:
-            return
-        self.radargram = replace(self.radargram, permittivity=float(value))
-        self.layerset.attach(self.radargram)
-
 
 def read_layers_file(path: str | os.PathLike[str], layerset: LayerSet) -> tuple[Layer, ...]:
     """The layers of a session, ALPS layer file or ImpDAR file, to import into ``layerset``.
@@ -240,6 +238,32 @@ class Propagation:
     session_path: Path | None = None
 
 
+class SetDepthModel(Command):
+    """Make ``model`` the depth model of a transect and of every opened file's layers.
+
+    ``model`` None is the constant permittivity of each radargram's header. Undo gives every
+    file the model it had (files opened since then: the transect's previous model).
+    """
+
+    def __init__(self, transect: Transect, model: DepthModel | None) -> None:
+        layerset = transect.layerset
+        if layerset is None:
+            raise ALPSParameterError("open a file before choosing its depth model")
+        super().__init__(layerset, "Set the depth model")
+        self.transect = transect
+        self.model = model
+        self.previous = transect.depth_model
+        self.before = {id(ls): ls.chosen_depth_model for ls in transect.opened_layersets()}
+
+    def do(self) -> None:
+        self.transect.apply_depth_model(self.model, lambda _layerset: self.model)
+
+    def undo(self) -> None:
+        self.transect.apply_depth_model(
+            self.previous, lambda layerset: self.before.get(id(layerset), self.previous)
+        )
+
+
 # --- the transect ------------------------------------------------------------------------------
 class Transect:
     """The files of one transect, the current one, and what is done to them.
@@ -265,8 +289,11 @@ class Transect:
         File ``index`` got its data and layers.
     file_state_changed(index)
         Saved, recovered or re-processed: titles and "unsaved" marks must be refreshed.
+    depth_model_changed(model)
+        The transect's depth model changed (None: each radargram's permittivity).
     """
 
+    depth_model_changed = Signal(object)
     files_changed = Signal()
     current_changed = Signal(int)
     file_loaded = Signal(int)
@@ -286,6 +313,7 @@ class Transect:
         self.undo_limit = undo_limit
         self.files: list[FileState] = []
         self.current = -1
+        self.depth_model: DepthModel | None = None
         self._recovered: dict[str, LayerSet] = {}
         self._raw: dict[Path, Radargram] = {}
         self._processed: dict[Path, Radargram] = {}
@@ -305,6 +333,7 @@ class Transect:
         first = FileState(Path(layerset.ref.source), layerset=layerset)
         transect.files = [first, *(transect._new_file(p) for p in paths)]
         transect.current = 0
+        transect.depth_model = layerset.chosen_depth_model
         return transect
 
     # --- access -------------------------------------------------------------------------------
@@ -350,6 +379,7 @@ class Transect:
         """
         self.files = [self._new_file(p) for p in paths]
         self.current = -1
+        self.depth_model = None
         self._recovered = {str(Path(k)): v for k, v in (recovered or {}).items()}
         self.files_changed.emit()
 
@@ -388,6 +418,9 @@ class Transect:
     def attach(self, index: int, opened: OpenedFile) -> FileState:
         """Give file ``index`` the data and layers read by :meth:`read` or :meth:`read_next`."""
         f = self._file(index)
+        if self.depth_model is None and not self.opened_layersets():
+            self.depth_model = opened.layerset.chosen_depth_model
+        opened.layerset.chosen_depth_model = self.depth_model
         f.set_data(opened.radargram, opened.layerset)
         f.session_path = opened.session_path
         f.recovered = opened.recovered
@@ -586,6 +619,26 @@ class Transect:
     def propagate_all(self, task: Task | None = None) -> int:
         """Propagate through every following file of the transect and folder (headless use)."""
         return self.attach_propagated(self.propagate_following(task=task))
+
+    # --- depth model ------------------------------------------------------------------------------
+    def opened_layersets(self) -> list[LayerSet]:
+        """The layers of every opened file."""
+        return [f.layers for f in self.files if f.loaded]
+
+    def set_depth_model(self, model: DepthModel | None) -> None:
+        """Make ``model`` the depth model of the transect (None: each radargram's permittivity),
+        as one undoable step of the current file."""
+        self.push(SetDepthModel(self, model))
+
+    def apply_depth_model(
+        self, model: DepthModel | None, of_file: Callable[[LayerSet], DepthModel | None]
+    ) -> None:
+        """Set the transect's model and each opened file's (``of_file(layers)``); the step
+        :class:`SetDepthModel` does and undoes."""
+        self.depth_model = model
+        for layerset in self.opened_layersets():
+            layerset.chosen_depth_model = of_file(layerset)
+        self.depth_model_changed.emit(model)
 
     # --- editing, processing ----------------------------------------------------------------------
     def push(self, command: Command, index: int | None = None) -> None:

@@ -4,11 +4,14 @@ axis and in the exports of every file, refuse a bad file, go back to the permitt
 from __future__ import annotations
 
 import csv
+import re
 
 import numpy as np
+import pytest
+from PySide6.QtTest import QTest
 
 from alps_app.gui import dialogs
-from tests.gui.gui_driver import open_first, seed_by_click, tab_of
+from tests.gui.gui_driver import open_first, seed_by_click, tab_of, widget_pos
 
 C = 0.299792458
 
@@ -67,3 +70,44 @@ def test_density_profile_drives_depth_axis_and_exports(
     assert tab.state.layerset.chosen_depth_model is None and "constant" in control.label.text()
     constant = (rows - surface) * rg.sample_interval_ns * rg.velocity_m_per_ns / 2
     np.testing.assert_allclose(tab.view.y_axis.forward(rows), constant, rtol=1e-9)
+
+
+def readout_at(qtbot, tab, trace, row):
+    """The status text with the mouse over data point (trace, row), and the point under it."""
+    with qtbot.waitSignal(tab.statusMessage, timeout=2000) as blocker:
+        QTest.mouseMove(tab.view.viewport(), widget_pos(tab, trace, row))
+    p = tab.view.viewbox.mapSceneToView(tab.view.mapToScene(widget_pos(tab, trace, row)))
+    return blocker.args[0], int(round(p.x())), int(round(p.y()))
+
+
+def metres_below_surface(text):
+    return float(re.search(r"([-\d.]+) m below the surface", text).group(1))
+
+
+def test_status_readout_follows_the_depth_model_and_undo(qtbot, make_window, transect, tmp_path):
+    core = tmp_path / "core.csv"
+    core.write_text("depth_m,density_kg_m3\n0,350\n4,350\n4,500\n30,500\n")
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    ref = tab.state.layerset.ref
+    dt = ref.sample_interval_ns
+
+    def hand(trace, row, model):
+        t = (row - ref.surface_rows()[trace]) * dt
+        return two_layer_depth(t) if model else t * C / (2 * np.sqrt(2.0))
+
+    text, trace, row = readout_at(qtbot, tab, 300, 700)
+    assert metres_below_surface(text) == pytest.approx(hand(trace, row, False), abs=0.006)
+    tab.display.depth_model.load(core)
+    assert tab.transect.depth_model is not None and tab.act_undo.isEnabled()
+    text, trace, row = readout_at(qtbot, tab, 301, 700)
+    with_model = hand(trace, row, True)
+    assert abs(with_model - hand(trace, row, False)) > 0.1  # 28 cm apart at this depth
+    assert metres_below_surface(text) == pytest.approx(with_model, abs=0.006)
+    # the change of model is one undo step: back to permittivity 2 in the read-out
+    tab.act_undo.trigger()
+    assert tab.transect.depth_model is None and "constant" in tab.display.depth_model.label.text()
+    text, trace, row = readout_at(qtbot, tab, 302, 700)
+    assert metres_below_surface(text) == pytest.approx(hand(trace, row, False), abs=0.006)
+    tab.act_redo.trigger()
+    assert "core.csv" in tab.display.depth_model.label.text()

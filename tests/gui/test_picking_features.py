@@ -232,8 +232,13 @@ def test_axes_label_distance_and_depth_from_the_radargram(qtbot, make_window, tr
 
     np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 2.0), rtol=1e-9)
     tab.display.spin_eps.setValue(3.0)
-    assert tab.state.radargram.permittivity == 3.0
+    assert all(
+        s.layerset.depth_model.to_dict()["permittivity"] == 3.0 for s in tab.files if s.loaded
+    )
     np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 3.0), rtol=1e-9)
+    tab.act_undo.trigger()  # a change of permittivity is an undoable change of depth model
+    np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 2.0), rtol=1e-9)
+    assert tab.display.spin_eps.value() == 2.0
     assert "Depth" in tab.view.getPlotItem().getAxis("left").labelText
 
 

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from alps_app.io.radargram import Radargram
 from alps_app.processing import envelope
+from alps_app.resources import sample_data_path
 from alps_app.synthetic import synthetic_firn, synthetic_transect
 
 
@@ -25,3 +29,15 @@ def small_firn() -> tuple[Radargram, np.ndarray]:
 def small_transect():
     """Three consecutive synthetic files (1024 samples x 400 traces) and their true layers."""
     return synthetic_transect(3, 1024, 400, seed=5, layers=6, pairs=1)
+
+
+@pytest.fixture
+def files(tmp_path) -> list[Path]:
+    """A writable copy of the three-file sample transect."""
+    src = sample_data_path()
+    copied = list(src.glob("transect_*"))
+    if not copied:
+        pytest.skip("the sample transect is not bundled")
+    for f in copied:
+        shutil.copy(f, tmp_path / f.name)
+    return sorted(tmp_path.glob("transect_*.DZT"))

@@ -3,7 +3,6 @@ headless on a writable copy of the sample transect (real DZT/DZG files)."""
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -26,24 +25,11 @@ from alps_app.picking.transect import (
 )
 from alps_app.processing import apply_recipe, load_recipe
 from alps_app.progress import Task
-from alps_app.resources import sample_data_path
 from alps_app.sample_truth import read_truth
 
 SEED_TRACE = 0
 LAYERS = (1, 2)
 """Layers L01 and L02 of the sample: resolvable, well apart."""
-
-
-@pytest.fixture
-def files(tmp_path) -> list[Path]:
-    """A writable copy of the three-file sample transect."""
-    src = sample_data_path()
-    copied = list(src.glob("transect_*"))
-    if not copied:
-        pytest.skip("the sample transect is not bundled")
-    for f in copied:
-        shutil.copy(f, tmp_path / f.name)
-    return sorted(tmp_path.glob("transect_*.DZT"))
 
 
 def seed(transect: Transect, layer_id: int, trace: int = SEED_TRACE) -> int:

@@ -16,7 +16,7 @@ from typing import Any
 from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, Signal
 from PySide6.QtWidgets import QWidget
 
-from alps_app.depth import DepthModel
+from alps_app.depth import ConstantPermittivity, DepthModel
 from alps_app.errors import ALPSError
 from alps_app.gui import dialogs
 from alps_app.gui.autosave_timer import AutosaveTimer
@@ -35,7 +35,7 @@ from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import AddLayer, Command
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import RecoveryStore
-from alps_app.picking.transect import FileState, Transect
+from alps_app.picking.transect import FileState, SetDepthModel, Transect
 from alps_app.processing.display import DisplayTransform
 from alps_app.sample_truth import truth_seeds
 
@@ -107,7 +107,6 @@ class PickingTab(QWidget):
         self.display.axesChanged.connect(self._on_axes)
         self.display.permittivityChanged.connect(self._on_permittivity)
         self.display.transformChanged.connect(self._on_display_transform)
-        self._depth_model: tuple[DepthModel | None, ...] = ()  # (model,) once chosen here
         self.display.depth_model.modelChosen.connect(self.set_depth_model)
         self.display.depth_model.failed.connect(lambda message: show_error(self, message))
         self.view.cursorMoved.connect(self._on_cursor)
@@ -115,6 +114,7 @@ class PickingTab(QWidget):
         self.transect.current_changed.connect(self._show_current)
         self.transect.file_state_changed.connect(self._update_title)
         self.transect.files_changed.connect(self._update_map)
+        self.transect.depth_model_changed.connect(self._show_depth_model)
         self.interaction.set_mode(Mode.VIEW)
         self._update_enabled()
 
@@ -317,11 +317,7 @@ class PickingTab(QWidget):
             signal.connect(self._on_layers_changed)
         self._watched = layerset
         rg = state.radargram
-        self.display.show_permittivity(rg.permittivity)
-        if self._depth_model:  # chosen in this window: every file gets it
-            layerset.chosen_depth_model = self._depth_model[0]
-        self.display.depth_model.show_model(layerset.chosen_depth_model)
-        self.view.set_depth_model(layerset.chosen_depth_model)
+        self._show_depth_model(self.transect.depth_model, quiet=True)
         self._show_sections()
         self.interaction.set_mode(self.interaction.mode)
         self._init_contrast(rg)
@@ -401,23 +397,28 @@ class PickingTab(QWidget):
         self.view.set_axis_modes(x_mode, y_mode)
 
     def _on_permittivity(self, value: float) -> None:
-        state = self.state
-        if state is None or value == state.radargram.permittivity:
-            return
-        state.set_permittivity(value)
-        self._show_sections()
+        """The Permittivity box: a constant-permittivity depth model for the whole transect."""
+        if self.state is not None and value != self.state.layerset.depth_model.to_dict().get(
+            "permittivity"
+        ):
+            self.set_depth_model(ConstantPermittivity(value))
 
     def set_depth_model(self, model: DepthModel | None) -> None:
-        """Make ``model`` the depth model of every loaded file's session (None: the constant
-        permittivity), for the depth axis and every export."""
-        self._depth_model = (model,)
-        for state in self.files:
-            if state.layerset is not None:
-                state.layerset.chosen_depth_model = model
+        """Make ``model`` the depth model of the transect (None: each file's permittivity), for
+        the depth axis, the read-out and every export; one undoable step."""
+        if self.state is not None:
+            self.push(SetDepthModel(self.transect, model))
+
+    def _show_depth_model(self, model: DepthModel | None, quiet: bool = False) -> None:
+        state = self.state
+        if state is None:
+            return
+        effective = state.layerset.depth_model.to_dict()
+        self.display.show_permittivity(effective.get("permittivity", state.radargram.permittivity))
         self.display.depth_model.show_model(model)
         self.view.set_depth_model(model)
-        if model is not None:
-            self.say(f"Depth model: {model.description}")
+        if not quiet:
+            self.say(f"Depth model: {state.layerset.depth_model.description}")
 
     def _on_nhp(self) -> None:
         self.settings.default_nhp = self.tracing.nhp()
