@@ -51,6 +51,25 @@ def ask_next_file_action(parent: QWidget | None, name: str) -> str:
     return "cancel"
 
 
+def ask_retrace(parent: QWidget | None, name: str, change: str) -> str:
+    """Ask whether a change of tracing settings of layer ``name`` retraces it: ``"retrace"``,
+    ``"settings"`` (keep the picks) or ``"cancel"``."""
+    box = QMessageBox(parent)
+    box.setWindowTitle("Tracing settings changed")
+    box.setText(f"{change} of {name}: retrace the layer from its seed with these settings?")
+    retrace = box.addButton("Retrace with these settings", QMessageBox.ButtonRole.AcceptRole)
+    settings = box.addButton("Keep the picks", QMessageBox.ButtonRole.ActionRole)
+    box.addButton(QMessageBox.StandardButton.Cancel)
+    box.setDefaultButton(retrace)
+    box.exec()
+    clicked = box.clickedButton()
+    if clicked is retrace:
+        return "retrace"
+    if clicked is settings:
+        return "settings"
+    return "cancel"
+
+
 def ask_save_changes(parent: QWidget | None, name: str) -> str:
     """Ask what to do with unsaved edits of ``name``: ``"save"``, ``"discard"`` or ``"cancel"``."""
     buttons = (

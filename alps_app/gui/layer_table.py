@@ -1,4 +1,8 @@
-"""The layer table: one row per layer of the current file, editable through core commands."""
+"""The layer table: one row per layer of the current file, editable through core commands.
+
+A change of a tracing setting (N, H, P, mode, polarity) offers to retrace the layer with it
+(:mod:`alps_app.gui.layer_settings`).
+"""
 
 from __future__ import annotations
 
@@ -6,19 +10,22 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, QTimer
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QAbstractItemView, QColorDialog, QHeaderView, QTableView, QWidget
 
 from alps_app.errors import ALPSError
 from alps_app.gui.common import show_error
-from alps_app.picking.commands import SetLayerParams
+from alps_app.gui.layer_settings import CHOICES, POLARITY_LABELS, ChoiceDelegate, settings_command
+from alps_app.picking.commands import TRACING_ATTRIBUTES, SetLayerParams
 from alps_app.picking.layers import LayerSet
 
-COLUMNS = ("Name", "Colour", "Visible", "N", "H", "P", "Low conf.")
-"""Column titles; N, H and P are the search, shift and peak windows in samples."""
+COLUMNS = ("Name", "Colour", "Visible", "N", "H", "P", "Mode", "Pol.", "Low conf.")
+"""Column titles; N, H and P are the search, shift and peak windows in samples, Pol. the
+polarity followed (+ maxima, - minima)."""
 
-_ATTRIBUTE = {0: "name", 3: "N", 4: "H", 5: "P"}
+_ATTRIBUTE = {0: "name", 3: "N", 4: "H", 5: "P", 6: "mode", 7: "polarity"}
+_LOW = COLUMNS.index("Low conf.")
 
 Index = QModelIndex | QPersistentModelIndex
 _ROOT = QModelIndex()
@@ -34,13 +41,16 @@ class LayerTableModel(QAbstractTableModel):
 
     Edits become :class:`~alps_app.picking.commands.SetLayerParams` commands handed to
     ``push(command)``, which records them on the undo stack. An invalid value (N = 0, ...) is
-    refused with an error dialog.
+    refused with an error dialog. A new tracing setting is applied just after the edit ends
+    (so the question whether to retrace is not asked while the cell editor is open), through
+    :func:`~alps_app.gui.layer_settings.settings_command`.
     """
 
     def __init__(self, push: Callable[[Any], None], parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._push = push
         self.layerset: LayerSet | None = None
+        self._pending: dict[tuple[int, str], Any] = {}
 
     def set_layerset(self, layerset: LayerSet | None) -> None:
         """Show ``layerset`` (None: empty table)."""
@@ -86,8 +96,11 @@ class LayerTableModel(QAbstractTableModel):
         col = index.column()
         if role in (Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole):
             if col in _ATTRIBUTE:
-                return getattr(layer, _ATTRIBUTE[col])
-            if col == 6:
+                value = getattr(layer, _ATTRIBUTE[col])
+                if _ATTRIBUTE[col] == "polarity" and role == Qt.ItemDataRole.DisplayRole:
+                    return POLARITY_LABELS[value]
+                return value
+            if col == _LOW:
                 return int(np.count_nonzero(layer.low_confidence & layer.valid))
             return None
         if role == Qt.ItemDataRole.DecorationRole and col == 1:
@@ -96,7 +109,7 @@ class LayerTableModel(QAbstractTableModel):
             return "Double-click to change the colour"
         if role == Qt.ItemDataRole.CheckStateRole and col == 2:
             return Qt.CheckState.Checked if layer.visible else Qt.CheckState.Unchecked
-        if role == Qt.ItemDataRole.ToolTipRole and col == 6:
+        if role == Qt.ItemDataRole.ToolTipRole and col == _LOW:
             return "Traces the tracer flagged for review (drawn with red crosses)"
         return None
 
@@ -111,7 +124,7 @@ class LayerTableModel(QAbstractTableModel):
             return True
         if col in _ATTRIBUTE and role == Qt.ItemDataRole.EditRole:
             name = _ATTRIBUTE[col]
-            new = str(value) if name == "name" else int(value)
+            new = str(value) if name in ("name", "mode") else int(value)
             if new == getattr(self.layerset[layer_id], name):
                 return False
             try:
@@ -119,9 +132,31 @@ class LayerTableModel(QAbstractTableModel):
             except ALPSError as exc:
                 show_error(None, exc)
                 return False
-            self._push(command)
+            if name not in TRACING_ATTRIBUTES:
+                self._push(command)
+                return True
+            if not self._pending:
+                QTimer.singleShot(0, self._apply_pending)
+            self._pending[(layer_id, name)] = new
             return True
         return False
+
+    def _apply_pending(self) -> None:
+        """Apply the tracing settings typed in the table, offering to retrace."""
+        pending, self._pending = self._pending, {}
+        for (layer_id, name), value in pending.items():
+            layerset = self.layerset
+            if layerset is None or layer_id not in layerset:
+                continue
+            parent = self.parent() if isinstance(self.parent(), QWidget) else None
+            try:
+                command = settings_command(layerset, layer_id, {name: value}, parent)
+            except ALPSError as exc:
+                show_error(parent, exc)
+                continue
+            if command is not None:
+                self._push(command)
+        self.refresh()
 
     def set_colour(self, row: int, colour: tuple[float, float, float]) -> None:
         """Change the colour of the layer in ``row`` (RGB in [0, 1])."""
@@ -140,6 +175,9 @@ class LayerTable(QTableView):
         header = self.horizontalHeader()
         header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        for col, name in _ATTRIBUTE.items():
+            if name in CHOICES:
+                self.setItemDelegateForColumn(col, ChoiceDelegate(CHOICES[name], self))
         self.doubleClicked.connect(self._on_double_click)
 
     def _on_double_click(self, index: QModelIndex) -> None:

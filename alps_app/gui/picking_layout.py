@@ -93,7 +93,9 @@ def build_actions(tab: PickingTab) -> None:
     )
     for action in (tab.act_escape, tab.act_apply, tab.act_delete, tab.act_next_flag):
         action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
-        tab.addAction(action)
+        # Enter and Esc act on the radargram only: in the layer table they end a cell edit
+        owner = tab.view if action in (tab.act_escape, tab.act_apply) else tab
+        owner.addAction(action)
 
 
 def file_actions(tab: PickingTab) -> list[QAction]:

@@ -42,7 +42,14 @@ def transect(tmp_path) -> list[Path]:
 @pytest.fixture
 def answers(monkeypatch):
     """Answers to the application's questions; tests change them. Records what was asked."""
-    state = {"confirm": True, "next": "propagate", "save": "discard", "restore": True, "asked": []}
+    state = {
+        "confirm": True,
+        "next": "propagate",
+        "save": "discard",
+        "restore": True,
+        "retrace": "settings",
+        "asked": [],
+    }
 
     def record(name, value):
         def answer(*args):
@@ -55,6 +62,7 @@ def answers(monkeypatch):
     monkeypatch.setattr(dialogs, "ask_next_file_action", record("next", "next"))
     monkeypatch.setattr(dialogs, "ask_save_changes", record("save", "save"))
     monkeypatch.setattr(dialogs, "ask_restore", record("restore", "restore"))
+    monkeypatch.setattr(dialogs, "ask_retrace", record("retrace", "retrace"))
     monkeypatch.setattr(dialogs, "inform", record("inform", None))
     errors = []
     monkeypatch.setattr(

@@ -79,7 +79,8 @@ def test_layer_table_edits_are_undoable_commands(qtbot, make_window, transect, a
     )
     assert model.data(model.index(0, low_col)) == int(np.count_nonzero(layer.low_confidence))
     assert model.setData(model.index(0, n_col), 120)
-    assert tab.current_layerset()[layer.id].N == 120
+    qtbot.waitUntil(lambda: tab.current_layerset()[layer.id].N == 120, timeout=2000)
+    assert answers["asked"][-1] == "retrace", "a new N offers to retrace the layer"
     model.setData(
         model.index(0, vis_col), Qt.CheckState.Unchecked.value, Qt.ItemDataRole.CheckStateRole
     )

@@ -1,0 +1,90 @@
+"""Editing a layer's tracing settings in the layer table: choices for mode and polarity, and the
+offer to retrace the layer with the new settings.
+
+A change of N, H, P, mode or polarity of a layer in the table asks whether to retrace the layer
+from its seed with the new settings. Retracing is one undoable
+:class:`~alps_app.picking.commands.RetraceWithSettings` step (undo restores the old picks and
+settings together); "Keep the picks" changes only the settings
+(:class:`~alps_app.picking.commands.SetLayerParams`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from PySide6.QtCore import QAbstractItemModel, QModelIndex, QPersistentModelIndex, Qt
+from PySide6.QtWidgets import QComboBox, QStyledItemDelegate, QStyleOptionViewItem, QWidget
+
+from alps_app.gui import dialogs
+from alps_app.picking.commands import TRACING_ATTRIBUTES, RetraceWithSettings, SetLayerParams
+from alps_app.picking.layers import LayerSet
+from alps_app.picking.tracer import MODES
+
+POLARITY_LABELS = {1: "+", -1: "-"}
+"""How the table shows a layer's polarity (+1 maxima, -1 minima)."""
+
+CHOICES: dict[str, dict[Any, str]] = {
+    "mode": {mode: mode for mode in MODES},
+    "polarity": POLARITY_LABELS,
+}
+"""Values and labels of the layer attributes edited with a drop-down list."""
+
+Index = QModelIndex | QPersistentModelIndex
+
+
+def describe_change(layerset: LayerSet, layer_id: int, changes: dict[str, Any]) -> str:
+    """``"P 4 -> 8"``: the settings changed, old and new values."""
+    layer = layerset[layer_id]
+
+    def show(name: str, value: Any) -> str:
+        return POLARITY_LABELS[value] if name == "polarity" else str(value)
+
+    return ", ".join(
+        f"{name} {show(name, getattr(layer, name))} -> {show(name, value)}"
+        for name, value in changes.items()
+    )
+
+
+def settings_command(
+    layerset: LayerSet, layer_id: int, changes: dict[str, Any], parent: QWidget | None = None
+) -> SetLayerParams | RetraceWithSettings | None:
+    """The command for a change of layer attributes typed in the table (None: cancelled).
+
+    A change of a tracing setting of a layer that has a seed asks
+    (:func:`~alps_app.gui.dialogs.ask_retrace`) whether to retrace it with the new settings.
+    Invalid values raise :class:`~alps_app.errors.ALPSParameterError` (nothing asked).
+    """
+    plain = SetLayerParams(layerset, layer_id, **changes)  # validates the values
+    if not set(changes) <= set(TRACING_ATTRIBUTES) or not layerset[layer_id].seeds:
+        return plain
+    name = layerset[layer_id].name
+    answer = dialogs.ask_retrace(parent, name, describe_change(layerset, layer_id, changes))
+    if answer == "retrace":
+        return RetraceWithSettings(layerset, layer_id, **changes)
+    return plain if answer == "settings" else None
+
+
+class ChoiceDelegate(QStyledItemDelegate):
+    """Edits a cell with a drop-down list of ``choices`` (value -> label)."""
+
+    def __init__(self, choices: dict[Any, str], parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.choices = choices
+
+    def createEditor(self, parent: QWidget, option: QStyleOptionViewItem, index: Index) -> QWidget:
+        combo = QComboBox(parent)
+        for value, label in self.choices.items():
+            combo.addItem(label, value)
+        combo.activated.connect(lambda _i: self._chosen(combo))
+        return combo
+
+    def _chosen(self, combo: QComboBox) -> None:
+        self.commitData.emit(combo)
+        self.closeEditor.emit(combo)
+
+    def setEditorData(self, editor: QWidget, index: Index) -> None:
+        value = index.data(Qt.ItemDataRole.EditRole)
+        editor.setCurrentIndex(max(editor.findData(value), 0))
+
+    def setModelData(self, editor: QWidget, model: QAbstractItemModel, index: Index) -> None:
+        model.setData(index, editor.currentData(), Qt.ItemDataRole.EditRole)
