@@ -14,6 +14,12 @@ same pass, not a crossover.
 For every layer name found in both files, the crossover reports each file's depth at its trace
 (through that file's depth model, from the surface) and the misfit ``depth_a - depth_b``; a
 layer without a pick at that trace gives empty cells.
+
+For one file being picked, :func:`crossovers_with` lists its crossings with other files (what
+the GUI marks on the view and the map), and :func:`seed_from_crossover` carries a layer of the
+other file into it: a new layer seeded at the trace of the crossing, at the depth the other
+file's layer has there (through each file's own depth model), snapped to the nearest
+reflector.
 """
 
 from __future__ import annotations
@@ -28,8 +34,11 @@ import numpy as np
 
 from alps_app.atomic import atomic_write
 from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
+from alps_app.errors import ALPSParameterError
+from alps_app.picking.commands import AddLayer
 from alps_app.picking.export import csv_cell
 from alps_app.picking.layers import LayerSet
+from alps_app.picking.seeding import snap_to_reflector
 
 CROSSOVER_COLUMNS = (
     "file_a",
@@ -212,8 +221,7 @@ def crossovers(
     """
     usable, notes = [], []
     for name, layerset in sessions:
-        lat, lon = layerset.ref.latitudes(), layerset.ref.longitudes()
-        if np.count_nonzero(np.isfinite(lat) & np.isfinite(lon)) < 2:
+        if not has_positions(layerset):
             notes.append(f"{name}: no GPS positions, skipped")
         else:
             usable.append((name, layerset))
@@ -224,6 +232,92 @@ def crossovers(
             for crossing in find_crossings(a, other, max_distance_m):
                 rows.extend(crossover_rows(a, b, crossing, name_a, name_b))
     return rows, notes
+
+
+@dataclass(frozen=True)
+class FileCrossing:
+    """A crossing of file A (the one being picked) with file ``other`` (B, possibly A itself).
+
+    Attributes
+    ----------
+    other
+        File name of B.
+    layerset
+        B's layers (with its positions and depth model).
+    crossing
+        Where the tracks cross (``trace_a`` of A, ``trace_b`` of B).
+    """
+
+    other: str
+    layerset: LayerSet
+    crossing: Crossing
+
+    def rows(self, a: LayerSet, name_a: str) -> list[CrossoverRow]:
+        """The crossover rows of the layers A and B share here (depths as they are now)."""
+        return crossover_rows(a, self.layerset, self.crossing, name_a, self.other)
+
+
+def has_positions(layerset: LayerSet) -> bool:
+    """True when at least two traces have a position (what a crossing needs)."""
+    lat, lon = layerset.ref.latitudes(), layerset.ref.longitudes()
+    return int(np.count_nonzero(np.isfinite(lat) & np.isfinite(lon))) >= 2
+
+
+def crossovers_with(
+    a: LayerSet,
+    others: Sequence[tuple[str, LayerSet]],
+    max_distance_m: float = DEFAULT_MAX_DISTANCE_M,
+) -> list[FileCrossing]:
+    """Crossings of ``a`` with each ``(file name, layer set)`` of ``others`` (``a`` itself among
+    them: its own second passes), in the order of ``others`` and along ``a``. Files without
+    positions give none."""
+    if not has_positions(a):
+        return []
+    out = []
+    for name, b in others:
+        if has_positions(b):
+            found = find_crossings(a, None if b is a else b, max_distance_m)
+            out += [FileCrossing(name, b, c) for c in sorted(found, key=lambda c: c.trace_a)]
+    return out
+
+
+def seed_from_crossover(
+    a: LayerSet, crossing: FileCrossing, name: str, snap_radius: int = 0
+) -> AddLayer:
+    """The command adding to ``a`` the layer ``name`` of the other file, seeded at the crossing.
+
+    The seed is at ``trace_a`` of the crossing, at the row whose depth (``a``'s depth model)
+    is the other file's depth of that layer at ``trace_b`` (its own depth model), snapped to the
+    strongest reflector of the layer's polarity within ``snap_radius`` rows. The new layer has
+    the other layer's name, colour, N/H/P, mode and polarity, so later crossovers pair them.
+
+    Raises
+    ------
+    ALPSParameterError
+        The other file has no such layer, or no pick at ``trace_b``, or the depth is outside
+        the trace of ``a``.
+    """
+    b, c = crossing.layerset, crossing.crossing
+    layer = next((l for l in b if l.name == name), None)
+    if layer is None:
+        raise ALPSParameterError(f"{crossing.other} has no layer {name!r}")
+    depth = _depth_at(b, name, c.trace_b)
+    if not np.isfinite(depth):
+        raise ALPSParameterError(f"{name} of {crossing.other} has no pick at trace {c.trace_b}")
+    row = a.row_at_depth(c.trace_a, depth)
+    data = a.require_radargram().data
+    row = snap_to_reflector(data, c.trace_a, row, snap_radius, layer.polarity)
+    return AddLayer(
+        a,
+        (c.trace_a, row),
+        layer.N,
+        layer.H,
+        layer.P,
+        layer.mode,
+        polarity=layer.polarity,
+        name=layer.name,
+        colour=layer.colour,
+    )
 
 
 def write_crossovers(path: str | os.PathLike[str], rows: Sequence[CrossoverRow]) -> Path:

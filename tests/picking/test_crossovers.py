@@ -3,16 +3,29 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 
 import numpy as np
 import pyproj
 import pytest
 
 from alps_app.cli import main
+from alps_app.depth import ConstantPermittivity
+from alps_app.errors import ALPSParameterError
+from alps_app.io import read_radargram
+from alps_app.io.hdf5 import write_radargram_h5
 from alps_app.io.radargram import SPEED_OF_LIGHT_M_PER_NS
-from alps_app.picking.crossovers import CROSSOVER_COLUMNS, crossovers, find_crossings
+from alps_app.picking.crossovers import (
+    CROSSOVER_COLUMNS,
+    crossovers,
+    crossovers_with,
+    find_crossings,
+    seed_from_crossover,
+)
 from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.session import save_session
+from alps_app.picking.transect import Transect, session_path
+from alps_app.picking.transect_crossovers import crossing_candidates, current_crossings
 from alps_app.synthetic import synthetic_firn
 
 P_LAT, P_LON = 72.58, -38.46  # the crossing point
@@ -139,3 +152,55 @@ def test_a_track_crossing_itself():
     assert abs(crossing.trace_a - 50) <= 1  # (100, 0) on the first leg
     # on the third leg (100, 0) is half-way: trace 151 + 69.5
     assert abs(crossing.trace_b - (151 + 69.5)) <= 1.5
+
+
+def test_crossings_of_one_file_with_the_others(crossing_files):
+    a, b, _ = crossing_files
+    nogps, _ = synthetic_firn(512, 30, seed=5, layers=1, pairs=0, gps=False)
+    found = crossovers_with(a, [("a.DZT", a), ("b.DZT", b), ("n.DZT", LayerSet(radargram=nogps))])
+    assert [(f.other, abs(f.crossing.trace_a - 120) <= 1) for f in found] == [("b.DZT", True)]
+    rows = found[0].rows(a, "a.DZT")
+    assert [r.name for r in rows] == list(LAYERS) and {r.file_b for r in rows} == {"b.DZT"}
+
+
+def test_seed_from_crossover_carries_the_depth_through_each_files_model(crossing_files):
+    a, b, dz_a = crossing_files
+    (found,) = crossovers_with(a, [("b.DZT", b)])
+    target = LayerSet(radargram=a.radargram, depth_model=ConstantPermittivity(4.0))
+    command = seed_from_crossover(target, found, "L02")
+    ta, tb = found.crossing.trace_a, found.crossing.trace_b
+    depth_b = float(b.depth_m(np.array([b[2].picks[tb]]), np.array([tb]))[0])
+    # by hand: at permittivity 4 a row is sqrt(2/4) of the depth of a row at permittivity 2
+    rows_per_m = 1 / (dz_a * np.sqrt(2.0 / 4.0))
+    expected = target.ref.surface_rows()[ta] + depth_b * rows_per_m
+    assert command.seed == (ta, round(expected))
+    source = b[2]
+    assert (command.layer.name, command.layer.colour) == ("L02", source.colour)
+    assert (command.layer.N, command.layer.H, command.layer.P) == (source.N, source.H, source.P)
+    command.do()  # traced from the seed: the carried layer is picked across the file
+    assert command.layer.picks[ta] == round(expected)  # the seed is a pin
+    assert command.layer.valid.sum() == target.n_traces
+    with pytest.raises(ALPSParameterError, match="no layer"):
+        seed_from_crossover(target, found, "L99")
+
+
+def test_candidates_are_opened_files_and_saved_sessions_of_the_folder(crossing_files, tmp_path):
+    a, b, _ = crossing_files
+    for name, ls in (("a", a), ("b", b)):
+        path = tmp_path / f"{name}.h5"
+        write_radargram_h5(path, dataclasses.replace(ls.radargram, sources=(str(path),)))
+    saved = LayerSet(radargram=read_radargram(tmp_path / "b.h5"), layers=b.snapshot())
+    save_session(session_path(tmp_path / "b.h5"), saved)
+    (tmp_path / "c_layers.h5").write_bytes(b"not a session")
+    t = Transect()
+    t.open([tmp_path / "a.h5"])
+    names, notes = crossing_candidates(t)
+    assert [n for n, _ in names] == ["a.h5", "b.h5"]
+    assert len(notes) == 1 and notes[0].startswith("c_layers.h5: not read")
+    (found,), _ = current_crossings(t)
+    assert found.other == "b.h5" and abs(found.crossing.trace_a - 120) <= 1
+    # once b is opened it is a candidate as an opened file (its session is not read twice)
+    t.add_file(tmp_path / "b.h5")
+    t.load(1)
+    assert [n for n, _ in crossing_candidates(t)[0]] == ["a.h5", "b.h5"]
+    assert crossing_candidates(t)[0][1][1] is t.files[1].layers
