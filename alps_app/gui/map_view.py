@@ -38,6 +38,12 @@ class TrackMap(pg.PlotWidget):
         self._cursor = pg.ScatterPlotItem(size=10, brush=(255, 60, 200), pen="k")
         self._cursor.setZValue(10)
         self.addItem(self._cursor)
+        self._crossings = pg.ScatterPlotItem(
+            size=11, symbol="x", brush=(255, 0, 200), pen=pg.mkPen((255, 0, 200), width=2)
+        )
+        self._crossings.setZValue(9)
+        self.addItem(self._crossings)
+        self._crossing_at: tuple[Sequence[float], Sequence[float]] = ([], [])
         self.setMinimumSize(160, 140)
 
     def set_tracks(
@@ -74,6 +80,17 @@ class TrackMap(pg.PlotWidget):
             )
         else:
             self.getPlotItem().autoRange(padding=0.08)
+        self.set_crossings(*self._crossing_at)
+
+    def set_crossings(self, lat: Sequence[float], lon: Sequence[float]) -> None:
+        """Mark the crossovers of the current file (decimal degrees)."""
+        self._crossing_at = (list(lat), list(lon))
+        self._crossings.setData(np.asarray(lon, float) * self._coslat, np.asarray(lat, float))
+
+    def crossing_points(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(lat, lon)`` of the crossover marks shown."""
+        x, y = self._crossings.getData()
+        return np.asarray(y, float), np.asarray(x, float) / self._coslat
 
     def set_cursor(self, lat: float, lon: float) -> None:
         """Mark the position under the radargram cursor (NaN hides the mark)."""

@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.control_panel import DisplaySettings, TracingSettings, side_panel
+from alps_app.gui.crossover_panel import CrossoverPanel
 from alps_app.gui.flag_navigation import FlagNavigator
 from alps_app.gui.interaction import Mode
 from alps_app.gui.navigation import mode_action, view_actions
@@ -121,7 +122,8 @@ def _button(tab: QWidget, text: str, slot: Callable[[], Any]) -> QPushButton:
 
 
 def build_layout(tab: PickingTab) -> None:
-    """Control panel (buttons, settings, mode, processing), radargram, layer table and map."""
+    """Control panel (buttons, settings, mode, processing), radargram, layer table, crossovers
+    and map."""
     w = tab.workflow
 
     def b(text: str, slot: Callable[[], Any]) -> QPushButton:
@@ -202,10 +204,12 @@ def build_layout(tab: PickingTab) -> None:
     pv.addStretch(1)
     side = side_panel(panel, tab)
 
+    tab.crossovers = CrossoverPanel(tab)
     bottom = QSplitter(Qt.Orientation.Horizontal, tab)
     bottom.addWidget(tab.table)
+    bottom.addWidget(tab.crossovers)
     bottom.addWidget(tab.map)
-    bottom.setSizes([700, 260])
+    bottom.setSizes([520, 380, 260])
     right = QSplitter(Qt.Orientation.Vertical, tab)
     right.addWidget(tab.view)
     right.addWidget(bottom)

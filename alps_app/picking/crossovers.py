@@ -33,8 +33,8 @@ from pathlib import Path
 import numpy as np
 
 from alps_app.atomic import atomic_write
-from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
 from alps_app.errors import ALPSParameterError
+from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.export import csv_cell
 from alps_app.picking.layers import LayerSet
@@ -179,8 +179,9 @@ def find_crossings(
 
 
 def _depth_at(layerset: LayerSet, name: str, trace: int) -> float:
-    layer = next(l for l in layerset if l.name == name)
-    row = layer.picks[trace]
+    """Depth (m) of layer ``name`` at ``trace``; NaN without such a layer or pick."""
+    layer = next((l for l in layerset if l.name == name), None)
+    row = -1 if layer is None else layer.picks[trace]
     if row < 0:
         return float("nan")
     return float(layerset.depth_m(np.array([row]), np.array([trace]))[0])
@@ -253,8 +254,15 @@ class FileCrossing:
     crossing: Crossing
 
     def rows(self, a: LayerSet, name_a: str) -> list[CrossoverRow]:
-        """The crossover rows of the layers A and B share here (depths as they are now)."""
-        return crossover_rows(a, self.layerset, self.crossing, name_a, self.other)
+        """One row per layer name of A or B (A's first), depths as they are now: a layer only
+        one file has gives NaN on the other side (a layer B can carry into A)."""
+        b, c = self.layerset, self.crossing
+        names = list(dict.fromkeys([l.name for l in a] + [l.name for l in b]))
+        base = (name_a, c.trace_a, self.other, c.trace_b, c.lat, c.lon, c.separation_m)
+        return [
+            CrossoverRow(*base, n, _depth_at(a, n, c.trace_a), _depth_at(b, n, c.trace_b))
+            for n in names
+        ]
 
 
 def has_positions(layerset: LayerSet) -> bool:

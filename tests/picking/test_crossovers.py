@@ -161,6 +161,11 @@ def test_crossings_of_one_file_with_the_others(crossing_files):
     assert [(f.other, abs(f.crossing.trace_a - 120) <= 1) for f in found] == [("b.DZT", True)]
     rows = found[0].rows(a, "a.DZT")
     assert [r.name for r in rows] == list(LAYERS) and {r.file_b for r in rows} == {"b.DZT"}
+    # a layer only B has is listed with its depth there and no depth in A (it can be carried)
+    (only_b,) = crossovers_with(LayerSet(radargram=a.radargram), [("b.DZT", b)])
+    rows = only_b.rows(LayerSet(radargram=a.radargram), "a.DZT")
+    assert [r.name for r in rows] == list(LAYERS)
+    assert all(np.isnan(r.depth_a_m) and abs(r.depth_b_m - LAYERS[r.name]) < 0.5 for r in rows)
 
 
 def test_seed_from_crossover_carries_the_depth_through_each_files_model(crossing_files):
