@@ -52,9 +52,10 @@ class _TaskSignals(QObject):
 class _Worker(QRunnable):
     """One call of ``fn(task)`` on a pool thread; ``task`` reports through Qt signals."""
 
-    def __init__(self, fn: Callable[[Task], Any]) -> None:
+    def __init__(self, fn: Callable[[Task], Any], keep_result_on_cancel: bool = False) -> None:
         super().__init__()
         self.fn = fn
+        self.keep_result_on_cancel = keep_result_on_cancel
         self.signals = _TaskSignals()
         self.task = Task(self._progress)
 
@@ -79,7 +80,7 @@ class _Worker(QRunnable):
                 exc.__alps_traceback__ = traceback.format_exc()
                 self._emit("failed", exc)
         else:
-            if self.task.cancelled:
+            if self.task.cancelled and not self.keep_result_on_cancel:
                 self._emit("failed", Cancelled("cancelled"))
             else:
                 self._emit("succeeded", result)
@@ -94,7 +95,9 @@ class TaskPanel(QWidget):
     it can be handed on to any long core function): its ``progress(fraction, message)`` moves
     the bar, the Cancel button calls its ``cancel()``. The return value goes to ``on_success``
     on the GUI thread, errors to ``on_error`` (by default :func:`show_error`); a cancelled task
-    (or one that raised :class:`~alps_app.progress.Cancelled`) calls neither.
+    (or one that raised :class:`~alps_app.progress.Cancelled`) calls neither, unless
+    ``keep_result_on_cancel``: then a task that stops early and returns what it did (such as
+    the files propagated so far) hands that to ``on_success``.
 
     Signals
     -------
@@ -134,11 +137,12 @@ class TaskPanel(QWidget):
         label: str = "Working",
         on_error: Callable[[BaseException], None] | None = None,
         cancellable: bool = True,
+        keep_result_on_cancel: bool = False,
     ) -> bool:
         """Start ``fn(task)`` on a worker thread; return False if already busy."""
         if self._task is not None:
             return False
-        task = _Worker(fn)
+        task = _Worker(fn, keep_result_on_cancel)
         task.setAutoDelete(False)
         task.signals.progress.connect(self._on_progress)
         error_handler = on_error or (lambda exc: show_error(self.window(), exc))

@@ -24,6 +24,7 @@ from alps_app.gui.settings import AppSettings
 from alps_app.io import read_gps
 from alps_app.picking.commands import Command, ImportLayers
 from alps_app.picking.export import export_layers
+from alps_app.picking.folder_propagation import FolderPropagation, propagate_through_folder
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.transect import Transect, read_layers_file, session_path
 from alps_app.processing import load_recipe
@@ -200,8 +201,11 @@ class FileWorkflow:
 
     def propagate_all(self) -> bool:
         """Propagate the layers through every following file of the transect and its folder,
-        opened or not (worker thread); each file gets its new layers as one undoable step and
-        keeps the ones it had. The current file stays displayed."""
+        opened or not, in a worker thread with progress and Cancel
+        (:func:`~alps_app.picking.folder_propagation.propagate_through_folder`): files not
+        opened get their session written beside them as each is done, opened files get their
+        new layers as one undoable step each. Cancel keeps the files done so far. The current
+        file stays displayed."""
         t = self.transect
         state = t.state
         if state is None or self.tasks.busy or not len(state.layerset):
@@ -211,15 +215,15 @@ class FileWorkflow:
             self.host.say("There is no file after this one.")
             return False
 
-        def done(results) -> None:
-            changed = t.attach_propagated(results)
-            self.host.say(
-                f"Layers propagated through {len(results)} file(s) ({changed} got new layers); "
-                "use Next File to review."
-            )
+        def done(run: FolderPropagation) -> None:
+            run.attach(t)
+            self.host.say(run.summary(t) + " Use Next File to review.")
 
         return self.tasks.run(
-            lambda task: t.propagate_following(targets, task), done, label="Propagating"
+            lambda task: propagate_through_folder(t, targets, task),
+            done,
+            label=f"Propagating through {len(targets)} file(s)",
+            keep_result_on_cancel=True,
         )
 
     # --- layers in and out ---------------------------------------------------------------------

@@ -64,7 +64,8 @@ def build_actions(tab: PickingTab) -> None:
     tab.act_propagate_all = a(
         "Propagate to All Following Files",
         w.propagate_all,
-        tip="Trace the layers through every following file of the transect and its folder",
+        tip="Trace the layers through every following file of the transect and its folder "
+        "(opened or not: the sessions of unopened files are written beside them)",
     )
     tab.act_process = a("Apply &Default Recipe", lambda: w.process("default"))
     tab.act_process_file = a("Apply Recipe &File...", w.choose_recipe)
@@ -140,6 +141,7 @@ def build_layout(tab: PickingTab) -> None:
         "save": b("Save Layers", w.save_layers),
         "save_as": b("Save Layers As", w.save_layers_as),
         "export": b("Export", w.export_dialog),
+        "propagate_all": b("Propagate All", w.propagate_all),
     }
     grid = QGridLayout()
     order = [
@@ -149,6 +151,7 @@ def build_layout(tab: PickingTab) -> None:
         ("prev", "next"),
         ("save", "save_as"),
         ("export", "move"),
+        ("propagate_all", None),
     ]
     for key, mode in (
         ("add", Mode.ADD),
@@ -158,6 +161,7 @@ def build_layout(tab: PickingTab) -> None:
         ("move", Mode.MOVE),
     ):
         tab.btn[key].setToolTip(tab.mode_actions[mode].toolTip())
+    tab.btn["propagate_all"].setToolTip(tab.act_propagate_all.toolTip())
     for row, pair in enumerate(order):
         for col, key in enumerate(pair):
             if key is not None:

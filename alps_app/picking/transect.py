@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import logging
 import os
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -498,7 +498,25 @@ class Transect:
         reader: Reader | None = None,
     ) -> list[Propagation]:
         """Propagate the current file's layers through the files ``targets`` (default: all
-        following ones, :meth:`following`), in order. Does not change the model; any thread.
+        following ones, :meth:`following`), in order: :meth:`iter_propagate_following`, all
+        files at once."""
+        return list(
+            self.iter_propagate_following(
+                targets, task, keep_radargrams=keep_radargrams, reader=reader
+            )
+        )
+
+    def iter_propagate_following(
+        self,
+        targets: Sequence[int] | None = None,
+        task: Task | None = None,
+        *,
+        keep_radargrams: bool = True,
+        reader: Reader | None = None,
+    ) -> Iterator[Propagation]:
+        """Propagate the current file's layers through the files ``targets`` (default: all
+        following ones, :meth:`following`), yielding each file's :class:`Propagation` as soon
+        as it is done. Does not change the model; any thread.
 
         Each file continues from the one before it as it will be after propagation: a file that
         has layers (opened, or with a saved session) keeps them and gets only the layers it does
@@ -519,7 +537,7 @@ class Transect:
             raise ALPSParameterError("there are no layers to propagate")
         targets = self.following() if targets is None else list(targets)
         history = first.ref.history
-        previous, out = first, []
+        previous = first
         for k, index in enumerate(targets):
             if task.cancelled:
                 raise PropagationCancelled(
@@ -551,13 +569,15 @@ class Transect:
                     link=existing.link or propagated.link,
                     uid=existing.uid,
                 )
-            out.append(Propagation(index, None if f.loaded else rg, chain, new, source))
+            kept = None if f.loaded or not keep_radargrams else rg
             if not keep_radargrams:
                 chain.detach()
-                out[-1] = replace(out[-1], radargram=None)
             previous = chain
-            task.progress((k + 1) / len(targets), f"Propagated {k + 1} of {len(targets)} files")
-        return out
+            yield Propagation(index, kept, chain, new, source)  # the caller keeps it, then:
+            task.progress(
+                (k + 1) / len(targets),
+                f"Propagated {k + 1} of {len(targets)} files ({f.path.name})",
+            )
 
     def attach_propagated(self, results: Iterable[Propagation]) -> int:
         """Add the layers of :meth:`propagate_following` to the files, one undoable step each.

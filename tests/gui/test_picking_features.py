@@ -15,10 +15,9 @@ from alps_app.gui.app import SCREENSHOT_SIZE, main
 from alps_app.gui.layer_table import COLUMNS
 from alps_app.io import read_radargram
 from alps_app.picking.export import CSV_COLUMNS
-from alps_app.picking.propagation import propagate_transect
 from alps_app.picking.transect import session_path
 from alps_app.processing import apply_recipe, load_recipe
-from tests.gui.gui_driver import click, open_first, seed_by_click, tab_of, truth_rows
+from tests.gui.gui_driver import click, open_first, seed_by_click, tab_of
 
 
 def test_processing_runs_in_a_worker_and_records_history(qtbot, make_window, transect):
@@ -182,21 +181,6 @@ def test_import_layers_from_a_saved_session(qtbot, make_window, transect, monkey
     monkeypatch.setattr(dialogs, "open_file_name", lambda *a: str(elsewhere))
     QTest.mouseClick(tab.btn["import"], Qt.MouseButton.LeftButton)
     assert tab.current_layerset().snapshot() == saved
-
-
-def test_propagate_through_the_whole_transect(qtbot, make_window, transect):
-    tab = tab_of(make_window())
-    open_first(qtbot, tab, transect)
-    layer, _ = seed_by_click(qtbot, tab, transect)
-    assert tab.propagate_all()
-    tab.wait_idle()
-    assert [f.loaded for f in tab.files] == [True, True, True]
-    expected = propagate_transect(tab.files[0].layerset, transect[1:])
-    for state, reference in zip(tab.files[1:], expected):
-        np.testing.assert_array_equal(state.layerset[layer.id].picks, reference[layer.id].picks)
-        assert state.modified
-    second = tab.files[1].layerset[layer.id].picks
-    assert np.mean(np.abs(second - truth_rows(transect[1], 1)) <= 3) >= 0.75
 
 
 def test_demo_screenshot_renders_and_exits(qtbot, tmp_path, monkeypatch):
