@@ -1,5 +1,6 @@
 """The core packages never import Qt, the ALPS packages are layered (import-linter
-contracts in pyproject.toml), and no GUI module grows past 500 lines."""
+contracts in pyproject.toml), no GUI module grows past 500 lines, and the command line imports
+only what the command run uses."""
 
 from __future__ import annotations
 
@@ -67,3 +68,36 @@ def test_command_line_help_imports_no_heavy_library(parser: str) -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=False
     )
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def _modules_after(code: str) -> set[str]:
+    """The modules a fresh interpreter holds after running ``code`` (which may sys.exit)."""
+    script = (
+        f"import sys\ntry:\n    {code}\nexcept SystemExit:\n    pass\n"
+        "sys.stdout = sys.__stdout__\nprint('MODULES', ' '.join(sorted(sys.modules)))"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=False, cwd=REPO
+    )
+    line = next(x for x in result.stdout.splitlines() if x.startswith("MODULES "))
+    return set(line.split()[1:])
+
+
+def test_alps_cli_help_imports_no_command_module() -> None:
+    loaded = _modules_after("from alps_app.cli import main; main(['--help'])")
+    commands = {m for m in loaded if m.startswith("alps_app.cli.")}
+    assert commands == set()
+    assert "numpy" not in loaded
+
+
+def test_info_of_an_hdf5_file_imports_only_its_reader(tmp_path: Path) -> None:
+    from alps_app.io import write_radargram
+    from alps_app.synthetic import synthetic_radargram
+
+    path = tmp_path / "line.h5"
+    write_radargram(path, synthetic_radargram(512, 40, seed=1)[0])
+    loaded = _modules_after(f"from alps_app.cli import main; main(['info', {str(path)!r}])")
+    assert "alps_app.io.hdf5" in loaded
+    others = {"alps_app.cli.export", "alps_app.picking", "alps_app.io.dzt", "alps_app.io.matlab"}
+    heavy = {"readgssi", "pandas", "scipy", "psygnal", "numba"}
+    assert loaded & (others | heavy) == set()

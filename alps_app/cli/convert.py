@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
 from alps_app.cli.info import add_selection_arguments
 from alps_app.io import read_radargram, write_radargram
@@ -24,18 +23,15 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: Any) -> None:
-    p = subparsers.add_parser(
-        "convert", help="convert a radargram to .DZT, .mat, .h5 or .sgy (format by suffix)"
-    )
-    p.add_argument("input", help="radargram to read (any format alps-cli info reads)")
-    p.add_argument("output", help="file to write (.DZT, .mat, .h5/.hdf5, .sgy/.segy)")
-    add_selection_arguments(p)
-    p.add_argument(
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("input", help="radargram to read (any format alps-cli info reads)")
+    parser.add_argument("output", help="file to write (.DZT, .mat, .h5/.hdf5, .sgy/.segy)")
+    add_selection_arguments(parser)
+    parser.add_argument(
         "--bits",
         type=int,
         choices=SUPPORTED_BITS,
         default=16,
         help="sample size of a DZT output (16); amplitudes must fit the integer range",
     )
-    p.set_defaults(func=run)
+    parser.set_defaults(func=run)

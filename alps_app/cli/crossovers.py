@@ -37,13 +37,11 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "crossovers",
-        help="find where the tracks of sessions cross and the depth misfit of their layers",
-        description="Find where the GPS tracks of the sessions' files come within "
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.description = (
+        "Find where the GPS tracks of the sessions' files come within "
         "--max-distance of each other (or of themselves) and write, for every layer name two "
-        "crossing files share, both depths and the misfit.",
+        "crossing files share, both depths and the misfit."
     )
     parser.add_argument(
         "session", nargs="+", metavar="SESSION.h5|DIR", help="session file(s) or folder(s)"

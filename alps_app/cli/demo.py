@@ -132,12 +132,10 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "demo",
-        help="pick and propagate every layer of the bundled sample transect",
-        description="Seed every ground-truth layer of the sample transect once, propagate it "
-        "through all files, write the outputs and print the accuracy per layer and mode.",
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.description = (
+        "Seed every ground-truth layer of the sample transect once, propagate it "
+        "through all files, write the outputs and print the accuracy per layer and mode."
     )
     parser.add_argument("--out-dir", metavar="DIR", help="output folder (default: a new temp dir)")
     parser.add_argument(

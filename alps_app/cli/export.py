@@ -82,13 +82,11 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "export",
-        help="export the layers of session files (or of an ALPS or ImpDAR .mat)",
-        description="Write the layers of a session, an ALPS *_layers.mat or the picks of an "
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.description = (
+        "Write the layers of a session, an ALPS *_layers.mat or the picks of an "
         "ImpDAR .mat as " + ", ".join(OUTPUT_SUFFIXES) + " file; "
-        "several sessions (or a folder of them) as one GeoPackage or Shapefile.",
+        "several sessions (or a folder of them) as one GeoPackage or Shapefile."
     )
     parser.add_argument(
         "session",

@@ -108,11 +108,8 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: Any) -> None:
-    p = subparsers.add_parser(
-        "info", help="describe a radargram file (DZT, MAT, HDF5, MALA, pulseEKKO, SEG-Y, ...)"
-    )
-    p.add_argument("file", help="radargram file")
-    add_selection_arguments(p)
-    p.add_argument("--json", action="store_true", help="print a JSON object instead of text")
-    p.set_defaults(func=run)
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", help="radargram file")
+    add_selection_arguments(parser)
+    parser.add_argument("--json", action="store_true", help="print a JSON object instead of text")
+    parser.set_defaults(func=run)

@@ -25,11 +25,9 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "map",
-        help="draw a PNG map of a GeoPackage/Shapefile export",
-        description="Draw the tracks of a GIS export and the picks of one layer coloured by depth.",
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.description = (
+        "Draw the tracks of a GIS export and the picks of one layer coloured by depth."
     )
     parser.add_argument("input", metavar="LAYERS.gpkg|OUT.shp", help="GIS export of ALPS")
     parser.add_argument("--out", required=True, metavar="MAP.png", help="output PNG")

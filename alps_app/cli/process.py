@@ -53,13 +53,9 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(parser: argparse.ArgumentParser) -> None:
     """Add the ``process`` sub-command."""
-    parser = subparsers.add_parser(
-        "process",
-        help="apply a processing recipe and write an HDF5 radargram",
-        description="Run a processing recipe on a radargram and write the result as HDF5.",
-    )
+    parser.description = "Run a processing recipe on a radargram and write the result as HDF5."
     parser.add_argument("input", type=Path, metavar="IN", help="radargram (any readable format)")
     parser.add_argument(
         "--recipe",

@@ -72,13 +72,11 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "propagate",
-        help="propagate a session's layers through the next files of a transect",
-        description="Seed every layer at the first trace of each next file from the last pick "
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.description = (
+        "Seed every layer at the first trace of each next file from the last pick "
         "of the previous one, trace it with its own N/H/P, and write one session per file "
-        "(<file stem>_layers.h5, where the app finds it).",
+        "(<file stem>_layers.h5, where the app finds it)."
     )
     parser.add_argument("session", metavar="SESSION.h5", help="session of the first file")
     parser.add_argument("next_files", nargs="+", metavar="NEXT_FILE", help="next radargrams")

@@ -142,13 +142,9 @@ def run(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(parser: argparse.ArgumentParser) -> None:
     """Add the ``quicklook`` sub-command."""
-    parser = subparsers.add_parser(
-        "quicklook",
-        help="write a PNG picture of each radargram (display transform, time/depth axes)",
-        description="Write one full-colour PNG per radargram, drawn as the window shows it.",
-    )
+    parser.description = "Write one full-colour PNG per radargram, drawn as the window shows it."
     parser.add_argument("files", nargs="+", type=Path, metavar="FILE", help="radargrams")
     parser.add_argument("--out-dir", type=Path, required=True, help="folder for the PNGs")
     parser.add_argument(

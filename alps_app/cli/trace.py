@@ -95,12 +95,8 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "trace",
-        help="trace layers from seed points",
-        description="Trace one layer per --seed across a radargram and write the layers.",
-    )
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.description = "Trace one layer per --seed across a radargram and write the layers."
     parser.add_argument("input", metavar="IN", help="radargram file")
     parser.add_argument(
         "--seed",

@@ -12,19 +12,32 @@ from pathlib import Path
 import numpy as np
 
 from alps_app.errors import ALPSFormatError
-from alps_app.io.alps_layers import AlpsLayerFile, read_alps_layers, write_alps_layers
-from alps_app.io.dzg import read_dzg, write_dzg
-from alps_app.io.dzt import read_dzt, write_dzt
-from alps_app.io.gps_track import GpsTrack, interpolate_to_traces
-from alps_app.io.hdf5 import (
-    read_radargram_group,
-    read_radargram_h5,
-    write_radargram_group,
-    write_radargram_h5,
-)
-from alps_app.io.kml import read_kml_track
-from alps_app.io.matlab import read_mat_radargram, write_mat_radargram
-from alps_app.io.radargram import ProcessingStep, Radargram
+from alps_app.io.radargram import ProcessingStep as ProcessingStep
+from alps_app.io.radargram import Radargram
+from alps_app.lazy_exports import lazy_exports
+
+_EXPORTS = {
+    "AlpsLayerFile": "alps_layers",
+    "read_alps_layers": "alps_layers",
+    "write_alps_layers": "alps_layers",
+    "read_dzg": "dzg",
+    "write_dzg": "dzg",
+    "read_dzt": "dzt",
+    "write_dzt": "dzt",
+    "GpsTrack": "gps_track",
+    "interpolate_to_traces": "gps_track",
+    "read_radargram_group": "hdf5",
+    "read_radargram_h5": "hdf5",
+    "write_radargram_group": "hdf5",
+    "write_radargram_h5": "hdf5",
+    "read_kml_track": "kml",
+    "read_mat_radargram": "matlab",
+    "write_mat_radargram": "matlab",
+}
+"""Module of the package holding each re-exported name (imported when the name is first read,
+so that reading one format does not import the libraries of all the others)."""
+
+__getattr__, _exported = lazy_exports(__name__, _EXPORTS)
 
 RADARGRAM_SUFFIXES = {
     ".dzt": "GSSI DZT",
@@ -38,29 +51,9 @@ RADARGRAM_SUFFIXES = {
 
 GPS_SUFFIXES = (".dzg", ".kml")
 
-__all__ = [
-    "AlpsLayerFile",
-    "GpsTrack",
-    "ProcessingStep",
-    "Radargram",
-    "interpolate_to_traces",
-    "read_alps_layers",
-    "read_dzg",
-    "read_dzt",
-    "read_gps",
-    "read_kml_track",
-    "read_mat_radargram",
-    "read_radargram",
-    "read_radargram_group",
-    "read_radargram_h5",
-    "write_alps_layers",
-    "write_dzg",
-    "write_dzt",
-    "write_mat_radargram",
-    "write_radargram",
-    "write_radargram_group",
-    "write_radargram_h5",
-]
+__all__ = sorted(
+    [*_exported, "ProcessingStep", "Radargram", "read_gps", "read_radargram", "write_radargram"]
+)
 
 
 def _suffix(path: str | os.PathLike[str], known: object) -> str:
@@ -115,14 +108,20 @@ def write_radargram(path: str | os.PathLike[str], rg: Radargram) -> None:
     if suffix not in RADARGRAM_SUFFIXES:
         raise ALPSFormatError(path, f"unsupported file type {Path(path).suffix or '(none)'!r}")
     if suffix == ".dzt":
+        from alps_app.io.dzt import write_dzt
+
         write_dzt(path, rg)
     elif suffix == ".mat":
+        from alps_app.io.matlab import write_mat_radargram
+
         write_mat_radargram(path, rg)
     elif RADARGRAM_SUFFIXES[suffix] == "SEG-Y":
         from alps_app.io.segy import write_segy
 
         write_segy(path, rg)
     else:
+        from alps_app.io.hdf5 import write_radargram_h5
+
         write_radargram_h5(path, rg)
 
 
@@ -143,5 +142,11 @@ def read_gps(
         Unknown suffix, missing file or malformed content.
     """
     suffix = _suffix(path, GPS_SUFFIXES)
-    track = read_dzg(path) if suffix == ".dzg" else read_kml_track(path)
+    if suffix == ".dzg":
+        from alps_app.io.dzg import read_dzg
+
+        return read_dzg(path).as_tuple()
+    from alps_app.io.kml import read_kml_track
+
+    track = read_kml_track(path)
     return track.as_tuple()

@@ -9,6 +9,9 @@ BSI (``line_K`` groups), gprMax (``rxs`` and a ``gprMax`` attribute), CReSIS net
 ``.DZT``; ``.rd3``/``.rd7``/``.rad``/``.cor`` (MALA); ``.HD``/``.DT1`` (pulseEKKO);
 ``.sgy``/``.segy`` (SEG-Y).
 
+Each reader is imported when a file of its format is read (h5py, scipy.io and readgssi only
+for the files that need them), so that ``alps-cli info`` on one file starts fast.
+
 A valid file of a layout ALPS does not read gets "not a format ALPS reads" with the top-level
 groups/variables it holds; "damaged" is kept for files that are damaged.
 """
@@ -21,12 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from alps_app.checked_hdf5 import open_file
 from alps_app.errors import ALPSFormatError, ALPSParameterError
-from alps_app.io import bsi, cresis, gprmax, impdar, mala, pulseekko, segy
-from alps_app.io.dzt import read_dzt
-from alps_app.io.hdf5 import FORMAT_NAME, read_radargram_group
-from alps_app.io.matlab import load_mat_variables, radargram_from_variables
 from alps_app.io.radargram import Radargram
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
@@ -38,11 +36,13 @@ SUFFIX_FORMATS = {
     ".h5": "HDF5",
     ".hdf5": "HDF5",
     ".nc": "HDF5",
-    **{s: "MALA RAMAC/ProEx" for s in mala.SUFFIXES},
-    **{s: "Sensors & Software pulseEKKO" for s in pulseekko.SUFFIXES},
-    **{s: "SEG-Y" for s in segy.SUFFIXES},
+    **dict.fromkeys((".rd3", ".rd7", ".rad", ".cor"), "MALA RAMAC/ProEx"),
+    **dict.fromkeys((".hd", ".dt1"), "Sensors & Software pulseEKKO"),
+    **dict.fromkeys((".sgy", ".segy"), "SEG-Y"),
 }
-"""Radargram file suffixes (lower case) and the format family each stands for."""
+"""Radargram file suffixes (lower case) and the format family each stands for (a MALA line is
+its ``.rd3``/``.rd7`` traces with a ``.rad`` header and maybe a ``.cor`` GPS file, a pulseEKKO
+line its ``.HD`` header and ``.DT1`` traces)."""
 
 
 @dataclass(frozen=True)
@@ -104,6 +104,9 @@ def _mat_names(path: Path) -> list[str]:
 
 
 def _read_mat(path: Path) -> tuple[Radargram, FileFormat]:
+    from alps_app.io import cresis, impdar
+    from alps_app.io.matlab import load_mat_variables, radargram_from_variables
+
     variables = load_mat_variables(path)
     if impdar.is_impdar(variables):
         return impdar.read_impdar_variables(path, variables), FileFormat("ImpDAR")
@@ -127,6 +130,10 @@ def _read_hdf5(
 ) -> tuple[Radargram, FileFormat]:
     if _is_matlab73(path):
         return _read_mat(path)
+    from alps_app.checked_hdf5 import open_file
+    from alps_app.io import bsi, cresis, gprmax
+    from alps_app.io.hdf5 import FORMAT_NAME, read_radargram_group
+
     try:
         f = open_file(path)
     except OSError as exc:
@@ -191,9 +198,17 @@ def read_radargram_and_format(
     if family == "MATLAB":
         return _read_mat(p)
     if family == "GSSI DZT":
+        from alps_app.io.dzt import read_dzt
+
         return read_dzt(p, channel), FileFormat(family)
     if family == "MALA RAMAC/ProEx":
-        return mala.read_mala(p), FileFormat(family)
+        from alps_app.io.mala import read_mala
+
+        return read_mala(p), FileFormat(family)
     if family == "Sensors & Software pulseEKKO":
-        return pulseekko.read_pulseekko(p), FileFormat(family)
-    return segy.read_segy(p), FileFormat(family)
+        from alps_app.io.pulseekko import read_pulseekko
+
+        return read_pulseekko(p), FileFormat(family)
+    from alps_app.io.segy import read_segy
+
+    return read_segy(p), FileFormat(family)

@@ -37,8 +37,6 @@ from alps_app.io.radargram import Radargram
 DATA_SUFFIXES = {".rd3": np.dtype("<i2"), ".rd7": np.dtype("<i4")}
 """Trace file suffixes and their sample types."""
 
-SUFFIXES = (*DATA_SUFFIXES, ".rad", ".cor")
-
 MAX_SAMPLES = 1 << 20
 """Largest ``SAMPLES`` accepted (a header beyond it is damaged)."""
 

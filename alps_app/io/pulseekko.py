@@ -37,8 +37,6 @@ from alps_app.io.geolocate import sibling_file
 from alps_app.io.gps_track import interpolate_to_traces, make_track
 from alps_app.io.radargram import Radargram
 
-SUFFIXES = (".hd", ".dt1")
-
 TRACE_HEADER_BYTES = 128
 """Size of the header in front of every trace of a ``.DT1`` file."""
 

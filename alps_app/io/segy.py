@@ -38,8 +38,6 @@ from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.radargram import Radargram
 
-SUFFIXES = (".sgy", ".segy")
-
 COORDINATE_SCALAR = -1000
 """``SourceGroupScalar`` written: coordinates are stored in 1/1000 of their unit."""
 

@@ -17,7 +17,7 @@ from alps_app.synthetic import synthetic_radargram
 
 def run_process(*argv: str) -> int:
     parser = argparse.ArgumentParser()
-    process.register(parser.add_subparsers(dest="command"))
+    process.register(parser.add_subparsers(dest="command").add_parser("process"))
     args = parser.parse_args(["process", *argv])
     return args.func(args)
 
