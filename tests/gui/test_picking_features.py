@@ -79,7 +79,8 @@ def test_layer_table_edits_are_undoable_commands(qtbot, make_window, transect, a
     )
     assert model.data(model.index(0, low_col)) == int(np.count_nonzero(layer.low_confidence))
     assert model.setData(model.index(0, n_col), 120)
-    assert tab.current_layerset()[layer.id].N == 120
+    qtbot.waitUntil(lambda: tab.current_layerset()[layer.id].N == 120, timeout=2000)
+    assert answers["asked"][-1] == "retrace", "a new N offers to retrace the layer"
     model.setData(
         model.index(0, vis_col), Qt.CheckState.Unchecked.value, Qt.ItemDataRole.CheckStateRole
     )
@@ -232,8 +233,13 @@ def test_axes_label_distance_and_depth_from_the_radargram(qtbot, make_window, tr
 
     np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 2.0), rtol=1e-9)
     tab.display.spin_eps.setValue(3.0)
-    assert tab.state.radargram.permittivity == 3.0
+    assert all(
+        s.layerset.depth_model.to_dict()["permittivity"] == 3.0 for s in tab.files if s.loaded
+    )
     np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 3.0), rtol=1e-9)
+    tab.act_undo.trigger()  # a change of permittivity is an undoable change of depth model
+    np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 2.0), rtol=1e-9)
+    assert tab.display.spin_eps.value() == 2.0
     assert "Depth" in tab.view.getPlotItem().getAxis("left").labelText
 
 
