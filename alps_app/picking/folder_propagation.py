@@ -100,6 +100,8 @@ def propagate_through_folder(
             if f.loaded:
                 pending.append(p)
             elif p.new_layers:
+                if transect.depth_model is not None:  # one depth model per transect
+                    p.layerset.chosen_depth_model = transect.depth_model
                 saved.append(save_session(session_path(f.path), p.layerset))
             done.append(p.index)
     except PropagationCancelled:

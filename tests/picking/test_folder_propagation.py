@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from alps_app.depth import ConstantPermittivity
 from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.picking.commands import AddLayer, MovePoint
@@ -15,13 +16,14 @@ from alps_app.picking.session import load_session, save_session
 from alps_app.picking.transect import Transect, session_path
 from alps_app.progress import Task
 from alps_app.sample_truth import read_truth
-from tests.picking.test_transect import LAYERS, files, seed  # noqa: F401 (fixture)
+from tests.picking.test_transect import LAYERS, seed
 
 
-def test_unopened_files_get_their_sessions_written(files):  # noqa: F811
+def test_unopened_files_get_their_sessions_written(files):
     t = Transect()
     t.open(files[:1])
     ids = [seed(t, k) for k in LAYERS]
+    t.set_depth_model(ConstantPermittivity(3.15))
     fractions: list[float] = []
     run = propagate_through_folder(t, task=Task(lambda f, _m: fractions.append(f)))
 
@@ -35,6 +37,7 @@ def test_unopened_files_get_their_sessions_written(files):  # noqa: F811
     for path, expected in zip(files[1:], (second, third)):
         written = load_session(session_path(path))
         assert written.ids == tuple(ids)
+        assert written.depth_model == ConstantPermittivity(3.15), "the transect's depth model"
         for i in ids:
             np.testing.assert_array_equal(written[i].picks, expected[i].picks)
     truth = read_truth(files[2]).rows[LAYERS[0]]
@@ -46,7 +49,7 @@ def test_unopened_files_get_their_sessions_written(files):  # noqa: F811
     assert reopened.layerset.ids == tuple(ids)
 
 
-def test_cancel_keeps_the_files_done_so_far(files):  # noqa: F811
+def test_cancel_keeps_the_files_done_so_far(files):
     t = Transect()
     t.open(files[:1])
     seed(t, LAYERS[0])
@@ -57,7 +60,7 @@ def test_cancel_keeps_the_files_done_so_far(files):  # noqa: F811
     assert "cancelled" in run.summary(t) and "1 of 2" in run.summary(t)
 
 
-def test_opened_files_get_an_undo_step_and_saved_sessions_keep_their_layers(files):  # noqa: F811
+def test_opened_files_get_an_undo_step_and_saved_sessions_keep_their_layers(files):
     t = Transect()
     t.open(files[:1])
     a = seed(t, LAYERS[0])
@@ -95,7 +98,7 @@ def test_opened_files_get_an_undo_step_and_saved_sessions_keep_their_layers(file
     np.testing.assert_array_equal(written[b].picks, continued[b].picks)
 
 
-def test_without_sessions_an_existing_session_is_not_overwritten(files):  # noqa: F811
+def test_without_sessions_an_existing_session_is_not_overwritten(files):
     t = Transect(use_sessions=False)
     t.open(files[:1])
     seed(t, LAYERS[0])
