@@ -70,6 +70,27 @@ def ask_retrace(parent: QWidget | None, name: str, change: str) -> str:
     return "cancel"
 
 
+def ask_import_loaded(parent: QWidget | None, name: str, loaded: int, total: int) -> str:
+    """``loaded`` of the ``total`` layers of file ``name`` are already loaded: ``"replace"``
+    them by the file's version, add all as ``"copies"``, or ``"cancel"``."""
+    box = QMessageBox(parent)
+    box.setWindowTitle("Layers already loaded")
+    box.setText(
+        f"{loaded} of the {total} layer(s) of {name} are already loaded. Replace them by the "
+        "file's version, or add all the file's layers as copies?"
+    )
+    replace = box.addButton("Replace", QMessageBox.ButtonRole.AcceptRole)
+    copies = box.addButton("Add as copies", QMessageBox.ButtonRole.ActionRole)
+    box.addButton(QMessageBox.StandardButton.Cancel)
+    box.exec()
+    clicked = box.clickedButton()
+    if clicked is replace:
+        return "replace"
+    if clicked is copies:
+        return "copies"
+    return "cancel"
+
+
 def ask_save_changes(parent: QWidget | None, name: str) -> str:
     """Ask what to do with unsaved edits of ``name``: ``"save"``, ``"discard"`` or ``"cancel"``."""
     buttons = (

@@ -25,6 +25,7 @@ from alps_app.io import read_gps
 from alps_app.picking.commands import Command, ImportLayers
 from alps_app.picking.export import export_layers
 from alps_app.picking.folder_propagation import FolderPropagation, propagate_through_folder
+from alps_app.picking.layer_import import ReplaceLayers, as_copies, loaded_twins
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.transect import Transect, read_layers_file, session_path
 from alps_app.processing import load_recipe
@@ -239,7 +240,12 @@ class FileWorkflow:
             self.import_layers(Path(name))
 
     def import_layers(self, path: Path) -> bool:
-        """Add the layers of a session or ALPS layer file to the current file (undoable)."""
+        """Add the layers of a session or ALPS layer file to the current file (undoable).
+
+        When some of them are already loaded (:func:`~alps_app.picking.layer_import.loaded_twins`)
+        the user chooses: replace those by the file's version, add them all as copies, or
+        cancel.
+        """
         layerset = self.transect.layerset
         if layerset is None:
             return False
@@ -248,7 +254,15 @@ class FileWorkflow:
         except (ALPSError, OSError) as exc:
             show_error(self._parent, exc)
             return False
-        return self.host.push(ImportLayers(layerset, layers))
+        twins = loaded_twins(layerset, layers)
+        if not twins:
+            return self.host.push(ImportLayers(layerset, layers))
+        answer = dialogs.ask_import_loaded(self._parent, Path(path).name, len(twins), len(layers))
+        if answer == "replace":
+            return self.host.push(ReplaceLayers(layerset, layers, twins))
+        if answer == "copies":
+            return self.host.push(ImportLayers(layerset, as_copies(layers)))
+        return False
 
     def save_layers(self) -> bool:
         """Save Layers: write the session where it came from, else beside the radargram."""

@@ -48,6 +48,7 @@ def answers(monkeypatch):
         "save": "discard",
         "restore": True,
         "retrace": "settings",
+        "import": "copies",
         "asked": [],
     }
 
@@ -63,6 +64,7 @@ def answers(monkeypatch):
     monkeypatch.setattr(dialogs, "ask_save_changes", record("save", "save"))
     monkeypatch.setattr(dialogs, "ask_restore", record("restore", "restore"))
     monkeypatch.setattr(dialogs, "ask_retrace", record("retrace", "retrace"))
+    monkeypatch.setattr(dialogs, "ask_import_loaded", record("import", "import"))
     monkeypatch.setattr(dialogs, "inform", record("inform", None))
     errors = []
     monkeypatch.setattr(
