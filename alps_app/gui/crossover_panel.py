@@ -41,7 +41,7 @@ from alps_app.picking.transect_crossovers import SavedSessions, current_crossing
 if TYPE_CHECKING:
     from alps_app.gui.tabs.picking import PickingTab
 
-COLUMNS = ("File", "Layer", "trace_a", "trace_b", "depth_a (m)", "depth_b (m)", "misfit (m)")
+COLUMNS = ("File", "Layer", "trace a", "trace b", "depth a m", "depth b m", "misfit m")
 """Table columns: the crossing file, the layer name, the trace of this file (a) and of the
 crossing file (b) at the crossing, each file's depth there and ``depth_a - depth_b``."""
 
@@ -72,7 +72,7 @@ class CrossoverPanel(QWidget):
         self.button_seed = QPushButton("Seed from crossover", self)
         self.button_seed.setToolTip(
             "Add the selected layer of the crossing file to this file, seeded at the crossing "
-            "at the depth it has there (snapped to the nearest reflector)"
+            "at the depth it has there (snapped to the reflector within its peak window P)"
         )
         self.note = QLabel(self)
         self.note.setWordWrap(True)
@@ -173,7 +173,10 @@ class CrossoverPanel(QWidget):
             self._items.append(scatter)
         lat = [c.crossing.lat for c in self.crossings]
         lon = [c.crossing.lon for c in self.crossings]
-        self.tab.map.set_crossings(lat, lon)
+        opened = {id(f.layerset) for f in self.tab.transect.files if f.loaded}
+        others = {id(c.layerset): c.layerset.ref for c in self.crossings}
+        tracks = [(r.latitudes(), r.longitudes()) for k, r in others.items() if k not in opened]
+        self.tab.map.set_crossings(lat, lon, tracks)
 
     def _other_depth_spots(self, layerset, offset: int) -> list[dict[str, Any]]:
         """A star where each crossing file's layer lies in this file (at its depth there)."""
@@ -213,9 +216,7 @@ class CrossoverPanel(QWidget):
             self.tab.say(f"{state.path.name} already has a layer {row.name!r}")
             return False
         try:
-            command = seed_from_crossover(
-                state.layers, crossing, row.name, self.tab.interaction.snap_radius()
-            )
+            command = seed_from_crossover(state.layers, crossing, row.name)
         except ALPSError as exc:
             self.tab.say(str(exc))
             return False

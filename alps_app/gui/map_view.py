@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QWidget
 
 from alps_app.gui.mapped_axis import MappedAxis
@@ -43,7 +45,8 @@ class TrackMap(pg.PlotWidget):
         )
         self._crossings.setZValue(9)
         self.addItem(self._crossings)
-        self._crossing_at: tuple[Sequence[float], Sequence[float]] = ([], [])
+        self._crossing_at: tuple[Any, ...] = ([], [], ())
+        self._others: list[pg.PlotDataItem] = []
         self.setMinimumSize(160, 140)
 
     def set_tracks(
@@ -82,10 +85,27 @@ class TrackMap(pg.PlotWidget):
             self.getPlotItem().autoRange(padding=0.08)
         self.set_crossings(*self._crossing_at)
 
-    def set_crossings(self, lat: Sequence[float], lon: Sequence[float]) -> None:
-        """Mark the crossovers of the current file (decimal degrees)."""
-        self._crossing_at = (list(lat), list(lon))
+    def set_crossings(
+        self,
+        lat: Sequence[float],
+        lon: Sequence[float],
+        others: Sequence[tuple[np.ndarray, np.ndarray]] = (),
+    ) -> None:
+        """Mark the crossovers of the current file (decimal degrees), and draw the ``(lat, lon)``
+        tracks of crossing files that are not part of the transect (dotted)."""
+        self._crossing_at = (list(lat), list(lon), list(others))
         self._crossings.setData(np.asarray(lon, float) * self._coslat, np.asarray(lat, float))
+        for item in self._others:
+            self.removeItem(item)
+        pen = pg.mkPen((255, 0, 200), width=1.5, style=Qt.PenStyle.DotLine)
+        self._others = [
+            pg.PlotDataItem(np.asarray(o[1]) * self._coslat, o[0], pen=pen, connect="finite")
+            for o in others
+        ]
+        for item in self._others:
+            self.addItem(item)
+        if self._others:
+            self.getPlotItem().autoRange(padding=0.08)
 
     def crossing_points(self) -> tuple[np.ndarray, np.ndarray]:
         """``(lat, lon)`` of the crossover marks shown."""

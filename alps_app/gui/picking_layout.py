@@ -213,7 +213,7 @@ def build_layout(tab: PickingTab) -> None:
     bottom.addWidget(tab.table)
     bottom.addWidget(tab.crossovers)
     bottom.addWidget(tab.map)
-    bottom.setSizes([520, 380, 260])
+    bottom.setSizes([420, 500, 240])
     right = QSplitter(Qt.Orientation.Vertical, tab)
     right.addWidget(tab.view)
     right.addWidget(bottom)

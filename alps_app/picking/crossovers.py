@@ -18,8 +18,8 @@ layer without a pick at that trace gives empty cells.
 For one file being picked, :func:`crossovers_with` lists its crossings with other files (what
 the GUI marks on the view and the map), and :func:`seed_from_crossover` carries a layer of the
 other file into it: a new layer seeded at the trace of the crossing, at the depth the other
-file's layer has there (through each file's own depth model), snapped to the nearest
-reflector.
+file's layer has there (through each file's own depth model), snapped to the strongest
+reflector within the layer's peak window.
 """
 
 from __future__ import annotations
@@ -290,14 +290,16 @@ def crossovers_with(
 
 
 def seed_from_crossover(
-    a: LayerSet, crossing: FileCrossing, name: str, snap_radius: int = 0
+    a: LayerSet, crossing: FileCrossing, name: str, snap_radius: int | None = None
 ) -> AddLayer:
     """The command adding to ``a`` the layer ``name`` of the other file, seeded at the crossing.
 
     The seed is at ``trace_a`` of the crossing, at the row whose depth (``a``'s depth model)
     is the other file's depth of that layer at ``trace_b`` (its own depth model), snapped to the
-    strongest reflector of the layer's polarity within ``snap_radius`` rows. The new layer has
-    the other layer's name, colour, N/H/P, mode and polarity, so later crossovers pair them.
+    strongest reflector of the layer's polarity within ``snap_radius`` rows (default: the
+    layer's peak window P, thesis eq. 2.1: the depth is known, only the peak is looked for).
+    The new layer has the other layer's name, colour, N/H/P, mode and polarity, so later
+    crossovers pair them.
 
     Raises
     ------
@@ -314,7 +316,8 @@ def seed_from_crossover(
         raise ALPSParameterError(f"{name} of {crossing.other} has no pick at trace {c.trace_b}")
     row = a.row_at_depth(c.trace_a, depth)
     data = a.require_radargram().data
-    row = snap_to_reflector(data, c.trace_a, row, snap_radius, layer.polarity)
+    radius = layer.P if snap_radius is None else snap_radius
+    row = snap_to_reflector(data, c.trace_a, row, radius, layer.polarity)
     return AddLayer(
         a,
         (c.trace_a, row),

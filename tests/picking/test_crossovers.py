@@ -172,7 +172,7 @@ def test_seed_from_crossover_carries_the_depth_through_each_files_model(crossing
     a, b, dz_a = crossing_files
     (found,) = crossovers_with(a, [("b.DZT", b)])
     target = LayerSet(radargram=a.radargram, depth_model=ConstantPermittivity(4.0))
-    command = seed_from_crossover(target, found, "L02")
+    command = seed_from_crossover(target, found, "L02", snap_radius=0)
     ta, tb = found.crossing.trace_a, found.crossing.trace_b
     depth_b = float(b.depth_m(np.array([b[2].picks[tb]]), np.array([tb]))[0])
     # by hand: at permittivity 4 a row is sqrt(2/4) of the depth of a row at permittivity 2
