@@ -1,7 +1,10 @@
 """``alps-cli export SOURCE... --out F``: write the layers of sessions (or of an ALPS layer file,
 or the picks of an ImpDAR ``.mat``) as CSV, GeoJSON, KML, ALPS ``.mat``, GeoPackage, Shapefile
 or another session file, the format given by the suffix of ``F``. Several sessions, or a folder
-of them, make a transect-wide GeoPackage/Shapefile."""
+of them, make a transect-wide GeoPackage/Shapefile. The sources are the files of a
+:class:`~alps_app.picking.transect.Transect` known by their layers
+(:meth:`~alps_app.picking.transect.Transect.of_layers`), which the transect writes
+(:meth:`~alps_app.picking.transect.Transect.export`), as the app does."""
 
 from __future__ import annotations
 
@@ -11,24 +14,14 @@ from pathlib import Path
 
 from alps_app.errors import ALPSParameterError
 from alps_app.output_paths import refuse_input_as_output, refuse_replacing
-from alps_app.picking.export import EXPORT_SUFFIXES, GIS_SUFFIXES, export_layers
-from alps_app.picking.layer_sources import SESSION_SUFFIXES, read_layer_source
-from alps_app.picking.layers import LayerSet
-from alps_app.picking.session import RECOVERY_SUFFIX, save_session
+from alps_app.picking.export import EXPORT_SUFFIXES
+from alps_app.picking.layer_sources import SESSION_SUFFIXES
+from alps_app.picking.session import RECOVERY_SUFFIX
 
 from .geo_options import add_geo_arguments, apply_depth_model
 
 OUTPUT_SUFFIXES = (*EXPORT_SUFFIXES, *SESSION_SUFFIXES)
-"""Suffixes accepted by :func:`write_output`."""
-
-
-def write_output(path: str | os.PathLike[str], layerset: LayerSet, crs: str | None = None) -> Path:
-    """Write ``layerset`` to ``path``: a session for ``.h5``/``.hdf5``, else an export."""
-    if Path(path).suffix.lower() in SESSION_SUFFIXES:
-        if crs is not None:
-            raise ALPSParameterError("a session file keeps WGS84 positions; --crs does not apply")
-        return save_session(path, layerset)
-    return export_layers(path, layerset, crs)
+"""Suffixes accepted by :func:`~alps_app.picking.transect.write_layers`."""
 
 
 def session_files(paths: list[str]) -> list[Path]:
@@ -62,21 +55,15 @@ def add_force_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from alps_app.picking.layer_sources import read_layer_source
+    from alps_app.picking.transect import Transect
+
     paths = session_files(args.session)
     out = Path(args.out)
     check_output(args, out, *paths, args.depth_model)
     layersets = [read_layer_source(p) for p in paths]
     apply_depth_model(args, layersets)
-    if len(layersets) > 1:
-        if out.suffix.lower() not in GIS_SUFFIXES:
-            raise ALPSParameterError(
-                f"several sessions are exported together to {' or '.join(GIS_SUFFIXES)} only"
-            )
-        from alps_app.picking.gis_export import transect_crs, write_gis
-
-        written = write_gis(out, layersets, transect_crs(layersets, args.crs))
-    else:
-        written = write_output(out, layersets[0], args.crs)
+    written = Transect.of_layers(layersets).export(out, args.crs)
     n_layers = sum(len(ls) for ls in layersets)
     print(f"wrote {n_layers} layer(s) of {len(layersets)} session(s) to {written}")
     return 0

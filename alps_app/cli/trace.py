@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.tracer import DEFAULT_MODE, MODES
 
-from .export import OUTPUT_SUFFIXES, add_force_argument, check_output, write_output
+from .export import OUTPUT_SUFFIXES, add_force_argument, check_output
 from .geo_options import add_geo_arguments, apply_depth_model
 
 if TYPE_CHECKING:
@@ -73,6 +73,7 @@ def add_window_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from alps_app.picking.commands import AddLayer
     from alps_app.picking.layers import LayerSet
+    from alps_app.picking.transect import write_layers
 
     out = Path(args.out)
     if out.suffix.lower() not in OUTPUT_SUFFIXES:
@@ -88,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
         command.do()
         for warning in command.result.warnings:
             print(f"  warning ({command.layer.name}): {warning}")
-    write_output(out, layerset, args.crs)
+    write_layers(out, layerset, args.crs)
     print(f"traced {len(layerset)} layer(s) on {args.input} -> {out}")
     for layer in layerset:
         print(layer_summary(layer))

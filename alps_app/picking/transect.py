@@ -49,7 +49,8 @@ from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import ProcessingStep, Radargram
 from alps_app.picking.commands import Command, CommandStack, ImportLayers
-from alps_app.picking.layer_sources import read_layer_source
+from alps_app.picking.export import GIS_SUFFIXES, export_layers
+from alps_app.picking.layer_sources import SESSION_SUFFIXES, read_layer_source
 from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.propagation import PropagationCancelled, propagate_layerset
 from alps_app.picking.reprocess import ReplaceData, map_layerset, with_source_traces
@@ -74,6 +75,17 @@ def session_path(
     """The session file of ``radargram_path``: ``<stem>_layers.h5`` beside it or in ``folder``."""
     p = Path(radargram_path)
     return (Path(folder) if folder is not None else p.parent) / f"{p.stem}{SESSION_SUFFIX}"
+
+
+def write_layers(path: str | os.PathLike[str], layerset: LayerSet, crs: str | None = None) -> Path:
+    """Write ``layerset`` to ``path``: a session for ``.h5``/``.hdf5``, else an export
+    (:func:`~alps_app.picking.export.export_layers`: CSV, GeoJSON, KML, ALPS ``.mat``,
+    GeoPackage, Shapefile; ``crs`` as there)."""
+    if Path(path).suffix.lower() in SESSION_SUFFIXES:
+        if crs is not None:
+            raise ALPSParameterError("a session file keeps WGS84 positions; --crs does not apply")
+        return save_session(path, layerset)
+    return export_layers(path, layerset, crs)
 
 
 def _same_kind(path: Path) -> list[Path]:
@@ -334,6 +346,18 @@ class Transect:
         transect.files = [first, *(transect._new_file(p) for p in paths)]
         transect.current = 0
         transect.depth_model = layerset.chosen_depth_model
+        return transect
+
+    @classmethod
+    def of_layers(cls, layersets: Sequence[LayerSet]) -> Transect:
+        """A transect of files known by their layers only (sessions, their data not loaded),
+        the first one current, with its depth model: what ``alps-cli export`` writes."""
+        if not layersets:
+            raise ALPSParameterError("a transect needs the layers of at least one file")
+        transect = cls(use_sessions=False)
+        transect.files = [FileState(Path(ls.ref.source), layerset=ls) for ls in layersets]
+        transect.current = 0
+        transect.depth_model = layersets[0].chosen_depth_model
         return transect
 
     # --- access -------------------------------------------------------------------------------
@@ -693,6 +717,29 @@ class Transect:
             self.file_state_changed.emit(i)
 
         f.stack.push(ReplaceData(f, rg, layerset, text, changed))
+
+    # --- exporting ------------------------------------------------------------------------------
+    def export(self, path: str | os.PathLike[str], crs: str | None = None) -> Path:
+        """Write the layers of the transect's files to ``path``, the format by its suffix.
+
+        A GeoPackage/Shapefile holds every file that has layers, projected to the CRS ``crs``
+        names for all their positions together (WGS84 without it); any other format
+        (:func:`write_layers`) holds one file's layers, so only a transect of one such file
+        can be written to it. Returns the file written (the picks Shapefile for ``.shp``).
+        """
+        layersets = [f.layerset for f in self.files if f.layerset is not None]
+        if not layersets:
+            raise ALPSParameterError("no file of the transect has layers to export")
+        if Path(path).suffix.lower() in GIS_SUFFIXES:
+            from alps_app.picking.gis_export import transect_crs, write_gis
+
+            return write_gis(path, layersets, transect_crs(layersets, crs))
+        if len(layersets) > 1:
+            raise ALPSParameterError(
+                f"the layers of several files are exported together to "
+                f"{' or '.join(GIS_SUFFIXES)} only"
+            )
+        return write_layers(path, layersets[0], crs)
 
     # --- saving and recovery ----------------------------------------------------------------------
     def save(self, index: int | None = None, path: str | os.PathLike[str] | None = None) -> Path:
