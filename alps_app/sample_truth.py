@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,10 +47,21 @@ class FileTruth:
         ``{layer id: int64 [n_traces]}``: row of the layer (-1 where the table has none).
     twtt_ns
         ``{layer id: float64 [n_traces]}``: two-way travel time of the layer (ns, NaN: none).
+    layers
+        ``{layer id: TruthLayer}``: name and resolvability of each layer as this table gives
+        them (the same as ``transect_layers.csv``).
     """
 
     rows: dict[int, np.ndarray]
     twtt_ns: dict[int, np.ndarray]
+    layers: dict[int, TruthLayer]
+
+    def stacked(self, ids: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+        """Rows (int64) and two-way times (ns) of the layers ``ids`` as ``[layer, trace]``."""
+        return (
+            np.array([self.rows[i] for i in ids], np.int64).reshape(len(ids), -1),
+            np.array([self.twtt_ns[i] for i in ids], float).reshape(len(ids), -1),
+        )
 
 
 def _read_csv(path: Path) -> list[dict[str, str]]:
@@ -105,6 +117,10 @@ def read_truth(radargram: str | os.PathLike[str], n_traces: int | None = None) -
         entries = [
             (int(r["layer_id"]), int(r["trace"]), int(r["row"]), float(r["twtt_ns"])) for r in table
         ]
+        layers = {
+            int(r["layer_id"]): TruthLayer(int(r["layer_id"]), r["name"], r["resolvable"] == "1")
+            for r in table
+        }
         n = n_traces if n_traces is not None else 1 + max((e[1] for e in entries), default=-1)
         rows: dict[int, np.ndarray] = {}
         twtt: dict[int, np.ndarray] = {}
@@ -116,7 +132,7 @@ def read_truth(radargram: str | os.PathLike[str], n_traces: int | None = None) -
             twtt[layer_id][trace] = t
     except (KeyError, ValueError, IndexError) as exc:
         raise ALPSFormatError(path, f"malformed truth table ({exc})") from exc
-    return FileTruth(rows, twtt)
+    return FileTruth(rows, twtt, layers)
 
 
 def truth_seeds(radargram: str | os.PathLike[str], trace: int) -> list[tuple[int, int]]:

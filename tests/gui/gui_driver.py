@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtTest import QTest
+
+from alps_app.sample_truth import read_truth
 
 SEED_TRACE = 500
 LAYER = 1
@@ -15,14 +16,8 @@ LAYER = 1
 
 
 def truth_rows(path: Path, layer_id: int) -> np.ndarray:
-    """True row of ``layer_id`` at every trace, read from the sample's ground-truth table."""
-    with path.with_name(f"{path.stem}_truth.csv").open(newline="") as fh:
-        rows = [
-            (int(r["trace"]), int(r["row"]))
-            for r in csv.DictReader(fh)
-            if int(r["layer_id"]) == layer_id
-        ]
-    return np.array([row for _, row in sorted(rows)])
+    """True row of ``layer_id`` at every trace of the sample file ``path``."""
+    return read_truth(path).rows[layer_id]
 
 
 def tab_of(window):

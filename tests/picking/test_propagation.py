@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import csv
-
 import numpy as np
 import pytest
 
@@ -21,7 +19,7 @@ from alps_app.picking.propagation import (
 from alps_app.picking.tracer import trace_layer
 from alps_app.processing import crop_time, envelope
 from alps_app.progress import Task
-from alps_app.resources import sample_data_path
+from alps_app.sample_truth import read_truth, read_truth_layers, sample_files
 
 
 @pytest.fixture(scope="module")
@@ -116,27 +114,16 @@ def test_layers_continue_across_file_boundaries(transect):
 
 
 # --- the bundled sample transect ---------------------------------------------------------------
-def _sample_truth(i: int) -> dict[int, np.ndarray]:
-    rows: dict[int, list[int]] = {}
-    with open(sample_data_path(f"transect_{i:03d}_truth.csv"), newline="") as fh:
-        for r in csv.DictReader(fh):
-            rows.setdefault(int(r["layer_id"]), []).append(int(r["row"]))
-    return {k: np.array(v) for k, v in rows.items()}
-
-
 @pytest.fixture(scope="module")
 def sample_run():
     """Every layer of the sample transect seeded on its true row at trace 500 of file 1 and
     propagated through the three files: with the GUI defaults (raw data, N/H/P 200/20/4, the
     default mode) as ``"global"``, and ``alps`` on the envelope, the original program's best
     case."""
-    paths = sorted(sample_data_path().glob("transect_*.DZT"))
-    if len(paths) < 2:
-        pytest.skip("the sample transect is not bundled")
-    with open(sample_data_path("transect_layers.csv"), newline="") as fh:
-        layers = [(int(r["layer_id"]), r["resolvable"] == "1") for r in csv.DictReader(fh)]
+    paths = sample_files()
+    layers = [(layer.id, layer.resolvable) for layer in read_truth_layers()]
     raw = [read_radargram(p) for p in paths]
-    truths = [_sample_truth(i + 1) for i in range(len(paths))]
+    truths = [read_truth(p).rows for p in paths]
     picks = {}
     for mode, files in (("alps", [envelope(f) for f in raw]), ("global", raw)):
         first = LayerSet(radargram=files[0])

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import filecmp
 import importlib.util
 
@@ -12,24 +11,16 @@ import pytest
 from alps_app.io import read_radargram
 from alps_app.io.radargram import haversine_m
 from alps_app.resources import sample_data_path
+from alps_app.sample_truth import read_truth, read_truth_layers, sample_files
 from alps_app.synthetic import peak_rows
 
 NAMES = [f"transect_{i:03d}" for i in (1, 2, 3)]
 
 
-def read_truth(name: str) -> tuple[np.ndarray, np.ndarray]:
-    """Truth rows and two-way times ``[layer, trace]`` of one file."""
-    with sample_data_path(f"{name}_truth.csv").open() as f:
-        table = list(csv.DictReader(f))
-    n_layers = max(int(r["layer_id"]) for r in table)
-    rows = np.array([int(r["row"]) for r in table]).reshape(n_layers, -1)
-    twtt = np.array([float(r["twtt_ns"]) for r in table]).reshape(n_layers, -1)
-    return rows, twtt
-
-
-def read_layers() -> list[dict[str, str]]:
-    with sample_data_path("transect_layers.csv").open() as f:
-        return list(csv.DictReader(f))
+def truth_arrays(name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Truth rows and two-way times ``[layer, trace]`` of one file, layers in table order."""
+    ids = [layer.id for layer in read_truth_layers()]
+    return read_truth(sample_data_path(f"{name}.DZT")).stacked(ids)
 
 
 @pytest.fixture(scope="module")
@@ -66,21 +57,19 @@ def test_files_are_consecutive(transect):
 
 
 def test_layers_table_names_every_layer():
-    layers = read_layers()
-    with sample_data_path("transect_002_truth.csv").open() as f:
-        identities = {(r["layer_id"], r["name"], r["resolvable"]) for r in csv.DictReader(f)}
-    assert identities == {(r["layer_id"], r["name"], r["resolvable"]) for r in layers}
-    assert [int(r["layer_id"]) for r in layers] == list(range(1, len(layers) + 1))
-    assert len({r["name"] for r in layers}) == len(layers)
-    resolvable = [r["resolvable"] == "1" for r in layers]
-    assert 4 <= sum(resolvable) < len(layers)
+    layers = read_truth_layers()
+    for path in sample_files():
+        assert sorted(read_truth(path).layers.values(), key=lambda t: t.id) == layers
+    assert [layer.id for layer in layers] == list(range(1, len(layers) + 1))
+    assert len({layer.name for layer in layers}) == len(layers)
+    assert 4 <= sum(layer.resolvable for layer in layers) < len(layers)
 
 
 @pytest.mark.parametrize("index", [0, 1, 2])
 def test_truth_sits_on_the_reflector_maxima(transect, index):
     rg = transect[index]
-    rows, twtt = read_truth(NAMES[index])
-    resolvable = np.array([r["resolvable"] == "1" for r in read_layers()])
+    rows, twtt = truth_arrays(NAMES[index])
+    resolvable = np.array([layer.resolvable for layer in read_truth_layers()])
     found = peak_rows(rg.data, rows.astype(float))
     near = np.abs(found - rows) <= 1
     assert near[resolvable].mean() > 0.97
@@ -88,6 +77,6 @@ def test_truth_sits_on_the_reflector_maxima(transect, index):
 
 
 def test_layers_continue_across_file_boundaries():
-    truths = [read_truth(n)[0] for n in NAMES]
+    truths = [truth_arrays(n)[0] for n in NAMES]
     for a, b in zip(truths[:-1], truths[1:]):
         assert np.all(np.abs(b[:, 0] - a[:, -1]) <= 2)
