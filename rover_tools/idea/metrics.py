@@ -37,20 +37,12 @@ is defined (early events do not count in the distance and time to stop).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field, fields
+from typing import Any
 
 import numpy as np
 
 from rover_tools.logs import RoverLog
-
-SUMMARY_FIELDS = (
-    "stop_distance_m",
-    "stop_time_s",
-    "velocity_at_detect_mps",
-    "distance_to_stop_m",
-    "time_to_stop_s",
-)
-
 
 STOP_SPEED_MPS = 0.02
 """Speed under which a rover that has moved counts as stopped (logs without a ``stop``), m/s."""
@@ -84,19 +76,24 @@ class Alarm:
         return asdict(self)
 
 
+def _quantity(label: str) -> dict[str, Any]:
+    """Field metadata of a table 7.1 quantity: its label, and that the summary averages it."""
+    return {"label": label, "summarized": True}
+
+
 @dataclass(frozen=True)
 class EventMetrics:
     """Table 7.1 quantities of one log for the event's detection; ``None`` where undefined (no
     event bounds, no detection, or an early detection), and the other detections as alarms."""
 
-    stop_distance_m: float | None
-    stop_time_s: float | None
-    velocity_at_detect_mps: float | None
-    distance_to_stop_m: float | None
-    time_to_stop_s: float | None
-    early: bool | None
-    detection_index: int | None
-    alarms: tuple[Alarm, ...] = ()
+    stop_distance_m: float | None = field(metadata=_quantity("Stop distance [m]"))
+    stop_time_s: float | None = field(metadata=_quantity("Stop time [s]"))
+    velocity_at_detect_mps: float | None = field(metadata=_quantity("Velocity at detect [m/s]"))
+    distance_to_stop_m: float | None = field(metadata=_quantity("Distance to v=0 [m]"))
+    time_to_stop_s: float | None = field(metadata=_quantity("Time to v=0 [s]"))
+    early: bool | None = field(metadata={"label": "Early"})
+    detection_index: int | None = field(metadata={"label": "Detection (sample)"})
+    alarms: tuple[Alarm, ...] = field(default=(), metadata={"label": "Other alarms (sample @ m/s)"})
 
     @property
     def outside_detections(self) -> tuple[int, ...]:
@@ -108,6 +105,16 @@ class EventMetrics:
         out = asdict(self)
         out["alarms"] = [a.as_dict() for a in self.alarms]
         return out
+
+
+METRIC_KEYS = tuple(f.name for f in fields(EventMetrics))
+"""The metrics of a log, in the order of the JSON and CSV reports and the GUI table."""
+
+METRIC_LABELS = {f.name: f.metadata["label"] for f in fields(EventMetrics)}
+"""Column title (with unit) of each metric."""
+
+SUMMARY_FIELDS = tuple(f.name for f in fields(EventMetrics) if f.metadata.get("summarized"))
+"""The quantities :func:`summarize` averages (the numeric table 7.1 columns)."""
 
 
 def _value(x: float) -> float | None:

@@ -92,22 +92,11 @@ class Replay:
 
         ``name`` is the ``"log"`` entry (the log's path); the log's ``source`` by default.
         """
-        m = self.metrics.as_dict()
-        keys = (
-            "stop_distance_m",
-            "stop_time_s",
-            "velocity_at_detect_mps",
-            "distance_to_stop_m",
-            "time_to_stop_s",
-            "early",
-            "detection_index",
-            "alarms",
-        )
         return {
             "log": self.log.source if name is None else name,
             "n_samples": self.log.n_samples,
             "detections": [d.as_dict() for d in self.detections],
-            "metrics": {k: m[k] for k in keys},
+            "metrics": self.metrics.as_dict(),
         }
 
 

@@ -26,29 +26,24 @@ import json
 from collections.abc import Sequence
 from os import PathLike
 from pathlib import Path
+from typing import Any
 
 from alps_app.atomic import atomic_write
-from rover_tools.idea.metrics import summarize
+from rover_tools.idea.metrics import METRIC_KEYS, summarize
 from rover_tools.idea.replay import Replay
 
-CSV_COLUMNS = (
-    "log",
-    "n_samples",
-    "n_detections",
-    "detections",
-    "stop_distance_m",
-    "stop_time_s",
-    "velocity_at_detect_mps",
-    "distance_to_stop_m",
-    "time_to_stop_s",
-    "early",
-    "detection_index",
-    "alarms",
-)
+CSV_COLUMNS = ("log", "n_samples", "n_detections", "detections", *METRIC_KEYS)
 
 
 def _names(replays: Sequence[Replay], names: Sequence[str] | None) -> list[str | None]:
     return [None] * len(replays) if names is None else [str(n) for n in names]
+
+
+def _csv_cell(key: str, value: Any) -> Any:
+    """A metric as its CSV cell: empty when undefined, the alarms as ``index@speed``."""
+    if key == "alarms":
+        return " ".join(f"{a['index']}@{a['v_mps']:.3g}" for a in value)
+    return "" if value is None else value
 
 
 def replay_document(replays: Sequence[Replay], names: Sequence[str] | None = None) -> dict:
@@ -77,8 +72,7 @@ def metrics_csv(replays: Sequence[Replay], names: Sequence[str] | None = None) -
                 row["n_samples"],
                 len(r.detections),
                 " ".join(str(i) for i in r.detection_indices),
-                *("" if m[k] is None else m[k] for k in CSV_COLUMNS[4:-1]),
-                " ".join(f"{a['index']}@{a['v_mps']:.3g}" for a in m["alarms"]),
+                *(_csv_cell(k, m[k]) for k in METRIC_KEYS),
             ]
         )
     return out.getvalue()

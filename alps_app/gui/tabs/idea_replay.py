@@ -47,6 +47,7 @@ from alps_app.resources import sample_data_path
 from rover_tools.errors import RoverToolsError
 from rover_tools.idea import PAIRS, Replay, default_bank, load_bank, load_log, replay
 from rover_tools.idea.bank import HypothesisBank
+from rover_tools.idea.metrics import METRIC_KEYS, METRIC_LABELS
 from rover_tools.idea.report import metrics_csv, write_text
 from rover_tools.logs import WHEELS, RoverLog
 
@@ -60,13 +61,7 @@ SAMPLE_LOGS = ("immobilization_run.csv", "commanded_stop.h5", "nominal_run.csv")
 TABLE_COLUMNS = (
     ("log", "Log"),
     ("n", "Detections"),
-    ("stop_distance_m", "Stop distance [m]"),
-    ("stop_time_s", "Stop time [s]"),
-    ("velocity_at_detect_mps", "Velocity at detect [m/s]"),
-    ("distance_to_stop_m", "Distance to v=0 [m]"),
-    ("time_to_stop_s", "Time to v=0 [s]"),
-    ("early", "Early"),
-    ("alarms", "Other alarms (sample @ m/s)"),
+    *((k, METRIC_LABELS[k]) for k in METRIC_KEYS if k != "detection_index"),
 )
 _WHEEL_PENS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
 _PANELS = (
