@@ -9,7 +9,10 @@ baseline measured in the same run:
 * the CSV export of a 9-layer x 20,000-trace layer set (formatted column by column) against the
   per-cell path it replaced (a ``csv.writer`` row per pick, each cell through ``csv_cell``),
   rebuilt here as the baseline;
-* the GeoPackage export of the same layer set against its CSV export.
+* the GeoPackage export of the same layer set against its CSV export;
+* the crossovers of the GUI's Crossovers panel on two crossing 20,000-trace files with 9
+  layers each: finding the crossing (when another file is shown) and the table rows after an
+  edit (every edit), against the depth of one layer's picks.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from alps_app.depth import ConstantPermittivity, DensityDepthModel
 from alps_app.depth.density import HerronLangwayDensity
 from alps_app.io.radargram import Radargram
 from alps_app.picking.export import csv_cell, export_layers, layer_table, table_columns
+from alps_app.picking.crossovers import crossovers_with
 from alps_app.picking.layers import Layer, LayerSet
 
 N_TRACES = 20_000
@@ -86,6 +90,19 @@ def main() -> None:
         print(f"{'  the two files are byte-identical':<48} {same}")
         gpkg = best_of(lambda: export_layers(Path(tmp) / "l.gpkg", layerset, "auto"), 2)
         report("GeoPackage export (EPSG:3413), same layers", gpkg, csv_time)
+
+    # B runs east-west across A (north-south), crossing at A's trace 10,000
+    lon = -38.0 + 3.3e-4 * (np.arange(N_TRACES) - N_TRACES // 2)
+    other_rg = Radargram(np.zeros((4, N_TRACES), np.float32), 0.2, lat=lat[N_TRACES // 2] + 0 * lon,
+                         lon=lon)  # fmt: skip
+    other = LayerSet(radargram=other_rg, depth_model=model, layers=layerset.snapshot())
+    depth_one = best_of(lambda: layerset.depth_m(layerset[1].picks, np.arange(N_TRACES)))
+    report("depth of one layer's picks (baseline)", depth_one, depth_one)
+    find = best_of(lambda: crossovers_with(layerset, [("a", layerset), ("b", other)]), 3)
+    report("crossings with itself and a crossing file", find, depth_one)
+    (found,) = crossovers_with(layerset, [("b", other)])
+    rows = best_of(lambda: found.rows(layerset, "a"))
+    report("crossover rows of 9 layers (after each edit)", rows, depth_one)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@ and the sessions saved in its folder, marked on the radargram and the map, with 
 every layer there and "Seed from crossover" to carry a layer of the crossing file into this one.
 
 A thin view: the crossings are found by :func:`alps_app.picking.transect_crossovers.
-current_crossings` (again when another file is shown, loaded or saved, or the distance changes),
+current_crossings` (again when another file is shown, loaded or saved, or the distance changes;
+about 0.7 s for two 20,000-trace files, ``benchmarks/bench_depth.py``),
 the table rows are :meth:`~alps_app.picking.crossovers.FileCrossing.rows` (again after every
 edit and change of depth model), and the seed is the core command
 :func:`~alps_app.picking.crossovers.seed_from_crossover`.
@@ -15,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, QTimer
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QDoubleSpinBox,
@@ -92,17 +93,26 @@ class CrossoverPanel(QWidget):
         box.addLayout(top)
         box.addWidget(self.table, 1)
         box.addWidget(self.note)
-        self.spin_distance.valueChanged.connect(lambda _v: self.refresh())
+        self._due = QTimer(self)
+        self._due.setSingleShot(True)
+        self._due.setInterval(0)
+        self._due.timeout.connect(self.refresh)
+        self.spin_distance.valueChanged.connect(self.schedule_refresh)
         self.button_seed.clicked.connect(self.seed_selected)
         self.table.itemSelectionChanged.connect(self._update_enabled)
         transect = tab.transect
-        transect.current_changed.connect(self.refresh)
-        transect.file_loaded.connect(self.refresh)
-        transect.file_state_changed.connect(self.refresh)
+        transect.current_changed.connect(self.schedule_refresh)
+        transect.file_loaded.connect(self.schedule_refresh)
+        transect.file_state_changed.connect(self.schedule_refresh)
         transect.depth_model_changed.connect(self.update_rows)
         self._update_enabled()
 
     # --- finding ------------------------------------------------------------------------------
+    def schedule_refresh(self, *_args: Any) -> None:
+        """Find the crossings again once the events of this turn are handled (files loaded
+        together, e.g. by Propagate All, are compared once)."""
+        self._due.start()
+
     def refresh(self, *_args: Any) -> None:
         """Find the crossings of the current file again and show them."""
         try:

@@ -37,7 +37,7 @@ from alps_app.errors import ALPSParameterError
 from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.export import csv_cell
-from alps_app.picking.layers import LayerSet
+from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.seeding import snap_to_reflector
 
 CROSSOVER_COLUMNS = (
@@ -178,13 +178,18 @@ def find_crossings(
     return out
 
 
-def _depth_at(layerset: LayerSet, name: str, trace: int) -> float:
-    """Depth (m) of layer ``name`` at ``trace``; NaN without such a layer or pick."""
-    layer = next((l for l in layerset if l.name == name), None)
-    row = -1 if layer is None else layer.picks[trace]
-    if row < 0:
-        return float("nan")
-    return float(layerset.depth_m(np.array([row]), np.array([trace]))[0])
+def _depths_at(layerset: LayerSet, names: Sequence[str], trace: int) -> np.ndarray:
+    """Depth (m) of each layer of ``names`` at ``trace`` (one call of the depth model); NaN
+    without such a layer or pick."""
+    layers: dict[str, Layer] = {}
+    for layer in layerset:
+        layers.setdefault(layer.name, layer)
+    rows = np.array([layers[n].picks[trace] if n in layers else -1 for n in names], np.int64)
+    out = np.full(len(names), np.nan)
+    ok = rows >= 0
+    if ok.any():
+        out[ok] = layerset.depth_m(rows[ok], np.full(int(ok.sum()), trace))
+    return out
 
 
 def crossover_rows(
@@ -205,12 +210,11 @@ def crossover_rows(
     )
     if not shared:
         return [CrossoverRow(*base, "", float("nan"), float("nan"))]
-    return [
-        CrossoverRow(
-            *base, name, _depth_at(a, name, crossing.trace_a), _depth_at(b, name, crossing.trace_b)
-        )
-        for name in shared
-    ]
+    depth_a, depth_b = (
+        _depths_at(a, shared, crossing.trace_a),
+        _depths_at(b, shared, crossing.trace_b),
+    )
+    return [CrossoverRow(*base, n, da, db) for n, da, db in zip(shared, depth_a, depth_b)]
 
 
 def crossovers(
@@ -259,10 +263,8 @@ class FileCrossing:
         b, c = self.layerset, self.crossing
         names = list(dict.fromkeys([l.name for l in a] + [l.name for l in b]))
         base = (name_a, c.trace_a, self.other, c.trace_b, c.lat, c.lon, c.separation_m)
-        return [
-            CrossoverRow(*base, n, _depth_at(a, n, c.trace_a), _depth_at(b, n, c.trace_b))
-            for n in names
-        ]
+        depth_a, depth_b = _depths_at(a, names, c.trace_a), _depths_at(b, names, c.trace_b)
+        return [CrossoverRow(*base, n, da, db) for n, da, db in zip(names, depth_a, depth_b)]
 
 
 def has_positions(layerset: LayerSet) -> bool:
@@ -311,7 +313,7 @@ def seed_from_crossover(
     layer = next((l for l in b if l.name == name), None)
     if layer is None:
         raise ALPSParameterError(f"{crossing.other} has no layer {name!r}")
-    depth = _depth_at(b, name, c.trace_b)
+    depth = float(_depths_at(b, [name], c.trace_b)[0])
     if not np.isfinite(depth):
         raise ALPSParameterError(f"{name} of {crossing.other} has no pick at trace {c.trace_b}")
     row = a.row_at_depth(c.trace_a, depth)
