@@ -6,7 +6,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, QPersistentModelIndex, Qt, QTimer
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QAbstractItemView, QColorDialog, QHeaderView, QTableView, QWidget
 
@@ -19,6 +19,9 @@ COLUMNS = ("Name", "Colour", "Visible", "N", "H", "P", "Low conf.")
 """Column titles; N, H and P are the search, shift and peak windows in samples."""
 
 _ATTRIBUTE = {0: "name", 3: "N", 4: "H", 5: "P"}
+
+ROW_UPDATE_MS = 100
+"""Longest delay (ms) between a change of a layer and its row being redrawn."""
 
 Index = QModelIndex | QPersistentModelIndex
 _ROOT = QModelIndex()
@@ -41,6 +44,9 @@ class LayerTableModel(QAbstractTableModel):
         super().__init__(parent)
         self._push = push
         self.layerset: LayerSet | None = None
+        self._pending: set[int] = set()
+        self._row_timer = QTimer(self, singleShot=True, interval=ROW_UPDATE_MS)
+        self._row_timer.timeout.connect(self._update_rows)
 
     def set_layerset(self, layerset: LayerSet | None) -> None:
         """Show ``layerset`` (None: empty table)."""
@@ -52,6 +58,21 @@ class LayerTableModel(QAbstractTableModel):
         """Re-read every row (after the layer set changed)."""
         self.beginResetModel()
         self.endResetModel()
+
+    def layers_changed(self, ids: tuple[int, ...], *_traces: int) -> None:
+        """The rows of layers ``ids`` changed (no row came or went): they are re-read within
+        :data:`ROW_UPDATE_MS` (at most once per that interval, so a drag does not re-read and
+        re-measure the table on every mouse step; :meth:`data` is always current)."""
+        self._pending.update(ids)
+        if not self._row_timer.isActive():
+            self._row_timer.start()
+
+    def _update_rows(self) -> None:
+        pending, self._pending = self._pending, set()
+        for layer_id in pending:
+            if self.layerset is not None and layer_id in self.layerset:
+                row = self.row_of(layer_id)
+                self.dataChanged.emit(self.index(row, 0), self.index(row, len(COLUMNS) - 1))
 
     def layer_id(self, row: int) -> int:
         """Id of the layer shown in ``row``."""

@@ -18,9 +18,11 @@ from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QGraphicsRectItem, QWidget
 
 from alps_app.depth import DepthModel
+from alps_app.gui.decimated_curve import DecimatedCurve
 from alps_app.gui.decimated_image import DecimatedImage
 from alps_app.gui.depth_control import model_name
 from alps_app.gui.display_cache import DisplayCache
+from alps_app.gui.layer_drawing import LayerDrawing
 from alps_app.gui.mapped_axis import MappedAxis
 from alps_app.gui.pick_viewbox import PickViewBox
 from alps_app.io.radargram import Radargram
@@ -112,13 +114,13 @@ class RadargramView(pg.PlotWidget):
         self.sections: list[Section] = []
         self._images: list[DecimatedImage] = []
         self._borders: list[pg.InfiniteLine] = []
-        self._curves: dict[object, tuple[pg.PlotDataItem, pg.ScatterPlotItem]] = {}
+        self._layers = LayerDrawing(lambda i: self.addItem(i, ignoreBounds=True), self.removeItem)
         self._colormap = colormap("grey")
         self._display = DisplayTransform()
         self._surfaces: list[np.ndarray] = []
         self._levels: list[tuple[float, float]] = []
         self._cache = DisplayCache()
-        self._surface_lines: list[pg.PlotDataItem] = []
+        self._surface_lines: list[DecimatedCurve] = []
         self.x_mode = "trace"
         self.y_mode = "sample"
         self.depth_model: DepthModel | None = None
@@ -153,7 +155,7 @@ class RadargramView(pg.PlotWidget):
         """
         for image in self._images:
             self.removeItem(image.item)
-        for item in (*self._borders, *self._surface_lines):
+        for item in (*self._borders, *(line.item for line in self._surface_lines)):
             self.removeItem(item)
         self._images, self._borders, self._surface_lines = [], [], []
         self.sections = list(sections)
@@ -174,13 +176,10 @@ class RadargramView(pg.PlotWidget):
                 )
                 self.addItem(border, ignoreBounds=True)
                 self._borders.append(border)
-            line = pg.PlotDataItem(
-                np.arange(section.radargram.n_traces, dtype=float) + section.x_offset,
-                surface,
-                pen=pg.mkPen((0, 200, 255), width=1, style=Qt.PenStyle.DashLine),
-            )
-            line.setZValue(4)
-            self.addItem(line, ignoreBounds=True)
+            line = DecimatedCurve(z=4)
+            line.item.setPen(pg.mkPen((0, 200, 255), width=1, style=Qt.PenStyle.DashLine))
+            line.set_data(section.x_offset, surface)
+            self.addItem(line.item, ignoreBounds=True)
             self._surface_lines.append(line)
         self._rebuild_images()
         self._update_axes()
@@ -223,6 +222,9 @@ class RadargramView(pg.PlotWidget):
         px_w, px_h = self.pixel_size()
         for image, levels in zip(self._images, self._levels):
             image.update(rect, px_w, px_h, levels)
+        for line in self._surface_lines:
+            line.update(rect, px_w)
+        self._layers.update(rect, px_w)
 
     def show_current(self, axes: str = "xy") -> None:
         """Zoom to the full extent of the current section along ``axes`` (``"x"``, ``"y"`` or
@@ -238,41 +240,12 @@ class RadargramView(pg.PlotWidget):
         self.getPlotItem().setRange(**ranges, padding=0)
 
     def set_layers(self, curves: Sequence[LayerCurve]) -> None:
-        """Draw ``curves`` (replacing those drawn before)."""
-        keep = {c.key for c in curves}
-        for key in [k for k in self._curves if k not in keep]:
-            line, marks = self._curves.pop(key)
-            self.removeItem(line)
-            self.removeItem(marks)
-        for c in curves:
-            if c.key not in self._curves:
-                line = pg.PlotDataItem(connect="finite", clipToView=True, autoDownsample=True)
-                marks = pg.ScatterPlotItem(symbol="o", size=4, pxMode=True)
-                line.setZValue(5)
-                marks.setZValue(6)
-                self.addItem(line)
-                self.addItem(marks)
-                self._curves[c.key] = (line, marks)
-            line, marks = self._curves[c.key]
-            y = np.where(c.picks >= 0, c.picks, np.nan).astype(float)
-            width = 4 if c.highlighted else 2
-            line.setData(np.asarray(c.x, dtype=float), y)
-            line.setPen(pg.mkPen(c.color, width=width))
-            line.setShadowPen(pg.mkPen("w", width=width + 3) if c.highlighted else None)
-            low = np.asarray(c.low_confidence, dtype=bool) & (c.picks >= 0)
-            marks.setData(
-                np.asarray(c.x, dtype=float)[low],
-                y[low],
-                pen=pg.mkPen((230, 0, 0), width=1),
-                brush=pg.mkBrush(255, 255, 255, 160),
-            )
-            line.setVisible(c.visible)
-            marks.setVisible(c.visible)
+        """Draw ``curves`` (replacing those drawn before; unchanged layers are not redrawn)."""
+        self._layers.set_layers(curves)
 
-    def curve_item(self, key: object) -> pg.PlotDataItem | None:
+    def curve_item(self, key: object) -> pg.PlotCurveItem | None:
         """The line drawn for layer ``key`` (None if not drawn)."""
-        pair = self._curves.get(key)
-        return None if pair is None else pair[0]
+        return self._layers.curve_item(key)
 
     def set_box(self, x0: float, y0: float, x1: float, y1: float) -> None:
         """Show the selection box with corners (x0, y0) and (x1, y1) in data coordinates."""

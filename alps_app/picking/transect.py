@@ -381,6 +381,7 @@ class Transect:
             rg = process_like(rg, layerset.ref.history, task.sub(0.1, 0.9))
             layerset.attach(rg)
         layerset.prepared()
+        layerset.content_hash()  # here, not in the first autosave: ~1 s per 300 MB of data
         warm_up()
         task.progress(1.0, f"Loaded {path.name}")
         return OpenedFile(rg, layerset, source, recovered)

@@ -313,8 +313,9 @@ class PickingTab(QWidget):
         state = self.files[index]
         self.undo_actions.bind(state.stack)
         layerset = state.layerset
-        for signal in (layerset.layer_added, layerset.layer_removed, layerset.layer_changed):
+        for signal in (layerset.layer_added, layerset.layer_removed):
             signal.connect(self._on_layers_changed)
+        layerset.layer_changed.connect(self._on_layers_edited)
         self._watched = layerset
         rg = state.radargram
         self.display.show_permittivity(rg.permittivity)
@@ -357,8 +358,9 @@ class PickingTab(QWidget):
     def _disconnect_layerset(self) -> None:
         if self._watched is not None:
             w = self._watched
-            for signal in (w.layer_added, w.layer_removed, w.layer_changed):
+            for signal in (w.layer_added, w.layer_removed):
                 signal.disconnect(self._on_layers_changed)
+            w.layer_changed.disconnect(self._on_layers_edited)
         self._watched = None
 
     def _init_contrast(self, rg: Radargram) -> None:
@@ -377,6 +379,11 @@ class PickingTab(QWidget):
     def _on_layers_changed(self, *_args: Any) -> None:
         self._draw_layers()
         self.table_model.refresh()
+
+    def _on_layers_edited(self, ids: tuple[int, ...], *_traces: int) -> None:
+        """Picks or attributes of layers ``ids`` changed: redraw them, re-read their rows."""
+        self._draw_layers()
+        self.table_model.layers_changed(ids)
 
     def _draw_layers(self) -> None:
         self.view.set_layers(
