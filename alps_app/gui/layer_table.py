@@ -1,4 +1,8 @@
-"""The layer table: one row per layer of the current file, editable through core commands."""
+"""The layer table: one row per layer of the current file, editable through core commands.
+
+A change of a tracing setting (N, H, P, mode, polarity) offers to retrace the layer with it
+(:mod:`alps_app.gui.layer_settings`).
+"""
 
 from __future__ import annotations
 
@@ -12,13 +16,16 @@ from PySide6.QtWidgets import QAbstractItemView, QColorDialog, QHeaderView, QTab
 
 from alps_app.errors import ALPSError
 from alps_app.gui.common import show_error
-from alps_app.picking.commands import SetLayerParams
+from alps_app.gui.layer_settings import CHOICES, POLARITY_LABELS, ChoiceDelegate, settings_command
+from alps_app.picking.commands import TRACING_ATTRIBUTES, SetLayerParams
 from alps_app.picking.layers import LayerSet
 
-COLUMNS = ("Name", "Colour", "Visible", "N", "H", "P", "Low conf.")
-"""Column titles; N, H and P are the search, shift and peak windows in samples."""
+COLUMNS = ("Name", "Colour", "Visible", "N", "H", "P", "Mode", "Pol.", "Low conf.")
+"""Column titles; N, H and P are the search, shift and peak windows in samples, Pol. the
+polarity followed (+ maxima, - minima)."""
 
-_ATTRIBUTE = {0: "name", 3: "N", 4: "H", 5: "P"}
+_ATTRIBUTE = {0: "name", 3: "N", 4: "H", 5: "P", 6: "mode", 7: "polarity"}
+_LOW = COLUMNS.index("Low conf.")
 
 ROW_UPDATE_MS = 100
 """Longest delay (ms) between a change of a layer and its row being redrawn."""
@@ -37,14 +44,17 @@ class LayerTableModel(QAbstractTableModel):
 
     Edits become :class:`~alps_app.picking.commands.SetLayerParams` commands handed to
     ``push(command)``, which records them on the undo stack. An invalid value (N = 0, ...) is
-    refused with an error dialog.
+    refused with an error dialog. A new tracing setting is applied just after the edit ends
+    (so the question whether to retrace is not asked while the cell editor is open), through
+    :func:`~alps_app.gui.layer_settings.settings_command`.
     """
 
     def __init__(self, push: Callable[[Any], None], parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._push = push
         self.layerset: LayerSet | None = None
-        self._pending: set[int] = set()
+        self._pending: dict[tuple[int, str], Any] = {}
+        self._changed_rows: set[int] = set()
         self._row_timer = QTimer(self, singleShot=True, interval=ROW_UPDATE_MS)
         self._row_timer.timeout.connect(self._update_rows)
 
@@ -63,13 +73,13 @@ class LayerTableModel(QAbstractTableModel):
         """The rows of layers ``ids`` changed (no row came or went): they are re-read within
         :data:`ROW_UPDATE_MS` (at most once per that interval, so a drag does not re-read and
         re-measure the table on every mouse step; :meth:`data` is always current)."""
-        self._pending.update(ids)
+        self._changed_rows.update(ids)
         if not self._row_timer.isActive():
             self._row_timer.start()
 
     def _update_rows(self) -> None:
-        pending, self._pending = self._pending, set()
-        for layer_id in pending:
+        changed, self._changed_rows = self._changed_rows, set()
+        for layer_id in changed:
             if self.layerset is not None and layer_id in self.layerset:
                 row = self.row_of(layer_id)
                 self.dataChanged.emit(self.index(row, 0), self.index(row, len(COLUMNS) - 1))
@@ -107,8 +117,11 @@ class LayerTableModel(QAbstractTableModel):
         col = index.column()
         if role in (Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole):
             if col in _ATTRIBUTE:
-                return getattr(layer, _ATTRIBUTE[col])
-            if col == 6:
+                value = getattr(layer, _ATTRIBUTE[col])
+                if _ATTRIBUTE[col] == "polarity" and role == Qt.ItemDataRole.DisplayRole:
+                    return POLARITY_LABELS[value]
+                return value
+            if col == _LOW:
                 return int(np.count_nonzero(layer.low_confidence & layer.valid))
             return None
         if role == Qt.ItemDataRole.DecorationRole and col == 1:
@@ -117,7 +130,7 @@ class LayerTableModel(QAbstractTableModel):
             return "Double-click to change the colour"
         if role == Qt.ItemDataRole.CheckStateRole and col == 2:
             return Qt.CheckState.Checked if layer.visible else Qt.CheckState.Unchecked
-        if role == Qt.ItemDataRole.ToolTipRole and col == 6:
+        if role == Qt.ItemDataRole.ToolTipRole and col == _LOW:
             return "Traces the tracer flagged for review (drawn with red crosses)"
         return None
 
@@ -132,7 +145,7 @@ class LayerTableModel(QAbstractTableModel):
             return True
         if col in _ATTRIBUTE and role == Qt.ItemDataRole.EditRole:
             name = _ATTRIBUTE[col]
-            new = str(value) if name == "name" else int(value)
+            new = str(value) if name in ("name", "mode") else int(value)
             if new == getattr(self.layerset[layer_id], name):
                 return False
             try:
@@ -140,9 +153,31 @@ class LayerTableModel(QAbstractTableModel):
             except ALPSError as exc:
                 show_error(None, exc)
                 return False
-            self._push(command)
+            if name not in TRACING_ATTRIBUTES:
+                self._push(command)
+                return True
+            if not self._pending:
+                QTimer.singleShot(0, self._apply_pending)
+            self._pending[(layer_id, name)] = new
             return True
         return False
+
+    def _apply_pending(self) -> None:
+        """Apply the tracing settings typed in the table, offering to retrace."""
+        pending, self._pending = self._pending, {}
+        for (layer_id, name), value in pending.items():
+            layerset = self.layerset
+            if layerset is None or layer_id not in layerset:
+                continue
+            parent = self.parent() if isinstance(self.parent(), QWidget) else None
+            try:
+                command = settings_command(layerset, layer_id, {name: value}, parent)
+            except ALPSError as exc:
+                show_error(parent, exc)
+                continue
+            if command is not None:
+                self._push(command)
+        self.refresh()
 
     def set_colour(self, row: int, colour: tuple[float, float, float]) -> None:
         """Change the colour of the layer in ``row`` (RGB in [0, 1])."""
@@ -161,6 +196,9 @@ class LayerTable(QTableView):
         header = self.horizontalHeader()
         header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        for col, name in _ATTRIBUTE.items():
+            if name in CHOICES:
+                self.setItemDelegateForColumn(col, ChoiceDelegate(CHOICES[name], self))
         self.doubleClicked.connect(self._on_double_click)
 
     def _on_double_click(self, index: QModelIndex) -> None:

@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from alps_app.gui.control_panel import DisplaySettings, TracingSettings, side_panel
+from alps_app.gui.crossover_panel import CrossoverPanel
 from alps_app.gui.flag_navigation import FlagNavigator
 from alps_app.gui.interaction import Mode
 from alps_app.gui.navigation import mode_action, view_actions
@@ -64,7 +65,8 @@ def build_actions(tab: PickingTab) -> None:
     tab.act_propagate_all = a(
         "Propagate to All Following Files",
         w.propagate_all,
-        tip="Trace the layers through every following file of the transect and its folder",
+        tip="Trace the layers through every following file of the transect and its folder "
+        "(opened or not: the sessions of unopened files are written beside them)",
     )
     tab.act_process = a("Apply &Default Recipe", lambda: w.process("default"))
     tab.act_process_file = a("Apply Recipe &File...", w.choose_recipe)
@@ -93,7 +95,9 @@ def build_actions(tab: PickingTab) -> None:
     )
     for action in (tab.act_escape, tab.act_apply, tab.act_delete, tab.act_next_flag):
         action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
-        tab.addAction(action)
+        # Enter and Esc act on the radargram only: in the layer table they end a cell edit
+        owner = tab.view if action in (tab.act_escape, tab.act_apply) else tab
+        owner.addAction(action)
 
 
 def file_actions(tab: PickingTab) -> list[QAction]:
@@ -119,7 +123,8 @@ def _button(tab: QWidget, text: str, slot: Callable[[], Any]) -> QPushButton:
 
 
 def build_layout(tab: PickingTab) -> None:
-    """Control panel (buttons, settings, mode, processing), radargram, layer table and map."""
+    """Control panel (buttons, settings, mode, processing), radargram, layer table, crossovers
+    and map."""
     w = tab.workflow
 
     def b(text: str, slot: Callable[[], Any]) -> QPushButton:
@@ -138,6 +143,7 @@ def build_layout(tab: PickingTab) -> None:
         "save": b("Save Layers", w.save_layers),
         "save_as": b("Save Layers As", w.save_layers_as),
         "export": b("Export", w.export_dialog),
+        "propagate_all": b("Propagate All", w.propagate_all),
     }
     grid = QGridLayout()
     order = [
@@ -147,6 +153,7 @@ def build_layout(tab: PickingTab) -> None:
         ("prev", "next"),
         ("save", "save_as"),
         ("export", "move"),
+        ("propagate_all", None),
     ]
     for key, mode in (
         ("add", Mode.ADD),
@@ -156,6 +163,7 @@ def build_layout(tab: PickingTab) -> None:
         ("move", Mode.MOVE),
     ):
         tab.btn[key].setToolTip(tab.mode_actions[mode].toolTip())
+    tab.btn["propagate_all"].setToolTip(tab.act_propagate_all.toolTip())
     for row, pair in enumerate(order):
         for col, key in enumerate(pair):
             if key is not None:
@@ -200,10 +208,12 @@ def build_layout(tab: PickingTab) -> None:
     pv.addStretch(1)
     side = side_panel(panel, tab)
 
+    tab.crossovers = CrossoverPanel(tab)
     bottom = QSplitter(Qt.Orientation.Horizontal, tab)
     bottom.addWidget(tab.table)
+    bottom.addWidget(tab.crossovers)
     bottom.addWidget(tab.map)
-    bottom.setSizes([700, 260])
+    bottom.setSizes([520, 380, 260])
     right = QSplitter(Qt.Orientation.Vertical, tab)
     right.addWidget(tab.view)
     right.addWidget(bottom)

@@ -8,7 +8,7 @@ from PySide6.QtCore import QRectF
 
 from alps_app.gui.decimated_curve import DecimatedCurve, block_width, envelope, thin_indices
 from alps_app.gui.layer_drawing import LayerDrawing
-from alps_app.gui.layer_table import LayerTableModel
+from alps_app.gui.layer_table import COLUMNS, LayerTableModel
 from alps_app.gui.radargram_view import LayerCurve
 from alps_app.picking.commands import MovePoint
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef
@@ -94,6 +94,6 @@ def test_table_rows_of_a_drag_are_re_read_once_per_interval(qtbot):
     for row in range(41, 46):  # five mouse steps of one drag
         layerset.write_traces(1, np.array([10]), np.array([row]), np.array([NAN]), np.zeros(1))
     assert changes == []
-    qtbot.waitUntil(lambda: changes == [(0, 6)], timeout=2_000)
+    qtbot.waitUntil(lambda: changes == [(0, len(COLUMNS) - 1)], timeout=2_000)
     MovePoint(layerset, 1, 10, 20).do()
     qtbot.waitUntil(lambda: len(changes) == 2, timeout=2_000)
