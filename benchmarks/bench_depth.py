@@ -27,8 +27,8 @@ import numpy as np
 from alps_app.depth import ConstantPermittivity, DensityDepthModel
 from alps_app.depth.density import HerronLangwayDensity
 from alps_app.io.radargram import Radargram
-from alps_app.picking.export import csv_cell, export_layers, layer_table, table_columns
 from alps_app.picking.crossovers import crossovers_with
+from alps_app.picking.export import csv_cell, export_layers, layer_table, table_columns
 from alps_app.picking.layers import Layer, LayerSet
 
 N_TRACES = 20_000
