@@ -20,6 +20,10 @@ Policies held here, once:
   continue from the current file into the next one, or through every following file of the
   transect and folder, opened or not. A file that already has layers (opened, or with a saved
   session) keeps them; only layers it does not have yet are added, as one undoable step.
+* **Depth model** (:attr:`Transect.depth_model`, :meth:`Transect.set_depth_model`): one per
+  transect, held by every opened file's layers (so each session saves it); the first file
+  opened brings the model of its session, every file opened after it gets the transect's, and
+  a change is one undoable step (:class:`SetDepthModel`).
 * **Recovery** (:meth:`Transect.autosave`, :meth:`Transect.recovered_layersets`): files with
   unsaved edits are written to a :class:`~alps_app.picking.session.RecoveryStore`; a clean save
   removes a file's recovery state. :mod:`alps_app.picking.autosave` says *when* to autosave.
@@ -33,18 +37,20 @@ from __future__ import annotations
 
 import logging
 import os
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 from psygnal import Signal
 
+from alps_app.depth import DepthModel
 from alps_app.errors import ALPSError, ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import ProcessingStep, Radargram
 from alps_app.picking.commands import Command, CommandStack, ImportLayers
-from alps_app.picking.layer_sources import read_layer_source
+from alps_app.picking.export import GIS_SUFFIXES, export_layers
+from alps_app.picking.layer_sources import SESSION_SUFFIXES, read_layer_source
 from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.propagation import PropagationCancelled, propagate_layerset
 from alps_app.picking.reprocess import ReplaceData, map_layerset, with_source_traces
@@ -69,6 +75,17 @@ def session_path(
     """The session file of ``radargram_path``: ``<stem>_layers.h5`` beside it or in ``folder``."""
     p = Path(radargram_path)
     return (Path(folder) if folder is not None else p.parent) / f"{p.stem}{SESSION_SUFFIX}"
+
+
+def write_layers(path: str | os.PathLike[str], layerset: LayerSet, crs: str | None = None) -> Path:
+    """Write ``layerset`` to ``path``: a session for ``.h5``/``.hdf5``, else an export
+    (:func:`~alps_app.picking.export.export_layers`: CSV, GeoJSON, KML, ALPS ``.mat``,
+    GeoPackage, Shapefile; ``crs`` as there)."""
+    if Path(path).suffix.lower() in SESSION_SUFFIXES:
+        if crs is not None:
+            raise ALPSParameterError("a session file keeps WGS84 positions; --crs does not apply")
+        return save_session(path, layerset)
+    return export_layers(path, layerset, crs)
 
 
 def _same_kind(path: Path) -> list[Path]:
@@ -181,13 +198,6 @@ class FileState:
         self.layerset = layerset
         self.distance = radargram.distance_m()
 
-    def set_permittivity(self, value: float) -> None:
-        """Use relative permittivity ``value`` for depths of this file (display and exports)."""
-        if self.radargram is None or self.layerset is None:
-            return
-        self.radargram = replace(self.radargram, permittivity=float(value))
-        self.layerset.attach(self.radargram)
-
 
 def read_layers_file(path: str | os.PathLike[str], layerset: LayerSet) -> tuple[Layer, ...]:
     """The layers of a session, ALPS layer file or ImpDAR file, to import into ``layerset``.
@@ -240,6 +250,32 @@ class Propagation:
     session_path: Path | None = None
 
 
+class SetDepthModel(Command):
+    """Make ``model`` the depth model of a transect and of every opened file's layers.
+
+    ``model`` None is the constant permittivity of each radargram's header. Undo gives every
+    file the model it had (files opened since then: the transect's previous model).
+    """
+
+    def __init__(self, transect: Transect, model: DepthModel | None) -> None:
+        layerset = transect.layerset
+        if layerset is None:
+            raise ALPSParameterError("open a file before choosing its depth model")
+        super().__init__(layerset, "Set the depth model")
+        self.transect = transect
+        self.model = model
+        self.previous = transect.depth_model
+        self.before = {id(ls): ls.chosen_depth_model for ls in transect.opened_layersets()}
+
+    def do(self) -> None:
+        self.transect.apply_depth_model(self.model, lambda _layerset: self.model)
+
+    def undo(self) -> None:
+        self.transect.apply_depth_model(
+            self.previous, lambda layerset: self.before.get(id(layerset), self.previous)
+        )
+
+
 # --- the transect ------------------------------------------------------------------------------
 class Transect:
     """The files of one transect, the current one, and what is done to them.
@@ -265,8 +301,11 @@ class Transect:
         File ``index`` got its data and layers.
     file_state_changed(index)
         Saved, recovered or re-processed: titles and "unsaved" marks must be refreshed.
+    depth_model_changed(model)
+        The transect's depth model changed (None: each radargram's permittivity).
     """
 
+    depth_model_changed = Signal(object)
     files_changed = Signal()
     current_changed = Signal(int)
     file_loaded = Signal(int)
@@ -286,6 +325,7 @@ class Transect:
         self.undo_limit = undo_limit
         self.files: list[FileState] = []
         self.current = -1
+        self.depth_model: DepthModel | None = None
         self._recovered: dict[str, LayerSet] = {}
         self._raw: dict[Path, Radargram] = {}
         self._processed: dict[Path, Radargram] = {}
@@ -305,6 +345,19 @@ class Transect:
         first = FileState(Path(layerset.ref.source), layerset=layerset)
         transect.files = [first, *(transect._new_file(p) for p in paths)]
         transect.current = 0
+        transect.depth_model = layerset.chosen_depth_model
+        return transect
+
+    @classmethod
+    def of_layers(cls, layersets: Sequence[LayerSet]) -> Transect:
+        """A transect of files known by their layers only (sessions, their data not loaded),
+        the first one current, with its depth model: what ``alps-cli export`` writes."""
+        if not layersets:
+            raise ALPSParameterError("a transect needs the layers of at least one file")
+        transect = cls(use_sessions=False)
+        transect.files = [FileState(Path(ls.ref.source), layerset=ls) for ls in layersets]
+        transect.current = 0
+        transect.depth_model = layersets[0].chosen_depth_model
         return transect
 
     # --- access -------------------------------------------------------------------------------
@@ -350,6 +403,7 @@ class Transect:
         """
         self.files = [self._new_file(p) for p in paths]
         self.current = -1
+        self.depth_model = None
         self._recovered = {str(Path(k)): v for k, v in (recovered or {}).items()}
         self.files_changed.emit()
 
@@ -381,6 +435,7 @@ class Transect:
             rg = process_like(rg, layerset.ref.history, task.sub(0.1, 0.9))
             layerset.attach(rg)
         layerset.prepared()
+        layerset.content_hash()  # here, not in the first autosave: ~1 s per 300 MB of data
         warm_up()
         task.progress(1.0, f"Loaded {path.name}")
         return OpenedFile(rg, layerset, source, recovered)
@@ -388,6 +443,9 @@ class Transect:
     def attach(self, index: int, opened: OpenedFile) -> FileState:
         """Give file ``index`` the data and layers read by :meth:`read` or :meth:`read_next`."""
         f = self._file(index)
+        if self.depth_model is None and not self.opened_layersets():
+            self.depth_model = opened.layerset.chosen_depth_model
+        opened.layerset.chosen_depth_model = self.depth_model
         f.set_data(opened.radargram, opened.layerset)
         f.session_path = opened.session_path
         f.recovered = opened.recovered
@@ -498,7 +556,25 @@ class Transect:
         reader: Reader | None = None,
     ) -> list[Propagation]:
         """Propagate the current file's layers through the files ``targets`` (default: all
-        following ones, :meth:`following`), in order. Does not change the model; any thread.
+        following ones, :meth:`following`), in order: :meth:`iter_propagate_following`, all
+        files at once."""
+        return list(
+            self.iter_propagate_following(
+                targets, task, keep_radargrams=keep_radargrams, reader=reader
+            )
+        )
+
+    def iter_propagate_following(
+        self,
+        targets: Sequence[int] | None = None,
+        task: Task | None = None,
+        *,
+        keep_radargrams: bool = True,
+        reader: Reader | None = None,
+    ) -> Iterator[Propagation]:
+        """Propagate the current file's layers through the files ``targets`` (default: all
+        following ones, :meth:`following`), yielding each file's :class:`Propagation` as soon
+        as it is done. Does not change the model; any thread.
 
         Each file continues from the one before it as it will be after propagation: a file that
         has layers (opened, or with a saved session) keeps them and gets only the layers it does
@@ -519,7 +595,7 @@ class Transect:
             raise ALPSParameterError("there are no layers to propagate")
         targets = self.following() if targets is None else list(targets)
         history = first.ref.history
-        previous, out = first, []
+        previous = first
         for k, index in enumerate(targets):
             if task.cancelled:
                 raise PropagationCancelled(
@@ -551,13 +627,15 @@ class Transect:
                     link=existing.link or propagated.link,
                     uid=existing.uid,
                 )
-            out.append(Propagation(index, None if f.loaded else rg, chain, new, source))
+            kept = None if f.loaded or not keep_radargrams else rg
             if not keep_radargrams:
                 chain.detach()
-                out[-1] = replace(out[-1], radargram=None)
             previous = chain
-            task.progress((k + 1) / len(targets), f"Propagated {k + 1} of {len(targets)} files")
-        return out
+            yield Propagation(index, kept, chain, new, source)  # the caller keeps it, then:
+            task.progress(
+                (k + 1) / len(targets),
+                f"Propagated {k + 1} of {len(targets)} files ({f.path.name})",
+            )
 
     def attach_propagated(self, results: Iterable[Propagation]) -> int:
         """Add the layers of :meth:`propagate_following` to the files, one undoable step each.
@@ -586,6 +664,26 @@ class Transect:
     def propagate_all(self, task: Task | None = None) -> int:
         """Propagate through every following file of the transect and folder (headless use)."""
         return self.attach_propagated(self.propagate_following(task=task))
+
+    # --- depth model ------------------------------------------------------------------------------
+    def opened_layersets(self) -> list[LayerSet]:
+        """The layers of every opened file."""
+        return [f.layers for f in self.files if f.loaded]
+
+    def set_depth_model(self, model: DepthModel | None) -> None:
+        """Make ``model`` the depth model of the transect (None: each radargram's permittivity),
+        as one undoable step of the current file."""
+        self.push(SetDepthModel(self, model))
+
+    def apply_depth_model(
+        self, model: DepthModel | None, of_file: Callable[[LayerSet], DepthModel | None]
+    ) -> None:
+        """Set the transect's model and each opened file's (``of_file(layers)``); the step
+        :class:`SetDepthModel` does and undoes."""
+        self.depth_model = model
+        for layerset in self.opened_layersets():
+            layerset.chosen_depth_model = of_file(layerset)
+        self.depth_model_changed.emit(model)
 
     # --- editing, processing ----------------------------------------------------------------------
     def push(self, command: Command, index: int | None = None) -> None:
@@ -640,6 +738,29 @@ class Transect:
             self.file_state_changed.emit(i)
 
         f.stack.push(ReplaceData(f, rg, layerset, text, changed))
+
+    # --- exporting ------------------------------------------------------------------------------
+    def export(self, path: str | os.PathLike[str], crs: str | None = None) -> Path:
+        """Write the layers of the transect's files to ``path``, the format by its suffix.
+
+        A GeoPackage/Shapefile holds every file that has layers, projected to the CRS ``crs``
+        names for all their positions together (WGS84 without it); any other format
+        (:func:`write_layers`) holds one file's layers, so only a transect of one such file
+        can be written to it. Returns the file written (the picks Shapefile for ``.shp``).
+        """
+        layersets = [f.layerset for f in self.files if f.layerset is not None]
+        if not layersets:
+            raise ALPSParameterError("no file of the transect has layers to export")
+        if Path(path).suffix.lower() in GIS_SUFFIXES:
+            from alps_app.picking.gis_export import transect_crs, write_gis
+
+            return write_gis(path, layersets, transect_crs(layersets, crs))
+        if len(layersets) > 1:
+            raise ALPSParameterError(
+                f"the layers of several files are exported together to "
+                f"{' or '.join(GIS_SUFFIXES)} only"
+            )
+        return write_layers(path, layersets[0], crs)
 
     # --- saving and recovery ----------------------------------------------------------------------
     def save(self, index: int | None = None, path: str | os.PathLike[str] | None = None) -> Path:
