@@ -27,7 +27,12 @@ from alps_app.picking.export import export_layers
 from alps_app.picking.folder_propagation import FolderPropagation, propagate_through_folder
 from alps_app.picking.layer_import import ReplaceLayers, as_copies, loaded_twins
 from alps_app.picking.layers import LayerSet
-from alps_app.picking.transect import Transect, read_layers_file, session_path
+from alps_app.picking.transect import (
+    NewerSessionError,
+    Transect,
+    read_layers_file,
+    session_path,
+)
 from alps_app.processing import load_recipe
 from alps_app.processing.summary import describe_change
 
@@ -281,7 +286,13 @@ class FileWorkflow:
 
     def _save_to(self, path: Path | None) -> bool:
         try:
-            written = self.transect.save(path=path)
+            try:
+                written = self.transect.save(path=path)
+            except NewerSessionError as newer:
+                if not dialogs.confirm(self._parent, "Replace a newer session?", str(newer)):
+                    self.host.say("Not saved: every edit is kept in memory; try Save Layers As.")
+                    return False
+                written = self.transect.save(path=path, overwrite_newer=True)
         except (ALPSError, OSError) as exc:
             self.host.say("Not saved: every edit is kept in memory; try Save Layers As.")
             show_error(self._parent, exc)

@@ -27,6 +27,10 @@ Policies held here, once:
 * **Recovery** (:meth:`Transect.autosave`, :meth:`Transect.recovered_layersets`): files with
   unsaved edits are written to a :class:`~alps_app.picking.session.RecoveryStore`; a clean save
   removes a file's recovery state. :mod:`alps_app.picking.autosave` says *when* to autosave.
+* **Never over newer layers** (:meth:`Transect.save`): Save Layers refuses, with
+  :class:`NewerSessionError`, to replace a session file written after the layers in memory
+  were in step with it (a stale recovery accepted after the session was saved again, or
+  another program's save); the caller asks, then saves with ``overwrite_newer=True``.
 
 Long work (reading, processing, propagating) is split into a pure ``read_*`` / ``process``
 part that may run on a worker thread and takes a :class:`~alps_app.progress.Task`, and an
@@ -37,6 +41,7 @@ from __future__ import annotations
 
 import logging
 import os
+import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -117,6 +122,47 @@ def process_like(
     return apply_recipe(rg, recipe, task=task) if len(recipe) else rg
 
 
+class NewerSessionError(ALPSError):
+    """Save Layers would replace a session file written after the layers in memory.
+
+    Attributes
+    ----------
+    path
+        The session file.
+    saved_at
+        Its modification time, POSIX s.
+    synced_at
+        Up to when the layers hold its saved states (None: they never did).
+    recovered
+        The layers come from a recovery file.
+    """
+
+    def __init__(
+        self, path: Path, saved_at: float, synced_at: float | None, recovered: bool
+    ) -> None:
+        self.path, self.saved_at, self.synced_at = path, saved_at, synced_at
+        self.recovered = recovered
+        saved = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(saved_at))
+        if recovered and synced_at is not None:
+            when = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(synced_at))
+            these = f"the recovered layers (autosaved {when})"
+        elif synced_at is not None:
+            these = "the layers being saved"
+        else:
+            these = "these new layers"
+        super().__init__(
+            f"{path} was saved {saved}, after {these}; saving would replace newer layers"
+        )
+
+
+def _modified_at(path: Path) -> float | None:
+    """Modification time of ``path`` (POSIX s), None when there is no such file."""
+    try:
+        return path.stat().st_mtime
+    except OSError:
+        return None
+
+
 # --- one file ----------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class OpenedFile:
@@ -127,9 +173,12 @@ class OpenedFile:
     radargram, layerset
         The data as shown (processed like the layers) and its layers.
     session_path
-        Session file the layers came from (None: new or recovered layers).
+        Session file the layers came from or, for recovered layers, belong to (None: new).
     recovered
         The layers come from a recovery file.
+    synced_at
+        POSIX time up to which the layers hold every saved state of ``session_path``: its
+        modification time when read from it, the autosave time when recovered (None: new).
     propagated
         Layers continued from the previous file, added as one undoable step by ``attach``.
     """
@@ -139,6 +188,7 @@ class OpenedFile:
     session_path: Path | None = None
     recovered: bool = False
     propagated: tuple[Layer, ...] = ()
+    synced_at: float | None = None
 
 
 @dataclass(eq=False)
@@ -157,6 +207,9 @@ class FileState:
         Session file the layers were loaded from or last saved to (None: never saved).
     recovered
         The layers were restored from a recovery file and not saved since.
+    synced_at
+        POSIX time up to which the layers hold every saved state of the session file (see
+        :attr:`OpenedFile.synced_at`); a session file changed later is newer than them.
     distance
         Along-track distance of every trace (m), cached when the data are attached.
     """
@@ -167,6 +220,7 @@ class FileState:
     layerset: LayerSet | None = None
     session_path: Path | None = None
     recovered: bool = False
+    synced_at: float | None = None
     distance: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
@@ -327,6 +381,7 @@ class Transect:
         self.current = -1
         self.depth_model: DepthModel | None = None
         self._recovered: dict[str, LayerSet] = {}
+        self._recovery_entries: dict[str, RecoveryEntry] = {}
         self._raw: dict[Path, Radargram] = {}
         self._processed: dict[Path, Radargram] = {}
 
@@ -423,9 +478,13 @@ class Transect:
         rg = self.reader(path)
         layerset = self._recovered.get(str(path))
         recovered = layerset is not None
-        source = None
+        source, synced = None, None
+        entry = self._recovery_entries.get(str(path)) if recovered else None
+        if entry is not None:
+            source, synced = entry.session_path, entry.saved_at
         own = session_path(path)
         if layerset is None and self.use_sessions and own.is_file():
+            synced = _modified_at(own)
             layerset, source = load_session(own), own
         if layerset is None:
             if history is not None:
@@ -438,7 +497,7 @@ class Transect:
         layerset.content_hash()  # here, not in the first autosave: ~1 s per 300 MB of data
         warm_up()
         task.progress(1.0, f"Loaded {path.name}")
-        return OpenedFile(rg, layerset, source, recovered)
+        return OpenedFile(rg, layerset, source, recovered, synced_at=synced)
 
     def attach(self, index: int, opened: OpenedFile) -> FileState:
         """Give file ``index`` the data and layers read by :meth:`read` or :meth:`read_next`."""
@@ -449,6 +508,7 @@ class Transect:
         f.set_data(opened.radargram, opened.layerset)
         f.session_path = opened.session_path
         f.recovered = opened.recovered
+        f.synced_at = opened.synced_at
         self._recovered.pop(str(f.path), None)
         if opened.propagated:
             f.stack.push(propagate_command(opened.layerset, opened.propagated))
@@ -763,19 +823,41 @@ class Transect:
         return write_layers(path, layersets[0], crs)
 
     # --- saving and recovery ----------------------------------------------------------------------
-    def save(self, index: int | None = None, path: str | os.PathLike[str] | None = None) -> Path:
-        """Save the layers of a file as a session: to ``path``, else where they were loaded from
-        or last saved, else :func:`session_path`. The recovery state of the file is removed.
+    def save(
+        self,
+        index: int | None = None,
+        path: str | os.PathLike[str] | None = None,
+        *,
+        overwrite_newer: bool = False,
+    ) -> Path:
+        """Save the layers of a file as a session: to ``path``, else where they were loaded from,
+        belong to (recovered layers) or were last saved, else :func:`session_path`. The
+        recovery state of the file is removed.
 
-        A failing save raises (``ALPSError`` or ``OSError``) and leaves everything in memory as
-        it was, the edits still marked unsaved.
+        Without ``path`` (Save Layers), a session file written after the layers were in step
+        with it (:attr:`FileState.synced_at`) is not replaced unless ``overwrite_newer``: a
+        stale recovery accepted after a later save would otherwise destroy the newer layers.
+        An explicit ``path`` (Save As, whose dialog asks) is written as given.
+
+        Raises
+        ------
+        NewerSessionError
+            The session file is newer than the layers (nothing written; ask, then save again
+            with ``overwrite_newer=True``).
+        ALPSError, OSError
+            The save failed; everything in memory is as it was, the edits still unsaved.
         """
         i = self.current if index is None else index
         f = self._loaded(i)
         target = Path(path) if path is not None else (f.session_path or session_path(f.path))
+        if path is None and not overwrite_newer:
+            saved_at = _modified_at(target)
+            if saved_at is not None and (f.synced_at is None or saved_at > f.synced_at):
+                raise NewerSessionError(target, saved_at, f.synced_at, f.recovered)
         written = save_session(target, f.layers)
         f.session_path = written
         f.recovered = False
+        f.synced_at = _modified_at(written)
         f.stack.set_clean()
         self._discard(f.layers.uid)
         self.file_state_changed.emit(i)
@@ -827,6 +909,8 @@ class Transect:
                 found[entry.source] = self.recovery.load(entry)
             except ALPSError as exc:
                 errors.append(exc)
+                continue
+            self._recovery_entries[str(Path(entry.source))] = entry
         return found, errors
 
     def discard_recovery(self) -> None:

@@ -7,6 +7,8 @@ and against the picking core called directly.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 import shiboken6
@@ -15,10 +17,11 @@ from PySide6.QtGui import QUndoStack
 from PySide6.QtTest import QTest
 
 from alps_app.picking.autosave import AutosavePolicy
-from alps_app.picking.commands import MovePoint
+from alps_app.picking.commands import AddLayer, MovePoint
 from alps_app.picking.propagation import propagate_layerset
+from alps_app.picking.session import load_session
 from alps_app.picking.tracer import retrace, trace_layer
-from alps_app.picking.transect import session_path
+from alps_app.picking.transect import Transect, session_path
 from tests.gui.gui_driver import (
     LAYER,
     SEED_TRACE,
@@ -212,6 +215,43 @@ def test_crash_then_recovery_restores_edits(qtbot, make_window, transect, answer
     assert tab.current_layerset().snapshot() == edited
     assert tab.state.modified, "restored edits are unsaved until saved"
     assert not session_path(transect[0]).exists()
+
+
+@pytest.mark.parametrize("replace", [False, True])
+def test_saving_a_stale_recovery_asks_before_replacing_the_newer_session(
+    qtbot, make_window, transect, answers, tmp_path, replace
+):
+    crashed = make_window(register=False)
+    tab = tab_of(crashed)
+    open_first(qtbot, tab, transect)
+    seed_by_click(qtbot, tab, transect)
+    recovery = tmp_path / "recovery"
+    qtbot.waitUntil(lambda: any(recovery.glob("*")), timeout=10_000)
+    crashed.hide()
+    crashed.deleteLater()  # killed: the recovery file stays
+    qtbot.waitUntil(lambda: not shiboken6.isValid(crashed))
+    time.sleep(0.05)
+    newer = Transect()  # then the file is picked again elsewhere and saved
+    newer.open(transect[:1])
+    newer.push(AddLayer(newer.layerset, (0, 120), N=100, H=10, P=4))
+    newer.push(AddLayer(newer.layerset, (0, 300), N=100, H=10, P=4))
+    saved = newer.save()
+    saved_bytes = saved.read_bytes()
+
+    tab = tab_of(make_window())
+    assert tab.offer_recovery()  # the user accepts the stale recovery...
+    tab.wait_idle()
+    recovered = tab.current_layerset().snapshot()
+    answers["confirm"] = replace
+    asked = len(answers["asked"])
+    assert tab.save_layers() is replace  # ...and saves: asked first
+    assert answers["asked"][asked:] == ["confirm"]
+    if replace:
+        assert load_session(saved).snapshot() == recovered
+        assert not tab.state.modified
+    else:
+        assert saved.read_bytes() == saved_bytes, "the newer session is intact"
+        assert tab.state.modified and tab.current_layerset().snapshot() == recovered
 
 
 def test_next_file_comes_from_the_folder_on_one_distance_axis(

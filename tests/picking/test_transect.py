@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ from alps_app.picking.commands import AddLayer, DeleteLayer, MovePoint
 from alps_app.picking.propagation import PropagationCancelled, propagate_layerset
 from alps_app.picking.session import RecoveryStore, load_session
 from alps_app.picking.transect import (
+    NewerSessionError,
     Transect,
     next_in_folder,
     session_path,
@@ -165,6 +167,53 @@ def test_autosave_recovery_and_clean_save(files, tmp_path):
     restart.save()
     assert restart.recovery_entries() == [] and not restart.state.modified
     assert load_session(session_path(files[0])).snapshot() == crashed
+
+
+def test_saving_a_stale_recovery_asks_before_replacing_a_newer_session(files, tmp_path):
+    store = RecoveryStore(tmp_path / "recovery")
+    crashed = Transect(store)
+    crashed.open(files[:1])
+    seed(crashed, LAYERS[0])
+    assert crashed.autosave() == []  # ... and the app is killed
+    time.sleep(0.05)
+    later = Transect()  # another run picks two layers and saves them: the newer session
+    later.open(files[:1])
+    seed(later, LAYERS[0])
+    seed(later, LAYERS[1])
+    newer = later.save()
+    newer_bytes = newer.read_bytes()
+
+    restart = Transect(store)
+    entries = restart.recovery_entries()
+    assert entries[0].older_than_session is False  # the recovery belongs to no saved file...
+    layersets, _ = restart.recovered_layersets(entries)
+    restart.open(sorted(layersets), recovered=layersets)  # ...and the user accepts it
+    assert len(restart.layerset) == 1
+    with pytest.raises(NewerSessionError, match="recovered layers") as info:
+        restart.save()
+    assert info.value.path == newer and info.value.recovered
+    assert newer.read_bytes() == newer_bytes, "the newer session was not touched"
+    assert restart.state.modified and restart.recovery_entries()
+    assert restart.save(overwrite_newer=True) == newer  # the user said yes
+    assert len(load_session(newer)) == 1 and not restart.recovery_entries()
+    restart.push(AddLayer(restart.layerset, (0, 100), N=100, H=10, P=4))
+    restart.save()  # in step with the file it wrote: no question
+
+
+def test_save_layers_never_replaces_a_session_another_program_wrote_meanwhile(files):
+    mine = Transect()
+    mine.open(files[:1])
+    seed(mine, LAYERS[1])
+    other = Transect()  # a second window (or alps-cli propagate) on the same file
+    other.open(files[:1])
+    seed(other, LAYERS[0])
+    seed(other, LAYERS[1])
+    theirs = other.save()
+    with pytest.raises(NewerSessionError, match="these new layers"):
+        mine.save()
+    assert len(load_session(theirs)) == 2
+    assert mine.save(path=theirs) == theirs  # Save As, whose dialog asked: written as told
+    assert len(load_session(theirs)) == 1
 
 
 def test_failed_autosave_and_save_keep_the_edits(files, tmp_path):
