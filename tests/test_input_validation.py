@@ -151,3 +151,55 @@ def test_idea_replay_refuses_non_finite_settings(capsys, option, value):
         rover_cli(["idea", "replay", str(log), option, value])
     assert stop.value.code == 2
     assert "finite" in capsys.readouterr().err
+
+
+def _log_with_absurd_speeds(tmp_path, value: str):
+    """The sample immobilization log with ``value`` as speed and torque over 9 samples."""
+    from alps_app.resources import sample_data_path
+
+    lines = sample_data_path("rover_logs", "immobilization_run.csv").read_text().splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("t,"))
+    columns = lines[header].split(",")
+    out = lines[: header + 1]
+    for k, line in enumerate(lines[header + 1 :]):
+        row = line.split(",")
+        if 50 < k < 60:
+            row[columns.index("v_X")] = row[columns.index("T_fl")] = value
+        out.append(",".join(row))
+    path = tmp_path / "absurd.csv"
+    path.write_text("\n".join(out) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("options", [[], ["--no-refine"], ["--unconstrained"]])
+def test_identification_on_absurd_speeds_is_a_typed_error_or_a_finite_bank(
+    tmp_path, capsys, options
+):
+    # 1e300 m/s made the refinement fail deep in scipy (and overflowed the fit measure)
+    log = _log_with_absurd_speeds(tmp_path, "1e300")
+    argv = ["idea", "identify", str(log), "--segments", "nominal:0:100,immobilization:100:200"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow warning either
+        code = rover_cli([*argv, "--out", str(tmp_path / "bank.json"), *options])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    if code == 1:
+        assert "segment nominal:0:100" in err and "fit" in err
+    else:
+        assert code == 0
+        from rover_tools.idea.bank import load_bank
+
+        bank = load_bank(tmp_path / "bank.json")
+        assert np.isfinite(bank.phi).all() and np.isfinite(bank.gamma).all()
+
+
+def test_an_integration_step_that_would_take_days_is_refused_before_simulating(tmp_path, capsys):
+    from alps_app.resources import resource_path
+
+    text = resource_path("scenarios", "commanded_stop.toml").read_text()
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(text.replace("[run]\n", "[run]\ndt_s = 1e-7\n", 1))
+    assert rover_cli(["simulate", str(scenario), "--out", str(tmp_path / "log.csv")]) == 1
+    err = capsys.readouterr().err
+    assert "dt_s = 1e-07" in err and "1.4e+08 integration steps" in err and "1,000,000" in err
+    assert not (tmp_path / "log.csv").exists()

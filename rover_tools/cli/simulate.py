@@ -80,7 +80,10 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.csv is not None and same_file(args.csv, args.out):
         raise ParameterError("--csv and --out name the same file")
     scenario = load_scenario(args.scenario)
-    result = simulate(scenario, seed=args.seed).at_rate(scenario.output_rate_Hz)
+    result = simulate(scenario, seed=args.seed, task=_progress_line()).at_rate(
+        scenario.output_rate_Hz
+    )
+    print(file=sys.stderr)
     log = result.to_rover_log()
     written = [write_log(args.out, log)]
     if args.csv:
@@ -89,6 +92,15 @@ def run_simulate(args: argparse.Namespace) -> int:
         written.append(plot_result(result, args.plot, title=scenario.description))
     print(f"{scenario.name}: {result.outcome()}; wrote {', '.join(str(p) for p in written)}")
     return 0
+
+
+def _progress_line() -> Task:
+    """A task that shows its progress on one line of standard error."""
+    return Task(
+        lambda fraction, message: print(
+            f"\r{message} {fraction:4.0%}", end="", file=sys.stderr, flush=True
+        )
+    )
 
 
 def run_monte_carlo(args: argparse.Namespace) -> int:
@@ -103,9 +115,7 @@ def run_monte_carlo(args: argparse.Namespace) -> int:
     check_outputs([("--out", args.out)], [args.scenario])
     scenario = load_scenario(args.scenario)
 
-    task = Task(
-        lambda _fraction, message: print(f"\r{message}", end="", file=sys.stderr, flush=True)
-    )
+    task = _progress_line()
 
     try:
         summaries = run_montecarlo(

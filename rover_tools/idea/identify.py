@@ -27,6 +27,7 @@ log's annotations by :func:`auto_segments`.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -151,10 +152,14 @@ def simulate(phi: float, gamma: np.ndarray, x0: float, inputs: np.ndarray) -> np
 def fit_percent(measured: np.ndarray, simulated: np.ndarray) -> float:
     """Normalised-RMSE fit ``100 (1 - |y - y_sim| / |y - mean(y)|)``, %."""
     measured = np.asarray(measured, dtype=float)
-    spread = np.linalg.norm(measured - measured.mean())
+    deviation, error = measured - measured.mean(), measured - simulated
+    scale = max(float(np.max(np.abs(deviation))), float(np.max(np.abs(error))))
+    if not (math.isfinite(scale) and scale > 0):
+        return float("nan")
+    spread = np.linalg.norm(deviation / scale)  # scaled: no overflow for speeds of 1e300
     if spread == 0:
         return float("nan")
-    return float(100.0 * (1.0 - np.linalg.norm(measured - simulated) / spread))
+    return float(100.0 * (1.0 - np.linalg.norm(error / scale) / spread))
 
 
 def fit_first_order(
@@ -185,20 +190,30 @@ def fit_first_order(
     if not (np.all(np.isfinite(v_x)) and np.all(np.isfinite(inputs))):
         raise ParameterError("a segment holds non-finite samples")
     regressors = np.column_stack((v_x[:-1], inputs[1:]))
-    theta = np.linalg.lstsq(regressors, v_x[1:], rcond=None)[0]
 
     def output_error(params: np.ndarray) -> np.ndarray:
         return simulate(params[0], params[1:], v_x[0], inputs) - v_x
 
-    if group is not None:
-        lower, upper = (np.array(b, dtype=float) for b in GROUP_BOUNDS[group])
-        inside = np.clip(theta, lower, upper)
-        margin = 1e-3 * np.maximum(np.abs(inside), 1e-3)
-        theta = np.minimum(np.maximum(inside, lower + margin), upper - margin)
-        theta = least_squares(output_error, theta, bounds=(lower, upper), method="trf").x
-    elif refine:
-        theta = least_squares(output_error, theta, method="lm").x
-    simulated = simulate(theta[0], theta[1:], v_x[0], inputs)
+    with np.errstate(all="ignore"):  # overflow is judged below, on the result
+        try:
+            theta = np.linalg.lstsq(regressors, v_x[1:], rcond=None)[0]
+            if group is not None:
+                lower, upper = (np.array(b, dtype=float) for b in GROUP_BOUNDS[group])
+                inside = np.clip(theta, lower, upper)
+                margin = 1e-3 * np.maximum(np.abs(inside), 1e-3)
+                theta = np.minimum(np.maximum(inside, lower + margin), upper - margin)
+                theta = least_squares(output_error, theta, bounds=(lower, upper), method="trf").x
+            elif refine:
+                theta = least_squares(output_error, theta, method="lm").x
+            simulated = simulate(theta[0], theta[1:], v_x[0], inputs)
+        except (np.linalg.LinAlgError, ValueError) as exc:  # SVD or residuals not finite
+            raise ParameterError(f"the first-order fit failed ({exc})") from None
+    if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(simulated))):
+        raise ParameterError(
+            "the first-order fit gives no finite model (speeds or inputs of the segment out of "
+            f"range: |v_x| up to {np.max(np.abs(v_x)):.3g} m/s, inputs up to "
+            f"{np.max(np.abs(inputs)):.3g})"
+        )
     return FirstOrderFit(
         phi=float(theta[0]), gamma=np.array(theta[1:]), fit_percent=fit_percent(v_x, simulated)
     )
@@ -312,12 +327,16 @@ def identify_bank(
             else:
                 channels = [(torque[:, w], speed[:, w]) for w in range(len(WHEELS))]
             for wheel_torque, wheel_speed in channels:
-                fit = fit_first_order(
-                    log.v_x[sl],
-                    np.column_stack((wheel_torque, wheel_speed)),
-                    refine=refine,
-                    group=seg.group if constrained else None,
-                )
+                try:
+                    fit = fit_first_order(
+                        log.v_x[sl],
+                        np.column_stack((wheel_torque, wheel_speed)),
+                        refine=refine,
+                        group=seg.group if constrained else None,
+                    )
+                except ParameterError as exc:
+                    where = f"{log.source or 'log'}, segment {seg.group}:{seg.start}:{seg.stop}"
+                    raise ParameterError(f"{where}: {exc}") from None
                 rows[seg.group].append((fit.phi, *fit.gamma, fit.fit_percent))
     task.progress(1.0, "identified")
     if not rows[NOMINAL] or not rows[IMMOBILIZATION]:

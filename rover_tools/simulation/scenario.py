@@ -62,6 +62,10 @@ DEFAULT_TERRAIN = "simulation-sinkage-ratio"
 """Snow preset of the simulations: thesis table 6.2 with the wheel sinkage ratio of eq. 6.14."""
 
 SCENARIO_DIR = ("scenarios",)
+
+MAX_STEPS = 1_000_000
+"""Most integration steps of one run (``duration_s / dt_s``): 10 s at 10 us. About half an hour
+and 400 MB of per-step results; a smaller ``dt_s`` is a typo, not a simulation."""
 """Folder of the scenario presets under ``resources/``."""
 
 
@@ -152,6 +156,13 @@ class Scenario:
                 raise ParameterError(f"scenario {name} must be finite, got {getattr(self, name)}")
         if not (self.duration_s > 0 and self.dt_s > 0 and self.dt_s < self.duration_s):
             raise ParameterError("scenario needs 0 < dt_s < duration_s")
+        steps = self.duration_s / self.dt_s
+        if steps > MAX_STEPS:
+            raise ParameterError(
+                f"scenario run: duration_s = {self.duration_s:g} s at dt_s = {self.dt_s:g} s is "
+                f"{steps:.3g} integration steps, more than {MAX_STEPS:,} (use dt_s >= "
+                f"{self.duration_s / MAX_STEPS:.3g} s; the shipped scenarios use 0.01 s)"
+            )
         if not self.output_rate_Hz > 0:
             raise ParameterError("scenario output_rate_Hz must be > 0")
         stride = round(1.0 / (self.output_rate_Hz * self.dt_s))
