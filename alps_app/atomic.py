@@ -7,7 +7,9 @@ A temporary file is named ``.NAME.RANDOM.HOST-PID.tmp.SUFFIX``: the host and pro
 it. It is removed on every error path of the writer (and on Ctrl-C, and on SIGTERM in the
 command-line programs, which turn it into an exception). A process killed outright cannot remove
 its temporaries; the next write into the same folder removes those whose owner process no
-longer runs on this host (:func:`remove_stale_temporaries`). A failure to write, flush or
+longer runs on this host (:func:`remove_stale_temporaries`), and those of earlier versions
+(``.NAME.RANDOM.tmp.SUFFIX``, no owner in the name) once unmodified for
+:data:`LEGACY_STALE_S`. A failure to write, flush or
 rename raises :class:`~alps_app.errors.ALPSWriteError` naming the destination; the old file is
 left as it was.
 """
@@ -22,6 +24,7 @@ import socket
 import stat
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -72,6 +75,22 @@ _OWNER = re.compile(r"^\..+\.(?P<host>[0-9a-f]{8})-(?P<pid>[0-9]+)\.tmp(\.[^.]*)
 """Name of a temporary file of :func:`atomic_target`: host tag and process id of its owner."""
 
 
+_LEGACY = re.compile(r"^\.(?P<final>.+)\.[a-z0-9_]{8}\.tmp(?P<suffix>\.[^.]*)?$")
+"""Name of a temporary of an earlier version (``tempfile.mkstemp``'s 8 random characters, then
+``.tmp`` and the destination's suffix), which does not record its owner."""
+
+LEGACY_STALE_S = 900.0
+"""Age (s since last modified) after which a temporary of an earlier version is stale: a writer
+writes its temporary in one go and renames it at once, so none is still at work after 15 min."""
+
+
+def _legacy_stale(name: str, modified_at: float, now: float) -> bool:
+    match = _LEGACY.match(name)
+    if match is None or now - modified_at < LEGACY_STALE_S:
+        return False
+    return (match["suffix"] or "") == Path(match["final"]).suffix
+
+
 def _process_running(pid: int) -> bool:
     """True when a process ``pid`` runs on this host (or when that cannot be told)."""
     if sys.platform == "win32" or pid <= 0:
@@ -89,18 +108,27 @@ def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
     """Remove the temporaries in ``folder`` left by writers of this host that were killed.
 
     Only files named by :func:`atomic_target` whose owner process no longer runs on this host
-    are removed; files of running writers, of other hosts and every other file are kept.
-    Returns the removed paths.
+    are removed, and temporaries of earlier versions (named without their owner) unmodified
+    for :data:`LEGACY_STALE_S`; files of running writers, of other hosts and every other file
+    are kept. Returns the removed paths.
     """
     host = _host_tag()
     removed = []
+    now = time.time()
     try:
         entries = list(os.scandir(folder))
     except OSError:
         return removed
     for entry in entries:
         match = _OWNER.match(entry.name)
-        if match is None or match["host"] != host or _process_running(int(match["pid"])):
+        if match is None:
+            try:
+                legacy = _legacy_stale(entry.name, entry.stat(follow_symlinks=False).st_mtime, now)
+            except OSError:
+                continue
+            if not legacy:
+                continue
+        elif match["host"] != host or _process_running(int(match["pid"])):
             continue
         with contextlib.suppress(OSError):
             if entry.is_file(follow_symlinks=False):

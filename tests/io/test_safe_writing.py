@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import numpy as np
@@ -207,3 +208,20 @@ def test_a_gps_less_radargram_written_over_a_positioned_dzt_does_not_inherit_its
     write_dzt(path, radargram_factory(gps=True))  # and a track comes back with its DZT
     assert sorted(p.name for p in tmp_path.iterdir()) == ["X.DZG", "X.DZT"]
     assert read_radargram(path).has_gps
+
+
+def test_temporaries_of_earlier_versions_are_removed_once_stale(tmp_path):
+    # an earlier version named its temporaries ".NAME.RANDOM.tmp.SUFFIX", without the owner
+    old = tmp_path / ".line_layers.h5.k3x_9q2a.tmp.h5"
+    recent = tmp_path / ".a.csv.ab12cd34.tmp.csv"
+    lookalikes = [tmp_path / ".notes.ab12cd34.tmp.txt", tmp_path / ".b.csv.short.tmp.csv"]
+    for path in (old, recent, *lookalikes):
+        path.write_bytes(b"x" * 1000)
+    an_hour_ago = time.time() - 3600
+    for path in (old, *lookalikes):
+        os.utime(path, (an_hour_ago, an_hour_ago))
+    atomic_write(tmp_path / "c.csv", lambda tmp: tmp.write_text("c"))
+    left = sorted(p.name for p in tmp_path.iterdir())
+    # the stale one goes; one written minutes ago may still be at work; a suffix that is not
+    # the destination's, or no 8-character random part, is not ours
+    assert left == sorted([recent.name, *(p.name for p in lookalikes), "c.csv"])
