@@ -29,6 +29,7 @@ from alps_app.picking.layer_import import ReplaceLayers, as_copies, loaded_twins
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.transect import Transect, read_layers_file, session_path
 from alps_app.processing import load_recipe
+from alps_app.processing.recipe import Recipe
 from alps_app.processing.summary import describe_change
 
 log = logging.getLogger(__name__)
@@ -319,8 +320,9 @@ class FileWorkflow:
         if name:
             self.process(name)
 
-    def process(self, recipe_name_or_path: str) -> bool:
-        """Apply a recipe (preset name or file) to the current file in a worker thread.
+    def process(self, recipe_name_or_path: str | Recipe) -> bool:
+        """Apply a recipe (preset name, file or :class:`Recipe`) to the current file in a
+        worker thread.
 
         Processing is one undoable step that keeps the layers (mapped through the change of
         the trace axis); the status line says what changed.
@@ -330,7 +332,11 @@ class FileWorkflow:
         if state is None or self.tasks.busy:
             return False
         try:
-            recipe = load_recipe(recipe_name_or_path)
+            recipe = (
+                recipe_name_or_path
+                if isinstance(recipe_name_or_path, Recipe)
+                else load_recipe(recipe_name_or_path)
+            )
         except ALPSError as exc:
             show_error(self._parent, exc)
             return False

@@ -70,6 +70,7 @@ def build_actions(tab: PickingTab) -> None:
     )
     tab.act_process = a("Apply &Default Recipe", lambda: w.process("default"))
     tab.act_process_file = a("Apply Recipe &File...", w.choose_recipe)
+    tab.act_edit_recipe = a("&Edit Recipe...", tab.edit_recipe, "Ctrl+R")
     tab.mode_actions = {
         mode: mode_action(tab, mode, lambda m=mode: tab.set_mode(m)) for mode in Mode
     }
@@ -112,6 +113,7 @@ def file_actions(tab: PickingTab) -> list[QAction]:
         tab.act_propagate_all,
         tab.act_process,
         tab.act_process_file,
+        tab.act_edit_recipe,
         *tab.mode_actions.values(),
     ]
 
@@ -186,7 +188,7 @@ def build_layout(tab: PickingTab) -> None:
     tab.history.setPlaceholderText("Processing history of the current file")
     process_row = QHBoxLayout()
     process_row.addWidget(b("Process (default)", lambda: w.process("default")))
-    process_row.addWidget(b("Recipe...", w.choose_recipe))
+    process_row.addWidget(b("Edit recipe...", tab.edit_recipe))
     tab.raw_toggle = QCheckBox("Show raw data", tab)
     tab.raw_toggle.setToolTip("Switch between the data as read and as last processed (undoable)")
     tab.raw_toggle.toggled.connect(tab.show_raw)

@@ -28,6 +28,7 @@ from alps_app.gui.map_view import TrackMap
 from alps_app.gui.navigation import shortcuts_html
 from alps_app.gui.picking_layout import build_actions, build_layout, file_actions
 from alps_app.gui.radargram_view import RadargramView
+from alps_app.gui.recipe_editor import open_recipe_editor
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect_view import cursor_readout, layer_curves, sections
 from alps_app.gui.undo_actions import UndoActions
@@ -136,7 +137,7 @@ class PickingTab(QWidget):
                 ],
             ),
             ("&View", list(self.view_actions.values())),
-            ("&Processing", [self.act_process, self.act_process_file]),
+            ("&Processing", [self.act_process, self.act_process_file, self.act_edit_recipe]),
             ("&Help", [self.act_shortcuts]),
         ]
 
@@ -209,6 +210,10 @@ class PickingTab(QWidget):
         rg = self.state.radargram
         self.say(("Raw data" if raw else "Processed data") + f": {rg.n_traces} traces")
         return True
+
+    def edit_recipe(self) -> None:
+        """Open the recipe editor on the current file (Apply processes it, undoably)."""
+        open_recipe_editor(self)
 
     def arm_box_zoom(self) -> None:
         """The next left drag in the view zooms to the rectangle dragged (also: Shift+drag)."""
