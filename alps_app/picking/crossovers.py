@@ -273,6 +273,25 @@ def has_positions(layerset: LayerSet) -> bool:
     return int(np.count_nonzero(np.isfinite(lat) & np.isfinite(lon))) >= 2
 
 
+def _may_cross(a: LayerSet, b: LayerSet, max_distance_m: float) -> bool:
+    """False when the boxes of the two tracks are farther apart than ``max_distance_m`` (a
+    cheap test before comparing the tracks segment by segment). Conservative: a degree of
+    latitude is more than 110 km everywhere, the longitude margin is taken at the box's highest
+    latitude, both doubled; boxes apart in longitude but spanning 180 degrees are compared."""
+    boxes = []
+    for ls in (a, b):
+        lat, lon = ls.ref.latitudes(), ls.ref.longitudes()
+        ok = np.isfinite(lat) & np.isfinite(lon)
+        boxes.append((lat[ok].min(), lat[ok].max(), lon[ok].min(), lon[ok].max()))
+    (s1, n1, w1, e1), (s2, n2, w2, e2) = boxes
+    margin_lat = 2 * max_distance_m / 110_000.0
+    coslat = np.cos(np.radians(min(max(abs(s1), abs(n1), abs(s2), abs(n2)), 89.9)))
+    margin_lon = 2 * max_distance_m / (110_000.0 * coslat)
+    apart_lat = s2 > n1 + margin_lat or s1 > n2 + margin_lat
+    apart_lon = w2 > e1 + margin_lon or w1 > e2 + margin_lon
+    return not (apart_lat or (apart_lon and max(e1, e2) - min(w1, w2) < 180.0))
+
+
 def crossovers_with(
     a: LayerSet,
     others: Sequence[tuple[str, LayerSet]],
@@ -285,7 +304,7 @@ def crossovers_with(
         return []
     out = []
     for name, b in others:
-        if has_positions(b):
+        if has_positions(b) and (b is a or _may_cross(a, b, max_distance_m)):
             found = find_crossings(a, None if b is a else b, max_distance_m)
             out += [FileCrossing(name, b, c) for c in sorted(found, key=lambda c: c.trace_a)]
     return out

@@ -15,6 +15,7 @@ from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.hdf5 import write_radargram_h5
 from alps_app.io.radargram import SPEED_OF_LIGHT_M_PER_NS
+from alps_app.picking import crossovers as crossovers_module
 from alps_app.picking.crossovers import (
     CROSSOVER_COLUMNS,
     crossovers,
@@ -209,3 +210,16 @@ def test_candidates_are_opened_files_and_saved_sessions_of_the_folder(crossing_f
     t.load(1)
     assert [n for n, _ in crossing_candidates(t)[0]] == ["a.h5", "b.h5"]
     assert crossing_candidates(t)[0][1][1] is t.files[1].layers
+
+
+def test_far_files_are_not_compared_segment_by_segment(crossing_files, monkeypatch):
+    a, b, _ = crossing_files
+    far, _ = make_file(2, (30_000, 5_000), (30_000, 5_500), 250, "far.DZT")  # 30 km east
+    near, _ = make_file(2, (380, -161), (380, 337), 250, "near.DZT")  # 22 m east of A's end
+    compared = []
+    real = crossovers_module.find_crossings
+    monkeypatch.setattr(
+        crossovers_module, "find_crossings", lambda x, y, d: compared.append(y) or real(x, y, d)
+    )
+    found = crossovers_with(a, [("far", far), ("b", b), ("near", near)], 30.0)
+    assert [f.other for f in found] == ["b", "near"] and compared == [b, near]
