@@ -3,11 +3,11 @@ traceback, a hang, a crash or a changed input."""
 
 from __future__ import annotations
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.fuzz.harness import FUZZ, files
-from tests.fuzz.samples import NASTY_NUMBERS, seeds
+from tests.fuzz.samples import NASTY_NUMBERS, replace_numbers, seeds
 
 VALUE = st.one_of(
     st.sampled_from(NASTY_NUMBERS),
@@ -123,3 +123,23 @@ def test_rover_tools_simulation_arguments(worker, seed, runs, workers):
     )
     argv = ["montecarlo", "scenario.toml", "--runs", runs, "--workers", workers, "--seed", seed]
     _cli(worker, "rover-tools", [*argv, "--out", "scenario.toml"], "scenario.toml")
+
+
+@settings(FUZZ, max_examples=10)
+@given(
+    numbers=st.lists(st.tuples(st.integers(0, 4000), st.integers(0, 50)), max_size=6),
+    bounds=st.lists(st.one_of(st.integers(-5, 90).map(str), VALUE), min_size=4, max_size=4),
+    refine=st.sampled_from([[], ["--no-refine"], ["--unconstrained"]]),
+)
+def test_rover_tools_idea_identify(worker, numbers, bounds, refine):
+    a, b, c, d = bounds
+    log = replace_numbers(seeds()["log.csv"], numbers)
+    argv = ["idea", "identify", "log.csv", "--segments", f"nominal:{a}:{b},immobilization:{c}:{d}"]
+    worker.run(
+        {
+            "kind": "cli",
+            "prog": "rover-tools",
+            "argv": [*argv, "--out", "identified.json", *refine],
+            "files": files(**{"log.csv": log}),
+        }
+    )

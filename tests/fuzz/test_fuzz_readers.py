@@ -3,6 +3,8 @@ hang, a crash or a changed input."""
 
 from __future__ import annotations
 
+import struct
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -14,13 +16,16 @@ KEEP = st.sampled_from([1.0, 1.0, 1.0, 0.9, 0.5, 0.1, 0.0])
 NUMBERS = st.lists(st.tuples(st.integers(0, 400), st.integers(0, 50)), min_size=1, max_size=4)
 
 
-def _read(worker, reader: str, target: str, content: bytes, **others: bytes) -> None:
+def _read(
+    worker, reader: str, target: str, content: bytes, must_read: bool = False, **others: bytes
+) -> None:
     worker.run(
         {
             "kind": "read",
             "reader": reader,
             "target": target,
             "files": files(**others, **{target: content}),
+            "must_read": must_read,
         }
     )
 
@@ -36,6 +41,41 @@ def test_dzt_with_flipped_bytes(worker, flips, keep):
         flip_bytes(data["rg.DZT"], flips, keep),
         **{"rg.DZG": data["rg.DZG"]},
     )
+
+
+HEADER_FLOATS = (10, 14, 18, 22, 54, 58, 62)
+"""Offsets of the float fields of a DZT header: rates, marks, position, epsr, top, depth."""
+
+FLOAT32 = st.one_of(
+    st.sampled_from([0.0, -0.0, -1.0, 1e-45, 3.4e38, float("nan"), float("inf"), -float("inf")]),
+    st.floats(width=32, allow_nan=True, allow_infinity=True),
+)
+
+
+@settings(FUZZ, max_examples=10)
+@given(
+    floats=st.lists(st.tuples(st.sampled_from(HEADER_FLOATS), FLOAT32), max_size=4),
+    antenna=st.binary(min_size=14, max_size=14),
+    dates=st.binary(min_size=8, max_size=8),
+    system=st.integers(0, 255),
+)
+def test_dzt_header_fields_that_do_not_place_the_samples_never_make_the_file_unreadable(
+    worker, floats, antenna, dates, system
+):
+    raw = bytearray(seeds()["rg.DZT"])
+    for offset, value in floats:
+        struct.pack_into("<f", raw, offset, value)
+    raw[98:112], raw[32:40], raw[113] = antenna, dates, system
+    for reader in ("radargram", "radargram header"):
+        _read(worker, reader, "rg.DZT", bytes(raw), True, **{"rg.DZG": seeds()["rg.DZG"]})
+
+
+@settings(FUZZ, max_examples=10)
+@given(flips=FLIPS, keep=KEEP, newline=st.sampled_from([b"\r\n", b"\n", b"\r", b" \r\n\t"]))
+def test_dzg_with_flipped_bytes_and_any_line_ends(worker, flips, keep, newline):
+    dzg = flip_bytes(seeds()["rg.DZG"].replace(b"\r\n", newline), flips, keep)
+    _read(worker, "gps", "rg.DZG", dzg)
+    _read(worker, "radargram header", "rg.DZT", seeds()["rg.DZT"], True, **{"rg.DZG": dzg})
 
 
 @FUZZ

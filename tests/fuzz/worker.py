@@ -3,7 +3,8 @@
 A case writes its files into a fresh folder, then either reads one of them with a reader of
 the project or runs a command-line verb, and reports ``ok`` (success or a typed error),
 ``traceback`` (any other exception, or a traceback printed on standard error), ``hang`` (the
-alarm fired) or ``changed`` (an input file differs afterwards). A crash of the process is
+alarm fired), ``changed`` (an input file differs afterwards) or, for a case marked
+``must_read``, ``refused`` (a typed error where the file must be read). A crash of the process is
 seen by the parent as a signal exit.
 """
 
@@ -35,6 +36,7 @@ def _alarm(_signum, _frame):
 
 def _readers():
     from alps_app.io import read_gps, read_radargram
+    from alps_app.io.formats import read_radargram_and_format
     from alps_app.picking.session import load_session
     from alps_app.processing import load_recipe
     from rover_tools.idea.bank import load_bank
@@ -45,6 +47,7 @@ def _readers():
 
     return {
         "radargram": read_radargram,
+        "radargram header": lambda path: read_radargram_and_format(path, header_only=True),
         "gps": read_gps,
         "session": load_session,
         "recipe": load_recipe,
@@ -85,8 +88,9 @@ def run_case(case: dict, readers: dict, typed: tuple) -> dict:
                     readers[case["reader"]](folder / case["target"])
                 else:
                     _run_cli(case["prog"], case["argv"])
-        except typed:
-            pass
+        except typed as exc:
+            if case.get("must_read"):  # a file every reader must accept
+                outcome, detail = "refused", str(exc)
         except SystemExit as stop:
             if stop.code not in (0, 1, 2, None, 130):
                 outcome, detail = "traceback", f"exit code {stop.code!r}"
