@@ -80,6 +80,12 @@ def run(args: argparse.Namespace) -> int:
         raise ALPSParameterError(f"--out must end in one of {', '.join(OUTPUT_SUFFIXES)}")
     check_output(args, out, args.input, args.recipe, args.depth_model)
     rg = read_processed(args.input, args.recipe)
+    for name in ("N", "H", "P"):  # a window past the trace would only exhaust the memory
+        if getattr(args, name) > rg.n_samples:
+            raise ALPSParameterError(
+                f"--{name} {getattr(args, name)}: larger than the {rg.n_samples} samples of a "
+                f"trace of {args.input}"
+            )
     layerset = LayerSet(radargram=rg)
     apply_depth_model(args, [layerset])
     for seed in args.seed:

@@ -86,6 +86,8 @@ def test_errors_are_one_line(tmp_path, sample_files, capsys):
         ["trace", str(bad), "--seed", "0:10", "--out", out],
         ["trace", rg, "--seed", "0:99999", "--out", out],
         ["trace", rg, "--seed", "0:10", "--N", "7", "--out", out],
+        ["trace", rg, "--seed", "0:10", "--N", "1000000000", "--out", out],  # was 16 GB
+        ["trace", rg, "--seed", "0:10", "--H", "100000", "--out", out],
         ["trace", rg, "--seed", "0:10", "--out", str(tmp_path / "a.txt")],
         ["export", str(tmp_path / "missing.h5"), "--out", out],
     ]
