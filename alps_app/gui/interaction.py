@@ -18,6 +18,7 @@ import numpy as np
 from PySide6.QtCore import QObject, Qt, Signal
 
 from alps_app.gui.radargram_view import RadargramView
+from alps_app.gui.surface_drag import SurfaceDrag
 from alps_app.picking.commands import (
     AddLayer,
     DeleteLayer,
@@ -57,8 +58,8 @@ INSTRUCTIONS = {
     Mode.DELETE: "Click near the layer to delete; you will be asked to confirm. Esc ends the mode.",
     Mode.MODIFY: "1. Click a point on the layer to fix. 2. Drag a box over the traces to "
     "recompute. 3. Press Enter to retrace them. Ctrl+click a point to move it. Esc cancels.",
-    Mode.MOVE: "Click (or drag) a point of a layer, then click its new location. "
-    "Esc ends the mode.",
+    Mode.MOVE: "Click (or drag) a point of a layer, then click its new location; drag the "
+    "dashed surface line to redraw the surface. Esc ends the mode.",
     Mode.SMOOTH: "Click near the layer to smooth (Gaussian, 10 traces); you will be asked to "
     "confirm. Esc ends the mode.",
 }
@@ -124,6 +125,7 @@ class PickingInteraction(QObject):
         view.viewbox.dragMoved.connect(self._on_drag)
         view.viewbox.dragFinished.connect(self._on_drag_finished)
         view.viewbox.setMenuEnabled(False)
+        self.surface = SurfaceDrag(view, host)
 
     # --- modes ---------------------------------------------------------------------------
     def set_mode(self, mode: Mode | str) -> None:
@@ -303,6 +305,8 @@ class PickingInteraction(QObject):
         trace, row = point
         if self.mode == Mode.MOVE:
             layer_id = self.layer_near(trace, row)
+            if layer_id is None:
+                return self.surface.starts(x, y)
         elif self.sel.layer_id is not None and self._near_pick(self.sel.layer_id, trace, row):
             layer_id = self.sel.layer_id
         else:
@@ -321,12 +325,16 @@ class PickingInteraction(QObject):
         return pick >= 0 and abs(pick - row) <= 0.5 * PICK_TOLERANCE_PX * max(px_rows, 1e-9)
 
     def _on_drag(self, x0: float, y0: float, x1: float, y1: float) -> None:
-        if self.sel.dragging:
+        if self.surface.active:
+            self.surface.moved(x1, y1)
+        elif self.sel.dragging:
             self._drag_point(y1)
         else:
             self.view.set_box(x0, y0, x1, y1)
 
     def _on_drag_finished(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        if self.surface.active:
+            return self.surface.finished(x1, y1)
         if self.sel.dragging:
             self._drag_point(y1)
             self.sel.dragging = False

@@ -216,6 +216,14 @@ class RadargramView(pg.PlotWidget):
         """Surface row of every trace of a displayed section."""
         return self._surfaces[self._index_of(section)]
 
+    def set_surface(self, section: Section, surface: np.ndarray) -> None:
+        """Redraw the surface line of a displayed section (the axes count from it)."""
+        index = self._index_of(section)
+        self._surfaces[index] = np.asarray(surface, dtype=float)
+        self._surface_lines[index].set_data(section.x_offset, self._surfaces[index])
+        self._update_images()
+        self._update_axes()
+
     def _update_images(self, *_args: object) -> None:
         """Redraw the visible part of every section at screen resolution."""
         rect = self.viewbox.viewRect()

@@ -186,6 +186,9 @@ class RadargramRef:
     surface_row
         Row of the snow surface (the direct-wave pick) in every trace, from which two-way time
         and depth are measured (:mod:`alps_app.processing.surface`); None: ``time_zero_sample``.
+    surface_edited
+        True once the user edited the surface: processing then carries it over to the new
+        traces instead of detecting it again.
     content_hash
         BLAKE2b digest of the picked-on data ("" until :meth:`LayerSet.content_hash` computes
         it).
@@ -205,6 +208,7 @@ class RadargramRef:
     history: tuple[ProcessingStep, ...] = ()
     surface_row: np.ndarray | None = None
     content_hash: str = ""
+    surface_edited: bool = False
 
     @classmethod
     def from_radargram(cls, rg: Radargram, surface_row: np.ndarray | None = None) -> RadargramRef:
@@ -330,11 +334,14 @@ class LayerSet:
     layer_changed(ids, first_trace, last_trace)
         Picks or attributes of the layers ``ids`` changed over traces ``first..last``
         (inclusive; the whole file for attribute changes).
+    surface_changed()
+        The surface rows were edited (:meth:`set_surface`).
     """
 
     layer_added = Signal(int, int)
     layer_removed = Signal(int)
     layer_changed = Signal(tuple, int, int)
+    surface_changed = Signal()
 
     def __init__(
         self,
@@ -384,6 +391,8 @@ class LayerSet:
         shift = self.ref.first_sample - radargram.first_sample
         kept = None if self.ref.surface_row is None else self.ref.surface_rows() + shift
         new = ref or RadargramRef.from_radargram(radargram, surface_row=kept)
+        if ref is None:
+            new.surface_edited = self.ref.surface_edited
         if not radargram.has_gps and self.ref.lat is not None:
             new.lat, new.lon = self.ref.lat, self.ref.lon
         if not new.source:
@@ -521,6 +530,15 @@ class LayerSet:
         layer = self._layers.pop(index)
         self.layer_removed.emit(layer_id)
         return layer, index
+
+    def set_surface(self, traces: np.ndarray, rows: np.ndarray, edited: bool = True) -> None:
+        """Set the surface row of ``traces`` (rows may be fractional) and whether the surface
+        counts as edited by hand."""
+        surface = self.ref.surface_rows().copy()
+        surface[np.asarray(traces, np.int64)] = rows
+        self.ref.surface_row = surface
+        self.ref.surface_edited = bool(edited)
+        self.surface_changed.emit()
 
     def write_traces(
         self,

@@ -19,7 +19,7 @@ import numpy as np
 
 from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import Command
-from alps_app.picking.layers import Layer, LayerSet
+from alps_app.picking.layers import Layer, LayerSet, RadargramRef
 
 
 def with_source_traces(rg: Radargram) -> Radargram:
@@ -69,14 +69,24 @@ def map_picks(
 def map_layerset(layerset: LayerSet, before: Radargram, after: Radargram) -> LayerSet:
     """A layer set on ``after`` with every layer of ``layerset`` (picked on ``before``)
     mapped by :func:`map_picks`; ids, names, colours, parameters and the transect link stay,
-    the tracer's confidence (which belonged to the old traces) is dropped."""
+    the tracer's confidence (which belonged to the old traces) is dropped. A surface edited by
+    hand is carried over the same way (interpolated at the new traces); otherwise the new data's
+    surface is detected."""
     layers = []
     for layer in layerset:
         picks, nearest = map_picks(layer.picks, before, after)
         shift = before.first_sample - after.first_sample
         seeds = [(int(nearest[t]), int(s + shift)) for t, s in layer.seeds if 0 <= t < nearest.size]
         layers.append(_moved(layer, picks, seeds))
+    ref = None
+    if layerset.ref.surface_edited:  # the user's surface, not a new detection
+        shift = before.first_sample - after.first_sample
+        surface = layerset.ref.surface_rows() + shift
+        mapped = np.interp(source_positions(after), source_positions(before), surface)
+        ref = RadargramRef.from_radargram(after, surface_row=mapped)
+        ref.surface_edited = True
     return LayerSet(
+        ref,
         radargram=after,
         layers=layers,
         link=layerset.link,

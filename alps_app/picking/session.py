@@ -70,6 +70,7 @@ def _write_ref(group: h5py.Group, ref: RadargramRef, content_hash: str) -> None:
             "permittivity": ref.permittivity,
             "content_hash": content_hash,
             "history": json.dumps([step.to_dict() for step in ref.history]),
+            "surface_edited": bool(ref.surface_edited),
         }
     )
     for name in _PER_TRACE:
@@ -173,6 +174,7 @@ def _read_ref(group: h5py.Group) -> RadargramRef:
         permittivity=physical_value("permittivity", a["permittivity"], *PERMITTIVITY_RANGE),
         history=tuple(ProcessingStep.from_dict(d) for d in json.loads(_text(a["history"]))),
         content_hash=_text(a["content_hash"]),
+        surface_edited=bool(a.get("surface_edited", False)),
         **per_trace,
     )
 

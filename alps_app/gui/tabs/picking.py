@@ -321,6 +321,7 @@ class PickingTab(QWidget):
         for signal in (layerset.layer_added, layerset.layer_removed):
             signal.connect(self._on_layers_changed)
         layerset.layer_changed.connect(self._on_layers_edited)
+        layerset.surface_changed.connect(self._on_surface_edited)
         self._watched = layerset
         rg = state.radargram
         self._show_depth_model(self.transect.depth_model, quiet=True)
@@ -362,6 +363,7 @@ class PickingTab(QWidget):
             for signal in (w.layer_added, w.layer_removed):
                 signal.disconnect(self._on_layers_changed)
             w.layer_changed.disconnect(self._on_layers_edited)
+            w.surface_changed.disconnect(self._on_surface_edited)
         self._watched = None
 
     def _init_contrast(self, rg: Radargram) -> None:
@@ -385,6 +387,9 @@ class PickingTab(QWidget):
         """Picks or attributes of layers ``ids`` changed: redraw them, re-read their rows."""
         self._draw_layers()
         self.table_model.layers_changed(ids)
+
+    def _on_surface_edited(self) -> None:
+        self.view.set_surface(self.view.current, self.state.layerset.ref.surface_rows())
 
     def _draw_layers(self) -> None:
         self.view.set_layers(
