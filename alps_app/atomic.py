@@ -93,7 +93,7 @@ def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
     Returns the removed paths.
     """
     host = _host_tag()
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(os.scandir(folder))
     except OSError:
@@ -196,8 +196,9 @@ def atomic_target(path: str | os.PathLike[str]) -> Iterator[Path]:
         yield tmp
 
 
-def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) -> Path:
-    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it onto ``path``.
+def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], object]) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``path`` (its result is not used), then
+    rename it onto ``path``.
 
     Returns the final path. If ``write`` raises, ``path`` keeps its old content.
     """

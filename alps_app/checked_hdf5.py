@@ -294,7 +294,8 @@ def probe(path: str | os.PathLike[str], timeout_s: float | None = None) -> None:
             child.kill()
             child.wait()
         reader.join(5.0)
-        child.stdout.close()
+        if child.stdout is not None:
+            child.stdout.close()
     code = child.returncode
     if code < 0:
         raise DamagedFileError(

@@ -186,20 +186,18 @@ def _assemble(
         if not 0 <= index < n:
             raise LogFormatError(path, f"event {name!r} at sample {index} is outside 0..{n - 1}")
 
-    def stack(names: tuple[str, ...]) -> np.ndarray | None:
-        if not any(c in columns for c in names):
-            return None
+    def stack(names: tuple[str, ...]) -> np.ndarray:
+        """The columns ``names`` side by side (NaN for those the file lacks)."""
         return np.column_stack([columns.get(c, np.full(n, np.nan)) for c in names])
 
-    slip = stack(SLIP_COLUMNS)
     try:
         return RoverLog(
             t=columns["t"],
             v_x=columns["v_X"],
             wheel_speed=stack(SPEED_COLUMNS),
             torque=stack(TORQUE_COLUMNS),
-            slip=None if slip is None else slip / 100.0,
-            distance=columns.get("dist"),
+            slip=stack(SLIP_COLUMNS) / 100.0,
+            distance=columns.get("dist", np.full(n, np.nan)),
             channels={k: v for k, v in columns.items() if k not in _STANDARD_COLUMNS},
             events=events,
             source=source,

@@ -44,9 +44,9 @@ class RoverLog:
         Wheel torques, Nm, shape ``(n, 4)``.
     slip
         Wheel slips as a fraction (0.25 = 25 %; files store percent), shape ``(n, 4)``; NaN
-        when not recorded.
+        when not recorded (not given, or given empty).
     distance
-        Distance travelled, m, shape ``(n,)``; NaN when not recorded.
+        Distance travelled, m, shape ``(n,)``; NaN when not recorded (not given, or empty).
     channels
         Every other recorded channel by column name, each of shape ``(n,)``.
     events
@@ -59,8 +59,8 @@ class RoverLog:
     v_x: np.ndarray
     wheel_speed: np.ndarray
     torque: np.ndarray
-    slip: np.ndarray | None = None
-    distance: np.ndarray | None = None
+    slip: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    distance: np.ndarray = field(default_factory=lambda: np.zeros(0))
     channels: dict[str, np.ndarray] = field(default_factory=dict)
     events: dict[str, int] = field(default_factory=dict)
     source: str = ""
@@ -71,12 +71,12 @@ class RoverLog:
         self.v_x = np.asarray(self.v_x, dtype=float)
         self.wheel_speed = np.asarray(self.wheel_speed, dtype=float)
         self.torque = np.asarray(self.torque, dtype=float)
-        self.slip = (
-            np.full((n, 4), np.nan) if self.slip is None else np.asarray(self.slip, dtype=float)
-        )
-        self.distance = (
-            np.full(n, np.nan) if self.distance is None else np.asarray(self.distance, dtype=float)
-        )
+        self.slip = np.asarray(self.slip, dtype=float)
+        if self.slip.size == 0:
+            self.slip = np.full((n, 4), np.nan)
+        self.distance = np.asarray(self.distance, dtype=float)
+        if self.distance.size == 0:
+            self.distance = np.full(n, np.nan)
         for name, arr, shape in (
             ("v_x", self.v_x, (n,)),
             ("wheel_speed", self.wheel_speed, (n, 4)),

@@ -87,7 +87,9 @@ def render_quicklook(
     ax.set_xlabel(x_label)
     ax.set_ylabel("Two-way time below the surface (ns)")
     velocity = rg.velocity_m_per_ns / 2.0
-    depth = ax.secondary_yaxis("right", functions=(lambda t: t * velocity, lambda z: z / velocity))
+    depth = ax.secondary_yaxis(
+        "right", functions=(lambda t: np.asarray(t) * velocity, lambda z: np.asarray(z) / velocity)
+    )
     depth.set_ylabel(f"Depth (m, relative permittivity {rg.permittivity:.3g})")
     ax.set_title(title, fontsize="medium")
     fig.tight_layout()

@@ -87,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
             layerset, seed, args.N, args.H, args.P, args.mode, polarity=args.polarity
         )
         command.do()
-        for warning in command.result.warnings:
+        for warning in command.result.warnings if command.result is not None else ():
             print(f"  warning ({command.layer.name}): {warning}")
     write_layers(out, layerset, args.crs)
     print(f"traced {len(layerset)} layer(s) on {args.input} -> {out}")

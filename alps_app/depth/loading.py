@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from alps_app.depth.density import (
+    DensityProfile,
     ExponentialDensity,
     HerronLangwayDensity,
     read_density_csv,
@@ -57,6 +58,7 @@ def _model_from_mapping(d: dict[str, Any], base: Path) -> DepthModelType:
         if set(d) & {"relation", "density_sigma_kg_m3"}:
             raise ALPSParameterError("a constant model takes only permittivity")
         return ConstantPermittivity(float(params.get("permittivity", 2.0)))
+    profile: DensityProfile
     try:
         if kind == "profile":
             if "file" not in params:

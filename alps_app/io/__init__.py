@@ -7,6 +7,7 @@ The entry points are :func:`read_radargram` for every supported radargram format
 from __future__ import annotations
 
 import os
+from collections.abc import Collection
 from pathlib import Path
 
 import numpy as np
@@ -56,7 +57,7 @@ __all__ = sorted(
 )
 
 
-def _suffix(path: str | os.PathLike[str], known: object) -> str:
+def _suffix(path: str | os.PathLike[str], known: Collection[str]) -> str:
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix not in known:

@@ -427,7 +427,7 @@ def write_dzt(
     headers = b"".join(_header_block(c, len(channels), nsamp, bits) for c in channels)
     scans = np.stack(traces, axis=0).transpose(2, 0, 1)
     dzg = None
-    if gps is not False and first.has_gps:
+    if gps is not False and first.lat is not None and first.lon is not None and first.has_gps:
         idx = np.flatnonzero(np.isfinite(first.lat) & np.isfinite(first.lon))
         dzg = dzg_text(
             idx,

@@ -32,9 +32,9 @@ import numpy as np
 from alps_app.errors import ALPSFormatError
 from alps_app.io.geolocate import sibling_file
 from alps_app.io.gps_track import interpolate_to_traces, make_track
-from alps_app.io.radargram import Radargram
+from alps_app.io.radargram import Radargram, TracePositions
 
-DATA_SUFFIXES = {".rd3": np.dtype("<i2"), ".rd7": np.dtype("<i4")}
+DATA_SUFFIXES: dict[str, np.dtype[Any]] = {".rd3": np.dtype("<i2"), ".rd7": np.dtype("<i4")}
 """Trace file suffixes and their sample types."""
 
 MAX_SAMPLES = 1 << 20
@@ -131,15 +131,15 @@ def _cor_fixes(path: Path, n_traces: int) -> tuple[dict[str, np.ndarray], int]:
     if not rows:
         raise ALPSFormatError(path, "no GPS fix in the file")
     a = np.array(rows, dtype=float)
-    lat, lon = a[:, 2], a[:, 4]
-    if lat.max() > 90 or lon.max() > 180:
-        lat, lon = _nmea_degrees(lat), _nmea_degrees(lon)
-    ok = (lat <= 90) & (lon <= 180)
-    a, lat, lon = a[ok], lat[ok], lon[ok]
+    lats, lons = a[:, 2], a[:, 4]
+    if lats.max() > 90 or lons.max() > 180:
+        lats, lons = _nmea_degrees(lats), _nmea_degrees(lons)
+    ok = (lats <= 90) & (lons <= 180)
+    a, lats, lons = a[ok], lats[ok], lons[ok]
     skipped += int((~ok).sum())
     if not len(a):
         raise ALPSFormatError(path, "no GPS fix with a position in range")
-    track = make_track(a[:, 0], a[:, 1] * lat, a[:, 3] * lon, a[:, 5], a[:, 6], has_date=True)
+    track = make_track(a[:, 0], a[:, 1] * lats, a[:, 3] * lons, a[:, 5], a[:, 6], has_date=True)
     return interpolate_to_traces(track, n_traces), skipped
 
 
@@ -189,7 +189,7 @@ def read_mala(path: str | os.PathLike[str]) -> Radargram:
     last = fields.get("LAST TRACE", "")
     if last.isdigit() and int(last) != n_traces:
         header["note"] = f"LAST TRACE = {last}, the trace file holds {n_traces} traces"
-    positions: dict[str, np.ndarray | None] = {"lat": None, "lon": None, "elevation": None}
+    positions = TracePositions(lat=None, lon=None, elevation=None)
     times = None
     sources = [str(data_file), str(rad)]
     cor = sibling_file(p, ".cor")
@@ -197,7 +197,7 @@ def read_mala(path: str | os.PathLike[str]) -> Radargram:
         fixes, skipped = _cor_fixes(cor, n_traces)
         if skipped:
             header["cor_note"] = f"{skipped} line(s) of {cor.name} are not a GPS fix; skipped"
-        positions = {k: fixes[k] for k in ("lat", "lon", "elevation")}
+        positions = TracePositions(lat=fixes["lat"], lon=fixes["lon"], elevation=fixes["elevation"])
         times = fixes["time"]
         sources.append(str(cor))
     antenna = fields.get("ANTENNAS", "")

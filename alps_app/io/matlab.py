@@ -31,6 +31,7 @@ from alps_app.io.radargram import (
     SAMPLE_INTERVAL_RANGE_NS,
     ProcessingStep,
     Radargram,
+    TracePositions,
     physical_value,
 )
 
@@ -147,8 +148,8 @@ def _checked(
 
 def _per_trace(
     path: str | os.PathLike[str], variables: dict[str, Any], n_traces: int
-) -> dict[str, np.ndarray | None]:
-    out: dict[str, np.ndarray | None] = {"lat": None, "lon": None, "elevation": None}
+) -> TracePositions:
+    out = TracePositions(lat=None, lon=None, elevation=None)
     latlon = variables.get("latlon")
     if isinstance(latlon, np.ndarray) and latlon.size:
         if latlon.ndim != 2 or latlon.shape[1] != 2 or latlon.shape[0] != n_traces:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -110,6 +110,15 @@ class ProcessingStep:
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> ProcessingStep:
         return cls(str(d["name"]), dict(d.get("params", {})))
+
+
+class TracePositions(TypedDict):
+    """The per-trace positions a reader found: decimal degrees and metres (None: not in the
+    file), passed on as ``Radargram(..., **positions)``."""
+
+    lat: np.ndarray | None
+    lon: np.ndarray | None
+    elevation: np.ndarray | None
 
 
 _PER_TRACE = ("trace_time", "lat", "lon", "elevation", "distance", "source_trace")
@@ -266,7 +275,7 @@ class Radargram:
         """Along-track distance per trace (m): stored, else geodesic from GPS, else NaN."""
         if self.distance is not None:
             return self.distance
-        if self.has_gps:
+        if self.lat is not None and self.lon is not None and self.has_gps:
             return along_track_distance_m(self.lat, self.lon)
         return np.full(self.n_traces, np.nan)
 

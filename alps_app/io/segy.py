@@ -36,7 +36,7 @@ import numpy as np
 
 from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError, ALPSParameterError
-from alps_app.io.radargram import Radargram
+from alps_app.io.radargram import Radargram, TracePositions
 
 COORDINATE_SCALAR = -1000
 """``SourceGroupScalar`` written: coordinates are stored in 1/1000 of their unit."""
@@ -79,7 +79,7 @@ def _interval_ns(path: str | os.PathLike[str], f: Any, text: str) -> float:
     return interval * (1e-3 if "PICOSECOND" in text.upper() else 1e3)
 
 
-def _positions(f: Any, n: int) -> tuple[dict[str, np.ndarray | None], dict[str, Any]]:
+def _positions(f: Any, n: int) -> tuple[TracePositions, dict[str, Any]]:
     import segyio
 
     tf = segyio.TraceField
@@ -95,7 +95,7 @@ def _positions(f: Any, n: int) -> tuple[dict[str, np.ndarray | None], dict[str, 
         if np.any(x != 0) or np.any(y != 0):
             break
     x, y = _scale(x, scalar), _scale(y, scalar)
-    out: dict[str, np.ndarray | None] = {"lat": None, "lon": None, "elevation": None}
+    out = TracePositions(lat=None, lon=None, elevation=None)
     extra: dict[str, Any] = {}
     angular = (units == _ARCSEC) | (units == _DEGREES)
     if angular.any():

@@ -147,6 +147,7 @@ class DeleteLayer(Command):
         self._removed = self.layerset.remove(self.layer_id)
 
     def undo(self) -> None:
+        assert self._removed is not None, "undo of a DeleteLayer that was not done"
         layer, index = self._removed
         self.layerset.insert(layer, index)
 
@@ -173,12 +174,15 @@ class _TraceEdit(Command):
             layer.confidence[self.traces].copy(),
             layer.low_confidence[self.traces].copy(),
         )
-        self._new = tuple(np.asarray(a).copy() for a in new)
+        picks, confidence, low_confidence = (np.asarray(a).copy() for a in new)
+        self._new = (picks, confidence, low_confidence)
 
     def do(self) -> None:
+        assert self._new is not None, "the edit's new values are set when it is made"
         self.layerset.write_traces(self.layer_id, self.traces, *self._new)
 
     def undo(self) -> None:
+        assert self._old is not None, "the edit's old values are set when it is made"
         self.layerset.write_traces(self.layer_id, self.traces, *self._old)
 
 

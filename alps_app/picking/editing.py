@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 from numpy.lib.stride_tricks import sliding_window_view
 
 from alps_app.errors import ALPSParameterError
@@ -89,7 +90,7 @@ def smooth_picks(picks: np.ndarray, window: int = SMOOTH_WINDOW_TRACES) -> np.nd
     return out
 
 
-def clip_rows(rows: np.ndarray, n_samples: int | None) -> np.ndarray:
+def clip_rows(rows: npt.ArrayLike, n_samples: int | None) -> np.ndarray:
     """Rows clipped into ``[0, n_samples - 1]`` (only below 0 when ``n_samples`` is unknown)."""
     rows = np.asarray(rows, dtype=np.int64)
     upper = None if n_samples is None else n_samples - 1

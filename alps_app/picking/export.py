@@ -171,7 +171,7 @@ def write_csv(
     """
     columns = table_columns(layerset, crs)
     tables = [layer_table(layer, layerset, crs) for layer in layerset]
-    cells = [csv_column(np.concatenate([t[c] for t in tables] or [[]])) for c in columns]
+    cells = [csv_column(np.concatenate([t[c] for t in tables] or [np.zeros(0)])) for c in columns]
     lines = [",".join(_quoted(c) for c in columns), *map(",".join, zip(*cells)), ""]
 
     def write(tmp: Path) -> None:

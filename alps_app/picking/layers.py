@@ -50,10 +50,11 @@ EDITABLE_ATTRIBUTES = ("name", "colour", "N", "H", "P", "mode", "polarity", "vis
 
 
 def _as_colour(colour: Iterable[float]) -> tuple[float, float, float]:
-    rgb = tuple(float(c) for c in colour)
+    rgb = [float(c) for c in colour]
     if len(rgb) != 3 or not all(0.0 <= c <= 1.0 for c in rgb):
         raise ALPSParameterError(f"a colour is three RGB values in [0, 1], got {colour!r}")
-    return rgb  # type: ignore[return-value]
+    r, g, b = rgb
+    return r, g, b
 
 
 def _as_seeds(seeds: Iterable[Iterable[int]]) -> list[tuple[int, int]]:
@@ -76,9 +77,9 @@ class Layer:
         int64 ``[n_traces]``: row of the layer in every trace, -1 where there is no pick.
     confidence
         float64 ``[n_traces]``: the tracer's per-trace confidence, NaN where none (no pick, an
-        imported layer or a point placed by hand).
+        imported layer or a point placed by hand); all NaN when not given (or given empty).
     low_confidence
-        bool ``[n_traces]``: traces the tracer flagged for review.
+        bool ``[n_traces]``: traces the tracer flagged for review; none when not given.
     name, colour
         Display name and RGB colour in [0, 1].
     N, H, P
@@ -95,8 +96,8 @@ class Layer:
 
     id: int
     picks: np.ndarray
-    confidence: np.ndarray | None = None
-    low_confidence: np.ndarray | None = None
+    confidence: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    low_confidence: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
     name: str = ""
     colour: tuple[float, float, float] = DEFAULT_COLOURS[0]
     N: int = 200
@@ -113,14 +114,12 @@ class Layer:
         self.picks = np.array(self.picks, dtype=np.int64).reshape(-1)
         n = self.picks.size
         self.picks[self.picks < 0] = -1
-        self.confidence = (
-            np.full(n, np.nan) if self.confidence is None else np.array(self.confidence, float)
-        )
-        self.low_confidence = (
-            np.zeros(n, bool)
-            if self.low_confidence is None
-            else np.array(self.low_confidence, bool)
-        )
+        self.confidence = np.array(self.confidence, float).reshape(-1)
+        if self.confidence.size == 0:
+            self.confidence = np.full(n, np.nan)
+        self.low_confidence = np.array(self.low_confidence, bool).reshape(-1)
+        if self.low_confidence.size == 0:
+            self.low_confidence = np.zeros(n, bool)
         if self.confidence.shape != (n,) or self.low_confidence.shape != (n,):
             raise ALPSParameterError(f"layer {self.id}: per-trace arrays must have {n} values")
         self.colour = _as_colour(self.colour)
@@ -279,7 +278,7 @@ def data_hash(data: np.ndarray) -> str:
     arr = np.ascontiguousarray(data)
     h = hashlib.blake2b(digest_size=16)
     h.update(f"{arr.dtype.str}{arr.shape}".encode())
-    h.update(memoryview(arr).cast("B"))
+    h.update(arr.data.cast("B"))
     return h.hexdigest()
 
 
@@ -346,9 +345,11 @@ class LayerSet:
         uid: str | None = None,
         depth_model: DepthModel | None = None,
     ) -> None:
-        if ref is None and radargram is None:
-            raise ALPSParameterError("a LayerSet needs a radargram or a radargram reference")
-        self.ref = RadargramRef.from_radargram(radargram) if ref is None else ref
+        if ref is None:
+            if radargram is None:
+                raise ALPSParameterError("a LayerSet needs a radargram or a radargram reference")
+            ref = RadargramRef.from_radargram(radargram)
+        self.ref = ref
         self.chosen_depth_model = depth_model
         self.radargram: Radargram | None = None
         self.link = link

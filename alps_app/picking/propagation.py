@@ -51,6 +51,7 @@ def next_file_row(row: int, previous: RadargramRef, radargram: Radargram) -> int
     Rows are matched by two-way travel time (ns); when the previous file's sample interval is
     unknown (an imported ALPS layer file) by the index in the full recorded trace instead.
     """
+    position: float
     if previous.sample_interval_ns is None:
         position = row + previous.first_sample - radargram.first_sample
     else:

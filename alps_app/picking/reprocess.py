@@ -17,6 +17,7 @@ from typing import Protocol
 
 import numpy as np
 
+from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import Radargram
 from alps_app.picking.commands import Command
 from alps_app.picking.layers import Layer, LayerSet
@@ -86,7 +87,14 @@ def map_layerset(layerset: LayerSet, before: Radargram, after: Radargram) -> Lay
 
 
 def _moved(layer: Layer, picks: np.ndarray, seeds: list[tuple[int, int]]) -> Layer:
-    return replace(layer, picks=picks, confidence=None, low_confidence=None, seeds=seeds)
+    n = np.asarray(picks).size
+    return replace(
+        layer,
+        picks=picks,
+        confidence=np.full(n, np.nan),
+        low_confidence=np.zeros(n, bool),
+        seeds=seeds,
+    )
 
 
 class HoldsData(Protocol):
@@ -124,6 +132,8 @@ class ReplaceData(Command):
     ) -> None:
         super().__init__(layerset, text)
         self.file = file
+        if file.radargram is None or file.layerset is None:
+            raise ALPSParameterError("open the file before replacing its data")
         self.before = (file.radargram, file.layerset)
         self.after = (radargram, layerset)
         self._changed = changed

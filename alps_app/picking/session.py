@@ -179,13 +179,14 @@ def _read_ref(group: h5py.Group) -> RadargramRef:
 
 def _read_layer(group: h5py.Group) -> Layer:
     a = group.attrs
+    r, g, b = (float(c) for c in a["colour"])
     return Layer(
         id=int(a["id"]),
         picks=group["picks"][()],
         confidence=group["confidence"][()],
         low_confidence=group["low_confidence"][()],
         name=_text(a["name"]),
-        colour=tuple(float(c) for c in a["colour"]),
+        colour=(r, g, b),
         N=int(a["N"]),
         H=int(a["H"]),
         P=int(a["P"]),

@@ -20,7 +20,7 @@ optional ``"fit_percent"`` per hypothesis records its identification fit.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from os import PathLike
 from pathlib import Path
 
@@ -63,7 +63,7 @@ class HypothesisBank:
     n_nominal: int
     name: str = ""
     source: str = ""
-    fit_percent: np.ndarray | None = None
+    fit_percent: np.ndarray = field(default_factory=lambda: np.zeros(0))
     sample_interval_s: float | None = None
 
     def __post_init__(self) -> None:
@@ -78,8 +78,9 @@ class HypothesisBank:
             )
         if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(gamma))):
             raise ParameterError("hypothesis coefficients must be finite")
-        fit = np.full(phi.size, np.nan) if self.fit_percent is None else self.fit_percent
-        fit = np.asarray(fit, dtype=float).reshape(-1)
+        fit = np.asarray(self.fit_percent, dtype=float).reshape(-1)
+        if fit.size == 0:
+            fit = np.full(phi.size, np.nan)
         if fit.shape != phi.shape:
             raise ParameterError(f"fit_percent must have shape {phi.shape}, got {fit.shape}")
         object.__setattr__(self, "phi", phi)
@@ -165,7 +166,7 @@ def save_bank(path: str | PathLike[str], bank: HypothesisBank) -> Path:
         if np.isfinite(fit):
             row["fit_percent"] = float(fit)
         rows.append(row)
-    data = {"name": bank.name, "source": bank.source}
+    data: dict[str, str | float] = {"name": bank.name, "source": bank.source}
     if bank.sample_interval_s is not None:
         data["sample_interval_s"] = bank.sample_interval_s
     text = json.dumps({**data, "hypotheses": rows}, indent=2)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -80,7 +81,7 @@ class DetectorSettings:
             )
 
     @classmethod
-    def from_kwargs(cls, **settings: float) -> DetectorSettings:
+    def from_kwargs(cls, **settings: Any) -> DetectorSettings:
         """Build settings from keyword arguments, rejecting unknown names."""
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(settings) - known)

@@ -212,7 +212,7 @@ def summarize(metrics: Sequence[EventMetrics]) -> dict[str, dict[str, float | No
     dict
         ``{field: {"avg", "min", "max", "n"}}`` over the events where the field is defined.
     """
-    out = {}
+    out: dict[str, dict[str, float | None]] = {}
     for name in SUMMARY_FIELDS:
         values = np.array([getattr(m, name) for m in metrics if getattr(m, name) is not None])
         if values.size:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -79,8 +79,8 @@ class Replay:
     xi: np.ndarray
     pairs: np.ndarray
     flags: np.ndarray
-    detections: list[Detection] = field(default_factory=list)
-    metrics: EventMetrics | None = None
+    detections: list[Detection]
+    metrics: EventMetrics
 
     @property
     def detection_indices(self) -> list[int]:

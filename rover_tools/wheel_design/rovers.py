@@ -103,9 +103,10 @@ class Drivetrain:
         times the back-EMF (V per wheel rad/s of the no-load line) over the winding resistance;
         None when one of them is unknown."""
         per_amp = self.wheel_torque_per_amp_Nm_per_A
-        if None in (per_amp, self.no_load_wheel_speed_rad_s_per_V, self.winding_resistance_ohm):
+        per_volt, ohm = self.no_load_wheel_speed_rad_s_per_V, self.winding_resistance_ohm
+        if per_amp is None or per_volt is None or ohm is None:
             return None
-        return per_amp / self.no_load_wheel_speed_rad_s_per_V / self.winding_resistance_ohm
+        return per_amp / per_volt / ohm
 
     def motor_torque_Nm(self, wheel_torque_Nm: Any) -> Any:
         """Motor torque, Nm, that delivers ``wheel_torque_Nm`` through the gearbox."""

@@ -166,7 +166,9 @@ def sweep(
         bulldozing_resistance_N=state.bulldozing_resistance_N,
         drawbar_pull_N=state.drawbar_pull_N,
         resistive_torque_Nm=state.resistive_torque_Nm,
-        mobility_efficiency=mobility_efficiency(state.drawbar_pull_N, state.resistive_torque_Nm),
+        mobility_efficiency=np.asarray(
+            mobility_efficiency(state.drawbar_pull_N, state.resistive_torque_Nm)
+        ),
         status=np.asarray(state.status),
     )
 
