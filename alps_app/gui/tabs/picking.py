@@ -28,6 +28,7 @@ from alps_app.gui.map_view import TrackMap
 from alps_app.gui.navigation import shortcuts_html
 from alps_app.gui.picking_layout import build_actions, build_layout, file_actions
 from alps_app.gui.radargram_view import RadargramView
+from alps_app.gui.recipe_editor import open_recipe_editor
 from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect_view import cursor_readout, layer_curves, sections
 from alps_app.gui.undo_actions import UndoActions
@@ -136,7 +137,7 @@ class PickingTab(QWidget):
                 ],
             ),
             ("&View", list(self.view_actions.values())),
-            ("&Processing", [self.act_process, self.act_process_file]),
+            ("&Processing", [self.act_process, self.act_process_file, self.act_edit_recipe]),
             ("&Help", [self.act_shortcuts]),
         ]
 
@@ -209,6 +210,10 @@ class PickingTab(QWidget):
         rg = self.state.radargram
         self.say(("Raw data" if raw else "Processed data") + f": {rg.n_traces} traces")
         return True
+
+    def edit_recipe(self) -> None:
+        """Open the recipe editor on the current file (Apply processes it, undoably)."""
+        open_recipe_editor(self)
 
     def arm_box_zoom(self) -> None:
         """The next left drag in the view zooms to the rectangle dragged (also: Shift+drag)."""
@@ -313,8 +318,9 @@ class PickingTab(QWidget):
         state = self.files[index]
         self.undo_actions.bind(state.stack)
         layerset = state.layerset
-        for signal in (layerset.layer_added, layerset.layer_removed, layerset.layer_changed):
+        for signal in (layerset.layer_added, layerset.layer_removed):
             signal.connect(self._on_layers_changed)
+        layerset.layer_changed.connect(self._on_layers_edited)
         self._watched = layerset
         rg = state.radargram
         self._show_depth_model(self.transect.depth_model, quiet=True)
@@ -353,8 +359,9 @@ class PickingTab(QWidget):
     def _disconnect_layerset(self) -> None:
         if self._watched is not None:
             w = self._watched
-            for signal in (w.layer_added, w.layer_removed, w.layer_changed):
+            for signal in (w.layer_added, w.layer_removed):
                 signal.disconnect(self._on_layers_changed)
+            w.layer_changed.disconnect(self._on_layers_edited)
         self._watched = None
 
     def _init_contrast(self, rg: Radargram) -> None:
@@ -373,6 +380,11 @@ class PickingTab(QWidget):
     def _on_layers_changed(self, *_args: Any) -> None:
         self._draw_layers()
         self.table_model.refresh()
+
+    def _on_layers_edited(self, ids: tuple[int, ...], *_traces: int) -> None:
+        """Picks or attributes of layers ``ids`` changed: redraw them, re-read their rows."""
+        self._draw_layers()
+        self.table_model.layers_changed(ids)
 
     def _draw_layers(self) -> None:
         self.view.set_layers(
