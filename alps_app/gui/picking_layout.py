@@ -27,6 +27,7 @@ from alps_app.gui.control_panel import DisplaySettings, TracingSettings, side_pa
 from alps_app.gui.flag_navigation import FlagNavigator
 from alps_app.gui.interaction import Mode
 from alps_app.gui.navigation import mode_action, view_actions
+from alps_app.gui.typed_seed import TypedSeedControl
 
 if TYPE_CHECKING:
     from alps_app.gui.tabs.picking import PickingTab
@@ -206,8 +207,16 @@ def build_layout(tab: PickingTab) -> None:
     pv.addStretch(1)
     side = side_panel(panel, tab)
 
+    tab.typed_seed = TypedSeedControl(tab, tab)
+    tab.typed_seed.follow(None)
+    tab.table_model.modelReset.connect(lambda: tab.typed_seed.follow(tab.table_model.layerset))
+    layers = QWidget(tab)
+    lv = QVBoxLayout(layers)
+    lv.setContentsMargins(0, 0, 0, 0)
+    lv.addWidget(tab.table, 1)
+    lv.addWidget(tab.typed_seed)
     bottom = QSplitter(Qt.Orientation.Horizontal, tab)
-    bottom.addWidget(tab.table)
+    bottom.addWidget(layers)
     bottom.addWidget(tab.map)
     bottom.setSizes([700, 260])
     right = QSplitter(Qt.Orientation.Vertical, tab)

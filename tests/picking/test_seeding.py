@@ -5,9 +5,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from alps_app.depth import ConstantPermittivity, DensityDepthModel
+from alps_app.depth.density import ExponentialDensity
 from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import SPEED_OF_LIGHT_M_PER_NS
-from alps_app.picking.seeding import row_at_depth, row_at_twtt, snap_radius, snap_to_reflector
+from alps_app.picking.layers import LayerSet, RadargramRef
+from alps_app.picking.seeding import (
+    row_at_depth,
+    row_at_twtt,
+    snap_radius,
+    snap_to_reflector,
+    typed_seed,
+)
 from alps_app.picking.tracer import trace_layer
 from alps_app.synthetic import synthetic_firn
 
@@ -56,14 +65,49 @@ def test_bad_clicks_raise(clean_firn):
         snap_to_reflector(rg.data, 1, 5, -1)
 
 
-def test_typed_time_and_depth_give_the_row(clean_firn):
+def test_typed_time_and_depth_count_from_the_surface(clean_firn):
     rg, _ = clean_firn
-    # 20 ns two-way at 800/4096 ns per sample is row 102.4 -> 102
-    assert row_at_twtt(rg, 20.0) == round(20.0 / rg.sample_interval_ns)
-    depth = 20.0 * SPEED_OF_LIGHT_M_PER_NS / np.sqrt(rg.permittivity) / 2.0
-    assert row_at_depth(rg, depth) == row_at_twtt(rg, 20.0)
-    with pytest.raises(ALPSParameterError, match="outside the radargram"):
-        row_at_twtt(rg, 1e6)
+    surface = np.full(rg.n_traces, 37.0)  # a surface pick 37 rows down
+    layerset = LayerSet(RadargramRef.from_radargram(rg, surface_row=surface), radargram=rg)
+    dt = rg.sample_interval_ns
+    # 20 ns below the surface: 20 / dt rows below row 37
+    assert row_at_twtt(layerset, 300, 20.0) == round(37 + 20.0 / dt)
+    # constant permittivity 3.0: z = t c / (2 sqrt(3)), so 5 m is 2 * 5 * sqrt(3) / c ns down
+    layerset.chosen_depth_model = ConstantPermittivity(3.0)
+    twtt = 2 * 5.0 * np.sqrt(3.0) / SPEED_OF_LIGHT_M_PER_NS
+    assert row_at_depth(layerset, 300, 5.0) == round(37 + twtt / dt)
+    with pytest.raises(ALPSParameterError, match="outside"):
+        row_at_twtt(layerset, 300, 1e6)
+    with pytest.raises(ALPSParameterError, match="outside trace 300"):
+        row_at_depth(layerset, 300, -1.0)
+    with pytest.raises(ALPSParameterError, match="trace 5000"):
+        row_at_depth(layerset, 5000, 1.0)
+
+
+def test_typed_depth_goes_through_a_density_model(clean_firn):
+    rg, _ = clean_firn
+    layerset = LayerSet(radargram=rg)
+    model = DensityDepthModel(ExponentialDensity(350.0, 30.0))
+    layerset.chosen_depth_model = model
+    row = row_at_depth(layerset, 100, 12.0)
+    # the row's depth through the model is the typed one, within half a sample
+    near = layerset.depth_m(np.array([row - 0.5, row + 0.5]), np.array([100, 100]))
+    assert near[0] <= 12.0 <= near[1]
+    constant = LayerSet(radargram=rg)
+    assert row_at_depth(constant, 100, 12.0) != row, "the depth model is used"
+
+
+def test_typed_seed_snaps_to_the_reflector(clean_firn):
+    rg, truth = clean_firn
+    layerset = LayerSet(radargram=rg)
+    k, t = 2, 300
+    peak = int(truth.peak_rows[k, t])
+    twtt = float(layerset.ref.twtt_below_surface_ns(np.array([peak - 3]), np.array([t]))[0])
+    assert typed_seed(layerset, t, twtt, "twtt", radius=6) == (t, peak)
+    depth = float(layerset.depth_m(np.array([peak + 2]), np.array([t]))[0])
+    assert typed_seed(layerset, t, depth, "depth", radius=6) == (t, peak)
+    with pytest.raises(ALPSParameterError, match="depth or a twtt"):
+        typed_seed(layerset, t, 1.0, "sample", radius=2)
 
 
 def test_global_picks_sit_on_the_raw_peak(clean_firn):
