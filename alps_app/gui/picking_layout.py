@@ -211,6 +211,7 @@ def build_layout(tab: PickingTab) -> None:
 
     tab.typed_seed = TypedSeedControl(tab, tab)
     tab.typed_seed.follow(None)
+    tab.btn["seed_typed"] = tab.typed_seed.button  # enabled with the other buttons
     tab.table_model.modelReset.connect(lambda: tab.typed_seed.follow(tab.table_model.layerset))
     layers = QWidget(tab)
     lv = QVBoxLayout(layers)

@@ -44,6 +44,8 @@ def test_propagate_all_over_unopened_files_with_progress_and_cancel(
     tab.transect.reader = held
     QTest.mouseClick(tab.btn["propagate_all"], LEFT)
     assert tab.task_panel.busy and tab.task_panel.isVisible()
+    assert not tab.typed_seed.button.isEnabled(), "no edit while the worker reads the layers"
+    assert not tab.table.isEnabled()
     assert [f.path for f in tab.files] == files, "the folder's later files joined the transect"
     qtbot.waitUntil(lambda: tab.task_panel._bar.value() == 500, timeout=60_000)  # 2 of 4
     assert "Propagated 2 of 4 files" in tab.task_panel._label.text()

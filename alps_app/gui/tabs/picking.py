@@ -433,6 +433,7 @@ class PickingTab(QWidget):
             button.setEnabled(loaded or key == "load")
         for action in file_actions(self):
             action.setEnabled(loaded)
+        self.table.setEnabled(loaded)  # no layer edit while a worker reads the layers
 
     def _update_title(self, *_args: Any) -> None:
         state = self.state
