@@ -27,6 +27,9 @@ polarity followed (+ maxima, - minima)."""
 _ATTRIBUTE = {0: "name", 3: "N", 4: "H", 5: "P", 6: "mode", 7: "polarity"}
 _LOW = COLUMNS.index("Low conf.")
 
+ROW_UPDATE_MS = 100
+"""Longest delay (ms) between a change of a layer and its row being redrawn."""
+
 Index = QModelIndex | QPersistentModelIndex
 _ROOT = QModelIndex()
 
@@ -51,6 +54,9 @@ class LayerTableModel(QAbstractTableModel):
         self._push = push
         self.layerset: LayerSet | None = None
         self._pending: dict[tuple[int, str], Any] = {}
+        self._changed_rows: set[int] = set()
+        self._row_timer = QTimer(self, singleShot=True, interval=ROW_UPDATE_MS)
+        self._row_timer.timeout.connect(self._update_rows)
 
     def set_layerset(self, layerset: LayerSet | None) -> None:
         """Show ``layerset`` (None: empty table)."""
@@ -62,6 +68,21 @@ class LayerTableModel(QAbstractTableModel):
         """Re-read every row (after the layer set changed)."""
         self.beginResetModel()
         self.endResetModel()
+
+    def layers_changed(self, ids: tuple[int, ...], *_traces: int) -> None:
+        """The rows of layers ``ids`` changed (no row came or went): they are re-read within
+        :data:`ROW_UPDATE_MS` (at most once per that interval, so a drag does not re-read and
+        re-measure the table on every mouse step; :meth:`data` is always current)."""
+        self._changed_rows.update(ids)
+        if not self._row_timer.isActive():
+            self._row_timer.start()
+
+    def _update_rows(self) -> None:
+        changed, self._changed_rows = self._changed_rows, set()
+        for layer_id in changed:
+            if self.layerset is not None and layer_id in self.layerset:
+                row = self.row_of(layer_id)
+                self.dataChanged.emit(self.index(row, 0), self.index(row, len(COLUMNS) - 1))
 
     def layer_id(self, row: int) -> int:
         """Id of the layer shown in ``row``."""

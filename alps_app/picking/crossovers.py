@@ -18,8 +18,8 @@ layer without a pick at that trace gives empty cells.
 For one file being picked, :func:`crossovers_with` lists its crossings with other files (what
 the GUI marks on the view and the map), and :func:`seed_from_crossover` carries a layer of the
 other file into it: a new layer seeded at the trace of the crossing, at the depth the other
-file's layer has there (through each file's own depth model), snapped to the nearest
-reflector.
+file's layer has there (through each file's own depth model), snapped to the strongest
+reflector within the layer's peak window.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from alps_app.errors import ALPSParameterError
 from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.export import csv_cell
-from alps_app.picking.layers import LayerSet
+from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.seeding import snap_to_reflector
 
 CROSSOVER_COLUMNS = (
@@ -178,13 +178,18 @@ def find_crossings(
     return out
 
 
-def _depth_at(layerset: LayerSet, name: str, trace: int) -> float:
-    """Depth (m) of layer ``name`` at ``trace``; NaN without such a layer or pick."""
-    layer = next((l for l in layerset if l.name == name), None)
-    row = -1 if layer is None else layer.picks[trace]
-    if row < 0:
-        return float("nan")
-    return float(layerset.depth_m(np.array([row]), np.array([trace]))[0])
+def _depths_at(layerset: LayerSet, names: Sequence[str], trace: int) -> np.ndarray:
+    """Depth (m) of each layer of ``names`` at ``trace`` (one call of the depth model); NaN
+    without such a layer or pick."""
+    layers: dict[str, Layer] = {}
+    for layer in layerset:
+        layers.setdefault(layer.name, layer)
+    rows = np.array([layers[n].picks[trace] if n in layers else -1 for n in names], np.int64)
+    out = np.full(len(names), np.nan)
+    ok = rows >= 0
+    if ok.any():
+        out[ok] = layerset.depth_m(rows[ok], np.full(int(ok.sum()), trace))
+    return out
 
 
 def crossover_rows(
@@ -205,12 +210,11 @@ def crossover_rows(
     )
     if not shared:
         return [CrossoverRow(*base, "", float("nan"), float("nan"))]
-    return [
-        CrossoverRow(
-            *base, name, _depth_at(a, name, crossing.trace_a), _depth_at(b, name, crossing.trace_b)
-        )
-        for name in shared
-    ]
+    depth_a, depth_b = (
+        _depths_at(a, shared, crossing.trace_a),
+        _depths_at(b, shared, crossing.trace_b),
+    )
+    return [CrossoverRow(*base, n, da, db) for n, da, db in zip(shared, depth_a, depth_b)]
 
 
 def crossovers(
@@ -259,10 +263,8 @@ class FileCrossing:
         b, c = self.layerset, self.crossing
         names = list(dict.fromkeys([l.name for l in a] + [l.name for l in b]))
         base = (name_a, c.trace_a, self.other, c.trace_b, c.lat, c.lon, c.separation_m)
-        return [
-            CrossoverRow(*base, n, _depth_at(a, n, c.trace_a), _depth_at(b, n, c.trace_b))
-            for n in names
-        ]
+        depth_a, depth_b = _depths_at(a, names, c.trace_a), _depths_at(b, names, c.trace_b)
+        return [CrossoverRow(*base, n, da, db) for n, da, db in zip(names, depth_a, depth_b)]
 
 
 def has_positions(layerset: LayerSet) -> bool:
@@ -290,14 +292,16 @@ def crossovers_with(
 
 
 def seed_from_crossover(
-    a: LayerSet, crossing: FileCrossing, name: str, snap_radius: int = 0
+    a: LayerSet, crossing: FileCrossing, name: str, snap_radius: int | None = None
 ) -> AddLayer:
     """The command adding to ``a`` the layer ``name`` of the other file, seeded at the crossing.
 
     The seed is at ``trace_a`` of the crossing, at the row whose depth (``a``'s depth model)
     is the other file's depth of that layer at ``trace_b`` (its own depth model), snapped to the
-    strongest reflector of the layer's polarity within ``snap_radius`` rows. The new layer has
-    the other layer's name, colour, N/H/P, mode and polarity, so later crossovers pair them.
+    strongest reflector of the layer's polarity within ``snap_radius`` rows (default: the
+    layer's peak window P, thesis eq. 2.1: the depth is known, only the peak is looked for).
+    The new layer has the other layer's name, colour, N/H/P, mode and polarity, so later
+    crossovers pair them.
 
     Raises
     ------
@@ -309,12 +313,13 @@ def seed_from_crossover(
     layer = next((l for l in b if l.name == name), None)
     if layer is None:
         raise ALPSParameterError(f"{crossing.other} has no layer {name!r}")
-    depth = _depth_at(b, name, c.trace_b)
+    depth = float(_depths_at(b, [name], c.trace_b)[0])
     if not np.isfinite(depth):
         raise ALPSParameterError(f"{name} of {crossing.other} has no pick at trace {c.trace_b}")
     row = a.row_at_depth(c.trace_a, depth)
     data = a.require_radargram().data
-    row = snap_to_reflector(data, c.trace_a, row, snap_radius, layer.polarity)
+    radius = layer.P if snap_radius is None else snap_radius
+    row = snap_to_reflector(data, c.trace_a, row, radius, layer.polarity)
     return AddLayer(
         a,
         (c.trace_a, row),
