@@ -14,7 +14,7 @@ from typing import Any, Protocol
 from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
-    QHBoxLayout,
+    QGridLayout,
     QLabel,
     QPushButton,
     QSpinBox,
@@ -47,7 +47,7 @@ class SeedHost(Protocol):
 
 
 class TypedSeedControl(QWidget):
-    """Trace, depth or two-way time, snap radius and a "Seed layer" button, on one row."""
+    """Trace, depth or two-way time, snap radius and a "Seed layer" button, on two rows."""
 
     def __init__(self, host: SeedHost, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -73,15 +73,16 @@ class TypedSeedControl(QWidget):
         self.button = QPushButton("Seed layer", self)
         self.button.setToolTip("Trace a layer from the reflector at this depth or time")
         self.button.clicked.connect(lambda _checked=False: self.seed())
-        row = QHBoxLayout(self)
-        row.setContentsMargins(0, 0, 0, 0)
-        row.addWidget(QLabel("Seed at trace", self))
-        row.addWidget(self.spin_trace)
-        row.addWidget(self.combo_unit)
-        row.addWidget(self.spin_value)
-        row.addWidget(self.spin_radius)
-        row.addWidget(self.button)
-        row.addStretch(1)
+        grid = QGridLayout(self)
+        grid.setContentsMargins(0, 0, 0, 0)
+        grid.addWidget(QLabel("Seed at trace", self), 0, 0)
+        grid.addWidget(self.spin_trace, 0, 1)
+        grid.addWidget(self.combo_unit, 0, 2)
+        grid.addWidget(self.spin_value, 0, 3)
+        grid.addWidget(QLabel("snap within", self), 1, 0)
+        grid.addWidget(self.spin_radius, 1, 1)
+        grid.addWidget(self.button, 1, 2, 1, 2)
+        grid.setColumnStretch(4, 1)
         self.combo_unit.currentIndexChanged.connect(lambda _i: self._show_unit())
         self._show_unit()
 
