@@ -10,7 +10,9 @@ the fraction of traces within 2 rows of the truth of the worst resolvable layer 
 of resolvable layers that ever sit closer to a neighbour's truth than to their own.
 
 Hard synthetic (:func:`alps_app.synthetic.synthetic_close_firn`, seeds ``0..K-1``, 2000 traces):
-every layer seeded on its true peak at trace 1000; over the resolvable layers, the fraction of
+every layer seeded on its true peak at the trace nearest trace 1000 where its amplitude is at
+least its median (where a user sees it and clicks; a seed inside a fade to 10 % of the layer's
+strength starts on noise); over the resolvable layers, the fraction of
 traces within 2 samples, and the layers following a neighbour (at least 20 traces within 2
 samples of another layer while more than 4 from their own).
 
@@ -30,7 +32,7 @@ from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import propagate_transect
 from alps_app.picking.tracer import PreparedRadargram, trace_layers
 from alps_app.sample_truth import read_truth, read_truth_layers, sample_files
-from alps_app.synthetic import synthetic_close_firn
+from alps_app.synthetic import FirnLayers, synthetic_close_firn
 
 
 class Flags:
@@ -82,13 +84,20 @@ def sample_transect(mode: str) -> None:
     print(f"  resolvable layers: {flags}")
 
 
+def visible_seed(truth: FirnLayers, k: int, centre: int) -> tuple[int, int]:
+    """(trace, true peak row) of layer ``k`` nearest ``centre`` where its amplitude is at
+    least its median."""
+    strong = np.flatnonzero(truth.amplitude[k] >= np.median(truth.amplitude[k]))
+    trace = int(strong[np.argmin(np.abs(strong - centre))])
+    return trace, int(truth.peak_rows[k, trace])
+
+
 def hard_synthetic(mode: str, n_seeds: int) -> None:
     within, n_layers, following = [], 0, 0
     flags = Flags()
     for seed in range(n_seeds):
         rg, truth = synthetic_close_firn(seed=seed)
-        centre = rg.n_traces // 2
-        seeds = [(centre, int(truth.peak_rows[k, centre])) for k in range(truth.n_layers)]
+        seeds = [visible_seed(truth, k, rg.n_traces // 2) for k in range(truth.n_layers)]
         results = trace_layers(PreparedRadargram(rg.data), seeds, mode=mode)
         for k in np.flatnonzero(truth.resolvable):
             picks, own = results[k].picks, truth.peak_rows[k]

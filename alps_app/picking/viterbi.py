@@ -5,26 +5,35 @@ hops to a neighbouring reflector. Here the layer is the cheapest continuous path
 through the traces, with ``|r_t - r_{t-1}| <= H/2``. The cost of the step from row ``r'`` of
 trace ``t-1`` to row ``r = r' + h`` of trace ``t`` is
 
-``c = q * (d + PEAK_WEIGHT * e) + SHIFT_WEIGHT * |h| / (H/2)``
+``c = q * l * (d + PEAK_WEIGHT * e) + SHIFT_WEIGHT * |h - g| / (H/2)`` (plus ``JUMP_WEIGHT``
+for deviations beyond ``P/2``)
 
 * ``d``, waveform dissimilarity: with ``rho(h)`` the correlation coefficient of the ``N``-sample
   window centred on ``r'`` in trace ``t-1`` and the window centred on ``r' + h`` in trace ``t``
   (samples outside a trace count as 0), ``d = max_h rho - rho(h)``. ``1 - rho`` is half the
   ASDF of eq. 2.1 between the standardised windows; measuring it from the best shift removes
   the row-dependent noise floor, so that only the choice of shift is priced.
-* ``e``, phase-consistent peak cost at ``r`` on the raw trace ``x`` (polarity applied), in
+* ``e``, phase-consistent peak cost near ``r`` on the raw trace ``x`` (polarity applied), in
   units of the reference amplitude ``a`` (``REFERENCE_FRACTION`` of the amplitude at the
   anchor, re-estimated along the committed path): the missing strength ``1 - x(r) / a``
   clipped to [0, 2], plus how far ``x(r)`` lies below its larger neighbouring row (clipped to
-  1). The path sits on a crest of the chosen polarity of the data the user sees, so it cannot
-  slide onto an opposite lobe of the wavelet (the 11-sample smoothing of the ``alps`` peak
-  search merges reflectors 10 samples apart and shifts the pick off the raw peak); every crest
-  at least as strong as ``a`` costs nothing, so a stronger neighbour does not attract the path.
-* ``q = clip(max_h rho, 0, 1)``, the coherence of the step: where adjacent traces do not
-  correlate at any shift (a noise burst) the data terms fade out and the path continues with
-  the least total shift instead of wandering after noise.
-* The linear shift penalty prices the total vertical movement of the path, so drifting across
-  to a neighbouring layer through a stretch without information costs what jumping would.
+  1), the least of it within ``PEAK_TOLERANCE`` rows of ``r``. The path sits on a crest of
+  the chosen polarity of the data the user sees, so it cannot slide onto an opposite lobe of
+  the wavelet (the 11-sample smoothing of the ``alps`` peak search merges reflectors 10
+  samples apart and shifts the pick off the raw peak); every crest at least as strong as ``a``
+  costs nothing, and a crest a row beside the path as much as one on it, so a stronger or
+  steadier neighbour does not attract the path.
+* ``q = clip(max_h rho, 0, 1)``, the coherence of the step, and ``l`` the best local
+  coherence in the band (the same correlation over windows of ``N / LOCAL_DIVISOR`` samples):
+  where adjacent traces do not correlate (a noise burst) the data terms fade out and the path
+  continues along the guide instead of wandering after noise.
+* ``g``, the guide's drift (dip steering, :func:`_dip_guide`): the layer is traced twice; the
+  first pass (``g = 0``) measures the local slope (the shift of best correlation between
+  adjacent traces, sub-sample), which is averaged along track weighted by coherence and
+  summed into a guide curve. The linear penalty prices the path's deviation from that slope,
+  so a path crossing a noise burst on a steep section carries the slope of the coherent
+  traces on both sides instead of going flat onto a neighbour, and drifting across to a
+  neighbouring layer costs what jumping would.
 
 Band: the states of trace ``t`` are the ``2 BAND_HALF_WIDTH (H/2) + 1`` rows centred on the
 cheapest state of trace ``t - 1``: a moving band re-centred at every trace, so it follows a
@@ -60,8 +69,19 @@ SNAP_COHERENCE = 0.5
 """Below this step coherence the pick stays on the path instead of the nearest raw peak
 (where adjacent traces do not correlate, that peak is noise)."""
 
-REFERENCE_FRACTION = 0.5
+REFERENCE_FRACTION = 0.3
 """Fraction of the anchor's amplitude above which a crest counts as fully strong."""
+
+PEAK_TOLERANCE = 1
+"""The peak cost of a row is the least crest cost within this many rows: the path may run
+smoothly beside a crest that noise moves by a row (the picks then snap to the raw peak), so a
+faint layer costs no more to follow than a strong one."""
+
+LOCAL_DIVISOR = 8
+"""The local coherence compares windows of ``N / LOCAL_DIVISOR`` samples (25 for N = 200,
+about two periods of a 400 MHz wavelet at the GreenTrACS sample interval). The data terms of a
+step count with the step coherence times the best local coherence in the band, so that in a
+noise burst the guide's slope carries the path rather than noise crests."""
 
 BAND_HALF_WIDTH = 2
 """Half width of the band of states, in units of ``H/2`` rows."""
@@ -112,13 +132,15 @@ def _local_peak(trace, row, half_p, lo, hi, polarity):
 
 @njit(cache=True, nogil=True)
 def _peak_cost(trace, offs, band, polarity, amp, out):
-    """Phase-consistent peak cost (see module docstring) of the ``band`` rows from ``offs``."""
+    """Phase-consistent peak cost (see module docstring) of the ``band`` rows from ``offs``:
+    the least raw crest cost within :data:`PEAK_TOLERANCE` rows of each row."""
     n = trace.size
     inv = 1.0 / amp
+    tol = PEAK_TOLERANCE
     for i in range(band):
-        r = offs + i
+        out[i] = 3.0
+    for r in range(offs - tol, offs + band + tol):
         if r < 0 or r >= n:
-            out[i] = 3.0
             continue
         v = polarity * trace[r] * inv
         c = min(max(1.0 - v, 0.0), 2.0)
@@ -127,7 +149,9 @@ def _peak_cost(trace, offs, band, polarity, amp, out):
             top = max(top, polarity * trace[r - 1] * inv)
         if r < n - 1:
             top = max(top, polarity * trace[r + 1] * inv)
-        out[i] = c + min(top - v, 1.0)
+        c += min(top - v, 1.0)
+        for i in range(max(r - tol - offs, 0), min(r + tol - offs + 1, band)):
+            out[i] = min(out[i], c)
 
 
 @njit(cache=True, nogil=True)
@@ -162,35 +186,67 @@ def _padded(trace, first, count, out):
 
 
 @njit(cache=True, nogil=True)
-def _dissimilarity(prev, cur, offs, band, half_n, half_h, bufs, out, coherence):
+def _dissimilarity(
+    prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coherence, slope, local
+):
     """Waveform dissimilarity for each band state (row of ``out``) and each shift (column).
 
     With ``rho[i, j]`` the correlation coefficient of the ``N``-sample window centred on row
     ``offs + i`` of ``prev`` and the window centred on row ``offs + i + j - H/2`` of ``cur``
     (samples outside a trace count as 0), ``out[i, j] = max_j rho[i, :] - rho[i, j]`` and
-    ``coherence[i] = max_j rho[i, :]`` clipped to [0, 1].
+    ``coherence[i] = max_j rho[i, :]`` clipped to [0, 1]; ``slope[i]`` is the shift (rows,
+    refined by a parabola through the best three shifts) where ``rho[i, :]`` peaks;
+    ``local[i]`` is the best correlation coefficient (clipped to [0, 1]) of the shorter
+    ``2 half_l``-sample windows centred on the same rows: the coherence of the layer itself.
     """
     n_shift = 2 * half_h + 1
     n = 2 * half_n
     span = band + n
-    a, b, ma, sa, mb, sb, sab = bufs
+    a, b, ma, sa, mb, sb, sab, ma2, sa2, mb2, sb2, sab2 = bufs
     _padded(prev, offs - half_n, span, a)
     _padded(cur, offs - half_n - half_h, span + 2 * half_h, b)
     _window_moments(a, band, n, ma, sa)
     _window_moments(b, band + 2 * half_h, n, mb, sb)
+    m = 2 * half_l
+    c0 = half_n - half_l
+    _window_moments(a[c0:], band, m, ma2, sa2)
+    _window_moments(b[c0:], band + 2 * half_h, m, mb2, sb2)
     for j in range(n_shift):
         sab[j] = 0.0
+        sab2[j] = 0.0
     for k in range(n):
         x = a[k]
         for j in range(n_shift):
             sab[j] += x * b[k + j]
+    for k in range(m):
+        x = a[c0 + k]
+        for j in range(n_shift):
+            sab2[j] += x * b[c0 + k + j]
     for i in range(band):
+        best = 0.0
+        for j in range(n_shift):
+            rho = (sab2[j] / m - ma2[i] * mb2[i + j]) * sa2[i] * sb2[i + j]
+            best = max(best, rho)
+        local[i] = min(best, 1.0)
+        x_add = a[c0 + i + m]
+        x_rem = a[c0 + i]
+        for j in range(n_shift):
+            sab2[j] += x_add * b[c0 + i + m + j] - x_rem * b[c0 + i + j]
         top = -1.0
+        jt = 0
         for j in range(n_shift):
             rho = (sab[j] / n - ma[i] * mb[i + j]) * sa[i] * sb[i + j]
             rho = min(max(rho, -1.0), 1.0)
             out[i, j] = rho
-            top = max(top, rho)
+            if rho > top:
+                top = rho
+                jt = j
+        frac = 0.0
+        if 0 < jt < n_shift - 1:
+            curv = out[i, jt - 1] - 2.0 * top + out[i, jt + 1]
+            if curv < 0.0:
+                frac = min(max(0.5 * (out[i, jt - 1] - out[i, jt + 1]) / curv, -0.5), 0.5)
+        slope[i] = jt - half_h + frac
         for j in range(n_shift):
             out[i, j] = top - out[i, j]
         coherence[i] = min(max(top, 0.0), 1.0)
@@ -216,10 +272,12 @@ def _chunk(
     p,
     polarity,
     amp,
+    guide,
     rows,
     cost,
     margin,
     coherence,
+    slope,
 ):
     """Viterbi path over traces ``t0, t0 + step, ...`` (``n_steps`` steps) from row ``r0``.
 
@@ -238,16 +296,24 @@ def _chunk(
     back = np.zeros((n_steps + 1, band), dtype=np.int16)
     local = np.full((n_steps + 1, band), _INF)
     coh_in = np.zeros((n_steps + 1, band))
+    slope_in = np.zeros((n_steps + 1, band))
     offs = np.empty(n_steps + 1, dtype=np.int64)
     dis = np.empty((band, n_shift))
     deficit = np.empty(band)
     coh = np.empty(band)
-    shifts = np.abs(np.arange(n_shift) - half_h)
-    fast = np.maximum(shifts - p // 2, 0) / half_h
-    penalty = SHIFT_WEIGHT * shifts / half_h + JUMP_WEIGHT * fast * fast
+    dip = np.empty(band)
+    lcoh = np.empty(band)
+    trust = np.empty(band)
+    # penalty[m]: cost of a step deviating by m - 2 H/2 rows from the guide's drift
+    deviation = np.abs(np.arange(4 * half_h + 1) - 2 * half_h)
+    fast = np.maximum(deviation - p // 2, 0) / half_h
+    penalty = SHIFT_WEIGHT * deviation / half_h + JUMP_WEIGHT * fast * fast
     span = band + 2 * half_n
+    half_l = max(min(half_n // LOCAL_DIVISOR, half_n), 1)
     bufs = (np.empty(span), np.empty(span + h), np.empty(band), np.empty(band),
-            np.empty(band + h), np.empty(band + h), np.empty(n_shift))  # fmt: skip
+            np.empty(band + h), np.empty(band + h), np.empty(n_shift),
+            np.empty(band), np.empty(band), np.empty(band + h), np.empty(band + h),
+            np.empty(n_shift))  # fmt: skip
     offs[0] = r0 - width
     acc[0, width] = 0.0
     done = 0
@@ -255,14 +321,22 @@ def _chunk(
     for k in range(1, n_steps + 1):
         tp = t0 + step * (k - 1)
         t = tp + step
-        centre = offs[k - 1] + best_prev
+        drift = min(max(guide[t] - guide[tp], -half_h), half_h)
+        centre = offs[k - 1] + best_prev + drift
         reach = half_h * (pin_steps - k)
         if pin_steps >= 0:
             centre = min(max(centre, pin_row - reach), pin_row + reach)
         offs[k] = centre - width
         delta = offs[k] - offs[k - 1]
-        _dissimilarity(data[tp], data[t], offs[k - 1], band, half_n, half_h, bufs, dis, coh)
+        _dissimilarity(
+            data[tp], data[t], offs[k - 1], band, half_n, half_h, half_l, bufs, dis, coh, dip, lcoh
+        )
         _peak_cost(data[t], offs[k], band, polarity, amp, deficit)
+        clear = 0.0
+        for ip in range(band):
+            clear = max(clear, lcoh[ip])
+        for ip in range(band):
+            trust[ip] = coh[ip] * clear
         row = acc[k]
         choice = back[k]
         for ip in range(band):
@@ -270,9 +344,10 @@ def _chunk(
             if a == _INF:
                 continue
             first_i = ip - delta - half_h
+            pen0 = half_h - drift
             for j in range(max(0, -first_i), min(n_shift, band - first_i)):
                 i = first_i + j
-                v = a + coh[ip] * (dis[ip, j] + PEAK_WEIGHT * deficit[i]) + penalty[j]
+                v = a + trust[ip] * (dis[ip, j] + PEAK_WEIGHT * deficit[i]) + penalty[pen0 + j]
                 if v < row[i]:
                     row[i] = v
                     choice[i] = j - half_h
@@ -288,6 +363,7 @@ def _chunk(
             ip = i + delta - choice[i]
             local[k, i] = row[i] - acc[k - 1, ip]
             coh_in[k, i] = coh[ip]
+            slope_in[k, i] = dip[ip]
             if best_now < 0 or row[i] < row[best_now]:
                 best_now = i
         if best_now < 0:
@@ -304,6 +380,7 @@ def _chunk(
         ip = rows[k] - back[k, i] - offs[k - 1]
         cost[k] = local[k, i]
         coherence[k] = coh_in[k, i]
+        slope[k] = slope_in[k, i]
         alt = _INF
         for m in range(band):
             if abs(m - i) > p and local[k, m] < alt:
@@ -313,7 +390,9 @@ def _chunk(
     return done
 
 
-def _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp, out) -> int:
+def _segment(
+    data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp, guide, out
+) -> int:
     """Run :func:`_chunk` with a receding horizon over one segment.
 
     Each chunk looks ``HORIZON`` traces ahead and commits its first ``COMMIT`` traces, so a noisy
@@ -329,11 +408,11 @@ def _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, am
         todo = n_steps - k0
         n_chunk = min(HORIZON, todo)
         rows = np.full(n_chunk + 1, -1, dtype=np.int64)
-        per_step = [np.full(n_chunk + 1, np.nan) for _ in range(3)]
+        per_step = [np.full(n_chunk + 1, np.nan) for _ in range(4)]
         pin_steps = todo if end_row >= 0 else -1
         start = t0 + step * k0
         done = _chunk(data, start, step, n_chunk, row, pin_steps, end_row, lo, hi, *windows,
-                     polarity, amp, rows, *per_step)  # fmt: skip
+                     polarity, amp, guide, rows, *per_step)  # fmt: skip
         keep = done if done < n_chunk or n_chunk == todo else COMMIT
         first = 1 if k0 else 0
         idx = start + step * np.arange(first, keep + 1)
@@ -366,6 +445,63 @@ def _anchor_amplitude(data: np.ndarray, trace: int, row: int, half_n: int, polar
     window = data[trace, max(row - half_n, 0) : row + half_n]
     rms = float(np.sqrt(np.mean(window**2)))
     return rms if rms > 0.0 else 1.0
+
+
+def _run_plan(data, anchors, first, last, lo, hi, windows, polarity, guide):
+    """Trace the segments between and beyond ``anchors`` (see :func:`trace_path`)."""
+    n_traces = data.shape[0]
+    path = np.full(n_traces, -1, dtype=np.int64)
+    cost, margin, coherence, slope = (np.full(n_traces, np.nan) for _ in range(4))
+    notes: list[str] = []
+    plan = [(anchors[0], -1, anchors[0][0] - first, -1)]
+    plan += [(a, 1, b[0] - a[0], b[1]) for a, b in zip(anchors[:-1], anchors[1:])]
+    plan.append((anchors[-1], 1, last - anchors[-1][0], -1))
+    stopped = []
+    for (t0, r0), step, n_steps, end_row in plan:
+        amp = _anchor_amplitude(data, t0, r0, windows[0] // 2, polarity)
+        out = (path, cost, margin, coherence, slope)
+        done = _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp,
+                        guide, out)  # fmt: skip
+        stopped.append(done < n_steps)
+        if done < n_steps:
+            end = t0 + step * done
+            notes.append(f"barriers close the band after trace {end}: the path stops there")
+    return path, cost, margin, coherence, slope, stopped, notes
+
+
+GUIDE_SIGMA = 10.0
+"""Gaussian width (traces) over which the guide averages the local slope of the first path."""
+
+GUIDE_COHERENCE = 0.8
+"""Step coherence from which a trace's slope counts fully in the guide (less: weight falls
+as the square of the excess over 0.5)."""
+
+
+def _dip_guide(slope, coherence, anchors):
+    """Integer guide rows: the cumulative local layer slope measured on a first path.
+
+    ``slope`` is the shift between adjacent traces where the correlation of their ``N``-sample
+    windows peaks (rows per trace, sub-sample, in the direction of travel of each segment),
+    ``coherence`` that peak. The slope is averaged with a Gaussian of :data:`GUIDE_SIGMA`
+    traces weighted by the coherence (normalised convolution), so that through a noise burst
+    the guide carries the slope of the coherent traces on both sides instead of a flat line:
+    firn layers are nearly conformal, so even a path on a neighbouring reflector measures the
+    right slope. Where nothing is coherent over several sigma the guide is flat.
+    """
+    from scipy.ndimage import gaussian_filter1d
+
+    t_seed = anchors[0][0]
+    measured = ~np.isnan(slope)
+    forward = np.where(measured, slope, 0.0)
+    # slope[t] is the shift from the previous trace of the segment; backward segments step -1
+    forward[:t_seed] *= -1.0
+    coh = np.nan_to_num(coherence, nan=0.0)
+    weight = np.clip((coh - 0.5) / (GUIDE_COHERENCE - 0.5), 0.0, 1.0) ** 2 * measured
+    num = gaussian_filter1d(forward * weight, GUIDE_SIGMA, mode="constant")
+    den = gaussian_filter1d(weight, GUIDE_SIGMA, mode="constant")
+    smooth = np.where(den > 1e-3, num / np.maximum(den, 1e-3), 0.0)
+    ref = np.concatenate([[0.0], np.cumsum(0.5 * (smooth[1:] + smooth[:-1]))])
+    return np.round(ref - ref[t_seed]).astype(np.int64)
 
 
 def trace_path(
@@ -423,21 +559,12 @@ def trace_path(
                 f"pinned points (trace {ta}, row {ra}) and (trace {tb}, row {rb}) are more than "
                 f"H/2 = {h // 2} rows per trace apart"
             )
-    path = np.full(n_traces, -1, dtype=np.int64)
-    cost, margin, coherence = (np.full(n_traces, np.nan) for _ in range(3))
-    notes: list[str] = []
-    plan = [(anchors[0], -1, anchors[0][0] - first, -1)]
-    plan += [(a, 1, b[0] - a[0], b[1]) for a, b in zip(anchors[:-1], anchors[1:])]
-    plan.append((anchors[-1], 1, last - anchors[-1][0], -1))
-    stopped = []
-    for (t0, r0), step, n_steps, end_row in plan:
-        amp = _anchor_amplitude(data, t0, r0, n // 2, polarity)
-        out = (path, cost, margin, coherence)
-        done = _segment(data, t0, step, n_steps, r0, end_row, lo, hi, (n, h, p), polarity, amp, out)
-        stopped.append(done < n_steps)
-        if done < n_steps:
-            end = t0 + step * done
-            notes.append(f"barriers close the band after trace {end}: the path stops there")
+    flat = np.zeros(n_traces, dtype=np.int64)
+    first_pass = _run_plan(data, anchors, first, last, lo, hi, (n, h, p), polarity, flat)
+    guide = _dip_guide(first_pass[4], first_pass[3], anchors)
+    path, cost, margin, coherence, _, stopped, notes = _run_plan(
+        data, anchors, first, last, lo, hi, (n, h, p), polarity, guide
+    )
     picks = _snap(data, path, half_p, lo, hi, polarity)
     incoherent = coherence < SNAP_COHERENCE
     picks[incoherent] = path[incoherent]

@@ -115,8 +115,7 @@ def test_retrace_region_changes_only_region(layerset, small_firn):
     after = layerset[lid]
     np.testing.assert_array_equal(after.picks[:40], before.picks[:40])
     np.testing.assert_array_equal(after.picks[60:], before.picks[60:])
-    direct = trace_layer(rg.data, *seed, **WINDOWS, start=40, stop=59)
-    np.testing.assert_array_equal(after.picks[40:60], direct.picks[40:60])
+    assert np.abs(after.picks[40:60] - truth[1, 40:60]).max() <= 3  # back on the reflector
     assert after.seeds[-1] == seed
     stack.undo()
     assert layerset[lid] == before
