@@ -1,5 +1,5 @@
 """``alps-cli info FILE [--json] [--line K]``: format, header, trace count, GPS coverage and
-length of a radargram."""
+length of a radargram (of a DZT only the header and the GPS sidecar are read)."""
 
 from __future__ import annotations
 
@@ -101,18 +101,19 @@ def add_selection_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     rg, fmt = read_radargram_and_format(
-        args.file, channel=args.channel, line=args.line, component=args.component
+        args.file,
+        channel=args.channel,
+        line=args.line,
+        component=args.component,
+        header_only=True,
     )
     summary = radargram_summary(rg, fmt)
     print(json.dumps(summary, indent=2) if args.json else _text(summary))
     return 0
 
 
-def register(subparsers: Any) -> None:
-    p = subparsers.add_parser(
-        "info", help="describe a radargram file (DZT, MAT, HDF5, MALA, pulseEKKO, SEG-Y, ...)"
-    )
-    p.add_argument("file", help="radargram file")
-    add_selection_arguments(p)
-    p.add_argument("--json", action="store_true", help="print a JSON object instead of text")
-    p.set_defaults(func=run)
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", help="radargram file")
+    add_selection_arguments(parser)
+    parser.add_argument("--json", action="store_true", help="print a JSON object instead of text")
+    parser.set_defaults(func=run)

@@ -24,9 +24,12 @@ from alps_app.gui.settings import AppSettings
 from alps_app.io import read_gps
 from alps_app.picking.commands import Command, ImportLayers
 from alps_app.picking.export import export_layers
+from alps_app.picking.folder_propagation import FolderPropagation, propagate_through_folder
+from alps_app.picking.layer_import import ReplaceLayers, as_copies, loaded_twins
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.transect import Transect, read_layers_file, session_path
 from alps_app.processing import load_recipe
+from alps_app.processing.recipe import Recipe
 from alps_app.processing.summary import describe_change
 
 log = logging.getLogger(__name__)
@@ -200,8 +203,11 @@ class FileWorkflow:
 
     def propagate_all(self) -> bool:
         """Propagate the layers through every following file of the transect and its folder,
-        opened or not (worker thread); each file gets its new layers as one undoable step and
-        keeps the ones it had. The current file stays displayed."""
+        opened or not, in a worker thread with progress and Cancel
+        (:func:`~alps_app.picking.folder_propagation.propagate_through_folder`): files not
+        opened get their session written beside them as each is done, opened files get their
+        new layers as one undoable step each. Cancel keeps the files done so far. The current
+        file stays displayed."""
         t = self.transect
         state = t.state
         if state is None or self.tasks.busy or not len(state.layerset):
@@ -211,15 +217,15 @@ class FileWorkflow:
             self.host.say("There is no file after this one.")
             return False
 
-        def done(results) -> None:
-            changed = t.attach_propagated(results)
-            self.host.say(
-                f"Layers propagated through {len(results)} file(s) ({changed} got new layers); "
-                "use Next File to review."
-            )
+        def done(run: FolderPropagation) -> None:
+            run.attach(t)
+            self.host.say(run.summary(t) + " Use Next File to review.")
 
         return self.tasks.run(
-            lambda task: t.propagate_following(targets, task), done, label="Propagating"
+            lambda task: propagate_through_folder(t, targets, task),
+            done,
+            label=f"Propagating through {len(targets)} file(s)",
+            keep_result_on_cancel=True,
         )
 
     # --- layers in and out ---------------------------------------------------------------------
@@ -235,7 +241,12 @@ class FileWorkflow:
             self.import_layers(Path(name))
 
     def import_layers(self, path: Path) -> bool:
-        """Add the layers of a session or ALPS layer file to the current file (undoable)."""
+        """Add the layers of a session or ALPS layer file to the current file (undoable).
+
+        When some of them are already loaded (:func:`~alps_app.picking.layer_import.loaded_twins`)
+        the user chooses: replace those by the file's version, add them all as copies, or
+        cancel.
+        """
         layerset = self.transect.layerset
         if layerset is None:
             return False
@@ -244,7 +255,15 @@ class FileWorkflow:
         except (ALPSError, OSError) as exc:
             show_error(self._parent, exc)
             return False
-        return self.host.push(ImportLayers(layerset, layers))
+        twins = loaded_twins(layerset, layers)
+        if not twins:
+            return self.host.push(ImportLayers(layerset, layers))
+        answer = dialogs.ask_import_loaded(self._parent, Path(path).name, len(twins), len(layers))
+        if answer == "replace":
+            return self.host.push(ReplaceLayers(layerset, layers, twins))
+        if answer == "copies":
+            return self.host.push(ImportLayers(layerset, as_copies(layers)))
+        return False
 
     def save_layers(self) -> bool:
         """Save Layers: write the session where it came from, else beside the radargram."""
@@ -301,8 +320,9 @@ class FileWorkflow:
         if name:
             self.process(name)
 
-    def process(self, recipe_name_or_path: str) -> bool:
-        """Apply a recipe (preset name or file) to the current file in a worker thread.
+    def process(self, recipe_name_or_path: str | Recipe) -> bool:
+        """Apply a recipe (preset name, file or :class:`Recipe`) to the current file in a
+        worker thread.
 
         Processing is one undoable step that keeps the layers (mapped through the change of
         the trace axis); the status line says what changed.
@@ -312,7 +332,11 @@ class FileWorkflow:
         if state is None or self.tasks.busy:
             return False
         try:
-            recipe = load_recipe(recipe_name_or_path)
+            recipe = (
+                recipe_name_or_path
+                if isinstance(recipe_name_or_path, Recipe)
+                else load_recipe(recipe_name_or_path)
+            )
         except ALPSError as exc:
             show_error(self._parent, exc)
             return False

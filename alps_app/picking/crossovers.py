@@ -14,6 +14,12 @@ same pass, not a crossover.
 For every layer name found in both files, the crossover reports each file's depth at its trace
 (through that file's depth model, from the surface) and the misfit ``depth_a - depth_b``; a
 layer without a pick at that trace gives empty cells.
+
+For one file being picked, :func:`crossovers_with` lists its crossings with other files (what
+the GUI marks on the view and the map), and :func:`seed_from_crossover` carries a layer of the
+other file into it: a new layer seeded at the trace of the crossing, at the depth the other
+file's layer has there (through each file's own depth model), snapped to the strongest
+reflector within the layer's peak window.
 """
 
 from __future__ import annotations
@@ -27,9 +33,12 @@ from pathlib import Path
 import numpy as np
 
 from alps_app.atomic import atomic_write
+from alps_app.errors import ALPSParameterError
 from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
+from alps_app.picking.commands import AddLayer
 from alps_app.picking.export import csv_cell
-from alps_app.picking.layers import LayerSet
+from alps_app.picking.layers import Layer, LayerSet
+from alps_app.picking.seeding import snap_to_reflector
 
 CROSSOVER_COLUMNS = (
     "file_a",
@@ -169,12 +178,18 @@ def find_crossings(
     return out
 
 
-def _depth_at(layerset: LayerSet, name: str, trace: int) -> float:
-    layer = next(l for l in layerset if l.name == name)
-    row = layer.picks[trace]
-    if row < 0:
-        return float("nan")
-    return float(layerset.depth_m(np.array([row]), np.array([trace]))[0])
+def _depths_at(layerset: LayerSet, names: Sequence[str], trace: int) -> np.ndarray:
+    """Depth (m) of each layer of ``names`` at ``trace`` (one call of the depth model); NaN
+    without such a layer or pick."""
+    layers: dict[str, Layer] = {}
+    for layer in layerset:
+        layers.setdefault(layer.name, layer)
+    rows = np.array([layers[n].picks[trace] if n in layers else -1 for n in names], np.int64)
+    out = np.full(len(names), np.nan)
+    ok = rows >= 0
+    if ok.any():
+        out[ok] = layerset.depth_m(rows[ok], np.full(int(ok.sum()), trace))
+    return out
 
 
 def crossover_rows(
@@ -195,12 +210,11 @@ def crossover_rows(
     )
     if not shared:
         return [CrossoverRow(*base, "", float("nan"), float("nan"))]
-    return [
-        CrossoverRow(
-            *base, name, _depth_at(a, name, crossing.trace_a), _depth_at(b, name, crossing.trace_b)
-        )
-        for name in shared
-    ]
+    depth_a, depth_b = (
+        _depths_at(a, shared, crossing.trace_a),
+        _depths_at(b, shared, crossing.trace_b),
+    )
+    return [CrossoverRow(*base, n, da, db) for n, da, db in zip(shared, depth_a, depth_b)]
 
 
 def crossovers(
@@ -212,8 +226,7 @@ def crossovers(
     """
     usable, notes = [], []
     for name, layerset in sessions:
-        lat, lon = layerset.ref.latitudes(), layerset.ref.longitudes()
-        if np.count_nonzero(np.isfinite(lat) & np.isfinite(lon)) < 2:
+        if not has_positions(layerset):
             notes.append(f"{name}: no GPS positions, skipped")
         else:
             usable.append((name, layerset))
@@ -224,6 +237,119 @@ def crossovers(
             for crossing in find_crossings(a, other, max_distance_m):
                 rows.extend(crossover_rows(a, b, crossing, name_a, name_b))
     return rows, notes
+
+
+@dataclass(frozen=True)
+class FileCrossing:
+    """A crossing of file A (the one being picked) with file ``other`` (B, possibly A itself).
+
+    Attributes
+    ----------
+    other
+        File name of B.
+    layerset
+        B's layers (with its positions and depth model).
+    crossing
+        Where the tracks cross (``trace_a`` of A, ``trace_b`` of B).
+    """
+
+    other: str
+    layerset: LayerSet
+    crossing: Crossing
+
+    def rows(self, a: LayerSet, name_a: str) -> list[CrossoverRow]:
+        """One row per layer name of A or B (A's first), depths as they are now: a layer only
+        one file has gives NaN on the other side (a layer B can carry into A)."""
+        b, c = self.layerset, self.crossing
+        names = list(dict.fromkeys([l.name for l in a] + [l.name for l in b]))
+        base = (name_a, c.trace_a, self.other, c.trace_b, c.lat, c.lon, c.separation_m)
+        depth_a, depth_b = _depths_at(a, names, c.trace_a), _depths_at(b, names, c.trace_b)
+        return [CrossoverRow(*base, n, da, db) for n, da, db in zip(names, depth_a, depth_b)]
+
+
+def has_positions(layerset: LayerSet) -> bool:
+    """True when at least two traces have a position (what a crossing needs)."""
+    lat, lon = layerset.ref.latitudes(), layerset.ref.longitudes()
+    return int(np.count_nonzero(np.isfinite(lat) & np.isfinite(lon))) >= 2
+
+
+def _may_cross(a: LayerSet, b: LayerSet, max_distance_m: float) -> bool:
+    """False when the boxes of the two tracks are farther apart than ``max_distance_m`` (a
+    cheap test before comparing the tracks segment by segment). Conservative: a degree of
+    latitude is more than 110 km everywhere, the longitude margin is taken at the box's highest
+    latitude, both doubled; boxes apart in longitude but spanning 180 degrees are compared."""
+    boxes = []
+    for ls in (a, b):
+        lat, lon = ls.ref.latitudes(), ls.ref.longitudes()
+        ok = np.isfinite(lat) & np.isfinite(lon)
+        boxes.append((lat[ok].min(), lat[ok].max(), lon[ok].min(), lon[ok].max()))
+    (s1, n1, w1, e1), (s2, n2, w2, e2) = boxes
+    margin_lat = 2 * max_distance_m / 110_000.0
+    coslat = np.cos(np.radians(min(max(abs(s1), abs(n1), abs(s2), abs(n2)), 89.9)))
+    margin_lon = 2 * max_distance_m / (110_000.0 * coslat)
+    apart_lat = s2 > n1 + margin_lat or s1 > n2 + margin_lat
+    apart_lon = w2 > e1 + margin_lon or w1 > e2 + margin_lon
+    return not (apart_lat or (apart_lon and max(e1, e2) - min(w1, w2) < 180.0))
+
+
+def crossovers_with(
+    a: LayerSet,
+    others: Sequence[tuple[str, LayerSet]],
+    max_distance_m: float = DEFAULT_MAX_DISTANCE_M,
+) -> list[FileCrossing]:
+    """Crossings of ``a`` with each ``(file name, layer set)`` of ``others`` (``a`` itself among
+    them: its own second passes), in the order of ``others`` and along ``a``. Files without
+    positions give none."""
+    if not has_positions(a):
+        return []
+    out = []
+    for name, b in others:
+        if has_positions(b) and (b is a or _may_cross(a, b, max_distance_m)):
+            found = find_crossings(a, None if b is a else b, max_distance_m)
+            out += [FileCrossing(name, b, c) for c in sorted(found, key=lambda c: c.trace_a)]
+    return out
+
+
+def seed_from_crossover(
+    a: LayerSet, crossing: FileCrossing, name: str, snap_radius: int | None = None
+) -> AddLayer:
+    """The command adding to ``a`` the layer ``name`` of the other file, seeded at the crossing.
+
+    The seed is at ``trace_a`` of the crossing, at the row whose depth (``a``'s depth model)
+    is the other file's depth of that layer at ``trace_b`` (its own depth model), snapped to the
+    strongest reflector of the layer's polarity within ``snap_radius`` rows (default: the
+    layer's peak window P, thesis eq. 2.1: the depth is known, only the peak is looked for).
+    The new layer has the other layer's name, colour, N/H/P, mode and polarity, so later
+    crossovers pair them.
+
+    Raises
+    ------
+    ALPSParameterError
+        The other file has no such layer, or no pick at ``trace_b``, or the depth is outside
+        the trace of ``a``.
+    """
+    b, c = crossing.layerset, crossing.crossing
+    layer = next((l for l in b if l.name == name), None)
+    if layer is None:
+        raise ALPSParameterError(f"{crossing.other} has no layer {name!r}")
+    depth = float(_depths_at(b, [name], c.trace_b)[0])
+    if not np.isfinite(depth):
+        raise ALPSParameterError(f"{name} of {crossing.other} has no pick at trace {c.trace_b}")
+    row = a.row_at_depth(c.trace_a, depth)
+    data = a.require_radargram().data
+    radius = layer.P if snap_radius is None else snap_radius
+    row = snap_to_reflector(data, c.trace_a, row, radius, layer.polarity)
+    return AddLayer(
+        a,
+        (c.trace_a, row),
+        layer.N,
+        layer.H,
+        layer.P,
+        layer.mode,
+        polarity=layer.polarity,
+        name=layer.name,
+        colour=layer.colour,
+    )
 
 
 def write_crossovers(path: str | os.PathLike[str], rows: Sequence[CrossoverRow]) -> Path:

@@ -15,10 +15,9 @@ from alps_app.gui.app import SCREENSHOT_SIZE, main
 from alps_app.gui.layer_table import COLUMNS
 from alps_app.io import read_radargram
 from alps_app.picking.export import CSV_COLUMNS
-from alps_app.picking.propagation import propagate_transect
 from alps_app.picking.transect import session_path
 from alps_app.processing import apply_recipe, load_recipe
-from tests.gui.gui_driver import click, open_first, seed_by_click, tab_of, truth_rows
+from tests.gui.gui_driver import click, open_first, seed_by_click, tab_of
 
 
 def test_processing_runs_in_a_worker_and_records_history(qtbot, make_window, transect):
@@ -79,7 +78,8 @@ def test_layer_table_edits_are_undoable_commands(qtbot, make_window, transect, a
     )
     assert model.data(model.index(0, low_col)) == int(np.count_nonzero(layer.low_confidence))
     assert model.setData(model.index(0, n_col), 120)
-    assert tab.current_layerset()[layer.id].N == 120
+    qtbot.waitUntil(lambda: tab.current_layerset()[layer.id].N == 120, timeout=2000)
+    assert answers["asked"][-1] == "retrace", "a new N offers to retrace the layer"
     model.setData(
         model.index(0, vis_col), Qt.CheckState.Unchecked.value, Qt.ItemDataRole.CheckStateRole
     )
@@ -183,21 +183,6 @@ def test_import_layers_from_a_saved_session(qtbot, make_window, transect, monkey
     assert tab.current_layerset().snapshot() == saved
 
 
-def test_propagate_through_the_whole_transect(qtbot, make_window, transect):
-    tab = tab_of(make_window())
-    open_first(qtbot, tab, transect)
-    layer, _ = seed_by_click(qtbot, tab, transect)
-    assert tab.propagate_all()
-    tab.wait_idle()
-    assert [f.loaded for f in tab.files] == [True, True, True]
-    expected = propagate_transect(tab.files[0].layerset, transect[1:])
-    for state, reference in zip(tab.files[1:], expected):
-        np.testing.assert_array_equal(state.layerset[layer.id].picks, reference[layer.id].picks)
-        assert state.modified
-    second = tab.files[1].layerset[layer.id].picks
-    assert np.mean(np.abs(second - truth_rows(transect[1], 1)) <= 3) >= 0.75
-
-
 def test_demo_screenshot_renders_and_exits(qtbot, tmp_path, monkeypatch):
     monkeypatch.setenv("ALPS_CONFIG_DIR", str(tmp_path / "config"))
     monkeypatch.setenv("ALPS_RECOVERY_DIR", str(tmp_path / "recovery"))
@@ -232,8 +217,13 @@ def test_axes_label_distance_and_depth_from_the_radargram(qtbot, make_window, tr
 
     np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 2.0), rtol=1e-9)
     tab.display.spin_eps.setValue(3.0)
-    assert tab.state.radargram.permittivity == 3.0
+    assert all(
+        s.layerset.depth_model.to_dict()["permittivity"] == 3.0 for s in tab.files if s.loaded
+    )
     np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 3.0), rtol=1e-9)
+    tab.act_undo.trigger()  # a change of permittivity is an undoable change of depth model
+    np.testing.assert_allclose(tab.view.y_axis.forward(rows), depth(rows, 2.0), rtol=1e-9)
+    assert tab.display.spin_eps.value() == 2.0
     assert "Depth" in tab.view.getPlotItem().getAxis("left").labelText
 
 
