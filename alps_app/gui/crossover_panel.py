@@ -37,6 +37,7 @@ from alps_app.picking.crossovers import (
     FileCrossing,
     seed_from_crossover,
 )
+from alps_app.picking.seeding import row_at_depth
 from alps_app.picking.transect_crossovers import SavedSessions, current_crossings
 
 if TYPE_CHECKING:
@@ -195,7 +196,7 @@ class CrossoverPanel(QWidget):
             if not np.isfinite(r.depth_b_m):
                 continue
             try:
-                row = layerset.row_at_depth(r.trace_a, r.depth_b_m)
+                row = row_at_depth(layerset, r.trace_a, r.depth_b_m)
             except ALPSError:
                 continue
             colour = next(l.colour for l in crossing.layerset if l.name == r.name)

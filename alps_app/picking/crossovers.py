@@ -38,7 +38,7 @@ from alps_app.geodesy import geodesic_distance_m, project, resolve_crs
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.export import csv_cell
 from alps_app.picking.layers import Layer, LayerSet
-from alps_app.picking.seeding import snap_to_reflector
+from alps_app.picking.seeding import typed_seed
 
 CROSSOVER_COLUMNS = (
     "file_a",
@@ -335,13 +335,11 @@ def seed_from_crossover(
     depth = float(_depths_at(b, [name], c.trace_b)[0])
     if not np.isfinite(depth):
         raise ALPSParameterError(f"{name} of {crossing.other} has no pick at trace {c.trace_b}")
-    row = a.row_at_depth(c.trace_a, depth)
-    data = a.require_radargram().data
     radius = layer.P if snap_radius is None else snap_radius
-    row = snap_to_reflector(data, c.trace_a, row, radius, layer.polarity)
+    seed = typed_seed(a, c.trace_a, depth, "depth", radius, layer.polarity)
     return AddLayer(
         a,
-        (c.trace_a, row),
+        seed,
         layer.N,
         layer.H,
         layer.P,

@@ -427,22 +427,6 @@ class LayerSet:
         :attr:`depth_model`."""
         return self.depth_model.depth_m(self.ref.twtt_below_surface_ns(rows, traces))
 
-    def row_at_depth(self, trace: int, depth_m: float) -> int:
-        """The row of ``trace`` nearest to ``depth_m`` (m) below its surface, through
-        :attr:`depth_model` (the inverse of :meth:`depth_m`; depth never decreases with row).
-
-        Raises :class:`ALPSParameterError` when the depth is outside the trace.
-        """
-        n = self.ref.n_samples or self.require_radargram().n_samples
-        rows = np.arange(n)
-        depth = self.depth_m(rows, np.full(n, int(trace)))
-        if not (np.isfinite(depth_m) and depth[0] <= depth_m <= depth[-1]):
-            raise ALPSParameterError(
-                f"depth {depth_m:.2f} m is outside trace {trace} "
-                f"({depth[0]:.2f} to {depth[-1]:.2f} m below the surface)"
-            )
-        return int(np.argmin(np.abs(depth - depth_m)))
-
     def depth_sigma_m(self, rows: np.ndarray, traces: np.ndarray) -> np.ndarray | None:
         """1-sigma depth uncertainty (m) of ``rows`` of ``traces``, None when the depth model
         has none."""
