@@ -116,10 +116,11 @@ def process_like(
     """Apply to freshly read data the processing steps of ``history`` it has not had yet.
 
     ``history`` is the processing history of the data the layers were picked on; it starts with
-    the reading steps that ``rg`` has too.
+    the reading steps that ``rg`` has too. Processed data track the raw trace each of their
+    traces comes from (``source_trace``), so layers map back to the raw data.
     """
     recipe = recipe_from_history(tuple(history)[len(rg.history) :])
-    return apply_recipe(rg, recipe, task=task) if len(recipe) else rg
+    return apply_recipe(with_source_traces(rg), recipe, task=task) if len(recipe) else rg
 
 
 class NewerSessionError(ALPSError):
@@ -181,6 +182,9 @@ class OpenedFile:
         modification time when read from it, the autosave time when recovered (None: new).
     propagated
         Layers continued from the previous file, added as one undoable step by ``attach``.
+    raw
+        The data as read when ``radargram`` is processed (a session's recipe re-applied), so
+        the raw/processed switch works after reopening; None when the data are shown as read.
     """
 
     radargram: Radargram
@@ -189,6 +193,7 @@ class OpenedFile:
     recovered: bool = False
     propagated: tuple[Layer, ...] = ()
     synced_at: float | None = None
+    raw: Radargram | None = None
 
 
 @dataclass(eq=False)
@@ -475,7 +480,7 @@ class Transect:
         task = ensure_task(task)
         path = self._file(index).path
         task.progress(0.0, f"Loading {path.name}")
-        rg = self.reader(path)
+        rg = read = self.reader(path)
         layerset = self._recovered.get(str(path))
         recovered = layerset is not None
         source, synced = None, None
@@ -497,7 +502,8 @@ class Transect:
         layerset.content_hash()  # here, not in the first autosave: ~1 s per 300 MB of data
         warm_up()
         task.progress(1.0, f"Loaded {path.name}")
-        return OpenedFile(rg, layerset, source, recovered, synced_at=synced)
+        raw = None if rg is read else read
+        return OpenedFile(rg, layerset, source, recovered, synced_at=synced, raw=raw)
 
     def attach(self, index: int, opened: OpenedFile) -> FileState:
         """Give file ``index`` the data and layers read by :meth:`read` or :meth:`read_next`."""
@@ -506,6 +512,11 @@ class Transect:
             self.depth_model = opened.layerset.chosen_depth_model
         opened.layerset.chosen_depth_model = self.depth_model
         f.set_data(opened.radargram, opened.layerset)
+        self._raw.pop(f.path, None)
+        self._processed.pop(f.path, None)
+        if opened.raw is not None:  # a session's processing re-applied: both sides known
+            self._raw[f.path] = opened.raw
+            self._processed[f.path] = opened.radargram
         f.session_path = opened.session_path
         f.recovered = opened.recovered
         f.synced_at = opened.synced_at
