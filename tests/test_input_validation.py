@@ -203,3 +203,50 @@ def test_an_integration_step_that_would_take_days_is_refused_before_simulating(t
     err = capsys.readouterr().err
     assert "dt_s = 1e-07" in err and "1.4e+08 integration steps" in err and "1,000,000" in err
     assert not (tmp_path / "log.csv").exists()
+
+
+HUGE = "1" + "0" * 400
+"""A 400-digit integer: TOML and JSON read it exactly, and it overflows a float."""
+
+
+@pytest.mark.parametrize(
+    ("resource", "key", "loader"),
+    [
+        (("rovers", "frostyboy.toml"), "mass_kg = 90.0", "rover"),
+        (("snows", "simulation.toml"), "k_kPa_per_m = 40.0", "terrain"),
+        (("scenarios", "commanded_stop.toml"), "duration_s = 14.0", "scenario"),
+        (("idea", "frostyboy_bank.json"), '"phi": 0.5374', "bank"),
+    ],
+)
+def test_a_400_digit_integer_is_a_typed_error_naming_the_file(tmp_path, resource, key, loader):
+    from alps_app.resources import resource_path
+    from rover_tools.errors import RoverToolsError
+    from rover_tools.idea.bank import load_bank
+    from rover_tools.simulation.scenario import load_scenario
+    from rover_tools.terramechanics import load_terrain
+    from rover_tools.wheel_design.rovers import load_rover
+
+    text = resource_path(*resource).read_text()
+    assert key in text
+    name, _, _ = key.partition(" ")
+    path = tmp_path / resource[-1]
+    path.write_text(text.replace(key, f"{name} {'=' if '=' in key else ':'} {HUGE}", 1))
+    load = {"rover": load_rover, "terrain": load_terrain, "scenario": load_scenario}
+    load["bank"] = load_bank
+    with pytest.raises(RoverToolsError, match=f"{path.name}|{name.strip(chr(34))}"):
+        load[loader](path)
+
+
+def test_a_400_digit_integer_in_a_density_profile_is_a_typed_error(tmp_path):
+    from alps_app.depth.loading import read_depth_model_toml
+    from alps_app.errors import ALPSError
+
+    path = tmp_path / "profile.toml"
+    for text in (
+        f'model = "constant"\npermittivity = {HUGE}\n',
+        f'model = "herron-langway"\nsurface_density_kg_m3 = {HUGE}\ntemperature_K = 244.0\n'
+        "accumulation_m_we_per_yr = 0.25\n",
+    ):
+        path.write_text(text)
+        with pytest.raises(ALPSError, match=str(path.name)):
+            read_depth_model_toml(path)

@@ -353,7 +353,7 @@ def profile_from_dict(d: dict[str, Any]) -> DensityProfile:
             return ExponentialDensity(**{k: float(v) for k, v in args.items()})
         if kind == "herron-langway":
             return HerronLangwayDensity(**{k: float(v) for k, v in args.items()})
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:
         if isinstance(exc, ALPSParameterError):
             raise
         raise ALPSParameterError(f"bad {kind} density profile: {exc}") from exc

@@ -86,7 +86,7 @@ def read_depth_model_toml(path: str | os.PathLike[str]) -> DepthModelType:
         raise ALPSFormatError(path, f"cannot read the depth model ({exc})") from exc
     try:
         return _model_from_mapping(mapping, path.parent)
-    except (ALPSError, ValueError) as exc:
+    except (ALPSError, ValueError, OverflowError) as exc:  # OverflowError: a 400-digit integer
         raise ALPSFormatError(path, str(exc)) from exc
 
 

@@ -133,7 +133,7 @@ def load_bank(path: str | PathLike[str]) -> HypothesisBank:
         fit = [float(h.get("fit_percent", np.nan)) for h in rows]
         dt = data.get("sample_interval_s")
         dt = None if dt is None else float(dt)
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:
         raise LogFormatError(path, f"malformed hypothesis entry ({exc!r})") from None
     unknown = sorted(set(groups) - {NOMINAL, IMMOBILIZATION})
     if unknown:

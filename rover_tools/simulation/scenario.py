@@ -246,7 +246,7 @@ def parse_scenario_text(text: str, origin: str | PathLike[str] = "scenario") -> 
         return scenario_from_dict(data)
     except KeyError as exc:
         raise LogFormatError(origin, f"invalid scenario: missing key {exc}") from None
-    except (RoverToolsError, TypeError, ValueError) as exc:
+    except (RoverToolsError, TypeError, ValueError, OverflowError) as exc:
         raise LogFormatError(origin, f"invalid scenario: {exc}") from None
 
 

@@ -51,7 +51,7 @@ def _finite(**values: Any) -> None:
             if isinstance(value, str | bytes):
                 raise TypeError(name)
             number = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise ParameterError(f"{name} must be a number, got {value!r}") from None
         _require(np.isfinite(number), f"{name} must be a finite number, got {value!r}")
 

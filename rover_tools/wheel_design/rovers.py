@@ -181,7 +181,7 @@ def load_rover(name_or_path: str | PathLike[str]) -> Rover:
             source=str(document.get("source", "")),
             chassis=dict(document.get("chassis", {})),
         )
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:
         if isinstance(exc, ParameterError):
             raise ParameterError(f"{path}: {exc}") from exc
         raise LogFormatError(path, f"malformed rover file: {exc!r}") from exc
