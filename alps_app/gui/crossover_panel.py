@@ -21,7 +21,6 @@ from PySide6.QtWidgets import (
     QAbstractItemView,
     QDoubleSpinBox,
     QHBoxLayout,
-    QHeaderView,
     QLabel,
     QPushButton,
     QTableWidget,
@@ -37,7 +36,6 @@ from alps_app.picking.crossovers import (
     FileCrossing,
     seed_from_crossover,
 )
-from alps_app.picking.seeding import row_at_depth
 from alps_app.picking.transect_crossovers import SavedSessions, current_crossings
 
 if TYPE_CHECKING:
@@ -63,7 +61,11 @@ class CrossoverPanel(QWidget):
         self.sessions = SavedSessions()
         self.crossings: list[FileCrossing] = []
         self.rows: list[tuple[FileCrossing, CrossoverRow]] = []
-        self._items: list[Any] = []
+        self._lines: list[pg.InfiniteLine] = []
+        self._stars = pg.ScatterPlotItem(symbol="star", size=14, pen="k")
+        self._stars.setZValue(16)
+        tab.view.addItem(self._stars)
+        self._star_key: list[Any] = []
         self._bound: Any = None
         self.spin_distance = QDoubleSpinBox(self)
         self.spin_distance.setRange(0.1, 10_000.0)
@@ -83,7 +85,6 @@ class CrossoverPanel(QWidget):
         self.table.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         self.table.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
-        self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         top = QHBoxLayout()
         top.addWidget(QLabel("Crossovers within", self))
         top.addWidget(self.spin_distance)
@@ -124,6 +125,7 @@ class CrossoverPanel(QWidget):
             self.crossings, notes = [], [str(exc)]
         self.note.setText("\n".join(notes))
         self._bind_stack()
+        self._draw_crossings()
         self.update_rows()
 
     def _bind_stack(self) -> None:
@@ -139,27 +141,37 @@ class CrossoverPanel(QWidget):
             stack.index_changed.connect(self.update_rows)
 
     def update_rows(self, *_args: Any) -> None:
-        """Table rows and markers from the crossings and the layers as they are now."""
+        """Table rows and stars from the crossings and the layers as they are now (after every
+        edit: the table is filled with its updates off and sized once)."""
         state = self.tab.state
         self.rows = []
         if state is not None and state.loaded:
             for crossing in self.crossings:
                 self.rows += [(crossing, r) for r in crossing.rows(state.layers, state.path.name)]
+        self.table.setUpdatesEnabled(False)
         self.table.setRowCount(len(self.rows))
         for i, (_crossing, r) in enumerate(self.rows):
             values = (r.file_b, r.name, str(r.trace_a), str(r.trace_b), _cell(r.depth_a_m))
             values += (_cell(r.depth_b_m), _cell(r.misfit_m))
             for j, text in enumerate(values):
                 self.table.setItem(i, j, QTableWidgetItem(text))
-        self._draw_markers()
+        self.table.resizeColumnsToContents()
+        self.table.setUpdatesEnabled(True)
+        spots = [] if state is None or not state.loaded else self._other_depth_spots(state.layers)
+        key = [(spot["pos"], spot["data"]) for spot in spots]
+        if key != self._star_key:  # an edit of this file's picks moves no star: no redraw
+            self._star_key = key
+            self._stars.setData(spots=spots)
         self._update_enabled()
 
     # --- markers ------------------------------------------------------------------------------
-    def _draw_markers(self) -> None:
+    def _draw_crossings(self) -> None:
+        """A dashed line at each crossing on the radargram, a mark on the map (and the tracks
+        of crossing files that are not opened)."""
         view = self.tab.view
-        for item in self._items:
+        for item in self._lines:
             view.removeItem(item)
-        self._items = []
+        self._lines = []
         state = self.tab.state
         if state is None or not state.loaded:
             self.tab.map.set_crossings([], [])
@@ -175,13 +187,7 @@ class CrossoverPanel(QWidget):
             )
             line.setZValue(15)
             view.addItem(line)
-            self._items.append(line)
-        spots = self._other_depth_spots(state.layers, offset)
-        if spots:
-            scatter = pg.ScatterPlotItem(spots=spots, symbol="star", size=14, pen="k")
-            scatter.setZValue(16)
-            view.addItem(scatter)
-            self._items.append(scatter)
+            self._lines.append(line)
         lat = [c.crossing.lat for c in self.crossings]
         lon = [c.crossing.lon for c in self.crossings]
         opened = {id(f.layerset) for f in self.tab.transect.files if f.loaded}
@@ -189,16 +195,24 @@ class CrossoverPanel(QWidget):
         tracks = [(r.latitudes(), r.longitudes()) for k, r in others.items() if k not in opened]
         self.tab.map.set_crossings(lat, lon, tracks)
 
-    def _other_depth_spots(self, layerset, offset: int) -> list[dict[str, Any]]:
-        """A star where each crossing file's layer lies in this file (at its depth there)."""
+    def _other_depth_spots(self, layerset) -> list[dict[str, Any]]:
+        """A star where each crossing file's layer lies in this file (at its depth there): the
+        depth of every row of the crossing trace once (the depth model is monotone), inverted
+        by interpolation for each layer."""
+        offset = self.tab.current_offset()
+        n = layerset.ref.n_samples or layerset.require_radargram().n_samples
+        rows = np.arange(n, dtype=float)
+        depth_of: dict[int, np.ndarray] = {}
         spots = []
         for crossing, r in self.rows:
             if not np.isfinite(r.depth_b_m):
                 continue
-            try:
-                row = row_at_depth(layerset, r.trace_a, r.depth_b_m)
-            except ALPSError:
+            if r.trace_a not in depth_of:
+                depth_of[r.trace_a] = layerset.depth_m(rows, np.full(n, r.trace_a))
+            depth = depth_of[r.trace_a]
+            if not depth[0] <= r.depth_b_m <= depth[-1]:
                 continue
+            row = float(np.interp(r.depth_b_m, depth, rows))
             colour = next(l.colour for l in crossing.layerset if l.name == r.name)
             brush = tuple(int(round(255 * c)) for c in colour)
             spots.append({"pos": (r.trace_a + offset, row), "brush": brush, "data": r.name})

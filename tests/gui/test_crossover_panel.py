@@ -66,6 +66,9 @@ def test_crossover_markers_table_and_seed_from_crossover(qtbot, make_window, cro
     # the marker on the radargram at the crossing trace, and on the map at the crossing point
     lines = [i for i in tab.view.getPlotItem().items if isinstance(i, pg.InfiniteLine)]
     assert any(abs(line.value() - found.crossing.trace_a) < 1e-9 for line in lines)
+    # a star where B's layer lies in A: the same reflector (A's data are B's, shifted)
+    (x,), (y,) = panel._stars.getData()
+    assert x == found.crossing.trace_a and abs(y - true_rows[found.crossing.trace_a]) <= 1
     (lat,), (lon,) = tab.map.crossing_points()
     assert GEOD.inv(P_LON, P_LAT, lon, lat)[2] < 2.0
     # the table: B's layer with its depth there, nothing in A yet
