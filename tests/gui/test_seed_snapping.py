@@ -3,6 +3,8 @@ from the Settings group."""
 
 from __future__ import annotations
 
+import shutil
+
 from alps_app.gui.interaction import SNAP_PIXELS
 from tests.gui.gui_driver import LAYER, SEED_TRACE, click, open_first, tab_of, truth_rows
 
@@ -60,3 +62,31 @@ def test_minima_polarity_snaps_to_the_trough(qtbot, make_window, transect):
     r = tab.interaction.snap_radius()
     window = data[max(clicked - r, 0) : clicked + r + 1, SEED_TRACE]
     assert data[seed_row, SEED_TRACE] == window.min()
+
+
+def test_snap_on_the_real_gssi_file_at_two_zoom_levels(qtbot, make_window, shared_data, tmp_path):
+    """On the 200 MHz GSSI recording the seed lands on the strongest crest within the radius of
+    the zoom: about 15 samples at full file, a few samples zoomed in to 80 rows."""
+    for f in (shared_data / "impdar_gssi").glob("test_gssi.*"):
+        shutil.copy(f, tmp_path / f.name)
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, [tmp_path / "test_gssi.DZT"])
+    data = tab.state.radargram.data
+    trace, row = 172, 300
+    tab.set_mode("add")
+    seeds = []
+    for top, bottom in ((None, None), (row - 40, row + 40)):
+        if top is not None:
+            _zoom_rows(qtbot, tab, top, bottom)
+            tab.interaction.set_mode("add")
+        radius = tab.interaction.snap_radius()
+        clicked = click(qtbot, tab, trace, row)
+        layer = tab.current_layerset()[tab.current_layerset().ids[-1]]
+        seed = layer.seeds[0][1]
+        window = data[clicked - radius : clicked + radius + 1, trace]
+        assert data[seed, trace] == window.max(), "the strongest crest within the radius"
+        assert data[seed - 1, trace] < data[seed, trace] > data[seed + 1, trace]
+        assert layer.picks[trace] == seed, "the pick stays on the raw peak"
+        seeds.append((radius, seed))
+    (full, _), (near, near_seed) = seeds
+    assert full >= 10 > 4 >= near and abs(near_seed - row) <= near
