@@ -34,61 +34,53 @@ def inform(parent: QWidget | None, title: str, text: str) -> None:
     QMessageBox.information(parent, title, text)
 
 
-def ask_next_file_action(parent: QWidget | None, name: str) -> str:
-    """Ask how to get layers onto the next file: ``"propagate"``, ``"import"`` or ``"cancel"``."""
+def _choose(parent: QWidget | None, title: str, text: str, first: str, second: str) -> int:
+    """A question with two answers and Cancel: 0 for ``first`` (the default), 1 for ``second``,
+    -1 for Cancel."""
     box = QMessageBox(parent)
-    box.setWindowTitle("Next file")
-    box.setText(f"Open {name}: propagate the current layers onto it, or import layers from a file?")
-    propagate = box.addButton("Propagate", QMessageBox.ButtonRole.AcceptRole)
-    imported = box.addButton("Import", QMessageBox.ButtonRole.ActionRole)
+    box.setWindowTitle(title)
+    box.setText(text)
+    buttons = [
+        box.addButton(first, QMessageBox.ButtonRole.AcceptRole),
+        box.addButton(second, QMessageBox.ButtonRole.ActionRole),
+    ]
     box.addButton(QMessageBox.StandardButton.Cancel)
+    box.setDefaultButton(buttons[0])
     box.exec()
     clicked = box.clickedButton()
-    if clicked is propagate:
-        return "propagate"
-    if clicked is imported:
-        return "import"
-    return "cancel"
+    return next((i for i, b in enumerate(buttons) if clicked is b), -1)
+
+
+def _answer(choice: int, first: str, second: str) -> str:
+    return first if choice == 0 else second if choice == 1 else "cancel"
+
+
+def ask_next_file_action(parent: QWidget | None, name: str) -> str:
+    """Ask how to get layers onto the next file: ``"propagate"``, ``"import"`` or ``"cancel"``."""
+    text = f"Open {name}: propagate the current layers onto it, or import layers from a file?"
+    choice = _choose(parent, "Next file", text, "Propagate", "Import")
+    return _answer(choice, "propagate", "import")
 
 
 def ask_retrace(parent: QWidget | None, name: str, change: str) -> str:
     """Ask whether a change of tracing settings of layer ``name`` retraces it: ``"retrace"``,
     ``"settings"`` (keep the picks) or ``"cancel"``."""
-    box = QMessageBox(parent)
-    box.setWindowTitle("Tracing settings changed")
-    box.setText(f"{change} of {name}: retrace the layer from its seed with these settings?")
-    retrace = box.addButton("Retrace with these settings", QMessageBox.ButtonRole.AcceptRole)
-    settings = box.addButton("Keep the picks", QMessageBox.ButtonRole.ActionRole)
-    box.addButton(QMessageBox.StandardButton.Cancel)
-    box.setDefaultButton(retrace)
-    box.exec()
-    clicked = box.clickedButton()
-    if clicked is retrace:
-        return "retrace"
-    if clicked is settings:
-        return "settings"
-    return "cancel"
+    text = f"{change} of {name}: retrace the layer from its seed with these settings?"
+    choice = _choose(
+        parent, "Tracing settings changed", text, "Retrace with these settings", "Keep the picks"
+    )
+    return _answer(choice, "retrace", "settings")
 
 
 def ask_import_loaded(parent: QWidget | None, name: str, loaded: int, total: int) -> str:
     """``loaded`` of the ``total`` layers of file ``name`` are already loaded: ``"replace"``
     them by the file's version, add all as ``"copies"``, or ``"cancel"``."""
-    box = QMessageBox(parent)
-    box.setWindowTitle("Layers already loaded")
-    box.setText(
+    text = (
         f"{loaded} of the {total} layer(s) of {name} are already loaded. Replace them by the "
         "file's version, or add all the file's layers as copies?"
     )
-    replace = box.addButton("Replace", QMessageBox.ButtonRole.AcceptRole)
-    copies = box.addButton("Add as copies", QMessageBox.ButtonRole.ActionRole)
-    box.addButton(QMessageBox.StandardButton.Cancel)
-    box.exec()
-    clicked = box.clickedButton()
-    if clicked is replace:
-        return "replace"
-    if clicked is copies:
-        return "copies"
-    return "cancel"
+    choice = _choose(parent, "Layers already loaded", text, "Replace", "Add as copies")
+    return _answer(choice, "replace", "copies")
 
 
 def ask_save_changes(parent: QWidget | None, name: str) -> str:
