@@ -70,6 +70,7 @@ def _write_ref(group: h5py.Group, ref: RadargramRef, content_hash: str) -> None:
             "permittivity": ref.permittivity,
             "content_hash": content_hash,
             "history": json.dumps([step.to_dict() for step in ref.history]),
+            "surface_edited": bool(ref.surface_edited),
         }
     )
     for name in _PER_TRACE:
@@ -173,19 +174,21 @@ def _read_ref(group: h5py.Group) -> RadargramRef:
         permittivity=physical_value("permittivity", a["permittivity"], *PERMITTIVITY_RANGE),
         history=tuple(ProcessingStep.from_dict(d) for d in json.loads(_text(a["history"]))),
         content_hash=_text(a["content_hash"]),
+        surface_edited=bool(a.get("surface_edited", False)),
         **per_trace,
     )
 
 
 def _read_layer(group: h5py.Group) -> Layer:
     a = group.attrs
+    r, g, b = (float(c) for c in a["colour"])
     return Layer(
         id=int(a["id"]),
         picks=group["picks"][()],
         confidence=group["confidence"][()],
         low_confidence=group["low_confidence"][()],
         name=_text(a["name"]),
-        colour=tuple(float(c) for c in a["colour"]),
+        colour=(r, g, b),
         N=int(a["N"]),
         H=int(a["H"]),
         P=int(a["P"]),
