@@ -47,6 +47,10 @@ class TrackMap(pg.PlotWidget):
         self.addItem(self._crossings)
         self._crossing_at: tuple[Any, ...] = ([], [], ())
         self._others: list[pg.PlotDataItem] = []
+        self.no_track = pg.TextItem("No GPS positions in these files", color="k", anchor=(0.5, 0.5))
+        self.no_track.setPos(0.0, 0.0)
+        self.no_track.setVisible(False)
+        self.addItem(self.no_track, ignoreBounds=True)
         self.setMinimumSize(160, 140)
 
     def set_tracks(
@@ -76,7 +80,13 @@ class TrackMap(pg.PlotWidget):
         xs = [np.asarray(t[1]) * c for t in tracks if t is not None]
         x = np.concatenate(xs) if xs else np.zeros(0)
         x = x[np.isfinite(x)]
-        if finite.size and x.size and max(np.ptp(finite), np.ptp(x)) < MIN_EXTENT_DEG:
+        has_track = bool(finite.size and x.size)
+        self.no_track.setVisible(not has_track)
+        for side in ("bottom", "left"):  # no numbers on the axes of an empty map
+            self.getPlotItem().getAxis(side).setStyle(showValues=has_track)
+        if not has_track:
+            self.getPlotItem().setRange(xRange=(-1, 1), yRange=(-1, 1), padding=0)
+        elif max(np.ptp(finite), np.ptp(x)) < MIN_EXTENT_DEG:
             cx, cy, half = float(np.mean(x)), float(np.mean(finite)), MIN_EXTENT_DEG / 2
             self.getPlotItem().setRange(
                 xRange=(cx - half, cx + half), yRange=(cy - half, cy + half), padding=0

@@ -63,6 +63,15 @@ class MappedAxis(pg.AxisItem):
                 merged.setdefault(i, (spacing, []))[1].extend(float(v) for v in scene)
         return [merged[i] for i in sorted(merged)]
 
+    def generateDrawSpecs(self, p):
+        """pyqtgraph's drawing of the axis, without labels that would overlap one already
+        placed (major ticks first): long labels on a short axis never run together."""
+        specs = super().generateDrawSpecs(p)
+        if specs is None:
+            return specs
+        axis_spec, tick_specs, text_specs = specs
+        return axis_spec, tick_specs, without_overlaps(text_specs)
+
     def _forward_of(self, value: float) -> Mapping | None:
         for start, end, forward, _inverse in self._segments:
             if start <= value < end:
@@ -98,3 +107,21 @@ def shown_spacing(values: np.ndarray) -> float:
     gaps = np.diff(distinct)
     gaps = gaps[gaps > 0]
     return float(gaps.min()) if gaps.size else 1.0
+
+
+LABEL_GAP_PX = 4.0
+"""Least free space between two tick labels."""
+
+
+def without_overlaps(text_specs: list) -> list:
+    """The ``(rect, flags, text)`` label specs, in order, leaving out every label whose rectangle
+    (grown by :data:`LABEL_GAP_PX`) meets one kept before it."""
+    kept: list = []
+    for spec in text_specs:
+        rect = spec[0]
+        grown = rect.adjusted(
+            -LABEL_GAP_PX / 2, -LABEL_GAP_PX / 2, LABEL_GAP_PX / 2, LABEL_GAP_PX / 2
+        )
+        if not any(grown.intersects(other[0]) for other in kept):
+            kept.append(spec)
+    return kept
