@@ -4,10 +4,10 @@ A click at full-file zoom can be many samples from the reflector the user means 
 pixel may be several samples). :func:`snap_to_reflector` moves it to the strongest extremum of
 the chosen polarity of the data the user sees within a radius in samples (the GUI derives the
 radius from the zoom: a few screen pixels), so the tracer starts on the reflector's peak.
-:func:`row_at_twtt` turns a typed two-way time below the surface of a trace into a row, as the
-view and the read-out count it (``twtt = (row - surface) dt``, thesis section 2.3.1), and
-:func:`typed_seed` seeds at a typed time or depth (an ice-core tie; depth through the session's
-depth model, :meth:`~alps_app.picking.layers.LayerSet.row_at_depth`) snapped to its reflector.
+:func:`row_at_twtt` and :func:`row_at_depth` turn a typed two-way time or depth (an ice-core
+tie) below the surface of a trace into a row, as the view and the read-out count them
+(``twtt = (row - surface) dt``, thesis section 2.3.1; depth through the session's depth model),
+and :func:`typed_seed` snaps that row to its reflector.
 """
 
 from __future__ import annotations
@@ -87,6 +87,25 @@ def row_at_twtt(layerset: LayerSet, trace: int, twtt_ns: float) -> int:
     return _row_inside(layerset, surface + float(twtt_ns) / dt, f"two-way time {twtt_ns:g} ns")
 
 
+def row_at_depth(layerset: LayerSet, trace: int, depth_m: float) -> int:
+    """Nearest row of ``trace`` at depth ``depth_m`` (m) below the surface, through the session's
+    depth model (:attr:`~alps_app.picking.layers.LayerSet.depth_model`: any model, inverted by
+    interpolation of its depth over the rows below the surface)."""
+    _check_trace(layerset, trace)
+    surface = float(layerset.ref.surface_rows()[trace])
+    n = int(layerset.ref.n_samples or layerset.require_radargram().n_samples)
+    rows = np.arange(int(np.ceil(surface)), n)
+    depths = layerset.depth_m(rows, np.full(rows.size, trace))
+    what = f"depth {depth_m:g} m"
+    if rows.size == 0 or not np.all(np.isfinite(depths)):
+        raise ALPSParameterError(f"{what}: the radargram has no depth axis at trace {trace}")
+    if not depths[0] <= depth_m <= depths[-1]:
+        raise ALPSParameterError(
+            f"{what} is outside trace {trace} ({depths[0]:.2f} to {depths[-1]:.2f} m)"
+        )
+    return _row_inside(layerset, float(np.interp(depth_m, depths, rows)), what)
+
+
 def typed_seed(
     layerset: LayerSet,
     trace: int,
@@ -96,16 +115,13 @@ def typed_seed(
     polarity: int = 1,
 ) -> tuple[int, int]:
     """The seed ``(trace, row)`` of a layer at a typed depth (``unit="depth"``, m, through the
-    session's depth model: :meth:`~alps_app.picking.layers.LayerSet.row_at_depth`) or two-way
-    time (``"twtt"``, ns, :func:`row_at_twtt`) below the surface: the row there, snapped to
-    the strongest ``polarity`` extremum within ``radius`` rows (:func:`snap_to_reflector`)."""
+    session's depth model: :func:`row_at_depth`) or two-way time (``"twtt"``, ns,
+    :func:`row_at_twtt`) below the surface: the row there, snapped to the strongest
+    ``polarity`` extremum within ``radius`` rows (:func:`snap_to_reflector`)."""
     if unit not in TYPED_UNITS:
         raise ALPSParameterError(f"a typed seed is a {' or a '.join(TYPED_UNITS)}, not {unit!r}")
-    _check_trace(layerset, trace)
-    if unit == "depth":
-        row = layerset.row_at_depth(trace, value)
-    else:
-        row = row_at_twtt(layerset, trace, value)
+    at = row_at_depth if unit == "depth" else row_at_twtt
+    row = at(layerset, trace, value)
     data = layerset.require_radargram().data
     return trace, snap_to_reflector(data, trace, row, radius, polarity)
 

@@ -11,6 +11,7 @@ from alps_app.errors import ALPSParameterError
 from alps_app.io.radargram import SPEED_OF_LIGHT_M_PER_NS
 from alps_app.picking.layers import LayerSet, RadargramRef
 from alps_app.picking.seeding import (
+    row_at_depth,
     row_at_twtt,
     snap_radius,
     snap_to_reflector,
@@ -74,13 +75,13 @@ def test_typed_time_and_depth_count_from_the_surface(clean_firn):
     # constant permittivity 3.0: z = t c / (2 sqrt(3)), so 5 m is 2 * 5 * sqrt(3) / c ns down
     layerset.chosen_depth_model = ConstantPermittivity(3.0)
     twtt = 2 * 5.0 * np.sqrt(3.0) / SPEED_OF_LIGHT_M_PER_NS
-    assert layerset.row_at_depth(300, 5.0) == round(37 + twtt / dt)
+    assert row_at_depth(layerset, 300, 5.0) == round(37 + twtt / dt)
     with pytest.raises(ALPSParameterError, match="outside"):
         row_at_twtt(layerset, 300, 1e6)
     with pytest.raises(ALPSParameterError, match="outside trace 300"):
-        layerset.row_at_depth(300, -1.0)
+        row_at_depth(layerset, 300, -1.0)
     with pytest.raises(ALPSParameterError, match="trace 5000"):
-        typed_seed(layerset, 5000, 1.0, "depth", radius=2)
+        row_at_depth(layerset, 5000, 1.0)
 
 
 def test_typed_depth_goes_through_a_density_model(clean_firn):
@@ -88,12 +89,12 @@ def test_typed_depth_goes_through_a_density_model(clean_firn):
     layerset = LayerSet(radargram=rg)
     model = DensityDepthModel(ExponentialDensity(350.0, 30.0))
     layerset.chosen_depth_model = model
-    row = layerset.row_at_depth(100, 12.0)
+    row = row_at_depth(layerset, 100, 12.0)
     # the row's depth through the model is the typed one, within half a sample
     near = layerset.depth_m(np.array([row - 0.5, row + 0.5]), np.array([100, 100]))
     assert near[0] <= 12.0 <= near[1]
     constant = LayerSet(radargram=rg)
-    assert constant.row_at_depth(100, 12.0) != row, "the depth model is used"
+    assert row_at_depth(constant, 100, 12.0) != row, "the depth model is used"
 
 
 def test_typed_seed_snaps_to_the_reflector(clean_firn):
