@@ -47,7 +47,7 @@ class TrackMap(pg.PlotWidget):
         self.addItem(self._crossings)
         self._crossing_at: tuple[Any, ...] = ([], [], ())
         self._others: list[pg.PlotDataItem] = []
-        self.no_track = pg.TextItem("No GPS positions in these files", color="k", anchor=(0.5, 0.5))
+        self.no_track = pg.TextItem("No GPS\npositions", color="k", anchor=(0.5, 0.5))
         self.no_track.setPos(0.0, 0.0)
         self.no_track.setVisible(False)
         self.addItem(self.no_track, ignoreBounds=True)
