@@ -41,9 +41,9 @@ from alps_app.picking.transect_crossovers import SavedSessions, current_crossing
 if TYPE_CHECKING:
     from alps_app.gui.tabs.picking import PickingTab
 
-COLUMNS = ("File", "Layer", "trace a", "trace b", "depth a m", "depth b m", "misfit m")
+COLUMNS = ("File", "Layer", "trace a", "trace b", "depth a", "depth b", "misfit")
 """Table columns: the crossing file, the layer name, the trace of this file (a) and of the
-crossing file (b) at the crossing, each file's depth there and ``depth_a - depth_b``."""
+crossing file (b) at the crossing, each file's depth there (m) and ``depth_a - depth_b`` (m)."""
 
 MARKER_PEN = pg.mkPen((255, 0, 200), width=1.5, style=Qt.PenStyle.DashLine)
 
@@ -82,6 +82,10 @@ class CrossoverPanel(QWidget):
         self.note.setWordWrap(True)
         self.table = QTableWidget(0, len(COLUMNS), self)
         self.table.setHorizontalHeaderLabels(COLUMNS)
+        self.table.verticalHeader().setVisible(False)
+        for j, tip in ((4, "m below the surface, this file"), (5, "m, the crossing file")):
+            self.table.horizontalHeaderItem(j).setToolTip(tip)
+        self.table.horizontalHeaderItem(6).setToolTip("depth a - depth b (m)")
         self.table.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         self.table.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
