@@ -97,11 +97,16 @@ def test_info_on_a_2_gb_dzt_reads_its_header_only(tmp_path, radargram_factory):
     os.truncate(path, header + n_scans * 2048 * 2)
     if path.stat().st_blocks * 512 > 2**24:
         pytest.skip("the temporary folder does not hold sparse files")
+    if not Path("/proc/self/status").is_file():
+        pytest.skip("the peak memory of a process is read from /proc")
+    # VmHWM: the peak resident memory of this program (ru_maxrss would count the test
+    # process's memory, shared by the fork before the program starts)
     code = (
-        "import resource, sys\n"
+        "import sys\n"
         "from alps_app.cli import main\n"
         f"status = main(['info', {str(path)!r}, '--json'])\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n"
+        "peak = [l for l in open('/proc/self/status') if l.startswith('VmHWM:')]\n"
+        "print(peak[0].split()[1], file=sys.stderr)\n"
         "sys.exit(status)\n"
     )
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
@@ -111,5 +116,5 @@ def test_info_on_a_2_gb_dzt_reads_its_header_only(tmp_path, radargram_factory):
     assert done.returncode == 0, done.stderr
     info = json.loads(done.stdout)
     assert (info["n_samples"], info["n_traces"]) == (2047, n_scans)
-    peak_mb = int(done.stderr.split()[-1]) / 1024  # ru_maxrss is in kB on Linux
+    peak_mb = int(done.stderr.split()[-1]) / 1024  # kB
     assert peak_mb < 600, f"alps-cli info held {peak_mb:.0f} MB for a 2 GB file"
