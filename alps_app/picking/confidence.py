@@ -1,36 +1,62 @@
 """Per-trace review flags of a ``global`` layer: where its pick may not be on its reflector.
 
-A pick is flagged for review where the evidence for it is weak in one of two ways that a
-wrong pick shows (calibrated on the sample transect and on
-:func:`alps_app.synthetic.synthetic_close_firn` against their ground truth, see
-``benchmarks/bench_confidence.py``):
+A pick is flagged for review where the evidence for it is weak, or where the layer may have
+left its reflector:
 
 * the step into the trace is incoherent: the best correlation coefficient of the ``N``-sample
   windows of adjacent traces is below :data:`FLAG_COHERENCE` (a noise burst, a gap);
 * the layer is faint there: its amplitude at the pick (polarity applied) is below
-  :data:`FLAG_AMPLITUDE_FRACTION` of the layer's median amplitude (a fading reflector, where
-  the path may coast onto a neighbour or noise).
+  :data:`FLAG_AMPLITUDE_FRACTION` of the layer's median amplitude;
+* the path jumped: beyond a sudden move off the dip guide of at least :data:`JUMP_ROWS` rows
+  within :data:`JUMP_TRACES` traces, the layer is flagged while such moves add up to
+  :data:`FLAG_DRIFT` rows or more (a jump onto a neighbour; it clears when the path jumps back).
+  Firn layers are nearly conformal, so a pick that keeps its neighbours' slope stays unflagged.
 
 Flagged traces closer than :data:`FLAG_JOIN_TRACES` are joined into one stretch, so that a user
 reviewing a file visits stretches, not single traces.
+
+Calibration: the thresholds were chosen on :func:`alps_app.synthetic.synthetic_close_firn`
+seeds 0 and 1 against their ground truth, by a grid over JUMP_TRACES 15/25, JUMP_ROWS 6/8,
+FLAG_DRIFT 8-10, FLAG_AMPLITUDE_FRACTION 0.15-0.45 and FLAG_COHERENCE 0-0.3 (layers seeded
+where they are visible, as ``benchmarks/accuracy_tracer.py`` does): 57 % of the wrong traces
+(more than 4 samples off) flagged and 4.2 % of the correct ones (within 2). Held out, seeds 2
+and 3 give 87 % and 4.3 %; the sample transect (each file seeded at trace 500) 4.0 % of its
+correct traces. An incoherence threshold above 0.1 flags the sample transect's noise bursts,
+where the picks are right, on more than 5 % of its correct traces.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.ndimage import maximum_filter1d
 
-FLAG_COHERENCE = 0.3
+FLAG_COHERENCE = 0.1
 """Step coherence below which a pick is flagged."""
 
-FLAG_AMPLITUDE_FRACTION = 0.35
+FLAG_AMPLITUDE_FRACTION = 0.25
 """Fraction of the layer's median amplitude below which a pick is flagged."""
+
+JUMP_TRACES = 15
+"""Traces over which a move off the guide counts as sudden (see :func:`jump_drift`)."""
+
+JUMP_ROWS = 8
+"""Rows off the guide within :data:`JUMP_TRACES` traces that make a sudden move."""
+
+FLAG_DRIFT = 8.0
+"""Rows of sudden moves off the guide beyond which the layer is flagged: a path that jumped
+onto a neighbour (10 rows or more away in firn at 400 MHz) stays flagged until it jumps back."""
 
 FLAG_JOIN_TRACES = 5
 """Flagged traces at most this many traces apart are joined into one stretch."""
 
 
 def review_flags(
-    traces: np.ndarray, picks: np.ndarray, coherence: np.ndarray, polarity: int
+    traces: np.ndarray,
+    picks: np.ndarray,
+    coherence: np.ndarray,
+    polarity: int,
+    deviation: np.ndarray | None = None,
+    anchors: tuple[int, ...] = (),
 ) -> np.ndarray:
     """bool ``[n_traces]``: traced traces of a layer that need review (see module docstring).
 
@@ -44,6 +70,10 @@ def review_flags(
         Step coherence per trace in [0, 1] (NaN at anchors and untraced traces).
     polarity
         1 (maxima) or -1 (minima).
+    deviation, anchors
+        The path's move beyond the guide's drift per step and the anchor traces
+        (:class:`alps_app.picking.viterbi.Path`); with them, the stretches beyond a sudden move
+        off the guide are flagged too (:func:`jump_drift`).
     """
     traced = picks >= 0
     idx = np.flatnonzero(traced)
@@ -54,7 +84,43 @@ def review_flags(
     median = float(np.median(amplitude))
     faint = amplitude < FLAG_AMPLITUDE_FRACTION * median if median > 0 else amplitude <= 0
     flags[idx] = faint | (np.nan_to_num(coherence[idx], nan=1.0) < FLAG_COHERENCE)
+    if deviation is not None and anchors:
+        flags |= np.abs(jump_drift(np.nan_to_num(deviation), anchors)) >= FLAG_DRIFT
     return join_stretches(flags, FLAG_JOIN_TRACES) & traced
+
+
+def identity_drift(moves: np.ndarray, anchors: tuple[int, ...]) -> np.ndarray:
+    """Cumulative ``moves`` (rows per step) outward from the anchors: backward from the first
+    anchor, forward from each anchor up to the next one (0 at the anchors)."""
+    out = np.zeros(moves.size)
+    first = min(anchors)
+    out[:first] = np.cumsum(moves[:first][::-1])[::-1]
+    ends = [*sorted(anchors), moves.size]
+    for a, b in zip(ends[:-1], ends[1:]):
+        out[a + 1 : b] = np.cumsum(moves[a + 1 : b])
+    return out
+
+
+def jump_drift(deviation: np.ndarray, anchors: tuple[int, ...]) -> np.ndarray:
+    """Rows a layer moved off the guide in sudden moves, summed outward from the anchors.
+
+    ``deviation`` is the path's move beyond the guide's drift per step (rows, away from the
+    segment's anchor). A trace ends a *sudden move* when the path moved at least
+    :data:`JUMP_ROWS` rows off the guide over the last :data:`JUMP_TRACES` traces; the
+    deviations of the steps of every sudden move are summed from the anchor outward, so the
+    whole stretch beyond a jump onto a neighbour carries it (until a jump back), while the slow
+    divergence of a layer from its neighbours' slope does not count.
+    """
+    offset = identity_drift(deviation, anchors)
+    t = np.arange(offset.size)
+    first = min(anchors)
+    earlier = np.where(
+        t > first, np.maximum(t - JUMP_TRACES, first), np.minimum(t + JUMP_TRACES, first)
+    )
+    jump = np.abs(offset - offset[earlier]) >= JUMP_ROWS
+    # steps of the move: within JUMP_TRACES / 2 of each such trace
+    in_move = maximum_filter1d(jump, JUMP_TRACES + 1)
+    return identity_drift(np.where(in_move, deviation, 0.0), anchors)
 
 
 def join_stretches(flags: np.ndarray, gap: int) -> np.ndarray:

@@ -444,7 +444,14 @@ def _trace_global(
         confidence=np.where(traced, conf, 0.0),
         status=_status(path.forward_stopped, path.backward_stopped),
         warnings=path.warnings,
-        flags=review_flags(prep.traces, path.picks, path.coherence, polarity),
+        flags=review_flags(
+            prep.traces,
+            path.picks,
+            path.coherence,
+            polarity,
+            path.deviation,
+            path.anchors,
+        ),
     )
 
 

@@ -104,7 +104,9 @@ class Path:
     step into a state more than ``P`` rows away from the path costs than the path's step
     (clipped; 1 if there is no such state): small where another reflector matches as well
     locally. ``coherence`` in [0, 1]: the best correlation coefficient of the windows compared in
-    that step. All NaN at anchors and untraced traces.
+    that step. ``deviation``: rows the path moved in that step beyond the guide's
+    drift (in the direction of travel away from the segment's anchor). All NaN at anchors and
+    untraced traces. ``anchors``: the traces of the seed and the pinned points.
     """
 
     picks: np.ndarray
@@ -114,6 +116,8 @@ class Path:
     forward_stopped: bool
     backward_stopped: bool
     warnings: tuple[str, ...]
+    deviation: np.ndarray
+    anchors: tuple[int, ...]
 
 
 @njit(cache=True, nogil=True)
@@ -568,6 +572,7 @@ def trace_path(
     picks = _snap(data, path, half_p, lo, hi, polarity)
     incoherent = coherence < SNAP_COHERENCE
     picks[incoherent] = path[incoherent]
+    deviation = _deviation(path, guide, anchors)
     for t, r in anchors:
         picks[t], cost[t], margin[t], coherence[t] = r, np.nan, np.nan, np.nan
     return Path(
@@ -578,7 +583,20 @@ def trace_path(
         forward_stopped=any(stopped[1:]),
         backward_stopped=stopped[0],
         warnings=tuple(notes),
+        deviation=deviation,
+        anchors=tuple(t for t, _ in anchors),
     )
+
+
+def _deviation(path: np.ndarray, guide: np.ndarray, anchors: list[tuple[int, int]]) -> np.ndarray:
+    """Per step, the path's move beyond the guide's drift, away from the segment's anchor."""
+    off = np.where(path >= 0, path - guide, 0).astype(float)
+    out = np.full(path.size, np.nan)
+    out[1:] = off[1:] - off[:-1]  # forward steps: from t - 1 to t
+    t0 = anchors[0][0]
+    out[:t0] = off[:t0] - off[1 : t0 + 1]  # backward steps: from t + 1 to t
+    out[path < 0] = np.nan
+    return out
 
 
 @njit(cache=True, nogil=True)

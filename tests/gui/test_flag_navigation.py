@@ -9,13 +9,16 @@ from PySide6.QtTest import QTest
 from alps_app.picking.confidence import flagged_stretches
 from tests.gui.gui_driver import open_first, seed_by_click, tab_of
 
+FAINT_LAYER = 12
+"""Layer L12 of the sample: faint (not resolvable), so its trace has stretches to review."""
+
 
 def test_f_key_visits_every_flagged_stretch_in_order(qtbot, make_window, transect):
     tab = tab_of(make_window())
     open_first(qtbot, tab, transect)
-    layer, _ = seed_by_click(qtbot, tab, transect)
+    layer, _ = seed_by_click(qtbot, tab, transect, layer=FAINT_LAYER)
     stretches = flagged_stretches(layer.low_confidence & layer.valid)
-    assert len(stretches) >= 2, "the seeded layer has flagged stretches on the sample"
+    assert len(stretches) >= 2, "the faint layer has flagged stretches on the sample"
     said = []
     tab.statusMessage.connect(said.append)
     tab.view.setFocus()

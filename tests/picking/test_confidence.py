@@ -5,9 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from alps_app.picking.confidence import (
+    FLAG_DRIFT,
     FLAG_JOIN_TRACES,
     flagged_stretches,
     join_stretches,
+    jump_drift,
     next_flagged,
     review_flags,
 )
@@ -39,9 +41,22 @@ def test_faint_and_incoherent_picks_are_flagged():
     traces[:, 10] = 1.0
     traces[30:35, 10] = 0.2  # the reflector fades to 20 %
     coherence = np.full(n, 0.9)
-    coherence[5] = 0.1  # a noise burst step
+    coherence[5] = 0.05  # a noise burst step
     picks[45:] = -1
     flags = review_flags(traces, picks, coherence, polarity=1)
     assert flags[30:35].all() and flags[5]
     assert not flags[:5].any() and not flags[6:30].any() and not flags[35:].any()
     assert not review_flags(-traces, picks, coherence, polarity=-1)[10:30].any()
+
+
+def test_a_jump_off_the_guide_flags_the_layer_beyond_it_not_a_slow_drift():
+    n = 400
+    deviation = np.zeros(n)
+    deviation[250:253] = [4.0, 4.0, 3.0]  # an 11-row jump onto a neighbour, forward of the seed
+    deviation[:200] = 0.05  # a 10-row drift over 200 traces behind the seed
+    drift = jump_drift(deviation, anchors=(200,))
+    flagged = np.abs(drift) >= FLAG_DRIFT
+    assert flagged[253:].all() and not flagged[:250].any()
+    deviation[300:303] = -4.0, -4.0, -3.0  # and back onto its own reflector
+    back = np.abs(jump_drift(deviation, anchors=(200,))) >= FLAG_DRIFT
+    assert back[253:300].all() and not back[303:].any()

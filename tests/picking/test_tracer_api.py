@@ -188,7 +188,7 @@ def test_noisy_section_is_flagged_for_review(mode):
     path = 150 + 5 * np.sin(2 * np.pi * t / 200)
     data = pulses(300, 400, [path], noise=0.02, seed=3)
     rng = np.random.default_rng(4)
-    data[:, 200:240] += rng.standard_normal((300, 40)).astype(np.float32)
+    data[:, 200:240] += 3.0 * rng.standard_normal((300, 40)).astype(np.float32)  # hides it
     res = trace_layer(data, 50, int(round(path[50])), 40, 10, 4, mode=mode)
     flagged = res.low_confidence
     assert flagged[200:240].mean() > 0.5

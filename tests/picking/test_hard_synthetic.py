@@ -1,0 +1,52 @@
+"""The global tracer and its review flags on a hard synthetic firn radargram, held out from the
+calibration of :mod:`alps_app.picking.confidence` (which used seeds 0 and 1 at full size).
+
+Issue 11 asks for 95 % of traces within 2 samples, at most 1 layer in 20 following a
+neighbour, and flags catching 80 % of the wrong traces while flagging at most 5 % of the
+correct ones; this radargram does not reach that yet (about 87 % within 2 samples, 66 % of
+the wrong traces flagged, 8.5 % of the correct ones), so the bounds below guard the level
+reached (the flags without the jump test catch less than 60 % here).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from alps_app.picking.tracer import PreparedRadargram, trace_layers
+from alps_app.synthetic import synthetic_close_firn
+
+
+def visible_seed(amplitude: np.ndarray, peak_rows: np.ndarray, centre: int) -> tuple[int, int]:
+    """The trace nearest ``centre`` where the layer is at least its median strength."""
+    strong = np.flatnonzero(amplitude >= np.median(amplitude))
+    trace = int(strong[np.argmin(np.abs(strong - centre))])
+    return trace, int(peak_rows[trace])
+
+
+@pytest.fixture(scope="module")
+def traced():
+    rg, truth = synthetic_close_firn(512, 800, seed=2)
+    layers = np.flatnonzero(truth.resolvable)
+    seeds = [visible_seed(truth.amplitude[k], truth.peak_rows[k], 400) for k in layers]
+    results = trace_layers(PreparedRadargram(rg.data), seeds)
+    return [(r, truth.peak_rows[k]) for r, k in zip(results, layers)]
+
+
+@pytest.mark.slow
+def test_close_layers_are_held(traced):
+    within = [np.mean((r.picks >= 0) & (np.abs(r.picks - truth) <= 2)) for r, truth in traced]
+    assert np.mean(within) >= 0.85
+
+
+@pytest.mark.slow
+def test_flags_point_at_the_wrong_traces(traced):
+    wrong = caught = correct = false = 0
+    for r, truth in traced:
+        err = np.abs(r.picks - truth)
+        bad, good = (r.picks < 0) | (err > 4), (r.picks >= 0) & (err <= 2)
+        wrong, caught = wrong + bad.sum(), caught + (r.low_confidence & bad).sum()
+        correct, false = correct + good.sum(), false + (r.low_confidence & good).sum()
+    assert wrong > 0, "the radargram no longer makes the tracer go wrong anywhere"
+    assert caught / wrong >= 0.6
+    assert false / correct <= 0.1
