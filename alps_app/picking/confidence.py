@@ -28,7 +28,6 @@ where the picks are right, on more than 5 % of its correct traces.
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import maximum_filter1d
 
 FLAG_COHERENCE = 0.1
 """Step coherence below which a pick is flagged."""
@@ -111,6 +110,8 @@ def jump_drift(deviation: np.ndarray, anchors: tuple[int, ...]) -> np.ndarray:
     whole stretch beyond a jump onto a neighbour carries it (until a jump back), while the slow
     divergence of a layer from its neighbours' slope does not count.
     """
+    from scipy.ndimage import maximum_filter1d  # on use: the package import stays light
+
     offset = identity_drift(deviation, anchors)
     t = np.arange(offset.size)
     first = min(anchors)
