@@ -114,11 +114,6 @@ class DztHeader:
     fields: dict[str, Any]
 
 
-def read_dzt_layout(path: str | os.PathLike[str]) -> DztLayout:
-    """Validate the header of a DZT file against its size (see :func:`read_dzt_header`)."""
-    return read_dzt_header(path).layout
-
-
 def _head_bytes(path: str | os.PathLike[str]) -> tuple[bytes, int]:
     """The channel headers of ``path`` (at most :data:`MAX_CHANNELS` of them) and its size."""
     try:
