@@ -54,6 +54,10 @@ def layer_summary(layer: Layer) -> str:
     )
 
 
+MAX_WINDOW = 32_768
+"""Largest window (samples) accepted for any trace length: the longest GSSI trace."""
+
+
 def add_window_arguments(parser: argparse.ArgumentParser) -> None:
     """The --N/--H/--P/--mode/--polarity options."""
     parser.add_argument("--N", type=int, default=200, help="search window, samples (200)")
@@ -80,11 +84,12 @@ def run(args: argparse.Namespace) -> int:
         raise ALPSParameterError(f"--out must end in one of {', '.join(OUTPUT_SUFFIXES)}")
     check_output(args, out, args.input, args.recipe, args.depth_model)
     rg = read_processed(args.input, args.recipe)
-    for name in ("N", "H", "P"):  # a window past the trace would only exhaust the memory
-        if getattr(args, name) > rg.n_samples:
+    longest = max(rg.n_samples, MAX_WINDOW)  # a window is clipped to the trace...
+    for name in ("N", "H", "P"):  # ...but one of 10**9 samples is allocated first
+        if getattr(args, name) > longest:
             raise ALPSParameterError(
-                f"--{name} {getattr(args, name)}: larger than the {rg.n_samples} samples of a "
-                f"trace of {args.input}"
+                f"--{name} {getattr(args, name)}: a window is at most {longest} samples (the "
+                f"longer of {MAX_WINDOW} and the {rg.n_samples} samples of {args.input})"
             )
     layerset = LayerSet(radargram=rg)
     apply_depth_model(args, [layerset])
