@@ -22,6 +22,7 @@ from alps_app.gui import dialogs
 from alps_app.gui.common import TaskPanel, show_error
 from alps_app.gui.settings import AppSettings
 from alps_app.io import read_gps
+from alps_app.io.geolocate import sibling_file
 from alps_app.picking.commands import Command, ImportLayers
 from alps_app.picking.export import export_layers
 from alps_app.picking.folder_propagation import FolderPropagation, propagate_through_folder
@@ -54,9 +55,9 @@ class Host(Protocol):
 
 def gps_track(path: Path) -> Track | None:
     """``(lat, lon)`` of the GPS record (.DZG, else .KML) beside a radargram, for the map."""
-    for suffix in (".DZG", ".dzg", ".KML", ".kml"):
-        gps = path.with_suffix(suffix)
-        if gps.is_file():
+    for suffix in (".dzg", ".kml"):
+        gps = sibling_file(path, suffix)
+        if gps is not None:
             try:
                 _, lat, lon, _ = read_gps(gps)
             except ALPSError as exc:

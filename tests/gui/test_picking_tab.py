@@ -124,10 +124,13 @@ def test_undo_redo_restore_exact_states(qtbot, make_window, transect, answers):
     assert all(a != b for a, b in zip(states, states[1:])), "every edit changed the layers"
 
     window.activateWindow()
-    for expected in reversed(states[:-1]):
+    stack = tab.state.stack
+    assert stack.count == stack.index == len(states) - 1  # one command per edit, on the stack
+    for steps, expected in enumerate(reversed(states[:-1]), start=1):
         QTest.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
         assert layerset.snapshot() == expected
-    assert tab.state.stack.is_clean()
+        assert stack.index == len(states) - 1 - steps
+    assert stack.is_clean() and not stack.can_undo() and stack.count == len(states) - 1
     redo_keys = [
         (Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier),
         (Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier),
@@ -135,6 +138,8 @@ def test_undo_redo_restore_exact_states(qtbot, make_window, transect, answers):
     for i, expected in enumerate(states[1:]):
         QTest.keyClick(window, *redo_keys[i % 2])
         assert layerset.snapshot() == expected
+        assert stack.index == i + 1
+    assert not stack.can_redo()
 
 
 def test_next_file_propagates_and_prev_file_keeps_edits(qtbot, make_window, transect, answers):
