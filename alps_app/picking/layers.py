@@ -114,10 +114,10 @@ class Layer:
         self.picks = np.array(self.picks, dtype=np.int64).reshape(-1)
         n = self.picks.size
         self.picks[self.picks < 0] = -1
-        self.confidence = np.array(self.confidence, float).reshape(-1)
+        self.confidence = np.array(self.confidence, float)
         if self.confidence.size == 0:
             self.confidence = np.full(n, np.nan)
-        self.low_confidence = np.array(self.low_confidence, bool).reshape(-1)
+        self.low_confidence = np.array(self.low_confidence, bool)
         if self.low_confidence.size == 0:
             self.low_confidence = np.zeros(n, bool)
         if self.confidence.shape != (n,) or self.low_confidence.shape != (n,):
