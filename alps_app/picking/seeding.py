@@ -114,8 +114,9 @@ def typed_seed(
     radius: int,
     polarity: int = 1,
 ) -> tuple[int, int]:
-    """The seed ``(trace, row)`` of a layer at a typed depth (``unit="depth"``, m) or two-way
-    time (``"twtt"``, ns) below the surface: the row there, snapped to the strongest
+    """The seed ``(trace, row)`` of a layer at a typed depth (``unit="depth"``, m, through the
+    session's depth model: :func:`row_at_depth`) or two-way time (``"twtt"``, ns,
+    :func:`row_at_twtt`) below the surface: the row there, snapped to the strongest
     ``polarity`` extremum within ``radius`` rows (:func:`snap_to_reflector`)."""
     if unit not in TYPED_UNITS:
         raise ALPSParameterError(f"a typed seed is a {' or a '.join(TYPED_UNITS)}, not {unit!r}")
