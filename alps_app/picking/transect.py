@@ -39,6 +39,7 @@ part that may run on a worker thread and takes a :class:`~alps_app.progress.Task
 
 from __future__ import annotations
 
+import json
 import logging
 import os
 import time
@@ -196,6 +197,11 @@ class OpenedFile:
     raw: Radargram | None = None
 
 
+def depth_model_key(model: DepthModel | None) -> str | None:
+    """A comparable description of a depth model (None: each radargram's permittivity)."""
+    return None if model is None else json.dumps(model.to_dict(), sort_keys=True, default=str)
+
+
 @dataclass(eq=False)
 class FileState:
     """One file of the transect: its data, its layers and their own undo history.
@@ -215,6 +221,9 @@ class FileState:
     synced_at
         POSIX time up to which the layers hold every saved state of the session file (see
         :attr:`OpenedFile.synced_at`); a session file changed later is newer than them.
+    saved_depth_model
+        :func:`depth_model_key` of the depth model the saved layers hold: a transect-wide
+        change of depth model leaves every opened file with another one unsaved.
     distance
         Along-track distance of every trace (m), cached when the data are attached.
     """
@@ -226,6 +235,7 @@ class FileState:
     session_path: Path | None = None
     recovered: bool = False
     synced_at: float | None = None
+    saved_depth_model: str | None = None
     distance: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
@@ -234,8 +244,11 @@ class FileState:
 
     @property
     def modified(self) -> bool:
-        """True when the layers have edits that are not saved."""
-        return self.loaded and (self.recovered or self.stack.modified)
+        """True when the layers have edits that are not saved (a new depth model included)."""
+        if not self.loaded:
+            return False
+        new_model = depth_model_key(self.layers.chosen_depth_model) != self.saved_depth_model
+        return self.recovered or self.stack.modified or new_model
 
     @property
     def layers(self) -> LayerSet:
@@ -510,6 +523,8 @@ class Transect:
         f = self._file(index)
         if self.depth_model is None and not self.opened_layersets():
             self.depth_model = opened.layerset.chosen_depth_model
+        saved = opened.layerset.chosen_depth_model if opened.session_path else self.depth_model
+        f.saved_depth_model = depth_model_key(saved)
         opened.layerset.chosen_depth_model = self.depth_model
         f.set_data(opened.radargram, opened.layerset)
         self._raw.pop(f.path, None)
@@ -755,6 +770,9 @@ class Transect:
         for layerset in self.opened_layersets():
             layerset.chosen_depth_model = of_file(layerset)
         self.depth_model_changed.emit(model)
+        for i, f in enumerate(self.files):
+            if f.loaded:  # saved with another model: unsaved now (or saved again after undo)
+                self.file_state_changed.emit(i)
 
     # --- editing, processing ----------------------------------------------------------------------
     def push(self, command: Command, index: int | None = None) -> None:
@@ -869,6 +887,7 @@ class Transect:
         f.session_path = written
         f.recovered = False
         f.synced_at = _modified_at(written)
+        f.saved_depth_model = depth_model_key(f.layers.chosen_depth_model)
         f.stack.set_clean()
         self._discard(f.layers.uid)
         self.file_state_changed.emit(i)

@@ -81,3 +81,25 @@ def test_the_depth_model_is_saved_and_the_first_session_brings_it(files):
 def test_depth_model_needs_an_opened_file():
     with pytest.raises(ALPSParameterError, match="open a file"):
         Transect().set_depth_model(ConstantPermittivity(EPS))
+
+
+def test_a_new_depth_model_leaves_every_opened_file_unsaved_until_saved(files):
+    """The other opened files hold the new model too: closing must offer to save them, and
+    their autosave must keep it; undoing the change makes them clean again."""
+    t = Transect()
+    t.open(files[:2])
+    seed(t, 1)
+    t.save()
+    t.open_next()  # propagated layers: saved too
+    t.save(1)
+    first, second = t.files[0], t.files[1]
+    assert not first.modified and not second.modified
+    t.set_depth_model(ConstantPermittivity(EPS))
+    assert first.modified, "file 1's session still holds the header permittivity"
+    assert second.modified
+    t.save(0)
+    assert not first.modified
+    assert load_session(session_path(files[0])).depth_model == ConstantPermittivity(EPS)
+    t.files[1].stack.undo()
+    assert not second.modified
+    assert first.modified, "file 1 was saved with the model the undo took back"
