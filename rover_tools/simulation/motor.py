@@ -17,6 +17,9 @@ from rover_tools.wheel_design.rovers import Drivetrain
 class MotorModel:
     """Electrical and control parameters of the four identical wheel drives.
 
+    The drive's values come from the rover preset (:meth:`from_drivetrain`); only the noise
+    and the controller settings have defaults.
+
     The open-loop operating point moves along the straight torque-speed line of the applied
     voltage (thesis fig. 6.3a)::
 
@@ -25,15 +28,15 @@ class MotorModel:
     Attributes
     ----------
     rated_voltage_V
-        Design voltage of the motors, V (48 V).
+        Design voltage of the motors, V (FrostyBoy's preset: 48 V).
     no_load_speed_rad_s
-        Wheel no-load speed at the rated voltage, rad/s. The default, 11.5 / 0.375 rad/s, is the
-        thesis' 11.5 rad/s no-load wheel speed at 37.5 % of 48 V (section 6.3.2).
+        Wheel no-load speed at the rated voltage, rad/s. FrostyBoy's preset gives 11.5 / 0.375
+        rad/s, the thesis' 11.5 rad/s no-load wheel speed at 37.5 % of 48 V (section 6.3.2).
     torque_speed_slope_Nm_per_rad_s
         Magnitude of the slope of the torque-speed line at the wheel, Nm/(rad/s). Not printed in
         the thesis (read off the manufacturer's curve, fig. 6.3). For a winding of resistance
-        ``R`` it is ``torque_per_amp * (rated_voltage_V / no_load_speed_rad_s) / R``; the default
-        of 7.46 is the median of ``T / (11.5 - omega)`` over the FrostyBoy events' samples before
+        ``R`` it is ``torque_per_amp * (rated_voltage_V / no_load_speed_rad_s) / R``; FrostyBoy's
+        7.46 is the median of ``T / (11.5 - omega)`` over the FrostyBoy events' samples before
         their immobilizations with the wheel turning at 3-11 rad/s (a 0.436 ohm winding). With it
         the 18 V line reaches the current limit near standstill, where the logs' stalled wheels
         sit (thesis section 5.3).
@@ -57,11 +60,11 @@ class MotorModel:
         is the open-loop command of its runs, 37.5 % of 48 V.
     """
 
-    rated_voltage_V: float = 48.0
-    no_load_speed_rad_s: float = 11.5 / 0.375
-    torque_speed_slope_Nm_per_rad_s: float = 7.46
-    current_limit_A: float = 40.0
-    torque_per_amp_Nm_per_A: float = 2.079
+    rated_voltage_V: float
+    no_load_speed_rad_s: float
+    torque_speed_slope_Nm_per_rad_s: float
+    current_limit_A: float
+    torque_per_amp_Nm_per_A: float
     torque_noise_Nm: float = 2.26
     kp_V_per_rad_s: float = 1.0
     ki_V_per_rad_s: float = 0.01
@@ -89,7 +92,14 @@ class MotorModel:
     def from_drivetrain(cls, drivetrain: Drivetrain, **changes: float) -> MotorModel:
         """The drive of a rover preset (:class:`~rover_tools.wheel_design.Drivetrain`: rated
         voltage, no-load line, current limit, torque per ampere through the gearbox and the
-        slope of the torque-speed line), values it lacks left at the defaults, some replaced."""
+        slope of the torque-speed line), some replaced by ``changes``.
+
+        Raises
+        ------
+        ParameterError
+            The preset lacks a value of the drive that ``changes`` does not give either (the
+            rover is described by its preset only: no other rover's value fills the gap).
+        """
         values = {
             "rated_voltage_V": drivetrain.rated_voltage_V,
             "no_load_speed_rad_s": drivetrain.no_load_speed_rad_s,
@@ -97,8 +107,15 @@ class MotorModel:
             "current_limit_A": drivetrain.current_limit_A,
             "torque_per_amp_Nm_per_A": drivetrain.wheel_torque_per_amp_Nm_per_A,
         }
-        values = {k: float(v) for k, v in values.items() if v is not None}
-        return cls(**(values | changes))
+        missing = [k for k, v in values.items() if v is None and k not in changes]
+        if missing:
+            raise ParameterError(
+                "the rover's [drivetrain] does not give the motor's "
+                + ", ".join(missing)
+                + " (give them in the rover preset or the scenario's [motor] section)"
+            )
+        known = {k: float(v) for k, v in values.items() if v is not None}
+        return cls(**(known | changes))
 
     @property
     def torque_limit_Nm(self) -> float:

@@ -27,6 +27,12 @@ from rover_tools.simulation.engine import build_table, terrain_field
 from rover_tools.simulation.kinematics import G, axle_loads, slip_ratio
 from rover_tools.simulation.scenario import scenario_file
 from rover_tools.simulation.wheel_model import DirectWheelTerrain, GridWheelTerrain
+from rover_tools.wheel_design.rovers import Drivetrain, load_rover
+
+
+def frostyboy_motor(**changes) -> MotorModel:
+    """The drive of the FrostyBoy preset, some values replaced."""
+    return MotorModel.from_drivetrain(load_rover("frostyboy").drivetrain, **changes)
 
 
 def test_slip_follows_eq_5_3_for_driving_and_braking():
@@ -77,7 +83,7 @@ class IdealTraction(FreeWheels):
 
 
 def quiet_scenario(**changes) -> Scenario:
-    motor = MotorModel(torque_noise_Nm=0.0)
+    motor = frostyboy_motor(torque_noise_Nm=0.0)
     rover = RoverBody.preset(wheel_damping_Nm_per_rad_s=0.0, restoring_moment_Nm_per_rad_s=0.0)
     base = Scenario(name="test", motor=motor, rover=rover, duration_s=3.0)
     return base.replace(**changes)
@@ -358,7 +364,7 @@ def test_simulator_bulldozing_matches_the_calculator_drawbar_pull(model):
 def test_a_nan_motor_parameter_is_refused(field):
     """NaN passes every ``x < 0`` check and would turn every torque of a run into NaN."""
     with pytest.raises(ParameterError, match=field):
-        MotorModel(**{field: float("nan")})
+        frostyboy_motor(**{field: float("nan")})
 
 
 @pytest.mark.parametrize(
@@ -383,3 +389,21 @@ def test_scenario_run_settings_are_checked_before_a_run(changes, reason):
 def test_a_non_finite_drive_command_is_refused(values):
     with pytest.raises(ParameterError, match="finite"):
         SideCommand(*values)
+
+
+def test_a_drive_the_preset_does_not_describe_is_refused_not_filled_from_another_rover():
+    """Yeti's preset gives no no-load line and no winding resistance: its motor must not be
+    simulated with FrostyBoy's values (thesis section 6.3.2) behind the user's back."""
+    yeti = load_rover("yeti").drivetrain
+    with pytest.raises(ParameterError, match="no_load_speed_rad_s"):
+        MotorModel.from_drivetrain(yeti)
+    given = MotorModel.from_drivetrain(
+        yeti, no_load_speed_rad_s=30.0, torque_speed_slope_Nm_per_rad_s=5.0
+    )
+    assert given.rated_voltage_V == 48.0 and given.current_limit_A == 40.0
+    with pytest.raises(ParameterError, match="torque_per_amp"):
+        MotorModel.from_drivetrain(
+            Drivetrain(rated_voltage_V=48.0, current_limit_A=40.0),
+            no_load_speed_rad_s=30.0,
+            torque_speed_slope_Nm_per_rad_s=5.0,
+        )
