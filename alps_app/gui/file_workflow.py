@@ -212,8 +212,9 @@ class FileWorkflow:
         opened or not, in a worker thread with progress and Cancel
         (:func:`~alps_app.picking.folder_propagation.propagate_through_folder`): files not
         opened get their session written beside them as each is done, opened files get their
-        new layers as one undoable step each. Cancel keeps the files done so far. The current
-        file stays displayed."""
+        new layers as one undoable step each. Cancel keeps the files done so far. A file that
+        cannot be read is gone past (the progress line names it as it happens) and listed, with
+        why, in the summary and a message box at the end. The current file stays displayed."""
         t = self.transect
         state = t.state
         if state is None or self.tasks.busy or not len(state.layerset):
@@ -225,7 +226,10 @@ class FileWorkflow:
 
         def done(run: FolderPropagation) -> None:
             run.attach(t)
-            self.host.say(run.summary(t) + " Use Next File to review.")
+            summary = run.summary(t)
+            self.host.say(summary + " Use Next File to review.")
+            if run.skipped:
+                dialogs.inform(self._parent, "Files skipped", summary)
 
         return self.tasks.run(
             lambda task: propagate_through_folder(t, targets, task),

@@ -8,7 +8,9 @@ that is not opened (the one session-path policy, :func:`~alps_app.picking.transe
 opening the file later shows its layers. Files that are opened get their new layers as one
 undoable step each, applied on the model's thread by :meth:`FolderPropagation.attach` (they are
 saved with Save Layers, like any edit). A file that already has layers (opened, or a saved
-session) keeps them and gets only the layers it does not have yet.
+session) keeps them and gets only the layers it does not have yet. A file that cannot be read
+(damaged, not a radargram, an unreadable session) is reported and gone past, the next file
+continuing from the last one done; the summary names every file skipped and why.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from pathlib import Path
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.propagation import PropagationCancelled
 from alps_app.picking.session import save_session
-from alps_app.picking.transect import Propagation, Transect, session_path
+from alps_app.picking.transect import Propagation, SkippedFile, Transect, session_path
 from alps_app.progress import Task, ensure_task
 
 
@@ -40,6 +42,8 @@ class FolderPropagation:
         Number of files the run was asked to propagate through.
     cancelled
         The run was cancelled before its last file.
+    skipped
+        The files that could not be read, each with its error, in order.
     """
 
     done: tuple[int, ...]
@@ -47,6 +51,7 @@ class FolderPropagation:
     pending: tuple[Propagation, ...]
     total: int
     cancelled: bool
+    skipped: tuple[SkippedFile, ...] = ()
 
     def attach(self, transect: Transect) -> int:
         """Give the opened files their new layers (one undoable step each, model's thread);
@@ -59,6 +64,9 @@ class FolderPropagation:
         text = f"Layers propagated through {len(self.done)} of {self.total} file(s) ({names})"
         if self.saved:
             text += f"; {len(self.saved)} session(s) written beside the radargrams"
+        if self.skipped:
+            unread = ", ".join(s.describe() for s in self.skipped)
+            text += f"; skipped {len(self.skipped)} unreadable file(s): {unread}"
         if self.cancelled:
             text += "; cancelled, the files done so far keep their layers"
         return text + "."
@@ -72,7 +80,9 @@ def propagate_through_folder(
     file that is not opened as soon as it is traced. Any thread; opened files are only changed
     by :meth:`FolderPropagation.attach`.
 
-    A cancelled ``task`` stops before the next file and returns what was done.
+    A cancelled ``task`` stops before the next file and returns what was done. A file that
+    cannot be read is reported (``task.progress`` names it and why) and gone past; it is listed
+    in :attr:`FolderPropagation.skipped`.
 
     Raises
     ------
@@ -80,7 +90,7 @@ def propagate_through_folder(
         The current file has no layers, or a following file has a session beside it that the
         transect does not read (``use_sessions=False``), which propagation would overwrite.
     ALPSError, OSError
-        A file could not be read or a session not written (the files before it are done).
+        A session could not be written (the files before it are done).
     """
     task = ensure_task(task)
     targets = transect.following() if targets is None else list(targets)
@@ -92,8 +102,11 @@ def propagate_through_folder(
     done: list[int] = []
     saved: list[Path] = []
     pending: list[Propagation] = []
+    skipped: list[SkippedFile] = []
     cancelled = False
-    results = transect.iter_propagate_following(targets, task, keep_radargrams=False)
+    results = transect.iter_propagate_following(
+        targets, task, keep_radargrams=False, on_unreadable=skipped.append
+    )
     try:
         for p in results:
             f = transect.files[p.index]
@@ -106,4 +119,6 @@ def propagate_through_folder(
             done.append(p.index)
     except PropagationCancelled:
         cancelled = True
-    return FolderPropagation(tuple(done), tuple(saved), tuple(pending), len(targets), cancelled)
+    return FolderPropagation(
+        tuple(done), tuple(saved), tuple(pending), len(targets), cancelled, tuple(skipped)
+    )

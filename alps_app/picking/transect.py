@@ -51,7 +51,7 @@ import numpy as np
 from psygnal import Signal
 
 from alps_app.depth import DepthModel
-from alps_app.errors import ALPSError, ALPSParameterError
+from alps_app.errors import ALPSError, ALPSFormatError, ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.io.radargram import ProcessingStep, Radargram
 from alps_app.picking.commands import Command, CommandStack, ImportLayers
@@ -320,6 +320,40 @@ class Propagation:
     layerset: LayerSet
     new_layers: tuple[Layer, ...]
     session_path: Path | None = None
+
+
+@dataclass(frozen=True)
+class SkippedFile:
+    """A following file that propagation could not read and went past.
+
+    Attributes
+    ----------
+    index
+        The file in :attr:`Transect.files`.
+    path
+        The radargram file.
+    error
+        Why: the typed error of reading the file, processing it or reading its session.
+    """
+
+    index: int
+    path: Path
+    error: ALPSError | OSError
+
+    @property
+    def reason(self) -> str:
+        """What is wrong with the file, without its path (it is in :attr:`path`)."""
+        exc = self.error
+        if isinstance(exc, ALPSFormatError):
+            where = "" if Path(exc.path) == self.path else f"{Path(exc.path).name}: "
+            return where + exc.reason
+        if isinstance(exc, OSError) and exc.strerror:
+            return exc.strerror
+        return str(exc)
+
+    def describe(self) -> str:
+        """``"line2.DZT (truncated after 12 traces)"``."""
+        return f"{self.path.name} ({self.reason})"
 
 
 class SetDepthModel(Command):
@@ -657,6 +691,7 @@ class Transect:
         *,
         keep_radargrams: bool = True,
         reader: Reader | None = None,
+        on_unreadable: Callable[[SkippedFile], None] | None = None,
     ) -> Iterator[Propagation]:
         """Propagate the current file's layers through the files ``targets`` (default: all
         following ones, :meth:`following`), yielding each file's :class:`Propagation` as soon
@@ -668,12 +703,19 @@ class Transect:
         read with the transect's reader and processed like the current file's layers, or read
         and processed by ``reader`` alone when one is given.
 
+        With ``on_unreadable``, a file that cannot be read (its radargram, its processing or its
+        session raises :class:`~alps_app.errors.ALPSError` or ``OSError``) is handed to it as a
+        :class:`SkippedFile` and gone past: the next file continues from the last file done.
+        Without it, that error is raised (the files before it are done).
+
         Raises
         ------
         PropagationCancelled
             ``task`` was cancelled (before a file).
         ALPSParameterError
             The current file has no layers.
+        ALPSError, OSError
+            A file could not be read (only without ``on_unreadable``).
         """
         task = ensure_task(task)
         first = self._file(None).layerset
@@ -692,16 +734,15 @@ class Transect:
             if f.loaded:
                 rg = f.data
             else:
-                own = session_path(f.path)
-                existing = load_session(own) if self.use_sessions and own.is_file() else None
-                source = own if existing is not None else None
-                if reader is not None:
-                    rg = reader(f.path)
-                else:
-                    hist = existing.ref.history if existing is not None else history
-                    rg = process_like(self.reader(f.path), hist)
-                if existing is not None:
-                    existing.attach(rg)
+                try:
+                    rg, existing, source = self._read_unopened(f.path, history, reader)
+                except (ALPSError, OSError) as exc:
+                    if on_unreadable is None or isinstance(exc, PropagationCancelled):
+                        raise
+                    skipped = SkippedFile(index, f.path, exc)
+                    on_unreadable(skipped)
+                    task.progress((k + 1) / len(targets), f"Skipped {skipped.describe()}")
+                    continue
             propagated = propagate_layerset(previous, rg)
             if existing is None:
                 chain, new = propagated, propagated.snapshot()
@@ -722,6 +763,23 @@ class Transect:
                 (k + 1) / len(targets),
                 f"Propagated {k + 1} of {len(targets)} files ({f.path.name})",
             )
+
+    def _read_unopened(
+        self, path: Path, history: Sequence[ProcessingStep], reader: Reader | None
+    ) -> tuple[Radargram, LayerSet | None, Path | None]:
+        """A file not opened, read and processed for propagation, with its saved session's
+        layers attached to it (None without one) and that session's path."""
+        own = session_path(path)
+        existing = load_session(own) if self.use_sessions and own.is_file() else None
+        source = own if existing is not None else None
+        if reader is not None:
+            rg = reader(path)
+        else:
+            hist = existing.ref.history if existing is not None else history
+            rg = process_like(self.reader(path), hist)
+        if existing is not None:
+            existing.attach(rg)
+        return rg, existing, source
 
     def attach_propagated(self, results: Iterable[Propagation]) -> int:
         """Add the layers of :meth:`propagate_following` to the files, one undoable step each.

@@ -109,3 +109,29 @@ def test_propagate_all_through_opened_and_unopened_files(qtbot, make_window, tra
         np.testing.assert_array_equal(written[i].picks, continued[i].picks)
     second.stack.undo()
     assert set(second.layerset.ids) == {a.id}
+
+
+def test_propagate_all_reports_an_unreadable_file_and_goes_on(
+    qtbot, make_window, transect, answers
+):
+    broken = transect[0].with_name("transect_002a.DZT")  # sorts between files 2 and 3
+    broken.write_bytes(b"\xff" * 4096)
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect[:1])
+    layer, _ = seed_by_click(qtbot, tab, transect)
+    first = tab.current_layerset()
+    said = []
+    tab.statusMessage.connect(said.append)
+
+    QTest.mouseClick(tab.btn["propagate_all"], LEFT)
+    tab.wait_idle()
+    assert answers["errors"] == [], "no error dialog: the run went on"
+    assert answers["asked"].count("inform") == 1, "the skipped file is reported at the end"
+    assert "skipped 1 unreadable file(s): transect_002a.DZT (" in said[-1]
+    assert "Layers propagated through 2 of 3 file(s)" in said[-1]
+    assert [session_path(f).is_file() for f in transect[1:]] == [True, True]
+    assert not session_path(broken).exists()
+    second = propagate_layerset(first, read_radargram(transect[1]))
+    third = propagate_layerset(second, read_radargram(transect[2]))
+    written = load_session(session_path(transect[2]))
+    np.testing.assert_array_equal(written[layer.id].picks, third[layer.id].picks)

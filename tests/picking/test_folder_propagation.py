@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from alps_app.depth import ConstantPermittivity
-from alps_app.errors import ALPSParameterError
+from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io import read_radargram
 from alps_app.picking.commands import AddLayer, MovePoint
 from alps_app.picking.folder_propagation import propagate_through_folder
@@ -108,3 +108,54 @@ def test_without_sessions_an_existing_session_is_not_overwritten(files):
         propagate_through_folder(t)
     assert session_path(files[2]).read_bytes() == before
     assert not session_path(files[1]).exists()
+
+
+def test_an_unreadable_file_is_reported_and_gone_past(files):
+    """A damaged radargram between two good ones: it is named with its reason, and the next
+    file continues from the last one done, as if the damaged file were not in the folder."""
+    broken = files[0].with_name("transect_001a.DZT")  # sorts between files 1 and 2
+    broken.write_bytes(np.random.default_rng(3).integers(0, 256, 5000, np.uint8).tobytes())
+    t = Transect()
+    t.open(files[:1])
+    ids = [seed(t, k) for k in LAYERS]
+    messages: list[str] = []
+    run = propagate_through_folder(t, task=Task(lambda _f, m: messages.append(m)))
+
+    assert [f.path for f in t.files] == [files[0], broken, *files[1:]]
+    assert run.done == (2, 3) and not run.cancelled and run.total == 3
+    assert [(s.index, s.path) for s in run.skipped] == [(1, broken)]
+    assert isinstance(run.skipped[0].error, ALPSFormatError)
+    reason = run.skipped[0].reason
+    assert reason and str(broken) not in reason, "the reason, without the path"
+    assert f"Skipped transect_001a.DZT ({reason})" in messages
+    assert "skipped 1 unreadable file(s): transect_001a.DZT (" + reason in run.summary(t)
+    assert run.saved == (session_path(files[1]), session_path(files[2]))
+    assert not session_path(broken).exists()
+    second = propagate_layerset(t.layerset, read_radargram(files[1]))
+    third = propagate_layerset(second, read_radargram(files[2]))
+    for path, expected in zip(files[1:], (second, third)):
+        written = load_session(session_path(path))
+        for i in ids:
+            np.testing.assert_array_equal(written[i].picks, expected[i].picks)
+
+
+def test_an_unreadable_session_skips_its_file_and_keeps_the_session(files):
+    t = Transect()
+    t.open(files[:1])
+    seed(t, LAYERS[0])
+    damaged = session_path(files[1])
+    damaged.write_bytes(b"not a session")
+    run = propagate_through_folder(t)
+    assert run.done == (2,) and [s.index for s in run.skipped] == [1]
+    assert damaged.read_bytes() == b"not a session", "a session it cannot read is not replaced"
+    assert session_path(files[2]).is_file()
+
+
+def test_without_a_handler_an_unreadable_file_raises_its_typed_error(files):
+    broken = files[0].with_name("transect_001a.DZT")
+    broken.write_bytes(b"\0" * 3000)
+    t = Transect()
+    t.open(files[:1])
+    seed(t, LAYERS[0])
+    with pytest.raises(ALPSFormatError, match="transect_001a.DZT"):
+        t.propagate_following()
