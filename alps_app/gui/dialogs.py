@@ -65,7 +65,7 @@ def ask_next_file_action(parent: QWidget | None, name: str) -> str:
 def ask_retrace(parent: QWidget | None, name: str, change: str) -> str:
     """Ask whether a change of tracing settings of layer ``name`` retraces it: ``"retrace"``,
     ``"settings"`` (keep the picks) or ``"cancel"``."""
-    text = f"{change} of {name}: retrace the layer from its seed with these settings?"
+    text = f"{change} of {name}: retrace the layer from its seeds with these settings?"
     choice = _choose(
         parent, "Tracing settings changed", text, "Retrace with these settings", "Keep the picks"
     )

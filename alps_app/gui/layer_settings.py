@@ -2,20 +2,21 @@
 offer to retrace the layer with the new settings.
 
 A change of N, H, P, mode or polarity of a layer in the table asks whether to retrace the layer
-from its seed with the new settings. Retracing is one undoable
-:class:`~alps_app.picking.commands.RetraceWithSettings` step (undo restores the old picks and
-settings together); "Keep the picks" changes only the settings
-(:class:`~alps_app.picking.commands.SetLayerParams`).
+with the new settings, through all its seeds (the first one and those of its region retraces).
+Retracing is one undoable :class:`~alps_app.picking.commands.RetraceWithSettings` step, traced
+in a worker with progress and Cancel (undo restores the old picks and settings together);
+"Keep the picks" changes only the settings (:class:`~alps_app.picking.commands.SetLayerParams`).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol
 
 from PySide6.QtCore import QAbstractItemModel, QModelIndex, QPersistentModelIndex, Qt
 from PySide6.QtWidgets import QComboBox, QStyledItemDelegate, QStyleOptionViewItem, QWidget
 
 from alps_app.gui import dialogs
+from alps_app.gui.common import TaskPanel
 from alps_app.picking.commands import TRACING_ATTRIBUTES, RetraceWithSettings, SetLayerParams
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.tracer import MODES
@@ -62,6 +63,34 @@ def settings_command(
     if answer == "retrace":
         return RetraceWithSettings(layerset, layer_id, **changes)
     return plain if answer == "settings" else None
+
+
+class RetraceHost(Protocol):
+    """What :func:`retrace_in_worker` needs of the picking tab."""
+
+    task_panel: TaskPanel
+
+    @property
+    def current(self) -> int: ...
+
+    def current_layerset(self) -> LayerSet | None: ...
+
+    def push(self, command: Any) -> bool: ...
+
+
+def retrace_in_worker(host: RetraceHost, command: RetraceWithSettings) -> bool:
+    """Trace ``command`` (:meth:`~alps_app.picking.commands.RetraceWithSettings.trace`) on a
+    worker thread with progress and Cancel, then push it (one undoable step) if the file
+    shown and its layers are still those it was made on. Cancel, or a failure (shown in an
+    error dialog), changes nothing. False when another task is running."""
+    index = host.current
+    name = command.layerset[command.layer_id].name
+
+    def traced(_result: object) -> None:
+        if host.current == index and host.current_layerset() is command.layerset:
+            host.push(command)  # traced: recorded at once, its warnings said
+
+    return host.task_panel.run(command.trace, traced, label=f"Retracing {name}")
 
 
 class ChoiceDelegate(QStyledItemDelegate):

@@ -20,7 +20,9 @@ from psygnal import Signal
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import EDITABLE_ATTRIBUTES, Layer, LayerSet
+from alps_app.picking.seeded_trace import trace_from_seeds
 from alps_app.picking.tracer import DEFAULT_MODE, TraceResult, retrace, trace_layer
+from alps_app.progress import Task
 
 
 class Command(ABC):
@@ -327,7 +329,12 @@ TRACING_ATTRIBUTES = ("N", "H", "P", "mode", "polarity")
 
 
 class RetraceWithSettings(_TraceEdit):
-    """Change a layer's tracing settings and retrace it from its first seed: one undo step.
+    """Change a layer's tracing settings and retrace it from all its seeds: one undo step.
+
+    The layer is traced again as it was, through its first seed and the seeds of its region
+    retraces (:func:`~alps_app.picking.seeded_trace.trace_from_seeds`), so the fixes those
+    made are kept. The tracing may be done beforehand, on any thread, with :meth:`trace`
+    (the GUI's worker); :meth:`do` then only applies it.
 
     Parameters
     ----------
@@ -346,23 +353,30 @@ class RetraceWithSettings(_TraceEdit):
         if not layer.seeds:
             raise ALPSParameterError(f"{layer.name} has no seed to retrace from")
         self.settings = SetLayerParams(layerset, layer_id, **changes)
+        self._retraced = layer.copy(**changes)
         self.result: TraceResult | None = None
 
-    def do(self) -> None:
-        self.settings.do()
-        if self._new is None:
-            layer = self.layerset[self.layer_id]
-            seed = layer.seeds[0]
-            self.result = trace_layer(
-                self.layerset.require_radargram().data,
-                seed[0],
-                seed[1],
+    def trace(self, task: Task | None = None) -> TraceResult:
+        """Trace the layer with the new settings through all its seeds (once; later calls
+        return the same result). Changes nothing: any thread, while the layers are not
+        edited; ``task`` as for :func:`~alps_app.picking.seeded_trace.trace_from_seeds`."""
+        if self.result is None:
+            layer = self._retraced
+            self.result = trace_from_seeds(
+                self.layerset.prepared(),
+                layer.seeds,
                 **_trace_kwargs(layer),
                 polarity=layer.polarity,
-                prepared=self.layerset.prepared(),
+                task=task,
             )
-            new = (self.result.picks, self.result.confidence, self.result.low_confidence)
+        return self.result
+
+    def do(self) -> None:
+        if self._new is None:
+            result = self.trace()
+            new = (result.picks, result.confidence, result.low_confidence)
             self._remember(np.arange(self.layerset.n_traces), new)
+        self.settings.do()
         super().do()
 
     def undo(self) -> None:

@@ -1,7 +1,10 @@
-"""A new N/H/P/mode/polarity typed in the layer table offers to retrace the layer with it: one
-undoable step that restores the old picks and settings together."""
+"""A new N/H/P/mode/polarity typed in the layer table offers to retrace the layer with it, through
+all its seeds, in a worker: one undoable step that restores the old picks and settings
+together."""
 
 from __future__ import annotations
+
+import threading
 
 import numpy as np
 from PySide6.QtCore import Qt
@@ -9,8 +12,12 @@ from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QComboBox, QSpinBox
 
 from alps_app.gui.layer_table import COLUMNS
+from alps_app.io import write_radargram
+from alps_app.picking import commands
+from alps_app.picking.commands import AddLayer, RetraceRegion
 from alps_app.picking.tracer import trace_layer
 from tests.gui.gui_driver import open_first, seed_by_click, tab_of
+from tests.picking.forked_layer import SPLIT_TRACE, STEM_ROW, forked_reflector
 
 
 def _open_editor(qtbot, tab, column: str, editor_type):
@@ -98,3 +105,75 @@ def test_polarity_column_retraces_on_the_troughs(qtbot, make_window, transect, a
     traces = np.flatnonzero(picks >= 0)
     assert np.mean(data[picks[traces], traces] < 0) > 0.95, "the retraced layer follows troughs"
     assert tab.table_model.data(tab.table_model.index(0, COLUMNS.index("Pol."))) == "-"
+
+
+def _forked_layer(qtbot, make_window, tmp_path):
+    """The forked reflector opened in the window, a layer seeded on its stem and fixed onto the
+    branch a retrace from the stem alone with H = 12 does not take (a region retrace)."""
+    rg, upper, lower = forked_reflector()
+    path = tmp_path / "fork.h5"
+    write_radargram(path, rg)
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, [path])
+    layerset = tab.current_layerset()
+    assert tab.push(AddLayer(layerset, (30, STEM_ROW), N=40, H=8, P=4))
+    layer_id = layerset.ids[-1]
+    alone = trace_layer(tab.state.radargram.data, 30, STEM_ROW, N=40, H=12, P=4).picks
+    branch = upper if abs(alone[200] - lower[200]) < abs(alone[200] - upper[200]) else lower
+    fix = (175, int(round(branch[175])))
+    assert tab.push(RetraceRegion(layerset, layer_id, (SPLIT_TRACE, 299), fix))
+    return tab, layerset, layer_id, branch, alone
+
+
+def _type_h(qtbot, tab, value: str) -> None:
+    spin = _open_editor(qtbot, tab, "H", QSpinBox)
+    spin.selectAll()
+    QTest.keyClicks(spin, value)
+    QTest.keyClick(spin, Qt.Key.Key_Return)
+
+
+def test_retrace_with_settings_in_a_worker_keeps_both_seeds(
+    qtbot, make_window, tmp_path, answers, monkeypatch
+):
+    """A new H retraces the layer through both of its seeds in a worker (the window keeps
+    working, Cancel changes nothing); the retrace is one step that Ctrl+Z undoes exactly."""
+    tab, layerset, layer_id, branch, alone = _forked_layer(qtbot, make_window, tmp_path)
+    before, steps = layerset.snapshot(), tab.state.stack.count
+    gate, real = threading.Event(), commands.trace_from_seeds
+
+    def held(*args, **kw):
+        assert gate.wait(60)
+        return real(*args, **kw)
+
+    monkeypatch.setattr(commands, "trace_from_seeds", held)
+    answers["retrace"] = "retrace"
+    _type_h(qtbot, tab, "12")
+    qtbot.waitUntil(lambda: tab.task_panel.busy, timeout=3000)
+    assert tab.task_panel.isVisible() and "Retracing" in tab.task_panel._label.text()
+    assert not tab.table.isEnabled(), "no layer edit while the worker traces"
+    full = tab.view.getPlotItem().viewRange()  # the window keeps working: Home fits again
+    tab.view.getPlotItem().setRange(xRange=(10, 60), yRange=(100, 150), padding=0)
+    tab.view.setFocus()
+    QTest.keyClick(tab.view, Qt.Key.Key_Home)
+    np.testing.assert_allclose(tab.view.getPlotItem().viewRange(), full)
+    QTest.mouseClick(tab.task_panel._cancel, Qt.MouseButton.LeftButton)
+    gate.set()
+    tab.wait_idle()
+    assert layerset.snapshot() == before and tab.state.stack.count == steps, "cancel: unchanged"
+
+    _type_h(qtbot, tab, "12")
+    tab.wait_idle()
+    qtbot.waitUntil(lambda: layerset[layer_id].H == 12, timeout=3000)
+    layer = layerset[layer_id]
+    assert tab.state.stack.count == steps + 1 and "new settings" in tab.state.stack.undo_text()
+    for t, row in layer.seeds:
+        assert abs(layer.picks[t] - row) <= 2, "both seeds are on the retraced layer"
+    assert np.mean(np.abs(layer.picks[:145] - STEM_ROW) <= 2) >= 0.95
+    assert np.mean(np.abs(layer.picks[160:] - branch[160:]) <= 2) >= 0.95
+    assert np.mean(np.abs(alone[160:] - branch[160:]) <= 2) == 0, "the second seed matters"
+    assert answers["errors"] == []
+    retraced = layerset.snapshot()
+    QTest.keyClick(tab.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert layerset.snapshot() == before, "undo restores the picks and settings exactly"
+    QTest.keyClick(tab.view, Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier)
+    assert layerset.snapshot() == retraced

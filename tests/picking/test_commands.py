@@ -22,6 +22,7 @@ from alps_app.picking.commands import (
 from alps_app.picking.editing import smooth_picks
 from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.tracer import trace_layer
+from tests.picking.forked_layer import SPLIT_TRACE, STEM_ROW, forked_reflector
 
 WINDOWS = {"N": 40, "H": 10, "P": 4}
 
@@ -293,3 +294,52 @@ def test_retrace_with_settings_is_one_undoable_step(small_firn):
     np.testing.assert_array_equal(layerset[layer_id].picks, direct.picks)
     with pytest.raises(ALPSParameterError):
         RetraceWithSettings(layerset, layer_id, name="x")
+
+
+@pytest.mark.parametrize("mode", ["global", "alps"])
+def test_retrace_with_settings_keeps_every_seed_of_the_layer(mode):
+    """A layer seeded on the stem of a fork and fixed onto one branch by a region retrace keeps
+    that branch when retraced with new settings: the retrace goes through both seeds, where
+    a retrace from the first seed alone takes the other branch; undo restores exactly."""
+    rg, upper, lower = forked_reflector()
+    new = {"H": 12}
+    alone = trace_layer(rg.data, 30, STEM_ROW, N=40, P=4, mode=mode, **new).picks
+    took_lower = abs(alone[200] - lower[200]) < abs(alone[200] - upper[200])
+    branch = upper if took_lower else lower  # the branch the first seed alone does not take
+    layerset, stack = LayerSet(radargram=rg), CommandStack()
+    stack.push(AddLayer(layerset, (30, STEM_ROW), N=40, H=8, P=4, mode=mode))
+    layer_id = layerset.ids[-1]
+    fix = (175, int(round(branch[175])))
+    stack.push(RetraceRegion(layerset, layer_id, (SPLIT_TRACE, 299), fix))
+    assert layerset[layer_id].seeds == [(30, STEM_ROW), fix]
+    before, steps = layerset.snapshot(), stack.count
+
+    stack.push(RetraceWithSettings(layerset, layer_id, **new))
+    layer = layerset[layer_id]
+    assert layer.H == 12 and stack.count == steps + 1
+    for t, row in layer.seeds:
+        assert abs(layer.picks[t] - row) <= 2, "every seed is on the retraced layer (P/2)"
+    assert np.mean(np.abs(layer.picks[:145] - STEM_ROW) <= 2) >= 0.95
+    assert np.mean(np.abs(layer.picks[160:] - branch[160:]) <= 2) >= 0.95
+    assert np.mean(np.abs(alone[160:] - branch[160:]) <= 2) == 0, "the second seed matters"
+    retraced = layerset.snapshot()
+    stack.undo()
+    assert layerset.snapshot() == before, "undo restores the picks, flags and settings exactly"
+    stack.redo()
+    assert layerset.snapshot() == retraced
+
+
+def test_retrace_with_settings_that_cannot_reach_a_seed_changes_nothing():
+    """Seeds further apart than the new H/2 rows per trace allow are refused (typed error),
+    and neither the settings nor the picks change."""
+    rg, upper, _ = forked_reflector()
+    layerset, stack = LayerSet(radargram=rg), CommandStack()
+    stack.push(AddLayer(layerset, (30, STEM_ROW), N=40, H=8, P=4))
+    layer_id = layerset.ids[-1]
+    stack.push(RetraceRegion(layerset, layer_id, (170, 180), (175, int(round(upper[175])))))
+    before = layerset.snapshot()
+    layerset.set_attributes(layer_id, seeds=[*layerset[layer_id].seeds, (176, 40)])
+    moved = layerset.snapshot()
+    with pytest.raises(ALPSParameterError, match="H/2"):
+        stack.push(RetraceWithSettings(layerset, layer_id, H=4))
+    assert layerset.snapshot() == moved and moved != before

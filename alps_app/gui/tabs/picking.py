@@ -23,6 +23,7 @@ from alps_app.gui.autosave_timer import AutosaveTimer
 from alps_app.gui.common import TaskPanel, show_error
 from alps_app.gui.file_workflow import FileWorkflow
 from alps_app.gui.interaction import Mode, PickingInteraction
+from alps_app.gui.layer_settings import retrace_in_worker
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
 from alps_app.gui.map_view import TrackMap
 from alps_app.gui.navigation import shortcuts_html
@@ -33,7 +34,7 @@ from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect_view import cursor_readout, layer_curves, sections
 from alps_app.gui.undo_actions import UndoActions
 from alps_app.io.radargram import Radargram
-from alps_app.picking.commands import AddLayer, Command
+from alps_app.picking.commands import AddLayer, Command, RetraceWithSettings
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import RecoveryStore
 from alps_app.picking.transect import FileState, SetDepthModel, Transect
@@ -172,10 +173,17 @@ class PickingTab(QWidget):
         """Do a core command and record it on the current file's undo stack.
 
         A command that fails (bad parameters, a seed outside the data) is shown in an error
-        dialog and leaves the layers unchanged; returns False then.
+        dialog and leaves the layers unchanged; returns False then. No edit is made while a
+        worker runs (it may be reading the layers); a retrace with new settings is traced in
+        one first (:func:`~alps_app.gui.layer_settings.retrace_in_worker`).
         """
         if self.state is None:
             return False
+        if self.task_panel.busy:
+            self.say("Wait for the running task to finish (or cancel it) before editing.")
+            return False
+        if isinstance(command, RetraceWithSettings) and command.result is None:
+            return retrace_in_worker(self, command)
         try:
             self.transect.push(command)
         except ALPSError as exc:
