@@ -313,6 +313,9 @@ class Propagation:
         The propagated layers it did not have.
     session_path
         Session the existing layers came from (None: none).
+    raw
+        The file as read when ``radargram`` was processed from it (None: shown as read, or
+        not kept), so the raw/processed switch works once the file is attached.
     """
 
     index: int
@@ -320,6 +323,7 @@ class Propagation:
     layerset: LayerSet
     new_layers: tuple[Layer, ...]
     session_path: Path | None = None
+    raw: Radargram | None = None
 
 
 @dataclass(frozen=True)
@@ -730,12 +734,12 @@ class Transect:
                     f"propagation cancelled after {k} of {len(targets)} files"
                 )
             f = self.files[index]
-            existing, source = f.layerset, f.session_path
+            existing, source, read = f.layerset, f.session_path, None
             if f.loaded:
                 rg = f.data
             else:
                 try:
-                    rg, existing, source = self._read_unopened(f.path, history, reader)
+                    rg, read, existing, source = self._read_unopened(f.path, history, reader)
                 except (ALPSError, OSError) as exc:
                     if on_unreadable is None or isinstance(exc, PropagationCancelled):
                         raise
@@ -755,10 +759,11 @@ class Transect:
                     uid=existing.uid,
                 )
             kept = None if f.loaded or not keep_radargrams else rg
+            raw = read if kept is not None and read is not rg else None
             if not keep_radargrams:
                 chain.detach()
             previous = chain
-            yield Propagation(index, kept, chain, new, source)  # the caller keeps it, then:
+            yield Propagation(index, kept, chain, new, source, raw)  # the caller keeps it, then:
             task.progress(
                 (k + 1) / len(targets),
                 f"Propagated {k + 1} of {len(targets)} files ({f.path.name})",
@@ -766,20 +771,23 @@ class Transect:
 
     def _read_unopened(
         self, path: Path, history: Sequence[ProcessingStep], reader: Reader | None
-    ) -> tuple[Radargram, LayerSet | None, Path | None]:
-        """A file not opened, read and processed for propagation, with its saved session's
-        layers attached to it (None without one) and that session's path."""
+    ) -> tuple[Radargram, Radargram | None, LayerSet | None, Path | None]:
+        """A file not opened, read and processed for propagation; the data as read (None when
+        ``reader`` read and processed it alone), its saved session's layers attached to it
+        (None without one) and that session's path."""
         own = session_path(path)
         existing = load_session(own) if self.use_sessions and own.is_file() else None
         source = own if existing is not None else None
+        read = None
         if reader is not None:
             rg = reader(path)
         else:
             hist = existing.ref.history if existing is not None else history
-            rg = process_like(self.reader(path), hist)
+            read = self.reader(path)
+            rg = process_like(read, hist)
         if existing is not None:
             existing.attach(rg)
-        return rg, existing, source
+        return rg, read, existing, source
 
     def attach_propagated(self, results: Iterable[Propagation]) -> int:
         """Add the layers of :meth:`propagate_following` to the files, one undoable step each.
@@ -799,7 +807,7 @@ class Transect:
                     radargram=p.radargram, layers=kept, link=p.layerset.link, uid=p.layerset.uid
                 )
                 layerset.prepared()
-                self.attach(p.index, OpenedFile(p.radargram, layerset, p.session_path))
+                self.attach(p.index, OpenedFile(p.radargram, layerset, p.session_path, raw=p.raw))
             if p.new_layers:
                 f.stack.push(propagate_command(f.layers, p.new_layers))
                 changed += 1

@@ -97,6 +97,26 @@ def test_propagate_all_reaches_unopened_folder_files_and_keeps_edits_of_opened_o
     assert third.layerset.link.previous_uid == second.layerset.uid
 
 
+def test_files_attached_by_propagate_all_keep_their_raw_data(files):
+    t = Transect()
+    t.open(files[:1])
+    a = seed(t, LAYERS[0])
+    t.attach_processed(t.process(load_recipe("default")))
+    steps = [s.name for s in t.state.radargram.history]
+    assert t.propagate_all() == 2
+    for index in (1, 2):
+        raw = read_radargram(files[index])
+        shown = t.files[index].radargram
+        assert [s.name for s in shown.history] == steps and shown.n_traces < raw.n_traces
+        assert t.has_processed(index), "the raw/processed switch has two sides"
+        np.testing.assert_array_equal(t.raw_data(index).data, raw.data)
+        t.show(index)
+        assert t.show_raw(True)
+        assert t.state.radargram.n_traces == raw.n_traces and not t.state.radargram.history
+        assert np.mean(t.layerset[a].picks >= 0) > 0.9
+        assert t.show_raw(False) and t.state.radargram is shown
+
+
 def test_cancelled_propagation_changes_nothing(files):
     t = Transect()
     t.open(files[:1])
