@@ -95,13 +95,15 @@ class LayerDrawing:
         x0, flagged = drawn.style[3], drawn.flagged
         inside = flagged[np.searchsorted(flagged, lo) : np.searchsorted(flagged, hi)]
         shown = thin_indices(inside, step)
+        drawn.marks_shown = key
+        if shown.size == 0 and len(drawn.marks.data) == 0:
+            return
         drawn.marks.setData(
             (shown + x0).astype(float),
             drawn.picks[shown].astype(float),
             pen=pg.mkPen((230, 0, 0), width=1),
             brush=pg.mkBrush(255, 255, 255, 160),
         )
-        drawn.marks_shown = key
 
     def curve_item(self, key: object) -> pg.PlotCurveItem | None:
         """The line drawn for layer ``key`` (None if not drawn)."""

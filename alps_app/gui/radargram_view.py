@@ -189,8 +189,8 @@ class RadargramView(pg.PlotWidget):
             self.removeItem(image.item)
         self._images, self._levels = [], []
         for section, surface in zip(self.sections, self._surfaces):
-            shown, levels = self._cache.image(section.radargram, self._display, surface)
-            image = DecimatedImage(shown, section.x_offset)
+            pyramid, levels = self._cache.image(section.radargram, self._display, surface)
+            image = DecimatedImage(pyramid, section.x_offset)
             image.item.setColorMap(self._colormap)
             self.addItem(image.item, ignoreBounds=True)
             self._images.append(image)
