@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/accuracy_tracer.py [--mode global|alps] [--hard-seeds 4]
+    python benchmarks/accuracy_tracer.py [--mode global|alps] [--hard-seeds 4] [--alone]
 
 Sample transect: every layer seeded on its true row at trace 500 of ``transect_001.DZT`` with
 the GUI defaults (raw data, N/H/P 200/20/4) and propagated through the three files; per file,
@@ -14,7 +14,8 @@ every layer seeded on its true peak at the trace nearest trace 1000 where its am
 least its median (where a user sees it and clicks; a seed inside a fade to 10 % of the layer's
 strength starts on noise); over the resolvable layers, the fraction of
 traces within 2 samples, and the layers following a neighbour (at least 20 traces within 2
-samples of another layer while more than 4 from their own).
+samples of another layer while more than 4 from their own). The layers of a file are traced
+together (:mod:`alps_app.picking.joint_tracing`); ``--alone`` traces each alone.
 
 Flags: the share of wrong traces (more than 4 off, or untraced) that ``low_confidence`` flags,
 and the share of correct traces (within 2) it flags.
@@ -92,13 +93,13 @@ def visible_seed(truth: FirnLayers, k: int, centre: int) -> tuple[int, int]:
     return trace, int(truth.peak_rows[k, trace])
 
 
-def hard_synthetic(mode: str, n_seeds: int) -> None:
+def hard_synthetic(mode: str, n_seeds: int, joint: bool = True) -> None:
     within, n_layers, following = [], 0, 0
     flags = Flags()
     for seed in range(n_seeds):
         rg, truth = synthetic_close_firn(seed=seed)
         seeds = [visible_seed(truth, k, rg.n_traces // 2) for k in range(truth.n_layers)]
-        results = trace_layers(PreparedRadargram(rg.data), seeds, mode=mode)
+        results = trace_layers(PreparedRadargram(rg.data), seeds, mode=mode, joint=joint)
         for k in np.flatnonzero(truth.resolvable):
             picks, own = results[k].picks, truth.peak_rows[k]
             err = np.abs(picks - own)
@@ -118,11 +119,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mode", default="global", choices=("global", "alps"))
     ap.add_argument("--hard-seeds", type=int, default=4)
+    ap.add_argument("--alone", action="store_true", help="hard synthetic: each layer alone")
     args = ap.parse_args(argv)
     print(f"sample transect, mode {args.mode}, GUI defaults, seeded at trace 500:")
     sample_transect(args.mode)
     print(f"hard synthetic (synthetic_close_firn seeds 0..{args.hard_seeds - 1}), {args.mode}:")
-    hard_synthetic(args.mode, args.hard_seeds)
+    hard_synthetic(args.mode, args.hard_seeds, joint=not args.alone)
     return 0
 
 

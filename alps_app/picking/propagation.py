@@ -7,9 +7,10 @@ without any pick is not propagated. The seed keeps the two-way time of that pick
 transect may be cropped by different time-zero corrections, so the same reflector can sit at
 different rows); seed rows outside the next file's data are clipped into it. The seed is then
 re-anchored on the next file: moved to the extremum of the layer's polarity of the raw data
-within ``P/2`` rows. In ``global`` mode the new picks carry the next file's own review flags
-(:mod:`alps_app.picking.confidence`), which mark the stretches where the carried-over layer may
-have left its reflector.
+within ``P/2`` rows. The ``global`` layers are traced together, keeping their order in the
+stack (:mod:`alps_app.picking.joint_tracing`). In ``global`` mode the new picks carry the next
+file's own review flags (:mod:`alps_app.picking.confidence`), which mark the stretches where
+the carried-over layer may have left its reflector.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from alps_app.io import read_radargram
 from alps_app.io.radargram import Radargram
 from alps_app.picking.editing import clip_rows
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef, TransectLink
-from alps_app.picking.tracer import PreparedRadargram, trace_layer
+from alps_app.picking.tracer import PreparedRadargram, trace_layers
 from alps_app.progress import Cancelled, Task, ensure_task
 
 RadargramSource = Radargram | str | PathLike[str]
@@ -82,24 +83,22 @@ def propagate_layerset(
         seeded at trace 0 (row from :func:`next_file_row`), and linked to ``previous``.
     """
     nxt = LayerSet(radargram=radargram, depth_model=previous.chosen_depth_model)
-    prepared = PreparedRadargram(radargram.data)
-    layer_map = {}
+    carried = []
     for layer in previous:
         row = continuation_row(layer)
-        if row is None:
-            continue
-        row = next_file_row(row, previous.ref, radargram)
-        result = trace_layer(
-            radargram.data,
-            0,
-            row,
-            N=layer.N,
-            H=layer.H,
-            P=layer.P,
-            mode=layer.mode,
-            polarity=layer.polarity,
-            prepared=prepared,
-        )
+        if row is not None:
+            carried.append((layer, next_file_row(row, previous.ref, radargram)))
+    results = trace_layers(
+        PreparedRadargram(radargram.data),
+        [(0, row) for _, row in carried],
+        N=[layer.N for layer, _ in carried],
+        H=[layer.H for layer, _ in carried],
+        P=[layer.P for layer, _ in carried],
+        mode=[layer.mode for layer, _ in carried],
+        polarity=[layer.polarity for layer, _ in carried],
+    )
+    layer_map = {}
+    for (layer, row), result in zip(carried, results):
         nxt.insert(
             layer.copy(
                 picks=result.picks,

@@ -28,7 +28,7 @@ from __future__ import annotations
 import functools
 import numbers
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
@@ -426,6 +426,7 @@ def _trace_global(
     lo: np.ndarray,
     hi: np.ndarray,
     snap: bool,
+    guide: np.ndarray | None = None,
 ) -> TraceResult:
     for t, r in [seed, *pins]:
         if not lo[t] <= r <= hi[t]:
@@ -433,7 +434,7 @@ def _trace_global(
     from alps_app.picking import viterbi  # numba: imported when first traced
 
     path = viterbi.trace_path(
-        prep.traces, seed, pins, *windows, first, last, polarity, lo, hi, snap
+        prep.traces, seed, pins, *windows, first, last, polarity, lo, hi, snap, guide
     )
     traced = path.picks >= 0
     conf = np.where(np.isnan(path.cost), 1.0, path.coherence * np.clip(1.0 - path.cost, 0, 1))
@@ -475,14 +476,20 @@ def trace_layers(
     stop: int | None = None,
     *,
     polarity: int | Sequence[int] = 1,
+    extra_seeds: Sequence[Sequence[tuple[int, int]]] | None = None,
     barriers: np.ndarray | None = None,
     prepared: PreparedRadargram | None = None,
     workers: int | None = None,
+    joint: bool = True,
 ) -> list[TraceResult]:
     """Trace one layer per seed; same semantics as :func:`trace_layer`.
 
     The data are prepared once and the layers run in parallel threads (the compiled loops release
-    the GIL).
+    the GIL). With ``joint`` (the default), the ``global`` layers of each polarity are traced
+    together as a stack (:mod:`alps_app.picking.joint_tracing`): each is steered by the slope
+    of the layers around it, and a layer that leaves its place in the stack (onto or across a
+    neighbour) is retraced between its neighbours. ``alps`` layers are traced alone, as the
+    original did.
 
     Parameters
     ----------
@@ -490,8 +497,14 @@ def trace_layers(
         (trace, sample) of every layer.
     N, H, P, mode, polarity
         One value for all layers or one per layer.
+    extra_seeds
+        One sequence of pinned (trace, sample) points per layer (``global`` layers only).
+    barriers
+        Rows of layers already picked, for every layer (see :func:`trace_layer`).
     workers
         Number of threads (default: the number of CPUs, at most the number of layers).
+    joint
+        Trace the ``global`` layers together (False: each alone, as :func:`trace_layer`).
 
     Returns
     -------
@@ -504,6 +517,10 @@ def trace_layers(
         name: _per_layer(name, value, k)
         for name, value in (("N", N), ("H", H), ("P", P), ("mode", mode), ("polarity", polarity))
     }
+    pins = [[]] * k if extra_seeds is None else list(extra_seeds)
+    if len(pins) != k:
+        raise ALPSParameterError(f"extra_seeds has {len(pins)} lists for {k} seeds")
+    per["pins"] = [[tuple(int(v) for v in p) for p in layer_pins] for layer_pins in pins]
     for i in range(k):
         validate_window_sizes(per["N"][i], per["H"][i], per["P"][i])
 
@@ -519,16 +536,77 @@ def trace_layers(
             start,
             stop,
             polarity=per["polarity"][i],
+            extra_seeds=per["pins"][i],
             barriers=barriers,
         )
 
     if k == 0:
         return []
-    n_workers = min(k, workers if workers is not None else _cpu_count())
+    results = _map(one, range(k), workers)
+    if joint:
+        first, last = _range(prep, start, stop)
+        for sign in (1, -1):
+            group = [
+                i for i in range(k) if per["mode"][i] == "global" and per["polarity"][i] == sign
+            ]
+            if len(group) > 1:
+                _trace_stack(prep, group, seeds, per, (first, last), barriers, results, workers)
+    return results
+
+
+def _trace_stack(
+    prep: PreparedRadargram,
+    group: list[int],
+    seeds: list[tuple[int, ...]],
+    per: dict[str, list[Any]],
+    span: tuple[int, int],
+    barriers: np.ndarray | None,
+    results: list[TraceResult],
+    workers: int | None,
+) -> None:
+    """Retrace, in ``results``, the ``global`` layers ``group`` of one polarity as a stack:
+    first each along the stack's slope, then those that leave their place between their
+    neighbours (:mod:`alps_app.picking.joint_tracing`)."""
+    from alps_app.picking.joint_tracing import joint_picks, stack_guides
+
+    alone = np.array([results[i].picks for i in group])
+    guides = stack_guides(
+        alone,
+        np.array([results[i].confidence for i in group]),
+        float(np.median([per["N"][i] for i in group])),
+    )
+    # the anchors as the lone traces snapped them: kept exactly when retracing
+    anchors = [
+        [(t, int(results[i].picks[t])) for t, _ in [seeds[i], *per["pins"][i]]] for i in group
+    ]
+
+    def bounded(j: int, lo: np.ndarray, hi: np.ndarray) -> np.ndarray | None:
+        i = group[j]
+        (seed, *pins), alone = anchors[j], results[i]
+        b_lo, b_hi = _row_bounds(prep, barriers, seed)
+        windows = (per["N"][i], per["H"][i], per["P"][i])
+        result = _trace_global(prep, seed, pins, windows, *span, per["polarity"][i],
+                               np.maximum(lo, b_lo), np.minimum(hi, b_hi), False,
+                               guides[j])  # fmt: skip
+        if result.status != "ok" and alone.status == "ok":
+            return None
+        results[i] = result
+        return result.picks
+
+    free = (np.zeros(prep.n_traces, dtype=np.int64), np.full(prep.n_traces, prep.n_samples - 1))
+    _map(lambda j: bounded(j, *free), range(len(group)), workers)
+    picks = np.array([results[i].picks for i in group])
+    score = np.array([np.mean(results[i].confidence[results[i].traced]) for i in group])
+    joint_picks(picks, anchors, score, prep.n_samples, bounded)
+
+
+def _map(fn: Callable[[int], Any], items: Sequence[int] | range, workers: int | None) -> list[Any]:
+    """``[fn(i) for i in items]`` in threads (the compiled loops release the GIL)."""
+    n_workers = min(len(items), workers if workers is not None else _cpu_count())
     if n_workers <= 1:
-        return [one(i) for i in range(k)]
+        return [fn(i) for i in items]
     with ThreadPoolExecutor(max_workers=n_workers) as pool:
-        return list(pool.map(one, range(k)))
+        return list(pool.map(fn, items))
 
 
 def _cpu_count() -> int:

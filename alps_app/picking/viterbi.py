@@ -521,6 +521,7 @@ def trace_path(
     lo: np.ndarray,
     hi: np.ndarray,
     snap: bool = True,
+    guide: np.ndarray | None = None,
 ) -> Path:
     """Global path through ``seed`` and ``pins`` over traces ``first..last``.
 
@@ -541,6 +542,10 @@ def trace_path(
     snap
         Move each anchor to its local peak (else the anchors are used as given; they must lie
         within ``lo..hi``).
+    guide
+        int64 ``[n_traces]`` guide rows (only their differences between adjacent traces
+        count), e.g. the slope of a layer stack; default: measured on a first path
+        (:func:`_dip_guide`).
 
     Raises
     ------
@@ -563,9 +568,10 @@ def trace_path(
                 f"pinned points (trace {ta}, row {ra}) and (trace {tb}, row {rb}) are more than "
                 f"H/2 = {h // 2} rows per trace apart"
             )
-    flat = np.zeros(n_traces, dtype=np.int64)
-    first_pass = _run_plan(data, anchors, first, last, lo, hi, (n, h, p), polarity, flat)
-    guide = _dip_guide(first_pass[4], first_pass[3], anchors)
+    if guide is None:
+        flat = np.zeros(n_traces, dtype=np.int64)
+        first_pass = _run_plan(data, anchors, first, last, lo, hi, (n, h, p), polarity, flat)
+        guide = _dip_guide(first_pass[4], first_pass[3], anchors)
     path, cost, margin, coherence, _, stopped, notes = _run_plan(
         data, anchors, first, last, lo, hi, (n, h, p), polarity, guide
     )

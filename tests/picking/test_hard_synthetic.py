@@ -3,9 +3,11 @@ calibration of :mod:`alps_app.picking.confidence` (which used seeds 0 and 1 at f
 
 Issue 11 asks for 95 % of traces within 2 samples, at most 1 layer in 20 following a
 neighbour, and flags catching 80 % of the wrong traces while flagging at most 5 % of the
-correct ones; this radargram does not reach that yet (about 87 % within 2 samples, 66 % of
-the wrong traces flagged, 8.5 % of the correct ones), so the bounds below guard the level
-reached (the flags without the jump test catch less than 60 % here).
+correct ones. Traced together (:mod:`alps_app.picking.joint_tracing`) the layers of this
+radargram keep 97 % of their traces within 2 samples and 1 of its 10 layers follows a
+neighbour; each traced alone, 87 % and 3 layers (so the bounds below fail without the joint
+tracing). The flags then catch all of the 241 wrong traces and flag 5.0 % of the correct
+ones; alone, 66 % of 1050 and 8.5 %.
 """
 
 from __future__ import annotations
@@ -36,7 +38,18 @@ def traced():
 @pytest.mark.slow
 def test_close_layers_are_held(traced):
     within = [np.mean((r.picks >= 0) & (np.abs(r.picks - truth) <= 2)) for r, truth in traced]
-    assert np.mean(within) >= 0.85
+    assert np.mean(within) >= 0.96
+
+
+@pytest.mark.slow
+def test_at_most_one_layer_follows_a_neighbour(traced):
+    rows = np.array([truth for _, truth in traced])
+    following = 0
+    for k, (r, truth) in enumerate(traced):
+        on_own = np.abs(r.picks - truth)
+        on_other = np.abs(np.delete(rows, k, axis=0) - r.picks).min(axis=0)
+        following += int(np.sum((on_other <= 2) & (on_own > 4)) >= 20)
+    assert following <= 1
 
 
 @pytest.mark.slow
@@ -48,5 +61,5 @@ def test_flags_point_at_the_wrong_traces(traced):
         wrong, caught = wrong + bad.sum(), caught + (r.low_confidence & bad).sum()
         correct, false = correct + good.sum(), false + (r.low_confidence & good).sum()
     assert wrong > 0, "the radargram no longer makes the tracer go wrong anywhere"
-    assert caught / wrong >= 0.6
-    assert false / correct <= 0.1
+    assert caught / wrong >= 0.8
+    assert false / correct <= 0.055

@@ -16,7 +16,7 @@ from alps_app.picking.propagation import (
     propagate_layerset,
     propagate_transect,
 )
-from alps_app.picking.tracer import trace_layer
+from alps_app.picking.tracer import trace_layers
 from alps_app.processing import crop_time, envelope
 from alps_app.progress import Task
 from alps_app.sample_truth import read_truth, read_truth_layers, sample_files
@@ -43,8 +43,18 @@ def test_propagate_layerset_seeds_first_trace_with_own_parameters(transect):
     nxt = propagate_layerset(first, files[1])
     assert nxt.ids == (1, 2)
     assert nxt.link.previous_uid == first.uid and nxt.link.layer_map == {1: 1, 2: 2}
-    for old, new in zip(first, nxt):
-        row = continuation_row(old)
+    layers = list(first)[:2]
+    rows = [continuation_row(old) for old in layers]
+    # the layers of the file are traced together, each with its own parameters
+    direct = trace_layers(
+        files[1].data,
+        [(0, row) for row in rows],
+        N=[old.N for old in layers],
+        H=[old.H for old in layers],
+        P=[old.P for old in layers],
+        mode=[old.mode for old in layers],
+    )
+    for old, new, row, result in zip(layers, nxt, rows, direct):
         assert new.seeds == [(0, row)]
         assert (new.N, new.H, new.P, new.mode, new.name) == (
             old.N,
@@ -53,8 +63,7 @@ def test_propagate_layerset_seeds_first_trace_with_own_parameters(transect):
             old.mode,
             old.name,
         )
-        direct = trace_layer(files[1].data, 0, row, old.N, old.H, old.P, old.mode)
-        np.testing.assert_array_equal(new.picks, direct.picks)
+        np.testing.assert_array_equal(new.picks, result.picks)
 
 
 def test_seed_row_is_clipped_into_the_next_file(transect):

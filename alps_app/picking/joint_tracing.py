@@ -1,0 +1,266 @@
+"""Joint tracing of the seeded layers of one file: reflectors keep their order.
+
+Internal reflection horizons in firn are nearly conformal and never cross, and two layers never
+sit on the same crest. A single ``global`` path (:mod:`alps_app.picking.viterbi`) does not know
+that: where a weak layer fades beside a strong one, or a noise burst covers a steep section, its
+cheapest path can slide onto the neighbour's crest and follow it to the end of the file. The
+layers of a file traced together (:func:`alps_app.picking.tracer.trace_layers`):
+
+1. each layer is traced alone;
+2. each is traced again steered by the slope of the stack around it (:func:`stack_guides`)
+   instead of its own: through a noise burst over the deep layers of a steep section, the
+   coherent layers above carry the slope;
+3. each layer's path is trusted from its seed up to its first jump off the stack's slope
+   (:func:`stack_moves`, :func:`trusted_span`), and the layers are ordered by depth from their
+   seeds (:func:`depth_order`);
+4. the layers whose path is not trusted everywhere are retraced, the most confident first,
+   between their neighbours (:func:`joint_picks`): at least :data:`SEPARATION_ROWS` rows below
+   every layer above and above every layer below (their trusted picks, or all picks of a layer
+   already retraced), and on the right side of every layer's seed and pins, as barriers. A
+   layer that already keeps its place is not retraced.
+
+The separation and the jump test assume crests of one polarity about a period apart or more
+(10 rows and more at 400 MHz and the GreenTrACS sample interval).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+SEPARATION_ROWS = 3
+"""Least distance (rows) a layer keeps from its traced neighbours: more than the 2 rows within
+which a pick counts as on a reflector, less than the 10 rows or so (0.8 periods at 400 MHz and
+the GreenTrACS sample interval) at which two same-polarity crests are still separate."""
+
+Bounds = tuple[np.ndarray, np.ndarray]
+Retrace = Callable[[int, np.ndarray, np.ndarray], "np.ndarray | None"]
+
+
+def depth_order(picks: np.ndarray, anchors: Sequence[tuple[int, int]]) -> np.ndarray:
+    """Indices of the layers from the top down.
+
+    ``picks`` int ``[layer, trace]`` (-1 untraced), ``anchors`` the (trace, row) seed of each
+    layer. Each layer is placed by its seed row minus the common shape of the layers (the
+    median over layers of the picks relative to each layer's pick at a reference trace), so
+    seeds clicked at different traces of a dipping stack are still ordered by depth.
+    """
+    n_layers, n_traces = picks.shape
+    ref = int(np.median([t for t, _ in anchors]))
+    rel = np.full((n_layers, n_traces), np.nan)
+    for k in range(n_layers):
+        if picks[k, ref] >= 0:
+            rel[k] = np.where(picks[k] >= 0, picks[k] - picks[k, ref], np.nan)
+    with np.errstate(all="ignore"):
+        shape = np.nanmedian(rel, axis=0) if np.isfinite(rel).any() else np.zeros(n_traces)
+    shape = np.nan_to_num(shape, nan=0.0)
+    keys = [row - shape[trace] for trace, row in anchors]
+    return np.argsort(keys, kind="stable")
+
+
+def _bounds_from(
+    k: int,
+    order: np.ndarray,
+    accepted: dict[int, np.ndarray],
+    anchors: Sequence[Sequence[tuple[int, int]]],
+    n_traces: int,
+    n_samples: int,
+) -> Bounds:
+    """Row bounds of layer ``k`` from the accepted layers and the anchors of the others."""
+    lo = np.zeros(n_traces, dtype=np.int64)
+    hi = np.full(n_traces, n_samples - 1, dtype=np.int64)
+    place = int(np.flatnonzero(order == k)[0])
+    sep = SEPARATION_ROWS
+    for pos, j in enumerate(order):
+        if j == k:
+            continue
+        above = pos < place
+        if j in accepted:
+            rows = accepted[j]
+            traced = rows >= 0
+            if above:
+                lo = np.where(traced, np.maximum(lo, rows + sep), lo)
+            else:
+                hi = np.where(traced, np.minimum(hi, rows - sep), hi)
+        else:
+            for t, r in anchors[j]:
+                if above:
+                    lo[t] = max(lo[t], r + sep)
+                else:
+                    hi[t] = min(hi[t], r - sep)
+    return lo, hi
+
+
+def _keeps(picks: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> bool:
+    traced = picks >= 0
+    return bool(np.all((picks[traced] >= lo[traced]) & (picks[traced] <= hi[traced])))
+
+
+def _own_anchors_inside(anchors: Sequence[tuple[int, int]], lo: np.ndarray, hi: np.ndarray) -> bool:
+    return all(lo[t] <= r <= hi[t] for t, r in anchors)
+
+
+JUMP_ROWS = 6
+"""Rows a layer moves off the stack's shape within :data:`JUMP_TRACES` traces that count as a
+jump (more than the jitter of raw peaks, less than the 9-10 rows to a close neighbour)."""
+
+JUMP_TRACES = 15
+"""Traces over which a move off the stack's shape counts as sudden."""
+
+
+def stack_moves(picks: np.ndarray) -> np.ndarray:
+    """float ``[layer, trace]``: how far each layer moved over the :data:`JUMP_TRACES` traces
+    up to each trace beyond the median move of the other layers traced at both ends.
+
+    The stack's median move follows the common slope (steep sections included), which one
+    layer leaving its reflector does not shift. NaN where the window is not traced or no
+    other layer is.
+    """
+    n_layers, n_traces = picks.shape
+    w = JUMP_TRACES
+    out = np.full((n_layers, n_traces), np.nan)
+    if n_traces <= w:
+        return out
+    ends = (picks[:, w:] >= 0) & (picks[:, :-w] >= 0)
+    moves = np.where(ends, picks[:, w:] - picks[:, :-w], np.nan)
+    for k in range(n_layers):
+        others = np.delete(moves, k, axis=0)
+        if others.size == 0:
+            continue
+        with np.errstate(all="ignore"):
+            med = np.nanmedian(others, axis=0)
+        out[k, w:] = moves[k] - med
+    return out
+
+
+def trusted_span(moves: np.ndarray, traced: np.ndarray, seed_trace: int) -> tuple[int, int]:
+    """First and last trace of the stretch around the seed before the layer's first jump off
+    the stack's slope (a move of :data:`JUMP_ROWS` beyond the others' within
+    :data:`JUMP_TRACES`, see :func:`stack_moves`) or its first untraced trace, each way."""
+    n = moves.size
+    w = JUMP_TRACES
+    last = seed_trace
+    for t in range(seed_trace + 1, n):
+        if not traced[t]:
+            break
+        if abs(np.nan_to_num(moves[t])) >= JUMP_ROWS:
+            last = max(t - w, seed_trace)
+            break
+        last = t
+    first = seed_trace
+    for t in range(seed_trace - 1, -1, -1):
+        if not traced[t]:
+            break
+        if t + w < n and abs(np.nan_to_num(moves[t + w])) >= JUMP_ROWS:
+            first = min(t + w, seed_trace)
+            break
+        first = t
+    return first, last
+
+
+GUIDE_SIGMA = 10.0
+"""Gaussian width (traces) over which the stack guide averages the layers' slopes."""
+
+GUIDE_CONFIDENCE = (0.3, 0.8)
+"""Confidence of a pick from which its slope counts in the stack guide, and from which it
+counts fully (the weight rises as the square in between)."""
+
+
+def stack_guides(picks: np.ndarray, confidence: np.ndarray, depth_scale: float) -> np.ndarray:
+    """int64 ``[layer, trace]``: per layer, a guide curve from the slope of the whole stack.
+
+    The slope of every traced layer (rows per trace, from its picks; not where it jumps off
+    the stack's slope, see :func:`stack_moves`) is weighted by the confidence of its picks and
+    by a Gaussian of the depth difference to the layer (width ``depth_scale`` rows), averaged
+    along track over :data:`GUIDE_SIGMA` traces, and summed into a curve: where a noise burst
+    covers a steep section of deep layers, their guide carries the slope the coherent layers
+    above or below have there (firn layers are nearly conformal).
+    """
+    from scipy.ndimage import gaussian_filter1d, maximum_filter1d
+
+    n_layers, n_traces = picks.shape
+    traced = picks >= 0
+    rows = picks.astype(float)
+    step = np.zeros((n_layers, n_traces))
+    both = traced[:, 1:] & traced[:, :-1]
+    step[:, 1:] = np.where(both, np.diff(rows, axis=1), 0.0)
+    lo, full = GUIDE_CONFIDENCE
+    weight = np.clip((np.nan_to_num(confidence) - lo) / (full - lo), 0.0, 1.0) ** 2
+    weight[:, 1:] *= both
+    weight[:, 0] = 0.0
+    # the steps of a jump off the stack's slope (onto a neighbour) do not count
+    jumps = np.abs(np.nan_to_num(stack_moves(picks))) >= JUMP_ROWS
+    # moves[t] spans traces t - JUMP_TRACES..t
+    weight[maximum_filter1d(jumps, JUMP_TRACES + 1, axis=1, origin=-(JUMP_TRACES + 1) // 2)] = 0.0
+    num = gaussian_filter1d(step * weight, GUIDE_SIGMA, axis=1, mode="constant")
+    den = gaussian_filter1d(weight, GUIDE_SIGMA, axis=1, mode="constant")
+    position = np.where(traced, rows, np.nan)
+    guides = np.zeros((n_layers, n_traces), dtype=np.int64)
+    for k in range(n_layers):
+        gap = position - position[k]
+        near = np.exp(-0.5 * (np.nan_to_num(gap, nan=np.inf) / depth_scale) ** 2)
+        near[:, ~traced[k]] = 1.0
+        total = (near * den).sum(axis=0)
+        slope = np.where(total > 1e-3, (near * num).sum(axis=0) / np.maximum(total, 1e-3), 0.0)
+        guides[k] = np.round(np.cumsum(slope)).astype(np.int64)
+    return guides
+
+
+def trusted_picks(picks: np.ndarray, seed_traces: Sequence[int]) -> np.ndarray:
+    """int64 ``[layer, trace]``: each layer's picks within its :func:`trusted_span`, -1
+    elsewhere."""
+    moves = stack_moves(picks)
+    out = np.full(picks.shape, -1, dtype=np.int64)
+    for k, seed_trace in enumerate(seed_traces):
+        first, last = trusted_span(moves[k], picks[k] >= 0, seed_trace)
+        out[k, first : last + 1] = picks[k, first : last + 1]
+    return out
+
+
+def joint_picks(
+    picks: np.ndarray,
+    anchors: Sequence[Sequence[tuple[int, int]]],
+    score: np.ndarray,
+    n_samples: int,
+    retrace: Retrace,
+) -> list[int]:
+    """Keep each layer's lone trace up to its first jump off the stack's shape, then retrace,
+    most confident first, the layers that leave their place in the stack beyond it.
+
+    Parameters
+    ----------
+    picks
+        int ``[layer, trace]`` picks of each layer traced alone (-1 untraced); rows of the
+        retraced layers are replaced in place.
+    anchors
+        Per layer, its (trace, row) seed first, then its pins.
+    score
+        Per layer, how confident its lone trace is (the higher, the earlier it is retraced).
+    n_samples
+        Rows of the data.
+    retrace
+        ``retrace(k, lo, hi)``: the picks of layer ``k`` traced within rows ``lo..hi`` per
+        trace, or None if that failed (then its lone trace is kept).
+
+    Returns
+    -------
+    list of int
+        The layers that were retraced.
+    """
+    n_layers, n_traces = picks.shape
+    order = depth_order(picks, [a[0] for a in anchors])
+    trusted = trusted_picks(picks, [a[0][0] for a in anchors])
+    accepted = dict(enumerate(trusted))
+    todo = [k for k in range(n_layers) if np.any(trusted[k] != picks[k])]
+    changed = []
+    for k in sorted(todo, key=lambda k: -score[k]):
+        del accepted[k]
+        lo, hi = _bounds_from(k, order, accepted, anchors, n_traces, n_samples)
+        if not _keeps(picks[k], lo, hi) and _own_anchors_inside(anchors[k], lo, hi):
+            new = retrace(k, lo, hi)
+            if new is not None:
+                picks[k] = new
+                changed.append(k)
+        accepted[k] = picks[k]
+    return changed

@@ -1,0 +1,117 @@
+"""Joint tracing of the layers of a file (:mod:`alps_app.picking.joint_tracing`): order kept,
+pins and barriers respected, checked against the truth of synthetic radargrams."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from alps_app.picking.joint_tracing import SEPARATION_ROWS, depth_order, stack_moves
+from alps_app.picking.tracer import PreparedRadargram, trace_layer, trace_layers
+from alps_app.synthetic import synthetic_close_firn
+
+
+def pulses(n_samples, centres, amplitudes, noise, seed):
+    """Gaussian pulses (width 3 rows) on row paths ``centres`` with amplitude per trace."""
+    rng = np.random.default_rng(seed)
+    rows = np.arange(n_samples)[:, None]
+    data = noise * rng.standard_normal((n_samples, len(centres[0])))
+    for path, amp in zip(centres, amplitudes):
+        data += np.asarray(amp)[None, :] * np.exp(-(((rows - path[None, :]) / 3.0) ** 2))
+    return data
+
+
+@pytest.fixture(scope="module")
+def fading_beside_strong():
+    """A weak layer 12 rows above a strong one that fades to twice the noise over traces
+    150..250."""
+    t = np.arange(400)
+    strong = 120 + 8 * np.sin(2 * np.pi * t / 300)
+    weak = strong - 12
+    fade = np.where((t > 150) & (t < 250), 0.06, 0.5)
+    data = pulses(240, [weak, strong], [fade, np.ones(400)], 0.03, 3)
+    return data, np.rint(weak).astype(int), np.rint(strong).astype(int)
+
+
+def within(picks, truth, rows=2):
+    return float(np.mean((picks >= 0) & (np.abs(picks - truth) <= rows)))
+
+
+def test_the_weak_layer_keeps_its_place_beside_the_strong_one(fading_beside_strong):
+    data, weak, strong = fading_beside_strong
+    seeds = [(50, int(weak[50])), (50, int(strong[50]))]
+    alone = trace_layer(data, *seeds[0], 40, 10, 4)
+    assert within(alone.picks[250:], strong[250:]) > 0.9, "alone, it should take the strong one"
+    joint = trace_layers(data, seeds, 40, 10, 4)
+    assert within(joint[0].picks[250:], weak[250:]) > 0.95
+    assert within(joint[1].picks, strong) == 1.0
+    assert np.all(joint[1].picks - joint[0].picks >= SEPARATION_ROWS)
+
+
+def test_joint_false_traces_each_layer_alone(fading_beside_strong):
+    data, weak, strong = fading_beside_strong
+    seeds = [(50, int(weak[50])), (50, int(strong[50]))]
+    joint = trace_layers(data, seeds, 40, 10, 4, joint=False)
+    for r, s in zip(joint, seeds):
+        np.testing.assert_array_equal(r.picks, trace_layer(data, *s, 40, 10, 4).picks)
+
+
+@pytest.fixture(scope="module")
+def close_firn():
+    rg, truth = synthetic_close_firn(512, 800, seed=3)
+    seeds = [(400, int(truth.peak_rows[k, 400])) for k in range(truth.n_layers)]
+    return PreparedRadargram(rg.data), truth, seeds
+
+
+@pytest.mark.slow
+def test_the_stack_keeps_its_order(close_firn):
+    prep, truth, seeds = close_firn
+    order = np.argsort(truth.peak_rows[:, 400])
+
+    def gaps(results):
+        picks = np.array([r.picks for r in results])[order]
+        both = (picks[1:] >= 0) & (picks[:-1] >= 0)
+        return np.where(both, picks[1:] - picks[:-1], SEPARATION_ROWS)
+
+    alone = trace_layers(prep, seeds, joint=False)
+    assert gaps(alone).min() < SEPARATION_ROWS, "alone, some layers should meet"
+    assert gaps(trace_layers(prep, seeds)).min() >= SEPARATION_ROWS
+
+
+def test_pins_are_kept_and_bound_the_neighbours(fading_beside_strong):
+    data, weak, strong = fading_beside_strong
+    seeds = [(50, int(weak[50])), (50, int(strong[50]))]
+    pins = [[(200, int(weak[200])), (350, int(weak[350]))], []]
+    joint = trace_layers(data, seeds, 40, 10, 4, extra_seeds=pins)
+    for t, r in pins[0]:
+        assert joint[0].picks[t] == r
+    assert within(joint[0].picks, weak) > 0.9
+    assert np.all(joint[1].picks - joint[0].picks >= SEPARATION_ROWS)
+
+
+def test_barriers_are_never_touched(fading_beside_strong):
+    data, weak, strong = fading_beside_strong
+    barrier = np.full(400, -1)
+    barrier[100:300] = strong[100:300] + 8
+    seeds = [(50, int(weak[50])), (50, int(strong[50]))]
+    joint = trace_layers(data, seeds, 40, 10, 4, barriers=barrier[None, :])
+    for r in joint:
+        traced = (r.picks >= 0) & (barrier >= 0)
+        assert np.all(r.picks[traced] < barrier[traced])
+
+
+def test_depth_order_follows_the_stack_shape():
+    """Seeds clicked at different traces of a dipping stack are ordered by depth."""
+    t = np.arange(100)
+    picks = np.array([50 + t, 40 + t, 70 + t])
+    anchors = [(90, 140), (10, 50), (0, 70)]
+    np.testing.assert_array_equal(depth_order(picks, anchors), [1, 0, 2])
+
+
+def test_stack_moves_single_out_the_layer_that_jumps():
+    t = np.arange(100)
+    picks = np.array([100 + 20 * k + t // 2 for k in range(5)])
+    picks[1, 60:] += 20
+    moves = stack_moves(picks)
+    assert np.nanmax(np.abs(moves[[0, 2, 3, 4]])) < 1
+    assert np.nanmax(moves[1]) == 20
