@@ -1,11 +1,11 @@
 """Picking modes: turn clicks, drags and keys on the radargram view into core edit commands.
 
 The modes follow ALPS (thesis section 2.3.3): *add* (click near a reflector to seed and trace a
-layer), *delete* (click near a layer, confirm), *modify* (click a point of a layer, drag a box
-over the traces to recompute, press Enter), *move* (click a point of a layer, then its new
-location; points can also be dragged) and *smooth* (click a layer, confirm). Right-click, or
-Ctrl+click outside *modify*, deletes the layer under the cursor in any mode; Ctrl+click in
-*modify* moves a point. Esc leaves the mode.
+layer), *delete* (click near a layer, confirm), *modify* (click a point of a layer, or of the
+surface line, drag a box over the traces to recompute, press Enter), *move* (click a point of a
+layer, then its new location; points can also be dragged) and *smooth* (click a layer,
+confirm). Right-click, or Ctrl+click outside *modify*, deletes the layer under the cursor in any
+mode; Ctrl+click in *modify* moves a point. Esc leaves the mode.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from alps_app.gui.radargram_view import RadargramView
 from alps_app.gui.surface_drag import SurfaceDrag
 from alps_app.picking.commands import (
     AddLayer,
+    Command,
     DeleteLayer,
     MovePoint,
     RetraceRegion,
@@ -28,6 +29,7 @@ from alps_app.picking.commands import (
 )
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.seeding import snap_radius, snap_to_reflector
+from alps_app.picking.surface_edit import RetraceSurface
 
 
 class Mode(StrEnum):
@@ -56,8 +58,9 @@ INSTRUCTIONS = {
     Mode.ADD: "Click on or near a reflector: a layer is traced across the file from there, "
     "with the N, H, P of the Settings. Esc ends the mode.",
     Mode.DELETE: "Click near the layer to delete; you will be asked to confirm. Esc ends the mode.",
-    Mode.MODIFY: "1. Click a point on the layer to fix. 2. Drag a box over the traces to "
-    "recompute. 3. Press Enter to retrace them. Ctrl+click a point to move it. Esc cancels.",
+    Mode.MODIFY: "1. Click a point on the layer (or on the dashed surface line) to fix. "
+    "2. Drag a box over the traces to recompute. 3. Press Enter to retrace them. Ctrl+click a "
+    "point to move it. Esc cancels.",
     Mode.MOVE: "Click (or drag) a point of a layer, then click its new location; drag the "
     "dashed surface line to redraw the surface. Esc ends the mode.",
     Mode.SMOOTH: "Click near the layer to smooth (Gaussian, 10 traces); you will be asked to "
@@ -101,6 +104,7 @@ class _Selection:
     region: tuple[int, int] | None = None
     moving_trace: int | None = None
     dragging: bool = False
+    surface: bool = False
 
 
 class PickingInteraction(QObject):
@@ -136,7 +140,7 @@ class PickingInteraction(QObject):
 
     def cancel(self) -> None:
         """Esc: drop the current selection, or leave the mode when nothing is selected."""
-        if self.sel.layer_id is not None or self.sel.region is not None:
+        if self.sel.layer_id is not None or self.sel.region is not None or self.sel.surface:
             self._clear_selection()
             self._announce()
         else:
@@ -265,8 +269,18 @@ class PickingInteraction(QObject):
 
     def _select_for_modify(self, trace: int, row: int) -> None:
         layer_id = self.layer_near(trace, row)
+        if layer_id is None and self.surface.near(trace + self.host.current_offset(), row):
+            self.sel = _Selection(seed=(trace, row), surface=True)
+            self.host.set_highlight(None)
+            self.view.clear_box()
+            self.view.set_marker((trace + self.host.current_offset(), row))
+            self._announce(
+                "Now drag a box over the traces whose surface to detect again near this point "
+                "(it must contain the point)."
+            )
+            return
         if layer_id is None:
-            self.host.say("Click closer to the layer to modify.")
+            self.host.say("Click closer to the layer (or the dashed surface line) to modify.")
             return
         self.sel = _Selection(layer_id=layer_id, seed=(trace, row))
         self.host.set_highlight(layer_id)
@@ -365,12 +379,21 @@ class PickingInteraction(QObject):
 
     # --- keys ----------------------------------------------------------------------------
     def apply(self) -> bool:
-        """Enter: retrace the selected region of the selected layer. False if not ready."""
+        """Enter: retrace the selected region of the selected layer, or of the surface. False
+        if not ready."""
         sel = self.sel
-        if self.mode != Mode.MODIFY or sel.region is None or sel.layer_id is None:
+        if self.mode != Mode.MODIFY or sel.region is None or sel.seed is None:
             return False
         layerset = self.host.current_layerset()
-        done = self.host.push(RetraceRegion(layerset, sel.layer_id, sel.region, sel.seed))
+        if sel.surface:
+            command: Command = RetraceSurface(layerset, sel.region, sel.seed)
+        elif sel.layer_id is not None:
+            command = RetraceRegion(layerset, sel.layer_id, sel.region, sel.seed)
+        else:
+            return False
+        done = self.host.push(command)
+        if done and sel.surface:
+            self.host.say(f"Surface retraced over traces {sel.region[0]} to {sel.region[1]}.")
         self._clear_selection()
         self._announce()
         return done

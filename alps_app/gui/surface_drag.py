@@ -3,7 +3,9 @@
 A left drag that starts near the surface line (and not near a layer) of the current file
 redraws the surface over every trace the mouse passes, along the straight line between
 successive mouse positions, as one undoable :class:`~alps_app.picking.surface_edit.EditSurface`
-step per drag.
+step per drag. In *modify* mode the surface is retraced over a box like a layer
+(:class:`~alps_app.picking.surface_edit.RetraceSurface`, chosen by the picking interaction with
+:meth:`SurfaceDrag.near`).
 """
 
 from __future__ import annotations
@@ -34,14 +36,19 @@ class SurfaceDrag:
         trace = int(round(x)) - self.host.current_offset()
         return trace if 0 <= trace < layerset.n_traces else None
 
-    def starts(self, x: float, y: float) -> bool:
-        """Take the drag from scene point (x, y) when it is near the surface line."""
+    def near(self, x: float, y: float) -> bool:
+        """True when scene point (x, y) lies within :data:`TOLERANCE_PX` of the surface line."""
         trace = self._local(x)
         if trace is None:
             return False
         surface = self.host.current_layerset().ref.surface_rows()[trace]
         _, px_rows = self.view.pixel_size()
-        if abs(surface - y) > TOLERANCE_PX * max(px_rows, 1e-9):
+        return bool(abs(surface - y) <= TOLERANCE_PX * max(px_rows, 1e-9))
+
+    def starts(self, x: float, y: float) -> bool:
+        """Take the drag from scene point (x, y) when it is near the surface line."""
+        trace = self._local(x)
+        if trace is None or not self.near(x, y):
             return False
         self.active, self._last = True, (trace, float(y))
         self._drags += 1

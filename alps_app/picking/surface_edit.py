@@ -1,10 +1,11 @@
-"""Editing the surface pick by hand: one undoable command per drag.
+"""Editing the surface pick by hand: one undoable command per drag or per retraced box.
 
 The surface (the direct-wave pick from which two-way time and depth count, see
 :mod:`alps_app.processing.surface`) is detected when a file is opened. The user may redraw it
 over some traces, e.g. where the detection jumped to a multiple; the file then keeps the
 edited surface (``RadargramRef.surface_edited``): processing maps it to the new traces instead
-of detecting it again, and the session saves it.
+of detecting it again, and the session saves it. Like a layer, the surface can also be
+retraced over a box of traces from a row clicked on the direct wave (:class:`RetraceSurface`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.commands import Command
 from alps_app.picking.layers import LayerSet
+from alps_app.processing.surface import retrace_surface_rows
 
 
 def swept_rows(
@@ -41,6 +43,8 @@ class EditSurface(Command):
         Traces and their new surface rows (clipped into the data; fractional rows allowed).
     drag
         Number of the drag the edit belongs to.
+    text
+        Name of the step in the undo history.
     """
 
     merge_id = 2
@@ -51,8 +55,9 @@ class EditSurface(Command):
         traces: Sequence[int] | np.ndarray,
         rows: Sequence[float] | np.ndarray,
         drag: int = 0,
+        text: str = "Edit the surface",
     ) -> None:
-        super().__init__(layerset, "Edit the surface")
+        super().__init__(layerset, text)
         traces = np.atleast_1d(np.asarray(traces, np.int64))
         rows = np.broadcast_to(np.atleast_1d(np.asarray(rows, float)), traces.shape)
         n = layerset.n_traces
@@ -87,3 +92,30 @@ class EditSurface(Command):
         self._old = np.array([old[t] for t in self.traces.tolist()])
         self._new = np.array([new[t] for t in self.traces.tolist()])
         return True
+
+
+class RetraceSurface(EditSurface):
+    """Detect the surface again over traces ``t0..t1`` (inclusive) near the row of a point
+    clicked inside (:func:`~alps_app.processing.surface.retrace_surface_rows`): one undoable
+    step, never merged with a drag.
+
+    Raises
+    ------
+    ALPSParameterError
+        The region leaves the file or does not contain the point.
+    """
+
+    merge_id = -1
+
+    def __init__(
+        self, layerset: LayerSet, region: tuple[int, int], seed: tuple[int, float]
+    ) -> None:
+        t0, t1 = sorted(int(t) for t in region)
+        n = layerset.n_traces
+        if not (0 <= t0 <= t1 < n) or not t0 <= int(seed[0]) <= t1:
+            raise ALPSParameterError(
+                f"surface retrace region {t0}..{t1} must lie in 0..{n - 1} and contain {seed}"
+            )
+        rows = retrace_surface_rows(layerset.require_radargram(), t0, t1, float(seed[1]))
+        super().__init__(layerset, np.arange(t0, t1 + 1), rows, text="Retrace the surface")
+        self.region = (t0, t1)

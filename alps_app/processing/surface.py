@@ -64,18 +64,51 @@ def detect_surface_rows(rg: Radargram, threshold: float = 0.2) -> np.ndarray:
     step = max(1, rg.n_traces // ANCHOR_TRACES)
     anchor = first_break_row(rg.data[:, ::step], threshold)
     half = max(1, int(round(SEARCH_NS / rg.sample_interval_ns)))
-    r0, r1 = max(anchor - half, 0), min(anchor + half + 1, rg.n_samples)
-    window = rg.data[r0:r1].astype(np.float64)
-    window -= np.median(rg.data[::DC_ROW_STEP], axis=0, keepdims=True)
+    detected = _rise_rows(rg, slice(None), anchor - half, anchor + half, anchor, threshold)
+    return detected if recorded is None else np.where(np.isfinite(recorded), recorded, detected)
+
+
+def _rise_rows(
+    rg: Radargram, traces: slice, top: int, bottom: int, fallback: float, threshold: float
+) -> np.ndarray:
+    """Per trace of ``traces``: the first row of ``top..bottom`` (clipped to the data) whose
+    DC-free amplitude reaches ``threshold`` times the largest one there (``fallback`` in a
+    flat trace), smoothed by a running median over :data:`SMOOTH_TRACES` traces."""
+    r0, r1 = max(int(top), 0), min(int(bottom) + 1, rg.n_samples)
+    window = rg.data[r0:r1, traces].astype(np.float64)
+    window -= np.median(rg.data[::DC_ROW_STEP, traces], axis=0, keepdims=True)
     level = np.abs(window)
     peak = level.max(axis=0)
     rise = np.argmax(level >= threshold * np.maximum(peak, 1e-30), axis=0).astype(float) + r0
-    rise[~(peak > 0)] = anchor
-    size = min(SMOOTH_TRACES, rg.n_traces)
+    rise[~(peak > 0)] = fallback
     from scipy import ndimage  # imported on use: scipy is slow to import for the command line
 
-    detected = ndimage.median_filter(rise, size=size, mode="nearest")
-    return detected if recorded is None else np.where(np.isfinite(recorded), recorded, detected)
+    return ndimage.median_filter(rise, size=min(SMOOTH_TRACES, rise.size), mode="nearest")
+
+
+def retrace_surface_rows(
+    rg: Radargram, t0: int, t1: int, row: float, threshold: float = 0.2
+) -> np.ndarray:
+    """The surface of traces ``t0..t1`` (inclusive) detected again near ``row``, a row the user
+    pointed at on the direct wave (where the automatic pick jumped to a multiple, say).
+
+    As :func:`detect_surface_rows`, but the rise is searched within one period of the antenna
+    centre frequency (:func:`~alps_app.processing.display.antenna_period_ns`) of ``row``
+    instead of around the file-wide first break. Returns float64 rows ``[t1 - t0 + 1]``.
+    """
+    from alps_app.processing.display import antenna_period_ns
+
+    threshold = positive("threshold", threshold)
+    if threshold > 1:
+        raise ALPSParameterError(f"threshold must be <= 1, got {threshold}")
+    t0, t1 = sorted((int(t0), int(t1)))
+    if not 0 <= t0 <= t1 < rg.n_traces:
+        raise ALPSParameterError(f"surface traces must lie in 0..{rg.n_traces - 1}")
+    if not (np.isfinite(row) and 0 <= row < rg.n_samples):
+        raise ALPSParameterError(f"the surface row must lie in 0..{rg.n_samples - 1}")
+    half = max(2, int(round(antenna_period_ns(rg) / rg.sample_interval_ns)))
+    centre = int(round(row))
+    return _rise_rows(rg, slice(t0, t1 + 1), centre - half, centre + half, row, threshold)
 
 
 def surface_rows(rg: Radargram, picked: np.ndarray | None = None) -> np.ndarray:

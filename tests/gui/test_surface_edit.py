@@ -1,21 +1,23 @@
-"""The surface pick is editable by dragging it in move mode, undoably, and processing keeps the
-edited surface instead of detecting a new one."""
+"""The surface pick is editable by dragging it in move mode or retracing a box of it in modify
+mode, undoably, and processing keeps the edited surface instead of detecting a new one."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 
+from alps_app.errors import ALPSParameterError
 from alps_app.picking.commands import CommandStack
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import load_session, save_session
-from alps_app.picking.surface_edit import EditSurface, swept_rows
+from alps_app.picking.surface_edit import EditSurface, RetraceSurface, swept_rows
 from alps_app.processing.recipe import Recipe, validate_step
 from alps_app.synthetic import synthetic_firn
-from tests.gui.gui_driver import drag, open_first, tab_of
+from tests.gui.gui_driver import click, drag, open_first, tab_of
 
 
 def test_swept_rows_follow_the_line_between_two_mouse_positions():
@@ -85,3 +87,58 @@ def test_drag_the_surface_then_process_keeps_it(qtbot, make_window, transect):
     assert processed.n_traces == math.ceil(raw.n_traces / 5) and processed.surface_edited
     # stacked trace 46 averages raw traces 230..234: its surface is the edited one there
     assert abs(processed.surface_rows()[46] - edited[232]) <= 0.5
+
+
+def _jumped(layerset, traces, by: float = 40.0) -> np.ndarray:
+    """The surface as if its detection had jumped ``by`` rows down (to a multiple) there."""
+    stack = CommandStack()
+    stack.push(EditSurface(layerset, traces, layerset.ref.surface_rows()[traces] + by))
+    return layerset.ref.surface_rows().copy()
+
+
+def test_retrace_surface_detects_the_rise_again_near_the_clicked_row():
+    rg, _ = synthetic_firn(1024, 200, seed=3, direct_row=40.0)
+    layerset = LayerSet(radargram=rg)
+    detected = layerset.ref.surface_rows().copy()
+    jumped = _jumped(layerset, np.arange(80, 120))
+    command = RetraceSurface(layerset, (70, 130), (75, detected[75]))
+    command.do()
+    surface = layerset.ref.surface_rows()
+    # the rise of the direct wave centred on row 40, within a period of the antenna
+    period_rows = 1000 / rg.frequency_mhz / rg.sample_interval_ns
+    assert np.all((surface[70:131] > 40 - period_rows) & (surface[70:131] < 40))
+    np.testing.assert_allclose(surface[70:131], detected[70:131], atol=1.0)
+    np.testing.assert_array_equal(surface[:70], jumped[:70])
+    np.testing.assert_array_equal(surface[131:], jumped[131:])
+    assert command.text == "Retrace the surface" and command.merge_id == -1
+    command.undo()
+    np.testing.assert_array_equal(layerset.ref.surface_rows(), jumped)
+    with pytest.raises(ALPSParameterError, match="contain"):
+        RetraceSurface(layerset, (70, 130), (150, detected[150]))
+
+
+def test_retrace_the_surface_in_a_box_with_the_mouse_as_one_undo_step(qtbot, make_window, transect):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect[:1])
+    layerset = tab.current_layerset()
+    detected = layerset.ref.surface_rows().copy()
+    jumped = _jumped(layerset, np.arange(300, 400))
+    tab.view.set_surface(tab.view.current, jumped)
+    tab.view.getPlotItem().setRange(xRange=(250, 450), yRange=(0, 150), padding=0)
+    qtbot.wait(50)
+    QTest.keyClick(tab.view, Qt.Key.Key_M)  # modify mode
+    assert tab.interaction.mode == "modify"
+    click(qtbot, tab, 290, detected[290])  # on the dashed surface line where it is right
+    assert tab.interaction.sel.surface and tab.interaction.sel.seed[0] == 290
+    drag(qtbot, tab, (280, 120), (420, 130))  # the box over the traces to retrace
+    assert tab.interaction.sel.region == (280, 420)
+    steps = tab.state.stack.count
+    QTest.keyClick(tab.view, Qt.Key.Key_Return)
+    surface = tab.current_layerset().ref.surface_rows()
+    np.testing.assert_allclose(surface[280:421], detected[280:421], atol=1.0)
+    np.testing.assert_array_equal(surface[:280], jumped[:280])
+    assert tab.state.stack.count == steps + 1
+    assert tab.state.stack.undo_text() == "Retrace the surface"
+    assert tab.view.surface_of(tab.view.current)[350] == surface[350]  # redrawn in the view
+    QTest.keyClick(tab.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    np.testing.assert_array_equal(tab.current_layerset().ref.surface_rows(), jumped)
