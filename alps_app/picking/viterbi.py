@@ -190,6 +190,27 @@ def _padded(trace, first, count, out):
 
 
 @njit(cache=True, nogil=True)
+def _sliding_products(a, b, count, m, n_shift, out):
+    """``out[i, j] = sum(a[i + k] * b[i + k + j] for k < m)`` for ``i < count``, ``j < n_shift``:
+    the first row summed, the next ones slid by one sample (add the entering product, remove the
+    leaving one)."""
+    first = out[0]
+    for j in range(n_shift):
+        first[j] = 0.0
+    for k in range(m):
+        x = a[k]
+        for j in range(n_shift):
+            first[j] += x * b[k + j]
+    for i in range(1, count):
+        prev = out[i - 1]
+        row = out[i]
+        x_add = a[i - 1 + m]
+        x_rem = a[i - 1]
+        for j in range(n_shift):
+            row[j] = prev[j] + (x_add * b[i - 1 + m + j] - x_rem * b[i - 1 + j])
+
+
+@njit(cache=True, nogil=True)
 def _dissimilarity(
     prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coherence, slope, local
 ):
@@ -215,49 +236,35 @@ def _dissimilarity(
     c0 = half_n - half_l
     _window_moments(a[c0:], band, m, ma2, sa2)
     _window_moments(b[c0:], band + 2 * half_h, m, mb2, sb2)
-    for j in range(n_shift):
-        sab[j] = 0.0
-        sab2[j] = 0.0
-    for k in range(n):
-        x = a[k]
-        for j in range(n_shift):
-            sab[j] += x * b[k + j]
-    for k in range(m):
-        x = a[c0 + k]
-        for j in range(n_shift):
-            sab2[j] += x * b[c0 + k + j]
+    _sliding_products(a, b, band, n, n_shift, sab)
+    _sliding_products(a[c0:], b[c0:], band, m, n_shift, sab2)
     for i in range(band):
         best = 0.0
+        s2 = sab2[i]
         for j in range(n_shift):
-            rho = (sab2[j] / m - ma2[i] * mb2[i + j]) * sa2[i] * sb2[i + j]
+            rho = (s2[j] / m - ma2[i] * mb2[i + j]) * sa2[i] * sb2[i + j]
             best = max(best, rho)
         local[i] = min(best, 1.0)
-        x_add = a[c0 + i + m]
-        x_rem = a[c0 + i]
-        for j in range(n_shift):
-            sab2[j] += x_add * b[c0 + i + m + j] - x_rem * b[c0 + i + j]
+        s1 = sab[i]
+        row = out[i]
         top = -1.0
-        jt = 0
         for j in range(n_shift):
-            rho = (sab[j] / n - ma[i] * mb[i + j]) * sa[i] * sb[i + j]
+            rho = (s1[j] / n - ma[i] * mb[i + j]) * sa[i] * sb[i + j]
             rho = min(max(rho, -1.0), 1.0)
-            out[i, j] = rho
-            if rho > top:
-                top = rho
-                jt = j
+            row[j] = rho
+            top = max(top, rho)
+        jt = 0
+        while row[jt] != top:
+            jt += 1
         frac = 0.0
         if 0 < jt < n_shift - 1:
-            curv = out[i, jt - 1] - 2.0 * top + out[i, jt + 1]
+            curv = row[jt - 1] - 2.0 * top + row[jt + 1]
             if curv < 0.0:
-                frac = min(max(0.5 * (out[i, jt - 1] - out[i, jt + 1]) / curv, -0.5), 0.5)
+                frac = min(max(0.5 * (row[jt - 1] - row[jt + 1]) / curv, -0.5), 0.5)
         slope[i] = jt - half_h + frac
         for j in range(n_shift):
-            out[i, j] = top - out[i, j]
+            row[j] = top - row[j]
         coherence[i] = min(max(top, 0.0), 1.0)
-        x_add = a[i + n]
-        x_rem = a[i]
-        for j in range(n_shift):
-            sab[j] += x_add * b[i + n + j] - x_rem * b[i + j]
 
 
 @njit(cache=True, nogil=True)
@@ -315,9 +322,9 @@ def _chunk(
     span = band + 2 * half_n
     half_l = max(min(half_n // LOCAL_DIVISOR, half_n), 1)
     bufs = (np.empty(span), np.empty(span + h), np.empty(band), np.empty(band),
-            np.empty(band + h), np.empty(band + h), np.empty(n_shift),
+            np.empty(band + h), np.empty(band + h), np.empty((band, n_shift)),
             np.empty(band), np.empty(band), np.empty(band + h), np.empty(band + h),
-            np.empty(n_shift))  # fmt: skip
+            np.empty((band, n_shift)))  # fmt: skip
     offs[0] = r0 - width
     acc[0, width] = 0.0
     done = 0
