@@ -194,23 +194,20 @@ def _sliding_products(a, b, count, m, n_shift, out):
     """``out[i, j] = sum(a[i + k] * b[i + k + j] for k < m)`` for ``i < count``, ``j < n_shift``:
     the first row summed, the next ones slid by one sample (add the entering product, remove the
     leaving one)."""
-    first = out[0]
     for j in range(n_shift):
-        first[j] = 0.0
+        out[0, j] = 0.0
     for k in range(m):
         x = a[k]
         for j in range(n_shift):
-            first[j] += x * b[k + j]
+            out[0, j] += x * b[k + j]
     for i in range(1, count):
-        prev = out[i - 1]
-        row = out[i]
         x_add = a[i - 1 + m]
         x_rem = a[i - 1]
         for j in range(n_shift):
-            row[j] = prev[j] + (x_add * b[i - 1 + m + j] - x_rem * b[i - 1 + j])
+            out[i, j] = out[i - 1, j] + (x_add * b[i - 1 + m + j] - x_rem * b[i - 1 + j])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath={"nnan", "nsz"})
 def _dissimilarity(
     prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coherence, slope, local
 ):
@@ -239,31 +236,33 @@ def _dissimilarity(
     _sliding_products(a, b, band, n, n_shift, sab)
     _sliding_products(a[c0:], b[c0:], band, m, n_shift, sab2)
     for i in range(band):
-        best = 0.0
-        s2 = sab2[i]
+        # the local windows first, with out[i] as scratch
+        m_i, s_i = ma2[i], sa2[i]
         for j in range(n_shift):
-            rho = (s2[j] / m - ma2[i] * mb2[i + j]) * sa2[i] * sb2[i + j]
-            best = max(best, rho)
+            out[i, j] = (sab2[i, j] / m - m_i * mb2[i + j]) * s_i * sb2[i + j]
+        best = 0.0
+        for j in range(n_shift):
+            best = out[i, j] if out[i, j] > best else best
         local[i] = min(best, 1.0)
-        s1 = sab[i]
-        row = out[i]
+        m_i, s_i = ma[i], sa[i]
+        for j in range(n_shift):
+            rho = (sab[i, j] / n - m_i * mb[i + j]) * s_i * sb[i + j]
+            rho = rho if rho > -1.0 else -1.0
+            out[i, j] = rho if rho < 1.0 else 1.0
         top = -1.0
         for j in range(n_shift):
-            rho = (s1[j] / n - ma[i] * mb[i + j]) * sa[i] * sb[i + j]
-            rho = min(max(rho, -1.0), 1.0)
-            row[j] = rho
-            top = max(top, rho)
+            top = out[i, j] if out[i, j] > top else top
         jt = 0
-        while row[jt] != top:
+        while out[i, jt] != top:
             jt += 1
         frac = 0.0
         if 0 < jt < n_shift - 1:
-            curv = row[jt - 1] - 2.0 * top + row[jt + 1]
+            curv = out[i, jt - 1] - 2.0 * top + out[i, jt + 1]
             if curv < 0.0:
-                frac = min(max(0.5 * (row[jt - 1] - row[jt + 1]) / curv, -0.5), 0.5)
+                frac = min(max(0.5 * (out[i, jt - 1] - out[i, jt + 1]) / curv, -0.5), 0.5)
         slope[i] = jt - half_h + frac
         for j in range(n_shift):
-            row[j] = top - row[j]
+            out[i, j] = top - out[i, j]
         coherence[i] = min(max(top, 0.0), 1.0)
 
 
@@ -289,6 +288,7 @@ def _chunk(
     margin,
     coherence,
     slope,
+    memo,
 ):
     """Viterbi path over traces ``t0, t0 + step, ...`` (``n_steps`` steps) from row ``r0``.
 
@@ -296,7 +296,8 @@ def _chunk(
     ``t0`` (the band is kept inside the cone of rows from which it can). Writes, per step ``k``,
     ``rows[k]``, ``cost[k]`` (cost of the step into it), ``margin[k]`` and ``coherence[k]``
     (see :class:`Path`). Returns the number of steps done (``n_steps`` unless barriers closed
-    the band).
+    the band). ``memo`` (see :func:`_memo`) keeps the dissimilarity of the last steps of the
+    segment, reused where the next chunk places the band of a trace at the same rows.
     """
     half_n = n // 2
     half_h = h // 2
@@ -309,12 +310,9 @@ def _chunk(
     coh_in = np.zeros((n_steps + 1, band))
     slope_in = np.zeros((n_steps + 1, band))
     offs = np.empty(n_steps + 1, dtype=np.int64)
-    dis = np.empty((band, n_shift))
     deficit = np.empty(band)
-    coh = np.empty(band)
-    dip = np.empty(band)
-    lcoh = np.empty(band)
     trust = np.empty(band)
+    memo_trace, memo_offs, memo_dis, memo_coh, memo_dip, memo_lcoh = memo
     # penalty[m]: cost of a step deviating by m - 2 H/2 rows from the guide's drift
     deviation = np.abs(np.arange(4 * half_h + 1) - 2 * half_h)
     fast = np.maximum(deviation - p // 2, 0) / half_h
@@ -339,9 +337,13 @@ def _chunk(
             centre = min(max(centre, pin_row - reach), pin_row + reach)
         offs[k] = centre - width
         delta = offs[k] - offs[k - 1]
-        _dissimilarity(
-            data[tp], data[t], offs[k - 1], band, half_n, half_h, half_l, bufs, dis, coh, dip, lcoh
-        )
+        slot = t % memo_trace.size
+        dis, coh, dip, lcoh = memo_dis[slot], memo_coh[slot], memo_dip[slot], memo_lcoh[slot]
+        if memo_trace[slot] != t or memo_offs[slot] != offs[k - 1]:
+            _dissimilarity(data[tp], data[t], offs[k - 1], band, half_n, half_h, half_l, bufs,
+                           dis, coh, dip, lcoh)  # fmt: skip
+            memo_trace[slot] = t
+            memo_offs[slot] = offs[k - 1]
         _peak_cost(data[t], offs[k], band, polarity, amp, deficit)
         clear = 0.0
         for ip in range(band):
@@ -350,18 +352,21 @@ def _chunk(
             trust[ip] = coh[ip] * clear
         row = acc[k]
         choice = back[k]
-        for ip in range(band):
-            a = acc[k - 1, ip]
-            if a == _INF:
-                continue
-            first_i = ip - delta - half_h
-            pen0 = half_h - drift
-            for j in range(max(0, -first_i), min(n_shift, band - first_i)):
-                i = first_i + j
-                v = a + trust[ip] * (dis[ip, j] + PEAK_WEIGHT * deficit[i]) + penalty[pen0 + j]
-                if v < row[i]:
-                    row[i] = v
-                    choice[i] = j - half_h
+        pen0 = half_h - drift
+        for i in range(band):
+            # state ip reaches i with shift index j = i - ip + delta + half_h in 0..H
+            base = i + delta + half_h
+            peak = PEAK_WEIGHT * deficit[i]
+            best = _INF
+            best_j = half_h
+            for ip in range(max(0, base - h), min(band, base + 1)):
+                j = base - ip
+                v = acc[k - 1, ip] + trust[ip] * (dis[ip, j] + peak) + penalty[pen0 + j]
+                if v < best:
+                    best = v
+                    best_j = j
+            row[i] = best
+            choice[i] = best_j - half_h
         best_now = -1
         for i in range(band):
             r = offs[k] + i
@@ -415,6 +420,7 @@ def _segment(
     ``coherence`` arrays to fill. Returns the number of steps done.
     """
     k0, row = 0, r0
+    memo = _memo(*windows[:2])
     while True:
         todo = n_steps - k0
         n_chunk = min(HORIZON, todo)
@@ -423,7 +429,7 @@ def _segment(
         pin_steps = todo if end_row >= 0 else -1
         start = t0 + step * k0
         done = _chunk(data, start, step, n_chunk, row, pin_steps, end_row, lo, hi, *windows,
-                     polarity, amp, guide, rows, *per_step)  # fmt: skip
+                     polarity, amp, guide, rows, *per_step, memo)  # fmt: skip
         keep = done if done < n_chunk or n_chunk == todo else COMMIT
         first = 1 if k0 else 0
         idx = start + step * np.arange(first, keep + 1)
@@ -434,6 +440,17 @@ def _segment(
         row = int(rows[keep])
         if done < n_chunk or k0 == n_steps:
             return k0
+
+
+def _memo(n: int, h: int) -> tuple[np.ndarray, ...]:
+    """Ring of the dissimilarity outputs of the last ``HORIZON + 1`` steps of a segment
+    (slot ``trace % (HORIZON + 1)``): the trace, the band's first row, ``out``, ``coherence``,
+    ``slope`` and ``local`` of :func:`_dissimilarity` (trace -1: empty)."""
+    band = 2 * BAND_HALF_WIDTH * (h // 2) + 1
+    slots = HORIZON + 1
+    empty = np.full(slots, -1, dtype=np.int64)
+    return (empty, empty.copy(), np.empty((slots, band, h + 1)), np.empty((slots, band)),
+            np.empty((slots, band)), np.empty((slots, band)))  # fmt: skip
 
 
 @njit(cache=True, nogil=True)
