@@ -92,6 +92,10 @@ HORIZON = 128
 COMMIT = 96
 """Traces of a chunk kept before the next chunk starts from its end."""
 
+MEMO_BYTES = 256 * 2**20
+"""Most memory (bytes) kept of the dissimilarity of each step, so that the second pass and the
+overlap of consecutive chunks reuse it where they place the band of a trace at the same rows."""
+
 _INF = np.inf
 
 
@@ -296,8 +300,9 @@ def _chunk(
     ``t0`` (the band is kept inside the cone of rows from which it can). Writes, per step ``k``,
     ``rows[k]``, ``cost[k]`` (cost of the step into it), ``margin[k]`` and ``coherence[k]``
     (see :class:`Path`). Returns the number of steps done (``n_steps`` unless barriers closed
-    the band). ``memo`` (see :func:`_memo`) keeps the dissimilarity of the last steps of the
-    segment, reused where the next chunk places the band of a trace at the same rows.
+    the band). ``memo`` (see :func:`_memo`) holds the dissimilarity of steps computed before
+    (by the previous chunk or the first pass), reused where the band of a trace starts at the
+    same row: the outputs are then bit for bit those a new computation would give.
     """
     half_n = n // 2
     half_h = h // 2
@@ -407,7 +412,7 @@ def _chunk(
 
 
 def _segment(
-    data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp, guide, out
+    data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp, guide, out, memo
 ) -> int:
     """Run :func:`_chunk` with a receding horizon over one segment.
 
@@ -420,7 +425,6 @@ def _segment(
     ``coherence`` arrays to fill. Returns the number of steps done.
     """
     k0, row = 0, r0
-    memo = _memo(*windows[:2])
     while True:
         todo = n_steps - k0
         n_chunk = min(HORIZON, todo)
@@ -442,12 +446,15 @@ def _segment(
             return k0
 
 
-def _memo(n: int, h: int) -> tuple[np.ndarray, ...]:
-    """Ring of the dissimilarity outputs of the last ``HORIZON + 1`` steps of a segment
-    (slot ``trace % (HORIZON + 1)``): the trace, the band's first row, ``out``, ``coherence``,
-    ``slope`` and ``local`` of :func:`_dissimilarity` (trace -1: empty)."""
+def _memo(n_traces: int, h: int) -> tuple[np.ndarray, ...]:
+    """Store of the dissimilarity outputs of a trace's step, for both passes of
+    :func:`trace_path`: per slot ``trace % slots``, the trace, the band's first row, ``out``,
+    ``coherence``, ``slope`` and ``local`` of :func:`_dissimilarity` (trace -1: empty). One slot
+    per trace up to :data:`MEMO_BYTES` (pages are only touched for the traces traced), at least
+    ``HORIZON + 1`` (the steps a chunk shares with the next one)."""
     band = 2 * BAND_HALF_WIDTH * (h // 2) + 1
-    slots = HORIZON + 1
+    slot_bytes = 8 * (band * (h + 4) + 2)
+    slots = min(n_traces, max(HORIZON + 1, MEMO_BYTES // slot_bytes))
     empty = np.full(slots, -1, dtype=np.int64)
     return (empty, empty.copy(), np.empty((slots, band, h + 1)), np.empty((slots, band)),
             np.empty((slots, band)), np.empty((slots, band)))  # fmt: skip
@@ -475,7 +482,7 @@ def _anchor_amplitude(data: np.ndarray, trace: int, row: int, half_n: int, polar
     return rms if rms > 0.0 else 1.0
 
 
-def _run_plan(data, anchors, first, last, lo, hi, windows, polarity, guide):
+def _run_plan(data, anchors, first, last, lo, hi, windows, polarity, guide, memo):
     """Trace the segments between and beyond ``anchors`` (see :func:`trace_path`)."""
     n_traces = data.shape[0]
     path = np.full(n_traces, -1, dtype=np.int64)
@@ -489,7 +496,7 @@ def _run_plan(data, anchors, first, last, lo, hi, windows, polarity, guide):
         amp = _anchor_amplitude(data, t0, r0, windows[0] // 2, polarity)
         out = (path, cost, margin, coherence, slope)
         done = _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp,
-                        guide, out)  # fmt: skip
+                        guide, out, memo)  # fmt: skip
         stopped.append(done < n_steps)
         if done < n_steps:
             end = t0 + step * done
@@ -592,12 +599,14 @@ def trace_path(
                 f"pinned points (trace {ta}, row {ra}) and (trace {tb}, row {rb}) are more than "
                 f"H/2 = {h // 2} rows per trace apart"
             )
+    memo = _memo(n_traces, h)
     if guide is None:
         flat = np.zeros(n_traces, dtype=np.int64)
-        first_pass = _run_plan(data, anchors, first, last, lo, hi, (n, h, p), polarity, flat)
+        first_pass = _run_plan(data, anchors, first, last, lo, hi, (n, h, p), polarity, flat,
+                               memo)  # fmt: skip
         guide = _dip_guide(first_pass[4], first_pass[3], anchors)
     path, cost, margin, coherence, _, stopped, notes = _run_plan(
-        data, anchors, first, last, lo, hi, (n, h, p), polarity, guide
+        data, anchors, first, last, lo, hi, (n, h, p), polarity, guide, memo
     )
     picks = _snap(data, path, half_p, lo, hi, polarity)
     incoherent = coherence < SNAP_COHERENCE
