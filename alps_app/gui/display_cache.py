@@ -27,15 +27,29 @@ class DisplayCache:
         self._surfaces: list[tuple[Radargram, np.ndarray]] = []
 
     def surface(self, rg: Radargram) -> np.ndarray:
+        """The detected surface of ``rg`` (:func:`detected_surface`), computed once."""
         for held, surface in self._surfaces:
             if held is rg:
                 return surface
-        try:
-            surface = surface_rows(rg)
-        except ALPSParameterError:
-            surface = np.full(rg.n_traces, float(rg.time_zero_sample))
-        self._surfaces = [*self._surfaces[-(self.size - 1) :], (rg, surface)]
+        surface = detected_surface(rg)
+        self.add_surface(rg, surface)
         return surface
+
+    def add_surface(self, rg: Radargram, surface: np.ndarray) -> None:
+        """Keep ``surface`` as the detected surface of ``rg`` (computed elsewhere)."""
+        self._surfaces = [*self._surfaces[-(self.size - 1) :], (rg, surface)]
+
+    def add(
+        self,
+        rg: Radargram,
+        transform: DisplayTransform,
+        surface: np.ndarray,
+        entry: tuple[DisplayPyramid, tuple[float, float]],
+    ) -> None:
+        """Keep ``entry`` (:func:`display_entry`, computed elsewhere, e.g. in a worker) as the
+        display of ``rg`` through ``transform`` with ``surface``."""
+        key = np.ascontiguousarray(surface, dtype=float).tobytes()
+        self._images = [*self._images[-(self.size - 1) :], (rg, transform, key, entry)]
 
     def image(
         self, rg: Radargram, transform: DisplayTransform, surface: np.ndarray
@@ -46,7 +60,24 @@ class DisplayCache:
         for held, t, k, value in self._images:
             if held is rg and t == transform and k == key:
                 return value
-        shown = display_image(rg, transform, surface)
-        value = (DisplayPyramid(shown), display_levels(shown, rg, transform, surface))
-        self._images = [*self._images[-(self.size - 1) :], (rg, transform, key, value)]
+        value = display_entry(rg, transform, surface)
+        self.add(rg, transform, surface, value)
         return value
+
+
+def detected_surface(rg: Radargram) -> np.ndarray:
+    """The surface row of every trace of ``rg`` (its time-zero row where none is found);
+    any thread."""
+    try:
+        return surface_rows(rg)
+    except ALPSParameterError:
+        return np.full(rg.n_traces, float(rg.time_zero_sample))
+
+
+def display_entry(
+    rg: Radargram, transform: DisplayTransform, surface: np.ndarray
+) -> tuple[DisplayPyramid, tuple[float, float]]:
+    """The display pyramid of ``rg`` through ``transform`` (time counted from ``surface``) and
+    its colour levels; any thread."""
+    shown = display_image(rg, transform, surface)
+    return DisplayPyramid(shown), display_levels(shown, rg, transform, surface)

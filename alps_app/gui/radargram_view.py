@@ -27,6 +27,7 @@ from alps_app.gui.mapped_axis import MappedAxis
 from alps_app.gui.pick_viewbox import PickViewBox
 from alps_app.io.radargram import Radargram
 from alps_app.processing.display import DisplayTransform
+from alps_app.processing.display_pyramid import DisplayPyramid
 
 COLORMAPS: dict[str, tuple[str, bool]] = {
     "grey": ("", False),
@@ -196,6 +197,19 @@ class RadargramView(pg.PlotWidget):
             self._images.append(image)
             self._levels.append(levels)
         self._update_images()
+
+    def offer(
+        self,
+        rg: Radargram,
+        surface: np.ndarray,
+        entry: tuple[DisplayPyramid, tuple[float, float]],
+    ) -> None:
+        """Take the detected ``surface`` and the display ``entry`` of ``rg`` through the
+        view's transform, computed elsewhere (a worker:
+        :func:`~alps_app.gui.display_cache.display_entry`), so showing ``rg`` next costs no
+        processing on the GUI thread."""
+        self._cache.add_surface(rg, surface)
+        self._cache.add(rg, self._display, surface, entry)
 
     def set_display(self, transform: DisplayTransform) -> None:
         """Draw every section through the display-only ``transform`` (data are not changed)."""

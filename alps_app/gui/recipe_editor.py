@@ -4,8 +4,11 @@ Steps are added from the list of :data:`~alps_app.processing.recipe.STEPS`, remo
 reordered; the selected step's parameters are edited in a table with their units ("auto" leaves
 a parameter to the step, e.g. the band-pass derived from the antenna). Recipes are loaded from
 and saved to TOML (or JSON) files. A preview applies the recipe to the raw data of the traces
-shown in the main view (at most :data:`PREVIEW_TRACES` of them) a moment after each change;
-a recipe that cannot work on the file says why there, naming the step. *Apply* processes the
+shown in the main view (at most :data:`PREVIEW_TRACES` of them) a moment after the last change
+(:data:`PREVIEW_DELAY_MS`), in a worker thread with progress and Cancel (the one
+progress/cancel protocol, :class:`~alps_app.gui.common.TaskPanel`), display image included, so
+editing never waits for it; a change while it runs cancels it and previews the new recipe. A
+recipe that cannot work on the file says why there, naming the step. *Apply* processes the
 whole file with the recipe, as the one undoable processing step of the file.
 """
 
@@ -33,7 +36,8 @@ from PySide6.QtWidgets import (
 
 from alps_app.errors import ALPSError
 from alps_app.gui import dialogs
-from alps_app.gui.common import show_error
+from alps_app.gui.common import TaskPanel, error_text, show_error
+from alps_app.gui.display_cache import detected_surface, display_entry
 from alps_app.gui.radargram_view import RadargramView, Section
 from alps_app.io.radargram import ProcessingStep, Radargram
 from alps_app.processing.crop import crop_distance
@@ -54,6 +58,7 @@ from alps_app.processing.recipe_parameters import (
     parse_value,
     step_defaults,
 )
+from alps_app.progress import Task
 
 PREVIEW_TRACES = 1500
 """Most traces of the current view the preview processes (the middle ones of a wider view)."""
@@ -103,6 +108,9 @@ class RecipeEditor(QDialog):
         self.message.setWordWrap(True)
         self.preview = RadargramView(self)
         self.preview.setMinimumSize(420, 300)
+        self.preview.set_display(self._display)
+        self.preview_tasks = TaskPanel(self)
+        self._preview_due = False
         self.buttons = {
             name: QPushButton(text, self)
             for name, text in (
@@ -141,6 +149,7 @@ class RecipeEditor(QDialog):
         right = QVBoxLayout()
         right.addWidget(QLabel("Preview on the traces of the current view:", self))
         right.addWidget(self.preview, 1)
+        right.addWidget(self.preview_tasks)
         right.addWidget(self.message)
         body = QHBoxLayout()
         body.addLayout(left, 2)
@@ -164,6 +173,8 @@ class RecipeEditor(QDialog):
         self.params.itemChanged.connect(self._on_param_edited)
         self.box.accepted.connect(self._accept)
         self.box.rejected.connect(self.reject)
+        self.finished.connect(self._stop_preview)
+        self.preview_tasks.busyChanged.connect(self._preview_ended)
 
     # --- the recipe ------------------------------------------------------------------------------
     def recipe(self) -> Recipe:
@@ -277,28 +288,74 @@ class RecipeEditor(QDialog):
 
     # --- preview ---------------------------------------------------------------------------------
     def update_preview(self) -> None:
-        """Process the previewed traces with the recipe as it stands and show them."""
+        """Preview the recipe as it stands in a worker; if one is running, cancel it and
+        start again when it has stopped."""
         if self._raw is None:
             return
-        t0, t1 = self._view_traces
         try:
             recipe = self.recipe()
-            part = crop_distance(self._raw, start_trace=t0, end_trace=t1)
-            done = apply_recipe(part, recipe)
         except ALPSError as exc:
             self.message.setText(f"<font color='#b00000'>Preview: {exc}</font>")
             return
+        if self.preview_tasks.busy:
+            self._preview_due = True
+            self.preview_tasks.cancel()
+            return
+        self._preview_due = False
+        raw, (t0, t1), display = self._raw, self._view_traces, self._display
+        self.preview_tasks.run(
+            lambda task: _preview(raw, t0, t1, recipe, display, task),
+            self._show_preview,
+            label="Preview",
+            on_error=self._preview_failed,
+        )
+
+    def _preview_ended(self, busy: bool) -> None:
+        if not busy and self._preview_due and self.isVisible():
+            self.update_preview()
+
+    def _stop_preview(self) -> None:
+        self._preview_due = False
+        self.preview_tasks.cancel()
+
+    def _preview_failed(self, exc: BaseException) -> None:
+        if not self._preview_due:
+            self.message.setText(f"<font color='#b00000'>Preview: {error_text(exc)[0]}</font>")
+
+    def _show_preview(self, result: tuple) -> None:
+        if self._preview_due:  # the recipe changed while this ran: its preview comes next
+            return
+        part, done, surface, entry = result
         self.previewed = done
+        self.preview.offer(done, surface, entry)
         section = Section(done, 0)
         self.preview.set_sections([section], section)
-        self.preview.set_display(self._display)
         self.preview.show_current()
         skipped = [s.name for s in done.history if isinstance(s, ProcessingStep) and _skipped(s)]
         note = f"; skipped: {', '.join(skipped)}" if skipped else ""
+        t0, t1 = self._view_traces
         self.message.setText(
             f"Preview of traces {t0}-{t1 - 1}: {part.n_traces} traces x {part.n_samples} "
             f"samples -> {done.n_traces} x {done.n_samples}{note}"
         )
+
+
+def _preview(
+    raw: Radargram,
+    t0: int,
+    t1: int,
+    recipe: Recipe,
+    display: DisplayTransform,
+    task: Task,
+) -> tuple[Radargram, Radargram, np.ndarray, tuple]:
+    """Traces ``t0..t1`` (half-open) of ``raw`` processed with ``recipe``, with the surface and
+    display entry of the result through ``display`` (worker thread)."""
+    part = crop_distance(raw, start_trace=t0, end_trace=t1)
+    done = apply_recipe(part, recipe, task=task.sub(0.0, 0.8))
+    task.check("preview")
+    surface = detected_surface(done)
+    task.progress(0.9, "Preview: display")
+    return part, done, surface, display_entry(done, display, surface)
 
 
 def _skipped(step: ProcessingStep) -> bool:

@@ -1,16 +1,18 @@
 """The recipe editor: steps added, removed, reordered and edited with real clicks and keys, a
-live preview on the traces in view, TOML saved and loaded, and Apply as the undoable step."""
+live preview on the traces in view (in a worker, the last edit winning), TOML saved and loaded,
+and Apply as the undoable step."""
 
 from __future__ import annotations
 
 import math
+import threading
 import tomllib
 
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QAbstractItemView, QLineEdit
 
-from alps_app.gui import dialogs
+from alps_app.gui import dialogs, recipe_editor
 from alps_app.processing.recipe_parameters import parameter_unit, parse_value, step_defaults
 from tests.gui.gui_driver import open_first, tab_of
 
@@ -131,3 +133,43 @@ def test_preview_says_why_a_recipe_cannot_work(qtbot, make_window, transect):
     qtbot.waitUntil(lambda: "Preview:" in editor.message.text(), timeout=5_000)
     assert "bandpass" in editor.message.text() and "MHz" in editor.message.text()
     assert tab.state.radargram.history == ()  # nothing was applied
+
+
+def test_preview_runs_in_a_worker_and_shows_the_last_edit(
+    qtbot, make_window, transect, monkeypatch
+):
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect[:1])
+    tab.edit_recipe()
+    editor = tab.recipe_editor
+    qtbot.waitExposed(editor)
+    qtbot.waitUntil(lambda: not editor.preview_tasks.busy, timeout=60_000)
+    # the recipe runs on a worker thread, held there until the test lets it go
+    gate, calls, real = threading.Event(), [], recipe_editor.apply_recipe
+
+    def held(rg, recipe, task=None):
+        calls.append((recipe, threading.current_thread() is threading.main_thread()))
+        assert gate.wait(60)
+        return real(rg, recipe, task=task)
+
+    monkeypatch.setattr(recipe_editor, "apply_recipe", held)
+    while editor.steps_list.count():
+        editor.steps_list.setCurrentRow(0)
+        click(editor.buttons["remove"])
+    editor.step_choice.setCurrentText("stack")
+    click(editor.buttons["add"])
+    type_value(qtbot, editor, "factor", "2")
+    qtbot.waitUntil(lambda: len(calls) == 1, timeout=5_000)
+    assert calls[0][1] is False, "the preview is not computed on the GUI thread"
+    assert editor.preview_tasks.busy and editor.preview_tasks.isVisible()
+    # the dialog keeps taking edits while the preview runs; they cancel it and the last wins
+    type_value(qtbot, editor, "factor", "4")
+    type_value(qtbot, editor, "factor", "5")
+    qtbot.waitUntil(lambda: editor.preview_tasks._label.text() == "Cancelling", timeout=5_000)
+    gate.set()
+    qtbot.waitUntil(lambda: not editor.preview_tasks.busy and len(calls) == 2, timeout=60_000)
+    qtbot.waitUntil(lambda: editor.previewed is not None, timeout=5_000)
+    assert [r.steps[0].params for r, _ in calls] == [{"factor": 2}, {"factor": 5}]
+    stacked = [s.params["factor"] for s in editor.previewed.history if s.name == "stack"]
+    assert stacked == [5] and editor.preview.current.radargram is editor.previewed
+    assert "-> " in editor.message.text()
