@@ -9,7 +9,9 @@ layers of a file traced together (:func:`alps_app.picking.tracer.trace_layers`):
 1. each layer is traced alone;
 2. each is traced again steered by the slope of the stack around it (:func:`stack_guides`)
    instead of its own: through a noise burst over the deep layers of a steep section, the
-   coherent layers above carry the slope;
+   coherent layers above carry the slope; through a burst over all depths, the shift of the
+   stack from one side to the other, measured by correlating the traces on both sides
+   (:func:`correlation_curve`, :func:`stack_shifts`);
 3. each layer's path is trusted from its seed up to its first jump off the stack's slope
    (:func:`stack_moves`, :func:`trusted_span`), and the layers are ordered by depth from their
    seeds (:func:`depth_order`);
@@ -167,7 +169,98 @@ GUIDE_CONFIDENCE = (0.3, 0.8)
 counts fully (the weight rises as the square in between)."""
 
 
-def stack_guides(picks: np.ndarray, confidence: np.ndarray, depth_scale: float) -> np.ndarray:
+BLIND_FRACTION = 0.05
+"""Fraction of a layer's median stack weight (see :func:`stack_guides`) below which a trace
+tells nothing of its slope."""
+
+BRIDGE_TRACES = 2 * int(GUIDE_SIGMA)
+"""Blind stretches at least this long are bridged by correlating the traces on both sides
+(shorter ones are spanned by the along-track average)."""
+
+BRIDGE_TRACES_AVERAGED = 5
+"""Traces averaged on each side of a blind stretch before correlating them."""
+
+
+def correlation_curve(
+    traces: np.ndarray, a: int, b: int, row: int, half: int, reach: int
+) -> np.ndarray:
+    """float ``[2 reach + 1]``: correlation coefficient, for each shift ``-reach..reach``
+    (rows), of the mean of the traces up to ``a`` and the mean of the traces from ``b``
+    (:data:`BRIDGE_TRACES_AVERAGED` each, ``traces`` float ``[trace, sample]``) over rows
+    ``row +- half`` (0 for a shift that leaves the data)."""
+    m = BRIDGE_TRACES_AVERAGED
+    left = traces[max(a - m + 1, 0) : a + 1].mean(axis=0)
+    right = traces[b : b + m].mean(axis=0)
+    n = left.size
+    r0, r1 = max(row - half, 0), min(row + half + 1, n)
+    x = left[r0:r1] - left[r0:r1].mean()
+    out = np.zeros(2 * reach + 1)
+    for i, shift in enumerate(range(-reach, reach + 1)):
+        if r0 + shift < 0 or r1 + shift > n:
+            continue
+        y = right[r0 + shift : r1 + shift]
+        y = y - y.mean()
+        norm = float(np.sqrt((x * x).sum() * (y * y).sum()))
+        out[i] = float((x * y).sum()) / norm if norm > 0 else 0.0
+    return out
+
+
+SHIFT_CHANGE_ROWS = 2.0
+"""Rows by which the shift across a blind stretch may change between two layers, on top of
+:data:`SHIFT_CHANGE_PER_ROW` times the rows between them."""
+
+SHIFT_CHANGE_PER_ROW = 0.2
+"""Change of the shift across a blind stretch per row of depth between two layers."""
+
+
+def stack_shifts(curves: np.ndarray, rows: np.ndarray, reach: int) -> np.ndarray:
+    """int ``[layer]``: the shifts (rows) of layers at ``rows`` (sorted from the top) that
+    maximise the sum of their correlation ``curves`` (``[layer, 2 reach + 1]``) while the
+    shift changes by at most :data:`SHIFT_CHANGE_ROWS` plus :data:`SHIFT_CHANGE_PER_ROW` per
+    row from one layer to the next (dynamic programming over the stack): a steep section
+    moves neighbouring layers alike, so one window matching a wrong crest is outvoted."""
+    n, width = curves.shape
+    score = curves[0].copy()
+    back = np.zeros((n, width), dtype=np.int64)
+    idx = np.arange(width)
+    for j in range(1, n):
+        allowed = int(SHIFT_CHANGE_ROWS + SHIFT_CHANGE_PER_ROW * abs(rows[j] - rows[j - 1]))
+        best = np.full(width, -np.inf)
+        arg = np.zeros(width, dtype=np.int64)
+        for d in range(-allowed, allowed + 1):
+            src = idx - d
+            ok = (src >= 0) & (src < width)
+            cand = np.where(ok, score[np.clip(src, 0, width - 1)], -np.inf)
+            better = cand > best
+            best = np.where(better, cand, best)
+            arg = np.where(better, np.clip(src, 0, width - 1), arg)
+        back[j] = arg
+        score = best + curves[j]
+    out = np.zeros(n, dtype=np.int64)
+    out[-1] = int(np.argmax(score))
+    for j in range(n - 1, 0, -1):
+        out[j - 1] = back[j, out[j]]
+    return out - reach
+
+
+def _blind_stretches(blind: np.ndarray) -> list[tuple[int, int]]:
+    """(a, b) of every run of ``blind`` traces at least :data:`BRIDGE_TRACES` long with a
+    seeing trace ``a`` before and ``b`` after it."""
+    edges = np.diff(np.concatenate([[0], blind.astype(np.int8), [0]]))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return [
+        (int(s) - 1, int(e))
+        for s, e in zip(starts, stops)
+        if e - s >= BRIDGE_TRACES and s > 0 and e < blind.size
+    ]
+
+
+def stack_guides(
+    picks: np.ndarray,
+    confidence: np.ndarray,
+    depth_scale: float,
+    traces: np.ndarray | None = None,
+) -> np.ndarray:
     """int64 ``[layer, trace]``: per layer, a guide curve from the slope of the whole stack.
 
     The slope of every traced layer (rows per trace, from its picks; not where it jumps off
@@ -175,7 +268,12 @@ def stack_guides(picks: np.ndarray, confidence: np.ndarray, depth_scale: float) 
     by a Gaussian of the depth difference to the layer (width ``depth_scale`` rows), averaged
     along track over :data:`GUIDE_SIGMA` traces, and summed into a curve: where a noise burst
     covers a steep section of deep layers, their guide carries the slope the coherent layers
-    above or below have there (firn layers are nearly conformal).
+    above or below have there (firn layers are nearly conformal). Where no layer near it is
+    coherent over at least :data:`BRIDGE_TRACES` traces (a noise burst over all depths), the
+    guide crosses the stretch with the shift of the stack from one side to the other
+    (:func:`correlation_curve` on ``traces``, float ``[trace, sample]``, over
+    ``depth_scale / 4`` rows around each layer, :func:`stack_shifts`), so a steep section
+    under the burst is not crossed flat.
     """
     from scipy.ndimage import gaussian_filter1d, maximum_filter1d
 
@@ -197,12 +295,37 @@ def stack_guides(picks: np.ndarray, confidence: np.ndarray, depth_scale: float) 
     den = gaussian_filter1d(weight, GUIDE_SIGMA, axis=1, mode="constant")
     position = np.where(traced, rows, np.nan)
     guides = np.zeros((n_layers, n_traces), dtype=np.int64)
+    half = max(int(depth_scale // 4), 1)
+    reach = 2 * half
+    bridged: dict[tuple[int, int], np.ndarray] = {}
+
+    def bridge(a: int, b: int, k: int) -> float:
+        """Shift of layer ``k`` across ``a..b`` from the stack's shifts there."""
+        assert traces is not None
+        if (a, b) not in bridged:
+            layers = np.flatnonzero(traced[:, a])
+            layers = layers[np.argsort(picks[layers, a], kind="stable")]
+            curves = np.array(
+                [correlation_curve(traces, a, b, int(picks[j, a]), half, reach) for j in layers]
+            )
+            shift = np.zeros(n_layers)
+            shift[layers] = stack_shifts(curves, picks[layers, a], reach)
+            bridged[a, b] = shift
+        return float(bridged[a, b][k])
+
     for k in range(n_layers):
         gap = position - position[k]
         near = np.exp(-0.5 * (np.nan_to_num(gap, nan=np.inf) / depth_scale) ** 2)
         near[:, ~traced[k]] = 1.0
         total = (near * den).sum(axis=0)
         slope = np.where(total > 1e-3, (near * num).sum(axis=0) / np.maximum(total, 1e-3), 0.0)
+        if traces is not None:
+            seen = (near * weight).sum(axis=0)
+            blind = seen < BLIND_FRACTION * np.median(seen)
+            for a, b in _blind_stretches(blind):
+                if traced[k, a]:
+                    shift = bridge(a, b, k)
+                    slope[a + 1 : b + 1] = shift / (b - a)
         guides[k] = np.round(np.cumsum(slope)).astype(np.int64)
     return guides
 

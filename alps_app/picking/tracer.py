@@ -574,6 +574,7 @@ def _trace_stack(
         alone,
         np.array([results[i].confidence for i in group]),
         float(np.median([per["N"][i] for i in group])),
+        prep.traces,
     )
     # the anchors as the lone traces snapped them: kept exactly when retracing
     anchors = [

@@ -63,3 +63,29 @@ def test_flags_point_at_the_wrong_traces(traced):
     assert wrong > 0, "the radargram no longer makes the tracer go wrong anywhere"
     assert caught / wrong >= 0.8
     assert false / correct <= 0.055
+
+
+@pytest.fixture(scope="module")
+def full_size():
+    """Seed 2 at full size (1024 x 2000), every layer seeded: it has a noise burst over all
+    depths on a steep section (traces 1827-1910) that each layer alone crosses flat, coming
+    out on another reflector (82 % within 2 samples, 20 of the 32 resolvable layers following
+    a neighbour); traced together, 99 % and 2."""
+    rg, truth = synthetic_close_firn(seed=2)
+    seeds = [
+        visible_seed(truth.amplitude[k], truth.peak_rows[k], 1000) for k in range(truth.n_layers)
+    ]
+    results = trace_layers(PreparedRadargram(rg.data), seeds)
+    return [(results[k], truth.peak_rows, k) for k in np.flatnonzero(truth.resolvable)]
+
+
+@pytest.mark.slow
+def test_a_burst_over_a_steep_section_is_crossed_on_the_right_layers(full_size):
+    within, following = [], 0
+    for r, rows, k in full_size:
+        err = np.abs(r.picks - rows[k])
+        within.append(np.mean((r.picks >= 0) & (err <= 2)))
+        on_other = np.abs(np.delete(rows, k, axis=0) - r.picks).min(axis=0)
+        following += int(np.sum((on_other <= 2) & (err > 4)) >= 20)
+    assert np.mean(within) >= 0.985
+    assert following <= 2

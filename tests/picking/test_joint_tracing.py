@@ -6,7 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from alps_app.picking.joint_tracing import SEPARATION_ROWS, depth_order, stack_moves
+from alps_app.picking.joint_tracing import (
+    SEPARATION_ROWS,
+    depth_order,
+    stack_moves,
+    stack_shifts,
+)
 from alps_app.picking.tracer import PreparedRadargram, trace_layer, trace_layers
 from alps_app.synthetic import synthetic_close_firn
 
@@ -76,6 +81,38 @@ def test_the_stack_keeps_its_order(close_firn):
     alone = trace_layers(prep, seeds, joint=False)
     assert gaps(alone).min() < SEPARATION_ROWS, "alone, some layers should meet"
     assert gaps(trace_layers(prep, seeds)).min() >= SEPARATION_ROWS
+
+
+def test_a_noise_burst_over_a_steep_section_is_crossed_with_the_stack_shift():
+    """Eight layers 11-16 rows apart rise 30 rows over traces 200-280 under a burst of noise
+    20 times stronger than the background over all depths (traces 190-290): alone, every
+    layer crosses it flat and comes out on another reflector; together they are steered by
+    the shift of the stack across the burst."""
+    t = np.arange(500)
+    ramp = -30 * np.clip((t - 200) / 80.0, 0, 1)
+    rows = [100 + g + ramp for g in np.cumsum([0, 12, 15, 11, 14, 13, 16, 12])]
+    strength = np.random.default_rng(5).uniform(0.4, 1.0, len(rows))
+    data = pulses(300, rows, [np.full(500, a) for a in strength], 0.03, 4)
+    burst = (t >= 190) & (t <= 290)
+    data[:, burst] += 0.6 * np.random.default_rng(6).standard_normal((300, burst.sum()))
+    truth = [np.rint(r).astype(int) for r in rows]
+    seeds = [(100, int(r[100])) for r in truth]
+    after = slice(300, None)
+    alone = trace_layers(data, seeds, 100, 10, 4, joint=False)
+    assert max(within(r.picks[after], tr[after]) for r, tr in zip(alone, truth)) < 0.5
+    joint = trace_layers(data, seeds, 100, 10, 4)
+    assert min(within(r.picks[after], tr[after]) for r, tr in zip(joint, truth)) > 0.95
+
+
+def test_stack_shifts_outvote_a_window_on_a_wrong_crest():
+    """Correlation curves peaking at shift -10 for every layer but one, whose highest peak
+    is at +12 (a neighbour's crest): the stack's shift wins."""
+    reach = 20
+    shifts = np.arange(-reach, reach + 1)
+    curves = np.array([np.exp(-(((shifts + 10) / 3.0) ** 2)) for _ in range(5)])
+    curves[2] = 0.6 * curves[2] + np.exp(-(((shifts - 12) / 3.0) ** 2))
+    rows = np.array([100, 112, 125, 137, 150])
+    np.testing.assert_array_equal(stack_shifts(curves, rows, reach), [-10] * 5)
 
 
 def test_pins_are_kept_and_bound_the_neighbours(fading_beside_strong):
