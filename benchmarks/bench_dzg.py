@@ -61,7 +61,7 @@ def main() -> None:
         n_blocks = write_record(path, n_lines)
         size_mb = path.stat().st_size / 1e6
         base = best_of(lambda: iterate_lines(path))
-        read = best_of(lambda: read_dzg(path), repeat=1)
+        read = best_of(lambda: read_dzg(path))
         tracemalloc.start()
         track = read_dzg(path)
         peak = tracemalloc.get_traced_memory()[1]

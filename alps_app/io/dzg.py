@@ -12,170 +12,56 @@ at which the GPS message arrived) followed by NMEA sentences of that fix (``$GPG
   ``$GPGGA,0,<ddmm.mmmm>,N,<dddmm.mmmm>,W`` with no other field and no checksum (a time
   field that is not ``hhmmss[.ss]``, such as ``0``, counts as no time).
 
-Fix-quality flags are not used to reject positions: receivers such as the one of the ImpDAR
-test file report quality 0 with a usable position. Latitude takes GGA over RMC when both are
-present; RMC supplies the calendar date.
+The sentence rules are those of :mod:`alps_app.io.nmea`; the file is read in pieces whose
+sentences are turned into records as columns (:mod:`alps_app.io.dzg_records`), and the records
+of each block into its fix here.
 """
 
 from __future__ import annotations
 
 import datetime as dt
-import functools
 import math
 import os
-from array import array
 from collections.abc import Iterator
-from dataclasses import dataclass
-from functools import reduce
 
 import numpy as np
 
 from alps_app.atomic import atomic_target
 from alps_app.errors import ALPSFormatError, ALPSParameterError
+from alps_app.io.dzg_records import (
+    BAD_GSSIS,
+    BAD_POSITION,
+    GGA,
+    GSSIS,
+    NO_POSITION,
+    POSITION,
+    RECORD,
+    RMC,
+    records,
+)
 from alps_app.io.gps_track import GpsTrack, make_track
-
-
-def nmea_checksum(body: str) -> str:
-    """Two-digit hex XOR checksum of an NMEA sentence body (between ``$`` and ``*``)."""
-    return f"{reduce(lambda a, c: a ^ ord(c), body, 0):02X}"
-
-
-def _split_sentence(line: str, require_checksum: bool) -> list[str] | None:
-    """Fields of one NMEA-like sentence, or None when it is damaged."""
-    line = line.strip()
-    if not line.startswith("$"):
-        return None
-    body = line[1:]
-    if "*" in body:
-        body, _, given = body.partition("*")
-        if given.strip().upper() != nmea_checksum(body):
-            return None
-    elif require_checksum:
-        return None
-    return body.split(",")
-
-
-def _coordinate(value: str, hemisphere: str, max_degrees: int) -> float:
-    """Decimal degrees from an NMEA ``(d)ddmm.mmmm`` field and its hemisphere letter."""
-    raw = float(value)
-    if not math.isfinite(raw):
-        raise ValueError(f"coordinate {value!r} is not a number")
-    degrees = math.floor(raw / 100.0)
-    minutes = raw - 100.0 * degrees
-    out = degrees + minutes / 60.0
-    if not (raw >= 0.0 and minutes < 60.0 and out <= max_degrees):
-        raise ValueError(f"coordinate {value!r} out of range")
-    if hemisphere.upper() in ("S", "W"):
-        return -out
-    if hemisphere.upper() not in ("N", "E"):
-        raise ValueError(f"hemisphere {hemisphere!r}")
-    return out
-
-
-def _time_of_day(value: str) -> float:
-    """Seconds since midnight from ``hhmmss[.ss]``; NaN when the field is not such a time."""
-    if len(value) < 6 or not value[:6].isdigit():
-        return math.nan
-    h, m, s = int(value[:2]), int(value[2:4]), float(value[4:])
-    if h > 23 or m > 59 or s >= 61:
-        return math.nan
-    return 3600.0 * h + 60.0 * m + s
-
-
-@functools.lru_cache(maxsize=1024)
-def _date(value: str) -> dt.date | None:
-    try:
-        return dt.datetime.strptime(value, "%d%m%y").date()
-    except ValueError:
-        return None
-
-
-@dataclass
-class _Fix:
-    scan: int
-    lat: float = math.nan
-    lon: float = math.nan
-    elevation: float = math.nan
-    time: float = math.nan
-    date: dt.date | None = None
-    from_gga: bool = False
-
-    def take_gga(self, f: list[str]) -> None:
-        """Position, time and altitude of a GGA sentence (all or nothing)."""
-        if len(f) < 6 or not f[2] or not f[4]:
-            return
-        lat, lon = _coordinate(f[2], f[3], 90), _coordinate(f[4], f[5], 180)
-        alt = float(f[9]) if len(f) > 9 and f[9] else math.nan
-        self.lat, self.lon, self.time = lat, lon, _time_of_day(f[1])
-        self.elevation = alt if math.isfinite(alt) else math.nan
-        self.from_gga = True
-
-    def take_rmc(self, f: list[str]) -> None:
-        """Date of an RMC sentence, and its position and time unless a GGA gave them."""
-        if len(f) < 10:
-            return
-        if not self.from_gga and f[3] and f[5]:
-            lat, lon = _coordinate(f[3], f[4], 90), _coordinate(f[5], f[6], 180)
-            self.lat, self.lon, self.time = lat, lon, _time_of_day(f[1])
-        self.date = _date(f[9])
-
-
-MAX_SCAN = 2**31 - 1
-"""Largest scan number of a ``$GSSIS`` block (a block with a larger one is skipped)."""
+from alps_app.io.nmea import nmea_checksum
+from alps_app.io.nmea_columns import NO_DATE
 
 CHUNK_BYTES = 1 << 20
-"""Bytes of a DZG file parsed at a time (the memory of a read is this plus the fixes)."""
+"""Bytes of a DZG file parsed at a time (the memory of a read is about ten times this plus the
+fixes)."""
 
-_HEX = np.full(256, 255, dtype=np.uint8)
-_HEX[np.frombuffer(b"0123456789ABCDEFabcdef", np.uint8)] = [*range(16), *range(10, 16)]
-_SPACE = np.zeros(256, dtype=bool)
-_SPACE[np.frombuffer(b" \t\n\r\x0b\x0c", np.uint8)] = True
-
-
-def _sentences(chunk: bytes, require_checksum: bool) -> list[str]:
-    """Bodies (between ``$`` and ``*``) of the sound sentences of the chunk's lines, in order.
-
-    The checksums of the lines that start with ``$`` and end without blanks (all the lines of
-    a receiver) are checked at once with numpy: the XOR of a body is the XOR of two entries of
-    the running XOR of the chunk's bytes. Other lines go through :func:`_split_sentence`.
-    """
-    a = np.frombuffer(chunk, dtype=np.uint8)
-    breaks = np.flatnonzero((a == 10) | (a == 13))
-    starts = np.concatenate(([0], breaks + 1))
-    ends = np.concatenate((breaks, [a.size]))
-    keep = ends > starts
-    starts, ends = starts[keep], ends[keep]
-    first, last = a[starts], a[ends - 1]
-    plain = (first == ord("$")) & ~_SPACE[last]
-    odd = _SPACE[first] | ((first == ord("$")) & _SPACE[last])
-    stars = np.concatenate((np.flatnonzero(a == ord("*")), [a.size]))
-    star = stars[np.searchsorted(stars, starts)]
-    starred = plain & (star < ends)
-    running = np.bitwise_xor.accumulate(a)
-    s = star[starred]
-    given = _HEX[a[np.minimum(s + 1, a.size - 1)]].astype(np.int16) * 16
-    given += _HEX[a[np.minimum(s + 2, a.size - 1)]]
-    sound = plain.copy()
-    sound[starred] = (ends[starred] == s + 3) & (given == running[s - 1] ^ running[starts[starred]])
-    body_end = np.where(starred, star, ends)
-    bodies = []
-    for begin, stop, ok, checked, other in zip(
-        starts.tolist(), body_end.tolist(), sound.tolist(), starred.tolist(), odd.tolist()
-    ):
-        if other:
-            line = chunk[begin:stop].decode("ascii", errors="replace")
-            gssis = line.lstrip().startswith("$GSSIS")
-            fields = _split_sentence(line, require_checksum and not gssis)
-            if fields:
-                bodies.append(",".join(fields))
-            continue
-        if not ok:
-            continue
-        body = chunk[begin + 1 : stop]
-        if require_checksum and not checked and not body.startswith(b"GSSIS"):
-            continue  # a line cut short in a file whose sentences carry checksums
-        bodies.append(body.decode("ascii", errors="replace"))
-    return bodies
+BLOCK = np.dtype(
+    [
+        ("valid", "?"),
+        ("scan", "f8"),
+        ("lat", "f8"),
+        ("lon", "f8"),
+        ("elevation", "f8"),
+        ("time", "f8"),
+        ("day", "i8"),
+        ("from_gga", "?"),
+    ]
+)
+"""The fix of a ``$GSSIS`` block: invalid when its scan number is not usable; the position is
+that of the last GGA sentence, else of the last RMC one with a position; ``day`` (days since
+1970-01-01) that of the last RMC sentence that set one."""
 
 
 def _chunks(path: str | os.PathLike[str]) -> Iterator[bytes]:
@@ -192,53 +78,102 @@ def _chunks(path: str | os.PathLike[str]) -> Iterator[bytes]:
         yield rest
 
 
-class _Fixes:
-    """The fixes of a DZG file as columns, filled block by block.
+def _edges(rows: np.ndarray, block: np.ndarray, n_blocks: int, last: bool) -> np.ndarray:
+    """Per block, the last (or first) of the record indices ``rows`` in it; -1 where none."""
+    out = np.full(n_blocks, -1)
+    if rows.size:
+        b = block[rows]
+        change = b[1:] != b[:-1]
+        edge = np.concatenate((change, [True])) if last else np.concatenate(([True], change))
+        out[b[edge]] = rows[edge]
+    return out
 
-    Only the first date is kept (the later ones follow from the unwrapped clock), so an RMC
-    sentence after a GGA is not parsed once a date is known.
+
+def blocks(rec: np.ndarray) -> np.ndarray:
+    """The fixes (:data:`BLOCK`) of the ``$GSSIS`` blocks of records in file order.
+
+    The records before the first ``$GSSIS`` belong to no block. In a block, a GGA sentence
+    sets the position, an RMC sentence sets it only before the block's first GGA, and gives
+    the date unless it came before that GGA with a damaged position (as :class:`Fix` reads a
+    block sentence by sentence).
     """
+    kind = rec["kind"]
+    opens = (kind == GSSIS) | (kind == BAD_GSSIS)
+    block = np.cumsum(opens) - 1
+    starts = np.flatnonzero(opens)
+    n = starts.size
+    out = np.zeros(n, BLOCK)
+    if n == 0:
+        return out
+    inside = block >= 0
+    gga = np.flatnonzero(inside & (kind == GGA))
+    rmc = np.flatnonzero(inside & (kind == RMC))
+    first_gga = _edges(gga, block, n, last=False)[block[rmc]]
+    position = rec["position"][rmc]
+    dated = ((first_gga >= 0) & (rmc > first_gga)) | (position != BAD_POSITION)
+    last_gga = _edges(gga, block, n, last=True)
+    source = np.where(last_gga >= 0, last_gga, _edges(rmc[position == POSITION], block, n, True))
+    date = _edges(rmc[dated], block, n, last=True)
+    out["valid"] = kind[starts] == GSSIS
+    out["scan"] = rec["scan"][starts]
+    for name in ("lat", "lon", "time"):
+        out[name] = np.where(source >= 0, rec[name][source], np.nan)
+    out["elevation"] = np.where(last_gga >= 0, rec["elevation"][last_gga], np.nan)
+    out["day"] = np.where(date >= 0, rec["day"][date], NO_DATE)
+    out["from_gga"] = last_gga >= 0
+    return out
+
+
+def open_block(fix: np.ndarray) -> np.ndarray:
+    """Records that rebuild the state of a block (:data:`BLOCK`) left open at the end of a piece.
+
+    The records of the next piece then act on it as they would have on the whole block.
+    """
+    if not fix["valid"]:
+        return np.zeros(0, RECORD)
+    out = np.zeros(3, RECORD)
+    out["kind"] = [GSSIS, GGA, RMC]
+    out["scan"][0] = fix["scan"]
+    for name in ("lat", "lon", "time", "elevation"):
+        out[name][1:] = fix[name]
+    out["day"] = NO_DATE
+    out["day"][2] = fix["day"]
+    has_position = bool(np.isfinite(fix["lat"]))
+    out["position"][2] = NO_POSITION if fix["from_gga"] or not has_position else POSITION
+    keep = [True, bool(fix["from_gga"]), has_position or fix["day"] != NO_DATE]
+    return out[keep]
+
+
+class _Fixes:
+    """The fixes of a DZG file as columns, filled block by block."""
+
+    NAMES = ("scan", "lat", "lon", "elevation", "time")
 
     def __init__(self) -> None:
-        self.scan, self.lat, self.lon = array("d"), array("d"), array("d")
-        self.elevation, self.time = array("d"), array("d")
+        self.columns: dict[str, list[np.ndarray]] = {name: [] for name in self.NAMES}
+        self.count = 0
         self.first_date: tuple[int, dt.date] | None = None
-        self.current: _Fix | None = None
 
-    def flush(self) -> None:
-        fix, self.current = self.current, None
-        if fix is None or not (math.isfinite(fix.lat) and math.isfinite(fix.lon)):
-            return
-        if self.first_date is None and fix.date is not None and math.isfinite(fix.time):
-            self.first_date = (len(self.scan), fix.date)
-        self.scan.append(fix.scan)
-        self.lat.append(fix.lat)
-        self.lon.append(fix.lon)
-        self.elevation.append(fix.elevation)
-        self.time.append(fix.time)
+    def add(self, fixes: np.ndarray) -> None:
+        fixes = fixes[fixes["valid"] & np.isfinite(fixes["lat"]) & np.isfinite(fixes["lon"])]
+        if self.first_date is None:
+            dated = np.flatnonzero((fixes["day"] != NO_DATE) & np.isfinite(fixes["time"]))
+            if dated.size:
+                day = int(fixes["day"][dated[0]])
+                self.first_date = (
+                    self.count + int(dated[0]),
+                    dt.date(1970, 1, 1) + dt.timedelta(day),
+                )
+        for name in self.NAMES:
+            self.columns[name].append(fixes[name])
+        self.count += fixes.size
 
-    def take(self, body: str) -> None:
-        fields = body.split(",")
-        kind, current = fields[0], self.current
-        try:
-            if kind == "GSSIS":
-                self.flush()
-                if len(fields[1]) > 12 or not 0 <= int(fields[1]) <= MAX_SCAN:
-                    raise ValueError(f"scan number {fields[1][:20]!r} out of range")
-                self.current = _Fix(int(fields[1]))
-            elif current is None:
-                return
-            elif kind.endswith("GGA"):
-                current.take_gga(fields)
-            elif kind.endswith("RMC") and not (current.from_gga and self.first_date):
-                current.take_rmc(fields)
-        except (ValueError, IndexError):
-            if kind == "GSSIS":
-                self.current = None
+    def column(self, name: str) -> np.ndarray:
+        return np.concatenate(self.columns[name])
 
     def absolute_times(self) -> tuple[np.ndarray, bool]:
         """Fix times as POSIX seconds when a date is known, else unwrapped seconds of day."""
-        tod = np.array(self.time)
+        tod = self.column("time")
         ok = np.isfinite(tod)
         if ok.sum() > 1:
             steps = np.diff(tod[ok])
@@ -254,9 +189,9 @@ class _Fixes:
 def read_dzg(path: str | os.PathLike[str]) -> GpsTrack:
     """Read the GPS fixes of a GSSI ``.DZG`` file.
 
-    The file is parsed in pieces of :data:`CHUNK_BYTES`, so a long record (3 million lines,
-    a day of 10 Hz GPS) is read in a few seconds and the memory it takes is that of the fixes
-    (40 bytes each), not of its lines.
+    The file is parsed in pieces of :data:`CHUNK_BYTES`, each as columns, so a long record
+    (3 million lines, a day of 10 Hz GPS) is read in about the time it takes to read its lines
+    and the memory it takes is that of the fixes (40 bytes each), not of its lines.
 
     Parameters
     ----------
@@ -278,23 +213,27 @@ def read_dzg(path: str | os.PathLike[str]) -> GpsTrack:
         require_checksum = any(b"*" in chunk for chunk in _chunks(path))
         fixes = _Fixes()
         empty = True
+        tail = np.zeros(0, RECORD)
         for chunk in _chunks(path):
             empty = empty and not chunk.strip()
-            for body in _sentences(chunk, require_checksum):
-                fixes.take(body)
-        fixes.flush()
+            piece = records(chunk, require_checksum, dates=fixes.first_date is None)
+            found = blocks(np.concatenate((tail, piece)))
+            if found.size:
+                fixes.add(found[:-1])
+                tail = open_block(found[-1])
+        fixes.add(blocks(tail))
     except OSError as exc:
         raise ALPSFormatError(path, f"cannot read GPS file ({exc.strerror})") from exc
     if empty:
         raise ALPSFormatError(path, "empty GPS file")
-    if not fixes.scan:
+    if not fixes.count:
         raise ALPSFormatError(path, "no $GSSIS block with a valid $GPGGA/$GPRMC position")
     times, has_date = fixes.absolute_times()
     return make_track(
-        np.array(fixes.scan),
-        np.array(fixes.lat),
-        np.array(fixes.lon),
-        np.array(fixes.elevation),
+        fixes.column("scan"),
+        fixes.column("lat"),
+        fixes.column("lon"),
+        fixes.column("elevation"),
         times,
         has_date=has_date,
     )

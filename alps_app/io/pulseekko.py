@@ -32,9 +32,9 @@ from typing import Any
 import numpy as np
 
 from alps_app.errors import ALPSFormatError
-from alps_app.io.dzg import _Fix, _split_sentence
 from alps_app.io.geolocate import sibling_file
 from alps_app.io.gps_track import interpolate_to_traces, make_track
+from alps_app.io.nmea import Fix, split_sentence
 from alps_app.io.radargram import Radargram
 
 TRACE_HEADER_BYTES = 128
@@ -91,17 +91,17 @@ def _gps(path: Path, n_traces: int) -> dict[str, np.ndarray]:
         lines = path.read_bytes().decode("ascii", errors="replace").splitlines()
     except OSError as exc:
         raise ALPSFormatError(path, f"cannot read pulseEKKO GPS file ({exc.strerror})") from exc
-    fixes: list[_Fix] = []
+    fixes: list[Fix] = []
     trace = None
     for line in lines:
         m = re.match(r"\s*Trace\s*#\s*(\d+)", line, flags=re.IGNORECASE)
         if m:
             trace = int(m.group(1)) - 1
             continue
-        fields = _split_sentence(line, require_checksum=False)
+        fields = split_sentence(line, require_checksum=False)
         if trace is None or not fields or not fields[0].endswith("GGA"):
             continue
-        fix = _Fix(trace)
+        fix = Fix(trace)
         try:
             fix.take_gga(fields)
         except (ValueError, IndexError):

@@ -42,7 +42,7 @@ def write_mala(folder: Path, suffix: str = ".rd3", cor: bool = True) -> Path:
 
 def gga(lat: float, lon: float, hhmmss: str, alt: float) -> str:
     """A ``$GPGGA`` sentence (with checksum) at ``lat`` N / ``lon`` W."""
-    from alps_app.io.dzg import nmea_checksum
+    from alps_app.io.nmea import nmea_checksum
 
     la = f"{int(lat):02d}{(lat - int(lat)) * 60:07.4f}"
     lo = f"{int(lon):03d}{(lon - int(lon)) * 60:07.4f}"
