@@ -7,7 +7,9 @@ ratio to a baseline measured in the same run on the same file:
 * the wall time of :func:`alps_app.io.dzg.read_dzg` against iterating over the file's lines
   in Python (``for line in file``, the least any line-by-line parser does);
 * the peak of memory allocated by the read (``tracemalloc``, numpy arrays included) against
-  the size of the fixes it returns (5 float64 columns).
+  the size of the fixes it returns (5 float64 columns);
+* the wall time of :func:`alps_app.io.dzg.dzg_text` writing the fixes read back (one run),
+  per million fixes and against the same baseline.
 """
 
 from __future__ import annotations
@@ -66,7 +68,10 @@ def main() -> None:
         track = read_dzg(path)
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
-    assert len(track.lat) == n_blocks
+        t0 = time.perf_counter()
+        text = dzg_text(track.index, track.lat, track.lon, track.elevation, track.time)
+        write = time.perf_counter() - t0
+    assert len(track.lat) == n_blocks and text.count("$GSSIS") == n_blocks
     fixes_mb = 5 * 8 * n_blocks / 1e6
     print(f"DZG of {n_lines:,} lines ({size_mb:.0f} MB, {n_blocks:,} fixes)")
     print(f"  iterate over its lines (baseline)   {base:8.2f} s")
@@ -74,6 +79,10 @@ def main() -> None:
     print(
         f"  peak memory of read_dzg             {peak / 1e6:8.0f} MB  "
         f"x{peak / 1e6 / fixes_mb:5.1f} of the fixes ({fixes_mb:.0f} MB)"
+    )
+    print(
+        f"  dzg_text of the fixes               {write:8.2f} s   x{write / base:5.1f} baseline"
+        f"  ({write / n_blocks * 1e6:.1f} s per million fixes)"
     )
 
 

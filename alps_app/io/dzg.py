@@ -40,7 +40,6 @@ from alps_app.io.dzg_records import (
     records,
 )
 from alps_app.io.gps_track import GpsTrack, make_track
-from alps_app.io.nmea import nmea_checksum
 from alps_app.io.nmea_columns import NO_DATE
 
 CHUNK_BYTES = 1 << 20
@@ -239,17 +238,155 @@ def read_dzg(path: str | os.PathLike[str]) -> GpsTrack:
     )
 
 
-def _nmea_coordinate(value: float, width: int, pos: str, neg: str) -> tuple[str, str]:
-    a = abs(value)
-    degrees = int(a)
+_ROLL_MINUTES = 59.9999995
+"""Least minutes written as 60 with 6 decimals (``round(m, 6) >= 60``): the degree rolls over."""
+if round(_ROLL_MINUTES, 6) < 60.0:
+    _ROLL_MINUTES = float(np.nextafter(_ROLL_MINUTES, np.inf))
+
+_HEX_PAIRS = np.array([f"{i:02X}" for i in range(256)], dtype=object)
+_FIRST_S, _LAST_S = -62135596800, 253402300799
+"""POSIX seconds of 0001-01-01T00:00:00 and 9999-12-31T23:59:59 UTC (the times a date holds)."""
+
+ROWS_AT_ONCE = 1 << 16
+"""Fixes formatted at a time by the writer."""
+
+
+def _degrees_minutes(value: np.ndarray) -> tuple[list[int], list[float]]:
+    """Whole degrees and minutes of ``|value|``, minutes that print as 60 rolled into a degree."""
+    a = np.abs(value)
+    degrees = np.trunc(a)
     minutes = (a - degrees) * 60.0
-    if round(minutes, 6) >= 60.0:
-        degrees, minutes = degrees + 1, 0.0
-    return f"{degrees:0{width}d}{minutes:09.6f}", pos if value >= 0 else neg
+    roll = minutes >= _ROLL_MINUTES
+    return (degrees + roll).astype(np.int64).tolist(), np.where(roll, 0.0, minutes).tolist()
 
 
-def _sentence(body: str) -> str:
-    return f"${body}*{nmea_checksum(body)}"
+def _joined(template: str, *columns: list) -> str:
+    """``template % row`` for the rows of ``columns``, concatenated (one ``%`` operation)."""
+    n, width = len(columns[0]), len(columns)
+    flat: list = [None] * (n * width)
+    for i, column in enumerate(columns):
+        flat[i::width] = column
+    return template * n % tuple(flat)
+
+
+def _format(template: str, *columns: list) -> list[str]:
+    """``template % row`` for the rows of ``columns``."""
+    return _joined(template + "\0", *columns).split("\0")[:-1]
+
+
+def _checksums(bodies: list[str]) -> list[str]:
+    """NMEA checksums (two hex digits) of sentence bodies, computed at once."""
+    if not bodies:
+        return []
+    text = np.frombuffer(("\n".join(bodies) + "\n").encode("ascii"), np.uint8)
+    starts = np.concatenate(([0], np.flatnonzero(text == 10)[:-1] + 1))
+    return _HEX_PAIRS[np.bitwise_xor.reduceat(text, starts) ^ 10].tolist()
+
+
+def _utc_fields(times: np.ndarray) -> tuple[list[str], list[str]]:
+    """``hhmmss.ss`` and ``ddmmyy`` of POSIX seconds, rounded as ``datetime.fromtimestamp``.
+
+    The time is rounded half-even to the microsecond and the hundredths truncated from it.
+    """
+    fraction, whole = np.modf(times)
+    micro = np.rint(fraction * 1e6)
+    whole = whole + (micro >= 1e6) - (micro < 0)
+    micro = np.where(micro >= 1e6, micro - 1e6, np.where(micro < 0, micro + 1e6, micro))
+    seconds = whole.astype(np.int64)
+    days = np.floor_divide(seconds, 86400)
+    of_day = seconds - 86400 * days
+    day = days.astype("datetime64[D]")
+    year = day.astype("datetime64[Y]")
+    month = day.astype("datetime64[M]")
+    hms = _format(
+        "%02d%02d%02d.%02d",
+        (of_day // 3600).tolist(),
+        (of_day // 60 % 60).tolist(),
+        (of_day % 60).tolist(),
+        (micro.astype(np.int64) // 10000).tolist(),
+    )
+    ddmmyy = _format(
+        "%02d%02d%02d",
+        ((day - month).astype(np.int64) + 1).tolist(),
+        ((month - year.astype("datetime64[M]")).astype(np.int64) + 1).tolist(),
+        ((year.astype(np.int64) + 1970) % 100).tolist(),
+    )
+    return hms, ddmmyy
+
+
+def _pieces(
+    scans: np.ndarray, lat: np.ndarray, lon: np.ndarray, elevation: np.ndarray, t: np.ndarray
+) -> Iterator[str]:
+    """The text of :func:`dzg_text` in pieces of :data:`ROWS_AT_ONCE` fixes."""
+    for begin in range(0, scans.size, ROWS_AT_ONCE):
+        rows = slice(begin, begin + ROWS_AT_ONCE)
+        la, lo, alt, when = lat[rows], lon[rows], elevation[rows], t[rows]
+        n = la.size
+        lat_deg, lat_min = _degrees_minutes(la)
+        lon_deg, lon_min = _degrees_minutes(lo)
+        ns = np.where(la >= 0, "N", "S").tolist()
+        ew = np.where(lo >= 0, "E", "W").tolist()
+        altitude = [""] * n
+        has_alt = np.flatnonzero(np.isfinite(alt))
+        for i, text in zip(has_alt.tolist(), _format("%.3f", alt[has_alt].tolist())):
+            altitude[i] = text
+        hms, rmc = [""] * n, [""] * n
+        timed = np.flatnonzero(np.isfinite(when))
+        clock, date = _utc_fields(when[timed])
+        for i, text in zip(timed.tolist(), clock):
+            hms[i] = text
+        position = (lat_deg, lat_min, ns, lon_deg, lon_min, ew)
+        gga = _format(
+            "GPGGA,%s,%02d%09.6f,%s,%03d%09.6f,%s,1,08,1.0,%s,M,0.0,M,,",
+            hms,
+            *position,
+            altitude,
+        )
+        if timed.size:
+            picked = [[column[i] for i in timed.tolist()] for column in position]
+            bodies = _format(
+                "GPRMC,%s,A,%02d%09.6f,%s,%03d%09.6f,%s,0.0,0.0,%s,,,A", clock, *picked, date
+            )
+            sentences = _format("$%s*%s\r\n", bodies, _checksums(bodies))
+            for i, text in zip(timed.tolist(), sentences):
+                rmc[i] = text
+        yield _joined(
+            "$GSSIS,%d,-1\r\n$%s*%s\r\n%s",
+            [int(s) for s in scans[rows].tolist()],
+            gga,
+            _checksums(gga),
+            rmc,
+        )
+
+
+def _columns(
+    scans: np.ndarray,
+    lat: np.ndarray,
+    lon: np.ndarray,
+    elevation: np.ndarray | None,
+    times: np.ndarray | None,
+) -> tuple[np.ndarray, ...]:
+    """The fixes to write (finite positions), checked."""
+    scans = np.asarray(scans)
+    lat = np.asarray(lat, dtype=float)
+    lon = np.asarray(lon, dtype=float)
+    n = scans.size
+    elevation = np.full(n, np.nan) if elevation is None else np.asarray(elevation, dtype=float)
+    t = np.full(n, np.nan) if times is None else np.asarray(times, dtype=float)
+    if not (lat.shape == lon.shape == elevation.shape == t.shape == (n,)):
+        raise ALPSParameterError("scans, lat, lon, elevation and times must have the same length")
+    keep = np.isfinite(lat) & np.isfinite(lon)
+    scans, lat, lon, elevation, t = scans[keep], lat[keep], lon[keep], elevation[keep], t[keep]
+    if not np.all(np.isfinite(scans.astype(float))):
+        raise ALPSParameterError("DZG scan numbers must be finite")
+    if np.any(np.abs(lat) > 90.0) or np.any(np.abs(lon) > 180.0):
+        raise ALPSParameterError(
+            "DZG latitudes must lie in [-90, 90] and longitudes in [-180, 180]"
+        )
+    finite = t[np.isfinite(t)]
+    if np.any((finite < _FIRST_S) | (finite >= _LAST_S)):
+        raise ALPSParameterError("DZG fix times must lie within years 1 to 9999")
+    return scans, lat, lon, elevation, t
 
 
 def write_dzg(
@@ -261,9 +398,12 @@ def write_dzg(
     times: np.ndarray | None = None,
 ) -> None:
     """Write a GSSI ``.DZG`` file (replaced atomically); see :func:`dzg_text` for the content."""
-    text = dzg_text(scans, lat, lon, elevation, times)
-    with atomic_target(path) as tmp:
-        tmp.write_text(text, encoding="ascii")
+    columns = _columns(scans, lat, lon, elevation, times)
+    with atomic_target(path) as tmp, open(tmp, "w", encoding="ascii", newline="") as fh:
+        for piece in _pieces(*columns):
+            fh.write(piece)
+        if not columns[0].size:
+            fh.write("\r\n")
 
 
 def dzg_text(
@@ -274,6 +414,8 @@ def dzg_text(
     times: np.ndarray | None = None,
 ) -> str:
     """The text of a GSSI ``.DZG`` file: one ``$GSSIS`` + ``$GPGGA`` (+ ``$GPRMC``) block per fix.
+
+    The fixes are formatted as columns, :data:`ROWS_AT_ONCE` at a time.
 
     Parameters
     ----------
@@ -287,29 +429,12 @@ def dzg_text(
         POSIX seconds (UTC). When given, each block also carries an ``$GPRMC`` sentence with
         the date; otherwise the time fields are left empty. The GSSI tick field of ``$GSSIS``
         is not recorded and is written as ``-1``.
+
+    Raises
+    ------
+    ALPSParameterError
+        When the columns differ in length, a scan number is not finite, a coordinate is out
+        of range or a time lies outside years 1 to 9999.
     """
-    scans = np.asarray(scans)
-    lat = np.asarray(lat, dtype=float)
-    lon = np.asarray(lon, dtype=float)
-    n = scans.size
-    elevation = np.full(n, np.nan) if elevation is None else np.asarray(elevation, dtype=float)
-    t = np.full(n, np.nan) if times is None else np.asarray(times, dtype=float)
-    if not (lat.shape == lon.shape == elevation.shape == t.shape == (n,)):
-        raise ALPSParameterError("scans, lat, lon, elevation and times must have the same length")
-    lines: list[str] = []
-    for i in range(n):
-        if not (np.isfinite(lat[i]) and np.isfinite(lon[i])):
-            continue
-        la, ns = _nmea_coordinate(lat[i], 2, "N", "S")
-        lo, ew = _nmea_coordinate(lon[i], 3, "E", "W")
-        alt = f"{elevation[i]:.3f}" if np.isfinite(elevation[i]) else ""
-        hms, ddmmyy = "", ""
-        if np.isfinite(t[i]):
-            stamp = dt.datetime.fromtimestamp(float(t[i]), tz=dt.UTC)
-            hms = f"{stamp:%H%M%S}.{stamp.microsecond // 10000:02d}"
-            ddmmyy = f"{stamp:%d%m%y}"
-        lines.append(f"$GSSIS,{int(scans[i])},-1")
-        lines.append(_sentence(f"GPGGA,{hms},{la},{ns},{lo},{ew},1,08,1.0,{alt},M,0.0,M,,"))
-        if ddmmyy:
-            lines.append(_sentence(f"GPRMC,{hms},A,{la},{ns},{lo},{ew},0.0,0.0,{ddmmyy},,,A"))
-    return "\r\n".join(lines) + "\r\n"
+    columns = _columns(scans, lat, lon, elevation, times)
+    return "".join(_pieces(*columns)) or "\r\n"
