@@ -1,4 +1,4 @@
-"""The DZG writer: its text sentence by sentence, and writer -> reader round trips on real tracks."""
+"""The DZG writer: its text field by field, and writer -> reader round trips on real tracks."""
 
 from __future__ import annotations
 
