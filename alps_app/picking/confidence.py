@@ -10,29 +10,39 @@ left its reflector:
 * the path jumped: beyond a sudden move off the dip guide of at least :data:`JUMP_ROWS` rows
   within :data:`JUMP_TRACES` traces, the layer is flagged while such moves add up to
   :data:`FLAG_DRIFT` rows or more (a jump onto a neighbour; it clears when the path jumps back).
-  Firn layers are nearly conformal, so a pick that keeps its neighbours' slope stays unflagged.
+  Firn layers are nearly conformal, so a pick that keeps its neighbours' slope stays unflagged;
+* the layer left its place in the stack (layers traced together, :func:`stack_flags`): its
+  distance to its :data:`STACK_NEIGHBOURS` nearest layers changed, since its seed, by more than
+  :data:`STACK_TOLERANCE_ROWS` rows plus :data:`STACK_TOLERANCE_GAP` of that distance for most of
+  them. The gaps between firn layers breathe slowly (about 10 % along a file), a layer that
+  slid onto a neighbour's crest, or onto the other lobe of its own wavelet, moves against all
+  of its neighbours at once; a neighbour that went wrong moves against only one of them.
 
 Flagged traces closer than :data:`FLAG_JOIN_TRACES` are joined into one stretch, so that a user
 reviewing a file visits stretches, not single traces.
 
-Calibration: the thresholds were chosen on :func:`alps_app.synthetic.synthetic_close_firn`
-seeds 0 and 1 against their ground truth, by a grid over JUMP_TRACES 15/25, JUMP_ROWS 6/8,
-FLAG_DRIFT 8-10, FLAG_AMPLITUDE_FRACTION 0.15-0.45 and FLAG_COHERENCE 0-0.3 (layers seeded
-where they are visible, as ``benchmarks/accuracy_tracer.py`` does): 57 % of the wrong traces
-(more than 4 samples off) flagged and 4.2 % of the correct ones (within 2). Held out, seeds 2
-and 3 give 87 % and 4.3 %; the sample transect (each file seeded at trace 500) 4.0 % of its
-correct traces. An incoherence threshold above 0.1 flags the sample transect's noise bursts,
-where the picks are right, on more than 5 % of its correct traces.
+Calibration, against ground truth, on :func:`alps_app.synthetic.synthetic_close_firn` seeds
+10-21 (2000 traces, every layer seeded where it is visible and traced together with
+:func:`~alps_app.picking.tracer.trace_layers`, as ``benchmarks/accuracy_tracer.py`` does): a
+grid over STACK_NEIGHBOURS 3/4/6, STACK_TOLERANCE_ROWS 2-4, STACK_TOLERANCE_GAP 0.1-0.3, the
+stack threshold 0.7-1.2 and FLAG_AMPLITUDE_FRACTION 0.15/0.25 (the jump and coherence
+thresholds kept from their earlier calibration on seeds 0 and 1), the choice being the most
+wrong traces (more than 4 samples off) flagged with at most 3.5 % of the correct ones (within
+2) flagged. Held out: seeds 0-3 of the benchmark, seeds 4-7 and the sample transect (see
+``tests/picking/test_flag_calibration.py`` for the figures asserted).
 """
 
 from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
 
 import numpy as np
 
 FLAG_COHERENCE = 0.1
 """Step coherence below which a pick is flagged."""
 
-FLAG_AMPLITUDE_FRACTION = 0.25
+FLAG_AMPLITUDE_FRACTION = 0.15
 """Fraction of the layer's median amplitude below which a pick is flagged."""
 
 JUMP_TRACES = 15
@@ -47,6 +57,17 @@ onto a neighbour (10 rows or more away in firn at 400 MHz) stays flagged until i
 
 FLAG_JOIN_TRACES = 5
 """Flagged traces at most this many traces apart are joined into one stretch."""
+
+STACK_NEIGHBOURS = 4
+"""Layers (the nearest at the seed) a layer's place in the stack is measured against."""
+
+STACK_TOLERANCE_ROWS = 2.0
+"""Change of the distance to a neighbour (rows) that is always tolerated (the 2 rows within
+which a pick counts as on its reflector)."""
+
+STACK_TOLERANCE_GAP = 0.2
+"""Further tolerated change, as a fraction of the distance to the neighbour at the seed (gaps
+between firn layers breathe by about 10 % along track)."""
 
 
 def review_flags(
@@ -86,6 +107,46 @@ def review_flags(
     if deviation is not None and anchors:
         flags |= np.abs(jump_drift(np.nan_to_num(deviation), anchors)) >= FLAG_DRIFT
     return join_stretches(flags, FLAG_JOIN_TRACES) & traced
+
+
+def stack_residual(picks: np.ndarray, anchors: Sequence[int]) -> np.ndarray:
+    """float ``[layer, trace]``: how far each layer left its place in the stack, in tolerances.
+
+    For layer ``k`` seeded at trace ``anchors[k]`` and each of its :data:`STACK_NEIGHBOURS`
+    nearest layers ``j`` there (distance ``g = picks[k, s] - picks[j, s]``), the change of the
+    distance, ``|picks[k] - picks[j] - g|``, is divided by its tolerance
+    ``STACK_TOLERANCE_ROWS + STACK_TOLERANCE_GAP * |g|``; the value is the median over the
+    neighbours traced at the trace (0 where fewer than two are, or the layer is untraced).
+
+    ``picks`` are int rows ``[layer, trace]`` (-1 untraced) of the layers of one radargram.
+    """
+    picks = np.asarray(picks, dtype=np.int64)
+    n_layers, n_traces = picks.shape
+    out = np.zeros((n_layers, n_traces))
+    for k in range(n_layers):
+        s = int(anchors[k])
+        others = np.array([j for j in range(n_layers) if j != k and picks[j, s] >= 0], int)
+        if picks[k, s] < 0 or others.size < 2:
+            continue
+        gaps = picks[k, s] - picks[others, s]
+        near = np.argsort(np.abs(gaps), kind="stable")[:STACK_NEIGHBOURS]
+        j, g = others[near], gaps[near][:, None]
+        tolerance = STACK_TOLERANCE_ROWS + STACK_TOLERANCE_GAP * np.abs(g)
+        both = (picks[j] >= 0) & (picks[k] >= 0)
+        ratio = np.where(both, np.abs(picks[k] - picks[j] - g) / tolerance, np.nan)
+        enough = both.sum(axis=0) >= 2
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns: not enough
+            median = np.nanmedian(ratio, axis=0)
+        out[k] = np.where(enough, median, 0.0)
+    return out
+
+
+def stack_flags(picks: np.ndarray, anchors: Sequence[int]) -> np.ndarray:
+    """bool ``[layer, trace]``: traces where a layer left its place in the stack of the layers
+    traced with it (:func:`stack_residual` of at least 1), joined into stretches."""
+    flagged = stack_residual(picks, anchors) >= 1.0
+    return np.array([join_stretches(f, FLAG_JOIN_TRACES) for f in flagged]).reshape(flagged.shape)
 
 
 def identity_drift(moves: np.ndarray, anchors: tuple[int, ...]) -> np.ndarray:

@@ -30,13 +30,18 @@ import numbers
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from alps_app.errors import ALPSParameterError
-from alps_app.picking.confidence import review_flags
+from alps_app.picking.confidence import (
+    FLAG_JOIN_TRACES,
+    join_stretches,
+    review_flags,
+    stack_flags,
+)
 
 MODES = ("alps", "global")
 """Tracing modes: ``"alps"``, the original ALPS algorithm; ``"global"``."""
@@ -508,7 +513,9 @@ def trace_layers(
 
     Returns
     -------
-    list of TraceResult, in the order of ``seeds``.
+    list of TraceResult, in the order of ``seeds``. The review flags of the ``global`` layers
+    also mark where a layer left its place in the stack of the layers traced together
+    (:func:`~alps_app.picking.confidence.stack_flags`).
     """
     prep = prepared if prepared is not None else PreparedRadargram.of(data)
     seeds = [tuple(s) for s in seeds]
@@ -551,7 +558,7 @@ def trace_layers(
             ]
             if len(group) > 1:
                 _trace_stack(prep, group, seeds, per, (first, last), barriers, results, workers)
-    return results
+    return _with_stack_flags(results, [int(s[0]) for s in seeds])
 
 
 def _trace_stack(
@@ -608,6 +615,16 @@ def _map(fn: Callable[[int], Any], items: Sequence[int] | range, workers: int | 
         return [fn(i) for i in items]
     with ThreadPoolExecutor(max_workers=n_workers) as pool:
         return list(pool.map(fn, items))
+
+
+def _with_stack_flags(results: list[TraceResult], anchors: list[int]) -> list[TraceResult]:
+    """The ``global`` results with the flags of the layers that left their place in the stack
+    of all the layers traced (:func:`~alps_app.picking.confidence.stack_flags`) added."""
+    stack = stack_flags(np.array([r.picks for r in results]), anchors)
+    return [
+        r if r.flags is None else replace(r, flags=join_stretches(r.flags | f, FLAG_JOIN_TRACES))
+        for r, f in zip(results, stack)
+    ]
 
 
 def _cpu_count() -> int:
