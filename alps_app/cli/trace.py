@@ -75,7 +75,7 @@ def add_window_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from alps_app.picking.commands import AddLayer
+    from alps_app.picking.commands import AddLayers
     from alps_app.picking.layers import LayerSet
     from alps_app.picking.transect import write_layers
 
@@ -93,13 +93,13 @@ def run(args: argparse.Namespace) -> int:
             )
     layerset = LayerSet(radargram=rg)
     apply_depth_model(args, [layerset])
-    for seed in args.seed:
-        command = AddLayer(
-            layerset, seed, args.N, args.H, args.P, args.mode, polarity=args.polarity
-        )
-        command.do()
-        for warning in command.result.warnings if command.result is not None else ():
-            print(f"  warning ({command.layer.name}): {warning}")
+    command = AddLayers(
+        layerset, args.seed, args.N, args.H, args.P, args.mode, polarity=args.polarity
+    )
+    command.do()
+    for layer, result in zip(command.layers, command.results):
+        for warning in result.warnings:
+            print(f"  warning ({layer.name}): {warning}")
     write_layers(out, layerset, args.crs)
     print(f"traced {len(layerset)} layer(s) on {args.input} -> {out}")
     for layer in layerset:
@@ -108,7 +108,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.description = "Trace one layer per --seed across a radargram and write the layers."
+    parser.description = (
+        "Trace one layer per --seed across a radargram (together, keeping their order) and "
+        "write the layers."
+    )
     parser.add_argument("input", metavar="IN", help="radargram file")
     parser.add_argument(
         "--seed",

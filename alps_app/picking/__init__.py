@@ -16,6 +16,7 @@ from alps_app.lazy_exports import lazy_exports
 
 _EXPORTS = {
     "AddLayer": "commands",
+    "AddLayers": "commands",
     "Command": "commands",
     "CommandStack": "commands",
     "DeleteLayer": "commands",

@@ -19,9 +19,9 @@ from psygnal import Signal
 
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
-from alps_app.picking.layers import EDITABLE_ATTRIBUTES, Layer, LayerSet
+from alps_app.picking.layers import DEFAULT_COLOURS, EDITABLE_ATTRIBUTES, Layer, LayerSet
 from alps_app.picking.seeded_trace import trace_from_seeds
-from alps_app.picking.tracer import DEFAULT_MODE, TraceResult, retrace, trace_layer
+from alps_app.picking.tracer import DEFAULT_MODE, TraceResult, retrace, trace_layer, trace_layers
 from alps_app.progress import Task
 
 
@@ -134,6 +134,89 @@ class AddLayer(Command):
 
     def undo(self) -> None:
         self.layerset.remove(self.layer.id)
+
+
+class AddLayers(Command):
+    """Seed and trace several new layers together: one undo step.
+
+    The layers are traced with :func:`~alps_app.picking.tracer.trace_layers`, so ``global``
+    layers keep their order in the stack (:mod:`alps_app.picking.joint_tracing`), which
+    :class:`AddLayer` one after the other cannot do.
+
+    Parameters
+    ----------
+    layerset
+        Target; its radargram must be loaded.
+    seeds
+        ``(trace, row)`` of every new layer.
+    N, H, P, mode, polarity
+        As for :class:`AddLayer`, the same for every layer.
+    names
+        One name per seed (default: "Layer <id>").
+
+    Attributes
+    ----------
+    results
+        The tracer's :class:`~alps_app.picking.tracer.TraceResult` of every layer, after the
+        first ``do()``.
+    """
+
+    def __init__(
+        self,
+        layerset: LayerSet,
+        seeds: Sequence[tuple[int, int]],
+        N: int = 200,
+        H: int = 20,
+        P: int = 4,
+        mode: str = DEFAULT_MODE,
+        *,
+        polarity: int = 1,
+        names: Sequence[str] | None = None,
+    ) -> None:
+        super().__init__(layerset, "Add layers")
+        self.seeds = [(int(t), int(r)) for t, r in seeds]
+        if names is not None and len(names) != len(self.seeds):
+            raise ALPSParameterError(f"{len(names)} names for {len(self.seeds)} seeds")
+        first_id, count = layerset.new_id(), len(layerset)
+        self.layers = [
+            Layer(
+                id=first_id + i,
+                picks=np.full(layerset.n_traces, -1),
+                N=N,
+                H=H,
+                P=P,
+                mode=mode,
+                polarity=polarity,
+                name=names[i] if names is not None else f"Layer {first_id + i}",
+                colour=DEFAULT_COLOURS[(count + i) % len(DEFAULT_COLOURS)],
+                seeds=[seed],
+            )
+            for i, seed in enumerate(self.seeds)
+        ]
+        self.text = f"Add {len(self.layers)} layers"
+        self.results: list[TraceResult] = []
+
+    def do(self) -> None:
+        if not self.results and self.layers:
+            rg = self.layerset.require_radargram()
+            first = self.layers[0]
+            self.results = trace_layers(
+                rg.data,
+                self.seeds,
+                **_trace_kwargs(first),
+                polarity=first.polarity,
+                prepared=self.layerset.prepared(),
+            )
+            for layer, result in zip(self.layers, self.results):
+                layer.picks = np.asarray(result.picks, np.int64).copy()
+                layer.confidence = np.asarray(result.confidence, float).copy()
+                layer.low_confidence = np.asarray(result.low_confidence, bool).copy()
+        for layer in self.layers:
+            self.layerset.insert(layer.copy())
+
+    def undo(self) -> None:
+        for layer in reversed(self.layers):
+            self.layerset.remove(layer.id)
 
 
 class DeleteLayer(Command):

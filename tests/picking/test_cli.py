@@ -13,7 +13,7 @@ import scipy.io
 from alps_app.cli import main
 from alps_app.io import read_radargram
 from alps_app.picking.session import load_session
-from alps_app.picking.tracer import trace_layer
+from alps_app.picking.tracer import trace_layers
 from alps_app.resources import sample_data_path
 
 
@@ -37,8 +37,9 @@ def test_trace_session_matches_tracer(first_session, sample_files):
     ls = load_session(first_session)
     rg = read_radargram(sample_files[0])
     assert ls.ids == (1, 2)
-    direct = trace_layer(rg.data, 10, 416, N=100, H=10, P=4)
-    np.testing.assert_array_equal(ls[2].picks, direct.picks)
+    # the seeds of one call are traced together
+    direct = trace_layers(rg.data, [(0, 209), (10, 416)], N=100, H=10, P=4)
+    np.testing.assert_array_equal(ls[2].picks, direct[1].picks)
     assert ls[2].seeds == [(10, 416)] and (ls[2].N, ls[2].H, ls[2].P) == (100, 10, 4)
 
 

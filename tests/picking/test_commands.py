@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.commands import (
     AddLayer,
+    AddLayers,
     CommandStack,
     DeleteLayer,
     ImportLayers,
@@ -21,7 +22,7 @@ from alps_app.picking.commands import (
 )
 from alps_app.picking.editing import smooth_picks
 from alps_app.picking.layers import Layer, LayerSet
-from alps_app.picking.tracer import trace_layer
+from alps_app.picking.tracer import trace_layer, trace_layers
 from tests.picking.forked_layer import SPLIT_TRACE, STEM_ROW, forked_reflector
 
 WINDOWS = {"N": 40, "H": 10, "P": 4}
@@ -54,6 +55,28 @@ def test_add_layer_traces_as_the_tracer_and_undo_removes(layerset, small_firn):
     stack.redo()
     assert layerset.snapshot() == (layer,)
     assert events == [("added", 1, 0), ("removed", 1), ("added", 1, 0)]
+
+
+def test_add_layers_traces_them_together_in_one_undo_step(layerset, small_firn):
+    rg, truth = small_firn
+    stack = CommandStack()
+    stack.push(AddLayer(layerset, seed_on(truth, 0, 80), **WINDOWS))
+    seeds = [seed_on(truth, 1, 80), seed_on(truth, 2, 40)]
+    stack.push(AddLayers(layerset, seeds, **WINDOWS, names=["b", "c"]))
+    direct = trace_layers(rg.data, seeds, **WINDOWS)
+    assert layerset.ids == (1, 2, 3)
+    for layer, seed, result in zip(list(layerset)[1:], seeds, direct):
+        np.testing.assert_array_equal(layer.picks, result.picks)
+        assert layer.seeds == [seed]
+    assert [layer.name for layer in layerset][1:] == ["b", "c"]
+    assert len({layer.colour for layer in layerset}) == 3
+    before = layerset.snapshot()
+    stack.undo()
+    assert layerset.ids == (1,)
+    stack.redo()
+    assert layerset.snapshot() == before
+    with pytest.raises(ALPSParameterError):
+        AddLayers(layerset, seeds, names=["one"])
 
 
 def test_layer_follows_true_reflector(layerset, small_firn):

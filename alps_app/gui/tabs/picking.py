@@ -34,7 +34,7 @@ from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect_view import cursor_readout, layer_curves, sections
 from alps_app.gui.undo_actions import UndoActions
 from alps_app.io.radargram import Radargram
-from alps_app.picking.commands import AddLayer, Command, RetraceWithSettings
+from alps_app.picking.commands import AddLayers, Command, RetraceWithSettings
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import RecoveryStore
 from alps_app.picking.transect import FileState, SetDepthModel, Transect
@@ -271,15 +271,18 @@ class PickingTab(QWidget):
     def pick_demo_layers(self) -> int:
         """Trace the resolvable layers of the sample transect on the displayed file.
 
-        Seeds come from the sample's ground truth at the middle trace; returns the number of
-        layers added (0 for a file that is not part of the sample transect).
+        Seeds come from the sample's ground truth at the middle trace; the layers are traced
+        together (one undo step). Returns the number of layers added (0 for a file that is
+        not part of the sample transect).
         """
         state = self.state
         if state is None:
             return 0
         seeds = truth_seeds(state.path, state.layerset.n_traces // 2)
+        if not seeds:
+            return 0
         params = self.tracing_parameters()
-        return sum(self.push(AddLayer(state.layerset, seed, **params)) for seed in seeds)
+        return len(seeds) if self.push(AddLayers(state.layerset, seeds, **params)) else 0
 
     def stage_demo_selection(self) -> None:
         """Show the current mode in action on the first layer (for documentation screenshots).
