@@ -450,11 +450,11 @@ def _memo(n_traces: int, h: int) -> tuple[np.ndarray, ...]:
     """Store of the dissimilarity outputs of a trace's step, for both passes of
     :func:`trace_path`: per slot ``trace % slots``, the trace, the band's first row, ``out``,
     ``coherence``, ``slope`` and ``local`` of :func:`_dissimilarity` (trace -1: empty). One slot
-    per trace up to :data:`MEMO_BYTES` (pages are only touched for the traces traced), at least
-    ``HORIZON + 1`` (the steps a chunk shares with the next one)."""
+    per trace up to :data:`MEMO_BYTES` (pages are only touched for the traces traced); fewer
+    slots only mean fewer reuses (a slot holding another trace is computed again)."""
     band = 2 * BAND_HALF_WIDTH * (h // 2) + 1
     slot_bytes = 8 * (band * (h + 4) + 2)
-    slots = min(n_traces, max(HORIZON + 1, MEMO_BYTES // slot_bytes))
+    slots = max(1, min(n_traces, MEMO_BYTES // slot_bytes))
     empty = np.full(slots, -1, dtype=np.int64)
     return (empty, empty.copy(), np.empty((slots, band, h + 1)), np.empty((slots, band)),
             np.empty((slots, band)), np.empty((slots, band)))  # fmt: skip

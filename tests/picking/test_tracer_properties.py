@@ -164,3 +164,26 @@ def test_global_does_not_jump_where_alps_does():
         assert err.max() <= 8, f"layer {k}: global path left the layer by {err.max()} rows"
         assert np.mean(err <= 2) >= 0.9, f"layer {k}: {np.mean(err <= 2):.2f} within 2 rows"
     assert jumped >= 3, "the synthetic case no longer makes the greedy tracer jump"
+
+
+@pytest.mark.parametrize("memo_bytes", [0, 200_000])
+def test_global_reuse_of_dissimilarity_changes_nothing(monkeypatch, memo_bytes):
+    """The second pass and overlapping chunks reuse stored dissimilarities (every trace, or a
+    ring of a few slots here); computing every step afresh (no store) gives the same path."""
+    from alps_app.picking import viterbi
+
+    rng = np.random.default_rng(5)
+    prep = PreparedRadargram(layered(300, 700, rng, noise=0.2))
+    lo = np.zeros(700, dtype=np.int64)
+    hi = np.full(700, 299, dtype=np.int64)
+    seed = (350, int(np.argmax(prep.traces[350])))
+    pins = [(40, viterbi.snap_row(prep.traces[40], seed[1], 40, 0, 299, 1))]
+
+    def path() -> viterbi.Path:
+        return viterbi.trace_path(prep.traces, seed, pins, 60, 10, 4, 0, 699, 1, lo, hi)
+
+    stored = path()
+    monkeypatch.setattr(viterbi, "MEMO_BYTES", memo_bytes)
+    afresh = path()
+    for name in ("picks", "cost", "margin", "coherence", "deviation"):
+        np.testing.assert_array_equal(getattr(afresh, name), getattr(stored, name))
