@@ -33,7 +33,8 @@ MATLAB (``.mat``, read only)
     indices ``start``, ``stop``, ``detect_imm``, ``detect_imm2``...), converted to 0-based
     ``events``.
 
-Writes are atomic: the file is written next to its destination and renamed into place.
+Writes are atomic: the file is written next to its destination and renamed into place; a CSV
+log and its sidecar are written as a pair (a failed write leaves both old files as they were).
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ import h5py
 import numpy as np
 import scipy.io
 
-from alps_app.atomic import atomic_write
+from alps_app.atomic import atomic_targets
 from alps_app.checked_hdf5 import create_dataset, create_file, open_file
 from rover_tools.errors import LogFormatError, ParameterError
 from rover_tools.logs import SLIP_COLUMNS, SPEED_COLUMNS, TORQUE_COLUMNS, RoverLog
@@ -119,8 +120,10 @@ def write_log(path: str | PathLike[str], log: RoverLog) -> Path:
     if suffix in _CSV_SUFFIXES:
         metadata = {"source": log.source, "events": dict(log.events)}
         text = json.dumps(metadata, indent=2) + "\n"
-        atomic_write(csv_sidecar(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
-        return atomic_write(path, lambda tmp: _write_csv(tmp, log))
+        with atomic_targets(path, csv_sidecar(path)) as (tmp, tmp_sidecar):
+            _write_csv(tmp, log)
+            tmp_sidecar.write_text(text, encoding="utf-8")
+        return path
     if suffix in _H5_SUFFIXES:
         _write_h5(path, log)
         return path

@@ -176,6 +176,28 @@ def test_malformed_binary_files(tmp_path):
         read_log(tmp_path / "short.h5")
 
 
+def test_a_csv_log_and_its_sidecar_are_written_as_a_pair(tmp_path, monkeypatch):
+    # a log that cannot be written (a full disk, a file-size limit) must not leave the sidecar
+    # of the new log beside the old one, nor a sidecar without a log
+    old = RoverLog(**{k: getattr(_log(), k) for k in ("t", "v_x", "wheel_speed", "torque")})
+    old.source = "the recorded run"
+    path = write_log(tmp_path / "run.csv", old)
+    before = (path.read_bytes(), (tmp_path / "run.csv.json").read_bytes())
+
+    def full_disk(tmp, log):
+        tmp.write_text("t,v_X\n0,")
+        raise OSError(27, "File too large")
+
+    monkeypatch.setattr("rover_tools.logio._write_csv", full_disk)
+    new = _log()
+    new.source = "a simulation"
+    for target in (path, tmp_path / "new.csv"):
+        with pytest.raises(OSError, match="too large"):
+            write_log(target, new)
+    assert (path.read_bytes(), (tmp_path / "run.csv.json").read_bytes()) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv", "run.csv.json"]
+
+
 def test_failed_write_keeps_old_file(tmp_path):
     path = write_log(tmp_path / "run.csv", _log())
     before = path.read_bytes()
