@@ -337,7 +337,9 @@ def identify_bank(
                 except ParameterError as exc:
                     where = f"{log.source or 'log'}, segment {seg.group}:{seg.start}:{seg.stop}"
                     raise ParameterError(f"{where}: {exc}") from None
-                rows[seg.group].append((fit.phi, *fit.gamma, fit.fit_percent))
+                rows[seg.group].append(
+                    (fit.phi, float(fit.gamma[0]), float(fit.gamma[1]), fit.fit_percent)
+                )
     task.progress(1.0, "identified")
     if not rows[NOMINAL] or not rows[IMMOBILIZATION]:
         raise ParameterError("a bank needs at least one nominal and one immobilization segment")

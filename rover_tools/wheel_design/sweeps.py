@@ -254,7 +254,7 @@ def slip_curves_to_csv(curves: Sequence[SlipCurve], path: str | PathLike[str]) -
     return atomic_write(path, write)
 
 
-def _cell(value: float) -> str:
+def _cell(value: float | np.ndarray) -> str:
     """A CSV cell: the number, or empty where there is none (an immobilized point)."""
     value = float(value)
     return f"{value:.6g}" if np.isfinite(value) else ""
