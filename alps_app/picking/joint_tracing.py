@@ -40,24 +40,34 @@ Bounds = tuple[np.ndarray, np.ndarray]
 Retrace = Callable[[int, np.ndarray, np.ndarray], "np.ndarray | None"]
 
 
+ORDER_NEIGHBOURS = 5
+"""Layers (the layer itself and the nearest others) whose common shape places a seed in the
+stack (:func:`depth_order`): the shape of a stack changes with depth."""
+
+
 def depth_order(picks: np.ndarray, anchors: Sequence[tuple[int, int]]) -> np.ndarray:
     """Indices of the layers from the top down.
 
     ``picks`` int ``[layer, trace]`` (-1 untraced), ``anchors`` the (trace, row) seed of each
-    layer. Each layer is placed by its seed row minus the common shape of the layers (the
-    median over layers of the picks relative to each layer's pick at a reference trace), so
-    seeds clicked at different traces of a dipping stack are still ordered by depth.
+    layer. Each layer is placed by its seed row minus the common shape of the layers nearest
+    to it (:data:`ORDER_NEIGHBOURS`, at a reference trace: the median seed trace): the median
+    of their picks relative to their pick at the reference trace. So seeds clicked at
+    different traces of a dipping stack are still ordered by depth.
     """
     n_layers, n_traces = picks.shape
     ref = int(np.median([t for t, _ in anchors]))
-    rel = np.full((n_layers, n_traces), np.nan)
-    for k in range(n_layers):
-        if picks[k, ref] >= 0:
-            rel[k] = np.where(picks[k] >= 0, picks[k] - picks[k, ref], np.nan)
-    with np.errstate(all="ignore"):
-        shape = np.nanmedian(rel, axis=0) if np.isfinite(rel).any() else np.zeros(n_traces)
-    shape = np.nan_to_num(shape, nan=0.0)
-    keys = [row - shape[trace] for trace, row in anchors]
+    at_ref = picks[:, ref]
+    rel = np.where((picks >= 0) & (at_ref[:, None] >= 0), picks - at_ref[:, None], np.nan)
+    keys = []
+    for k, (trace, row) in enumerate(anchors):
+        if at_ref[k] >= 0:
+            distance = np.where(at_ref >= 0, np.abs(at_ref - at_ref[k]), np.iinfo(np.int64).max)
+            near = np.argsort(distance, kind="stable")[:ORDER_NEIGHBOURS]
+        else:
+            near = np.arange(n_layers)
+        shift = rel[near, trace]
+        shift = shift[np.isfinite(shift)]
+        keys.append(row - (float(np.median(shift)) if shift.size else 0.0))
     return np.argsort(keys, kind="stable")
 
 

@@ -145,6 +145,17 @@ def test_depth_order_follows_the_stack_shape():
     np.testing.assert_array_equal(depth_order(picks, anchors), [1, 0, 2])
 
 
+def test_depth_order_takes_the_shape_of_the_nearest_layers():
+    """Three flat shallow layers above four deep ones sinking 27 rows over 90 traces: a
+    shallow seed clicked at trace 90 is placed by the shallow layers' shape (the median of all
+    layers would lift it above the top layer)."""
+    t = np.arange(100)
+    picks = np.array([100 + 12 * k + (0.3 * t if k >= 3 else 0 * t) for k in range(7)]).astype(int)
+    anchors = [(0, int(picks[k, 0])) for k in range(7)]
+    anchors[1] = (90, int(picks[1, 90]))
+    np.testing.assert_array_equal(depth_order(picks, anchors), np.arange(7))
+
+
 def test_stack_moves_single_out_the_layer_that_jumps():
     t = np.arange(100)
     picks = np.array([100 + 20 * k + t // 2 for k in range(5)])
