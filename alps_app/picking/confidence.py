@@ -25,11 +25,12 @@ Calibration, against ground truth, on :func:`alps_app.synthetic.synthetic_close_
 10-21 (2000 traces, every layer seeded where it is visible and traced together with
 :func:`~alps_app.picking.tracer.trace_layers`, as ``benchmarks/accuracy_tracer.py`` does): a
 grid over STACK_NEIGHBOURS 3/4/6, STACK_TOLERANCE_ROWS 2-4, STACK_TOLERANCE_GAP 0.1-0.3, the
-stack threshold 0.7-1.2 and FLAG_AMPLITUDE_FRACTION 0.15/0.25 (the jump and coherence
-thresholds kept from their earlier calibration on seeds 0 and 1), the choice being the most
-wrong traces (more than 4 samples off) flagged with at most 3.5 % of the correct ones (within
-2) flagged. Held out: seeds 0-3 of the benchmark, seeds 4-7 and the sample transect (see
-``tests/picking/test_flag_calibration.py`` for the figures asserted).
+stack threshold 0.7-1.2 and FLAG_AMPLITUDE_FRACTION 0.15/0.25, choosing the most wrong traces
+(more than 4 samples off) flagged with at most 3.5 % of the correct ones (within 2) flagged:
+99.5 % and 2.3 % there. The jump and coherence thresholds are those calibrated before on seeds
+0 and 1. Held out from both, seeds 2-5: 94.3 % and 2.2 %; the sample transect propagated
+through its three files: 2.2 % of its correct traces (none is wrong);
+``tests/picking/test_flag_calibration.py`` asserts these against the issue's 80 % and 5 %.
 """
 
 from __future__ import annotations

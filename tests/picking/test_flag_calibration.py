@@ -21,8 +21,9 @@ from alps_app.picking.tracer import PreparedRadargram, trace_layers
 from alps_app.sample_truth import read_truth, read_truth_layers, sample_files
 from alps_app.synthetic import synthetic_close_firn
 
-HELD_OUT_SEEDS = (0, 1, 2, 3)
-"""Seeds of the hard synthetic checked here (those of ``benchmarks/accuracy_tracer.py``)."""
+HELD_OUT_SEEDS = (2, 3, 4, 5)
+"""Seeds of the hard synthetic checked here: none was used to calibrate any flag (the jump
+thresholds came from seeds 0 and 1, the stack thresholds from seeds 10-21)."""
 
 
 class Counts:
@@ -59,8 +60,9 @@ def visible_seed(amplitude: np.ndarray, peak_rows: np.ndarray, centre: int) -> t
 @pytest.mark.slow
 def test_flags_catch_the_wrong_traces_of_the_hard_synthetic():
     """Over the resolvable layers of the four radargrams (2000 traces each, every layer seeded
-    where it is visible, traced together): 93 % caught, 3.2 % of the correct traces flagged
-    when written; per radargram 83-100 % and 1.9-5.4 %."""
+    where it is visible, traced together): 94.3 % of 4393 wrong traces caught and 2.2 % of the
+    correct ones flagged when written (per radargram 91-100 % caught where more than 4 are
+    wrong, 1.1-3.0 % flagged)."""
     counts = Counts()
     for seed in HELD_OUT_SEEDS:
         rg, truth = synthetic_close_firn(seed=seed)

@@ -1,13 +1,13 @@
 """The global tracer and its review flags on a hard synthetic firn radargram, held out from the
-calibration of :mod:`alps_app.picking.confidence` (which used seeds 0 and 1 at full size).
+calibration of :mod:`alps_app.picking.confidence` (which used seeds 10-21 at full size).
 
 Issue 11 asks for 95 % of traces within 2 samples, at most 1 layer in 20 following a
 neighbour, and flags catching 80 % of the wrong traces while flagging at most 5 % of the
 correct ones. Traced together (:mod:`alps_app.picking.joint_tracing`) the layers of this
 radargram keep 97 % of their traces within 2 samples and 1 of its 10 layers follows a
 neighbour; each traced alone, 87 % and 3 layers (so the bounds below fail without the joint
-tracing). The flags then catch all of the 241 wrong traces and flag 5.0 % of the correct
-ones; alone, 66 % of 1050 and 8.5 %.
+tracing). The flags then catch all of the 241 wrong traces and flag 3.4 % of the correct
+ones; alone, 81 % of 1050 and 7.6 %.
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def test_flags_point_at_the_wrong_traces(traced):
         correct, false = correct + good.sum(), false + (r.low_confidence & good).sum()
     assert wrong > 0, "the radargram no longer makes the tracer go wrong anywhere"
     assert caught / wrong >= 0.8
-    assert false / correct <= 0.055
+    assert false / correct <= 0.05
 
 
 @pytest.fixture(scope="module")
