@@ -15,8 +15,10 @@ event loop with everything redrawn (``processEvents`` returned).
   of a drag in *move* mode (the point moved by a merged undoable command, its layer redrawn).
 
 Baselines measured in the same run: the same view steps on a bare pyqtgraph ``ImageItem`` holding
-the full image (no layers, plain axes), and redrawing one full-length curve in a bare plot; the
-ratios say how much the application adds to what pyqtgraph itself costs on this machine.
+the full image (no layers, plain axes), taking turns with the application at every step, and
+redrawing one full-length curve in a bare plot; the ratios say how much the application adds to
+what pyqtgraph itself costs on this machine (the pan/zoom ratio is also given as the median of
+the step-by-step ratios, the least sensitive to a load that changes during the run).
 """
 
 from __future__ import annotations
@@ -42,6 +44,8 @@ STEP_TARGET_MS = 30.0
 DRAG_STEPS = 20
 BIG_TRACES = 20_000
 BIG_LAYERS = 6
+VIEW_REPEATS = 3
+"""Times the application and its bare baseline go through :data:`VIEW_STEPS`, taking turns."""
 VIEW_STEPS = (
     (0, 20_000),
     (5_000, 7_000),
@@ -61,22 +65,26 @@ def _elapsed_ms(action, app) -> float:
     return (time.perf_counter() - t0) * 1000.0
 
 
-def _view_steps_ms(app, view, set_range) -> list[float]:
-    """Repaint times (ms) of ``view`` for each trace range of :data:`VIEW_STEPS`."""
-    times = []
-    for x0, x1 in VIEW_STEPS:
+def _view_steps_ms(app, views) -> list[list[float]]:
+    """Repaint times (ms) of each ``(view, set_range)`` of ``views`` for the trace ranges of
+    :data:`VIEW_STEPS`, :data:`VIEW_REPEATS` times, the views taking turns at every step (so
+    each step of the application and of its baseline meets the same load of the machine)."""
+    times: list[list[float]] = [[] for _ in views]
+    for _ in range(VIEW_REPEATS):
+        for x0, x1 in VIEW_STEPS:
+            for out, (view, set_range) in zip(times, views):
 
-        def step(x0: int = x0, x1: int = x1) -> None:
-            set_range(x0, x1)
-            view.repaint()
+                def step(x0: int = x0, x1: int = x1, view=view, set_range=set_range) -> None:
+                    set_range(x0, x1)
+                    view.repaint()
 
-        times.append(_elapsed_ms(step, app))
+                out.append(_elapsed_ms(step, app))
     return times
 
 
-def _bare_image_ms(app, data) -> list[float]:
-    """Baseline: the same view steps on a bare pyqtgraph ``ImageItem`` holding the full image
-    (what the view did before it drew only the visible part at screen resolution)."""
+def _bare_image(app, data):
+    """Baseline: a bare pyqtgraph ``ImageItem`` holding the full image, with plain axes (what
+    the view did before it drew only the visible part at screen resolution)."""
     import pyqtgraph as pg
 
     widget = pg.PlotWidget()
@@ -86,9 +94,7 @@ def _bare_image_ms(app, data) -> list[float]:
     widget.getPlotItem().invertY(True)
     widget.show()
     app.processEvents()
-    times = _view_steps_ms(app, widget, lambda a, b: widget.setXRange(a, b, padding=0))
-    widget.close()
-    return times
+    return widget
 
 
 def _bare_curve_ms(app, picks) -> list[float]:
@@ -166,10 +172,10 @@ def _big_view_ms(app, tmp: Path, profile: bool) -> dict[str, list[float]]:
     path = tmp / "big.DZT"
     write_radargram(path, rg)
     data = np.asarray(rg.data, dtype=np.float32)
-    out = {"bare ImageItem pan/zoom": _bare_image_ms(app, data / float(np.std(data)))}
-    picks = np.rint(truth.peak_rows[:BIG_LAYERS]).astype(np.int64)
-    out["bare curve redraw"] = _bare_curve_ms(app, picks[0])
+    bare = _bare_image(app, data / float(np.std(data)))
     del data
+    picks = np.rint(truth.peak_rows[:BIG_LAYERS]).astype(np.int64)
+    out = {"bare curve redraw": _bare_curve_ms(app, picks[0])}
     window, tab = _open_window(app, path)
     layerset = tab.current_layerset()
     tab.push(ImportLayers(layerset, [Layer(id=i + 1, picks=p) for i, p in enumerate(picks)]))
@@ -180,7 +186,15 @@ def _big_view_ms(app, tmp: Path, profile: bool) -> dict[str, list[float]]:
     plot = tab.view.getPlotItem()
 
     def pan_zoom() -> list[float]:
-        return _view_steps_ms(app, tab.view, lambda a, b: plot.setXRange(a, b, padding=0))
+        bare_times, times = _view_steps_ms(
+            app,
+            [
+                (bare, lambda a, b: bare.setXRange(a, b, padding=0)),
+                (tab.view, lambda a, b: plot.setXRange(a, b, padding=0)),
+            ],
+        )
+        out["bare ImageItem pan/zoom"] = bare_times
+        return times
 
     def drag() -> list[float]:
         tab.view.show_current()
@@ -199,6 +213,7 @@ def _big_view_ms(app, tmp: Path, profile: bool) -> dict[str, list[float]]:
         else:
             out[name] = run()
     window.close()
+    bare.close()
     return out
 
 
@@ -291,6 +306,9 @@ def main() -> int:
         if name in baselines:
             ratio = med / statistics.median(results[baselines[name]])
             line += f", ratio to {baselines[name]} {ratio:.2f}x"
+            if name == "pan/zoom 20k":
+                paired = [a / b for a, b in zip(values, results[baselines[name]])]
+                line += f" (step by step {statistics.median(paired):.2f}x)"
         if name in targets:
             met = worst < targets[name]
             ok &= met
