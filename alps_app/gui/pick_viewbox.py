@@ -1,19 +1,28 @@
-"""The radargram's ViewBox: left drags go to the application (point drags) or zoom to a box."""
+"""The radargram's ViewBox: left drags go to the application (point drags) or zoom to a box.
+
+Mouse moves of an application drag are throttled to the frame: the first move is handed on at
+once, later ones at most every :data:`FRAME_MS` with the latest position (moves in between are
+merged), so a slow machine never queues edits behind the mouse; the release always carries the
+final position.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, Qt, QTimer, Signal
+
+FRAME_MS = 16
+"""Shortest time between two moves of an application drag handed on (one frame at 60 Hz)."""
 
 
 class PickViewBox(pg.ViewBox):
     """A ViewBox that can hand left-button drags to the application instead of panning.
 
     ``drag_handler`` is asked at the start of each left drag whether it takes it
-    (``drag_handler(x, y) -> bool``, data coordinates); if so the drag emits ``dragMoved`` and
-    ``dragFinished`` instead of panning the view.
+    (``drag_handler(x, y) -> bool``, data coordinates); if so the drag emits ``dragMoved``
+    (throttled to :data:`FRAME_MS`) and ``dragFinished`` instead of panning the view.
     """
 
     dragMoved = Signal(float, float, float, float)
@@ -25,6 +34,9 @@ class PickViewBox(pg.ViewBox):
         self._dragging = False
         self.box_zoom_armed = False
         self._zooming = False
+        self._pending: tuple[float, float, float, float] | None = None
+        self._frame = QTimer(self, singleShot=True, interval=FRAME_MS)
+        self._frame.timeout.connect(self._hand_on)
 
     def mouseDragEvent(self, ev, axis=None) -> None:
         if ev.button() == Qt.MouseButton.LeftButton and axis is None:
@@ -45,8 +57,19 @@ class PickViewBox(pg.ViewBox):
         args = (start.x(), start.y(), now.x(), now.y())
         if ev.isFinish():
             self._dragging = False
+            self._frame.stop()
+            self._pending = None
             self.dragFinished.emit(*args)
         else:
+            self._pending = args
+            if not self._frame.isActive():
+                self._hand_on()
+
+    def _hand_on(self) -> None:
+        """Emit the latest move of the drag (if any) and wait a frame before the next one."""
+        if self._pending is not None:
+            args, self._pending = self._pending, None
+            self._frame.start()
             self.dragMoved.emit(*args)
 
     def _box_zoom(self, ev) -> None:
