@@ -164,11 +164,12 @@ class _Fixes:
                     dt.date(1970, 1, 1) + dt.timedelta(day),
                 )
         for name in self.NAMES:
-            self.columns[name].append(fixes[name])
+            self.columns[name].append(np.ascontiguousarray(fixes[name]))
         self.count += fixes.size
 
     def column(self, name: str) -> np.ndarray:
-        return np.concatenate(self.columns[name])
+        """The whole column ``name`` (taken once: its pieces are freed)."""
+        return np.concatenate(self.columns.pop(name))
 
     def absolute_times(self) -> tuple[np.ndarray, bool]:
         """Fix times as POSIX seconds when a date is known, else unwrapped seconds of day."""
@@ -189,8 +190,8 @@ def read_dzg(path: str | os.PathLike[str]) -> GpsTrack:
     """Read the GPS fixes of a GSSI ``.DZG`` file.
 
     The file is parsed in pieces of :data:`CHUNK_BYTES`, each as columns, so a long record
-    (3 million lines, a day of 10 Hz GPS) is read in about the time it takes to read its lines
-    and the memory it takes is that of the fixes (40 bytes each), not of its lines.
+    (3 million lines, a day of 10 Hz GPS) is read in a few times the time of iterating over its
+    lines, and the memory it takes grows with its fixes (40 bytes each), not its lines.
 
     Parameters
     ----------
