@@ -88,6 +88,32 @@ def test_ctrl_c_of_a_monte_carlo_writes_the_finished_runs_and_exits_cleanly(tmp_
     assert f"interrupted after {len(rows) - 1} of 200 runs" in stdout
 
 
+def test_a_ctrl_c_swallowed_where_it_landed_still_stops_the_monte_carlo():
+    """The KeyboardInterrupt of SIGINT is raised wherever the main thread is; landing in code
+    that swallows it (a finaliser, a library's clean-up: seen under load as a Monte Carlo that
+    ran on after Ctrl-C), it must still stop the runs at the next one that comes in."""
+    import time
+
+    from alps_app.progress import Task
+    from rover_tools.simulation import load_scenario, run_montecarlo
+    from rover_tools.simulation.montecarlo import MonteCarloInterrupted
+
+    def swallow_at_the_second(_fraction: float, message: str) -> None:
+        if message.startswith("2 of"):
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(1.0)  # the handler runs here
+            except KeyboardInterrupt:
+                pass
+
+    scenario = load_scenario("fig6_10").replace(duration_s=1.0)
+    with pytest.raises(MonteCarloInterrupted) as stop:
+        run_montecarlo(
+            scenario, 8, workers=1, backend="processes", task=Task(swallow_at_the_second)
+        )
+    assert 2 <= len(stop.value.summaries) < 8
+
+
 def test_a_mat_write_is_interrupted_between_pieces_and_keeps_the_old_file(tmp_path, monkeypatch):
     """Ctrl-C reaches Python between two compressed pieces of the data (one zlib call on a whole
     radargram ignored it for a minute); the old file stays and no temporary is left."""

@@ -194,10 +194,11 @@ def run_montecarlo(
     n_workers = min(workers or os.cpu_count() or 1, runs)
     finished: dict[int, RunSummary] = {}
     try:
-        if use_dask:
-            _run_dask(scenario, seeds, n_workers, scheduler, task, finished)
-        else:
-            _run_pool(scenario, seeds, n_workers, task, finished)
+        with _interrupt_latch() as latch:
+            if use_dask:
+                _run_dask(scenario, seeds, n_workers, scheduler, task, finished, latch)
+            else:
+                _run_pool(scenario, seeds, n_workers, task, finished, latch)
     except KeyboardInterrupt:
         raise MonteCarloInterrupted([finished[i] for i in sorted(finished)], runs) from None
     return [finished[i] for i in range(runs)]
@@ -222,24 +223,64 @@ def _workers_ignore_interrupts() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
-def _collected(summary: RunSummary, finished: dict, total: int, task: Task) -> None:
-    """Keep one finished run and report it; raise if the Monte Carlo was cancelled."""
+class _InterruptLatch:
+    """Remembers a Ctrl-C once it arrived.
+
+    The ``KeyboardInterrupt`` of SIGINT is raised wherever the main thread happens to be; where
+    that is a finaliser or a library's clean-up, it is swallowed ("Exception ignored in ...")
+    and the Monte Carlo would carry on to the last run. The latch raises it again when the
+    next run comes in.
+    """
+
+    def __init__(self) -> None:
+        self.interrupted = False
+
+    def handle(self, signum: int, frame: object) -> None:
+        self.interrupted = True
+        raise KeyboardInterrupt
+
+    def check(self) -> None:
+        if self.interrupted:
+            raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _interrupt_latch() -> Iterator[_InterruptLatch]:
+    """Catch SIGINT with an :class:`_InterruptLatch` while the runs are collected (main thread
+    only: elsewhere no signal arrives, and cancellation goes through the task)."""
+    latch = _InterruptLatch()
+    if threading.current_thread() is not threading.main_thread():
+        yield latch
+        return
+    previous = signal.signal(signal.SIGINT, latch.handle)
+    try:
+        yield latch
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _collected(
+    summary: RunSummary, finished: dict, total: int, task: Task, latch: _InterruptLatch
+) -> None:
+    """Keep one finished run and report it; raise if the Monte Carlo was cancelled or
+    interrupted."""
     finished[summary.run] = summary
+    latch.check()
     task.progress(len(finished) / total, f"{len(finished)} of {total} runs")
     task.check("Monte Carlo")
 
 
-def _run_pool(scenario, seeds, n_workers, task, finished) -> None:
+def _run_pool(scenario, seeds, n_workers, task, finished, latch) -> None:
     pool = ProcessPoolExecutor(max_workers=n_workers, initializer=_ignore_interrupts)
     try:
         futures = [pool.submit(run_one, scenario, i, s) for i, s in enumerate(seeds)]
         for future in as_completed(futures):
-            _collected(future.result(), finished, len(seeds), task)
+            _collected(future.result(), finished, len(seeds), task, latch)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _run_dask(scenario, seeds, n_workers, scheduler, task, finished) -> None:
+def _run_dask(scenario, seeds, n_workers, scheduler, task, finished, latch) -> None:
     import dask
     from distributed import Client, LocalCluster
     from distributed import as_completed as dask_completed
@@ -260,7 +301,7 @@ def _run_dask(scenario, seeds, n_workers, scheduler, task, finished) -> None:
         scattered = client.scatter(scenario, broadcast=True)
         futures = [client.submit(run_one, scattered, i, s, pure=False) for i, s in enumerate(seeds)]
         for future in dask_completed(futures):
-            _collected(future.result(), finished, len(seeds), task)
+            _collected(future.result(), finished, len(seeds), task, latch)
     finally:
         client.close()
         if cluster is not None:
