@@ -11,7 +11,8 @@ event loop with everything redrawn (``processEvents`` returned).
   and a 1,000-trace box were chosen.
 * Pan/zoom and point drag (target < 30 ms per step): a 4096 x 20,000 DZT opened in the main
   window with six layers, drawn through the default display transform. Pan/zoom: each step sets
-  a new trace range (zoom in, pan, zoom out, ...) and repaints. Drag: each step is one mouse move
+  a new trace range (zoom in, pan, zoom out, ...) and repaints; mouse pan: 30 steps of 1 % of
+  the view. Drag: each step is one mouse move
   of a drag in *move* mode (the point moved by a merged undoable command, its layer redrawn).
 
 Baselines measured in the same run: the same view steps on a bare pyqtgraph ``ImageItem`` holding
@@ -56,6 +57,8 @@ VIEW_STEPS = (
     (11_000, 15_000),
 )
 """Trace ranges shown in turn: zoom in, pan, zoom out, zoom in, pan."""
+MOUSE_PAN_STEPS = tuple((5_000 + 20 * i, 7_000 + 20 * i) for i in range(1, 31))
+"""A pan in mouse steps: 30 moves of 20 traces (1 % of the 2,000 traces in view)."""
 
 
 def _elapsed_ms(action, app) -> float:
@@ -65,13 +68,13 @@ def _elapsed_ms(action, app) -> float:
     return (time.perf_counter() - t0) * 1000.0
 
 
-def _view_steps_ms(app, views) -> list[list[float]]:
+def _view_steps_ms(app, views, steps=VIEW_STEPS) -> list[list[float]]:
     """Repaint times (ms) of each ``(view, set_range)`` of ``views`` for the trace ranges of
-    :data:`VIEW_STEPS`, :data:`VIEW_REPEATS` times, the views taking turns at every step (so
-    each step of the application and of its baseline meets the same load of the machine)."""
+    ``steps``, :data:`VIEW_REPEATS` times, the views taking turns at every step (so each step
+    of the application and of its baseline meets the same load of the machine)."""
     times: list[list[float]] = [[] for _ in views]
     for _ in range(VIEW_REPEATS):
-        for x0, x1 in VIEW_STEPS:
+        for x0, x1 in steps:
             for out, (view, set_range) in zip(times, views):
 
                 def step(x0: int = x0, x1: int = x1, view=view, set_range=set_range) -> None:
@@ -185,15 +188,19 @@ def _big_view_ms(app, tmp: Path, profile: bool) -> dict[str, list[float]]:
     layer_id = layerset.ids[BIG_LAYERS // 2]
     plot = tab.view.getPlotItem()
 
+    views = [
+        (bare, lambda a, b: bare.setXRange(a, b, padding=0)),
+        (tab.view, lambda a, b: plot.setXRange(a, b, padding=0)),
+    ]
+
     def pan_zoom() -> list[float]:
-        bare_times, times = _view_steps_ms(
-            app,
-            [
-                (bare, lambda a, b: bare.setXRange(a, b, padding=0)),
-                (tab.view, lambda a, b: plot.setXRange(a, b, padding=0)),
-            ],
-        )
+        bare_times, times = _view_steps_ms(app, views)
         out["bare ImageItem pan/zoom"] = bare_times
+        return times
+
+    def mouse_pan() -> list[float]:
+        bare_times, times = _view_steps_ms(app, views, MOUSE_PAN_STEPS)
+        out["bare ImageItem mouse pan"] = bare_times
         return times
 
     def drag() -> list[float]:
@@ -201,7 +208,11 @@ def _big_view_ms(app, tmp: Path, profile: bool) -> dict[str, list[float]]:
         app.processEvents()
         return _drag_ms(app, tab, layer_id, BIG_TRACES // 2)
 
-    for name, run in (("pan/zoom 20k", pan_zoom), ("point drag 20k", drag)):
+    for name, run in (
+        ("pan/zoom 20k", pan_zoom),
+        ("mouse pan 20k", mouse_pan),
+        ("point drag 20k", drag),
+    ):
         if profile:
             import cProfile
             import pstats
@@ -293,10 +304,12 @@ def main() -> int:
         "seed layer": TARGET_MS,
         "box retrace": TARGET_MS,
         "pan/zoom 20k": STEP_TARGET_MS,
+        "mouse pan 20k": STEP_TARGET_MS,
         "point drag 20k": STEP_TARGET_MS,
     }
     baselines = {
         "pan/zoom 20k": "bare ImageItem pan/zoom",
+        "mouse pan 20k": "bare ImageItem mouse pan",
         "point drag 20k": "bare curve redraw",
     }
     ok = True
@@ -306,7 +319,7 @@ def main() -> int:
         if name in baselines:
             ratio = med / statistics.median(results[baselines[name]])
             line += f", ratio to {baselines[name]} {ratio:.2f}x"
-            if name == "pan/zoom 20k":
+            if name in ("pan/zoom 20k", "mouse pan 20k"):
                 paired = [a / b for a, b in zip(values, results[baselines[name]])]
                 line += f" (step by step {statistics.median(paired):.2f}x)"
         if name in targets:
