@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 from rover_tools.errors import ParameterError
@@ -95,9 +96,9 @@ class RoverBody:
                 "restoring_moment_Nm_per_rad_s",
                 "wheel_damping_Nm_per_rad_s",
             )
-            if not (value > 0 if positive else value >= 0):
+            if not (math.isfinite(value) and (value > 0 if positive else value >= 0)):
                 bound = "> 0" if positive else ">= 0"
-                raise ParameterError(f"rover {f.name} must be {bound}, got {value}")
+                raise ParameterError(f"rover {f.name} must be finite and {bound}, got {value}")
 
     @property
     def wheelbase_m(self) -> float:

@@ -228,6 +228,15 @@ def test_bad_scenario_files_raise_a_typed_error_naming_the_file(tmp_path):
         load_scenario(tmp_path / "missing.toml")
 
 
+@pytest.mark.parametrize("field", ["mass_kg", "com_height_m", "wheel_damping_Nm_per_rad_s"])
+@pytest.mark.parametrize("value", [float("inf"), float("nan")])
+def test_a_rover_body_value_that_is_not_finite_is_refused(field, value):
+    # mass_kg = inf in a rover file was accepted and ended deep in the wheel model as
+    # "IndexError: index -9223372036854775808" (a NaN sinkage cast to a table index)
+    with pytest.raises(ParameterError, match=f"{field} must be finite"):
+        RoverBody.preset(**{field: value})
+
+
 def test_invalid_parameters_are_rejected():
     with pytest.raises(ParameterError):
         RoverBody.preset(mass_kg=-1.0)
