@@ -250,3 +250,22 @@ def test_a_400_digit_integer_in_a_density_profile_is_a_typed_error(tmp_path):
         path.write_text(text)
         with pytest.raises(ALPSError, match=str(path.name)):
             read_depth_model_toml(path)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"), [("mass_kg = 90.0", "inf"), ("mass_kg = 90.0", "nan"), ("n_wheels = 4", "0")]
+)
+def test_a_rover_file_without_a_physical_mass_or_wheel_count_is_refused(tmp_path, key, value):
+    # mass_kg = inf reached the simulation (an IndexError deep in the wheel model) and
+    # n_wheels = 0 was simulated without complaint
+    from alps_app.resources import resource_path
+    from rover_tools.errors import ParameterError
+    from rover_tools.wheel_design.rovers import load_rover
+
+    text = resource_path("rovers", "frostyboy.toml").read_text()
+    assert key in text
+    name = key.partition(" ")[0]
+    path = tmp_path / "rover.toml"
+    path.write_text(text.replace(key, f"{name} = {value}", 1))
+    with pytest.raises(ParameterError, match=f"rover.toml.*{name}"):
+        load_rover(path)

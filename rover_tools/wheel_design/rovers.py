@@ -11,6 +11,7 @@ is the one description of a rover: the calculator and the truth model both read 
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass, field
 from os import PathLike
@@ -148,6 +149,12 @@ class Rover:
     drivetrain: Drivetrain = field(default_factory=Drivetrain)
     source: str = ""
     chassis: dict[str, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.mass_kg) and self.mass_kg > 0):
+            raise ParameterError(f"rover mass_kg must be finite and > 0, got {self.mass_kg}")
+        if not self.n_wheels >= 1:
+            raise ParameterError(f"rover n_wheels must be at least 1, got {self.n_wheels}")
 
 
 def list_rovers() -> list[str]:
