@@ -28,6 +28,7 @@ The separation and the jump test assume crests of one polarity about a period ap
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -37,7 +38,7 @@ which a pick counts as on a reflector, less than the 10 rows or so (0.8 periods 
 the GreenTrACS sample interval) at which two same-polarity crests are still separate."""
 
 Bounds = tuple[np.ndarray, np.ndarray]
-Retrace = Callable[[int, np.ndarray, np.ndarray], "np.ndarray | None"]
+Retrace = Callable[[int, np.ndarray, np.ndarray], "tuple[np.ndarray, Any] | None"]
 
 
 ORDER_NEIGHBOURS = 5
@@ -351,15 +352,26 @@ def trusted_picks(picks: np.ndarray, seed_traces: Sequence[int]) -> np.ndarray:
     return out
 
 
+def jump_traces(picks: np.ndarray) -> int:
+    """Number of (layer, trace) where a layer moved off the stack's slope by
+    :data:`JUMP_ROWS` or more within :data:`JUMP_TRACES` (:func:`stack_moves`)."""
+    return int(np.sum(np.abs(np.nan_to_num(stack_moves(picks))) >= JUMP_ROWS))
+
+
 def joint_picks(
     picks: np.ndarray,
     anchors: Sequence[Sequence[tuple[int, int]]],
     score: np.ndarray,
     n_samples: int,
     retrace: Retrace,
-) -> list[int]:
-    """Keep each layer's lone trace up to its first jump off the stack's shape, then retrace,
-    most confident first, the layers that leave their place in the stack beyond it.
+) -> dict[int, Any]:
+    """Keep each layer's lone trace up to its first jump off the stack's shape, then retrace
+    the layers that leave their place in the stack beyond it, one after the other.
+
+    The layers are retraced most confident first, and again least confident first; of the two
+    stacks, the one with fewer jumps off the stack's slope (:func:`jump_traces`) is kept: where
+    two layers compete for one crest beyond their trusted stretches, the one retraced first
+    takes it, and the wrong choice leaves the other one jumping.
 
     Parameters
     ----------
@@ -369,31 +381,41 @@ def joint_picks(
     anchors
         Per layer, its (trace, row) seed first, then its pins.
     score
-        Per layer, how confident its lone trace is (the higher, the earlier it is retraced).
+        Per layer, how confident its lone trace is.
     n_samples
         Rows of the data.
     retrace
         ``retrace(k, lo, hi)``: the picks of layer ``k`` traced within rows ``lo..hi`` per
-        trace, or None if that failed (then its lone trace is kept).
+        trace and an object describing that trace, or None if that failed (then its lone trace
+        is kept).
 
     Returns
     -------
-    list of int
-        The layers that were retraced.
+    dict
+        The objects of the layers retraced, by layer.
     """
     n_layers, n_traces = picks.shape
     order = depth_order(picks, [a[0] for a in anchors])
     trusted = trusted_picks(picks, [a[0][0] for a in anchors])
-    accepted = dict(enumerate(trusted))
     todo = [k for k in range(n_layers) if np.any(trusted[k] != picks[k])]
-    changed = []
-    for k in sorted(todo, key=lambda k: -score[k]):
-        del accepted[k]
-        lo, hi = _bounds_from(k, order, accepted, anchors, n_traces, n_samples)
-        if not _keeps(picks[k], lo, hi) and _own_anchors_inside(anchors[k], lo, hi):
-            new = retrace(k, lo, hi)
-            if new is not None:
-                picks[k] = new
-                changed.append(k)
-        accepted[k] = picks[k]
-    return changed
+    best: tuple[int, np.ndarray, dict[int, Any]] | None = None
+    for sign in (-1.0, 1.0):
+        current = picks.copy()
+        accepted = dict(enumerate(trusted))
+        done: dict[int, Any] = {}
+        for k in sorted(todo, key=lambda k: sign * score[k]):
+            del accepted[k]
+            lo, hi = _bounds_from(k, order, accepted, anchors, n_traces, n_samples)
+            if not _keeps(current[k], lo, hi) and _own_anchors_inside(anchors[k], lo, hi):
+                new = retrace(k, lo, hi)
+                if new is not None:
+                    current[k], done[k] = new
+            accepted[k] = current[k]
+        jumps = jump_traces(current)
+        if best is None or jumps < best[0]:
+            best = (jumps, current, done)
+        if not done:
+            break
+    assert best is not None
+    picks[:] = best[1]
+    return best[2]

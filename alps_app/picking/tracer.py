@@ -588,7 +588,7 @@ def _trace_stack(
         [(t, int(results[i].picks[t])) for t, _ in [seeds[i], *per["pins"][i]]] for i in group
     ]
 
-    def bounded(j: int, lo: np.ndarray, hi: np.ndarray) -> np.ndarray | None:
+    def bounded(j: int, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, TraceResult] | None:
         i = group[j]
         (seed, *pins), alone = anchors[j], results[i]
         b_lo, b_hi = _row_bounds(prep, barriers, seed)
@@ -598,14 +598,16 @@ def _trace_stack(
                                guides[j])  # fmt: skip
         if result.status != "ok" and alone.status == "ok":
             return None
-        results[i] = result
-        return result.picks
+        return result.picks, result
 
     free = (np.zeros(prep.n_traces, dtype=np.int64), np.full(prep.n_traces, prep.n_samples - 1))
-    _map(lambda j: bounded(j, *free), range(len(group)), workers)
+    for j, steered in enumerate(_map(lambda j: bounded(j, *free), range(len(group)), workers)):
+        if steered is not None:
+            results[group[j]] = steered[1]
     picks = np.array([results[i].picks for i in group])
     score = np.array([np.mean(results[i].confidence[results[i].traced]) for i in group])
-    joint_picks(picks, anchors, score, prep.n_samples, bounded)
+    for j, result in joint_picks(picks, anchors, score, prep.n_samples, bounded).items():
+        results[group[j]] = result
 
 
 def _map(fn: Callable[[int], Any], items: Sequence[int] | range, workers: int | None) -> list[Any]:

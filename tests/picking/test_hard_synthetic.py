@@ -65,27 +65,39 @@ def test_flags_point_at_the_wrong_traces(traced):
     assert false / correct <= 0.05
 
 
-@pytest.fixture(scope="module")
-def full_size():
-    """Seed 2 at full size (1024 x 2000), every layer seeded: it has a noise burst over all
-    depths on a steep section (traces 1827-1910) that each layer alone crosses flat, coming
-    out on another reflector (82 % within 2 samples, 20 of the 32 resolvable layers following
-    a neighbour); traced together, 99 % and 2."""
-    rg, truth = synthetic_close_firn(seed=2)
+FULL_SIZE = {
+    # seed: (mean fraction within 2 samples, layers following a neighbour) reached
+    0: (0.995, 0),
+    2: (0.985, 2),
+}
+"""Seeds at full size (1024 x 2000), every layer seeded. Seed 0: a layer fading beside its
+stronger neighbour after a noise burst; alone 91 % within 2 samples and 8 of 30 layers
+following a neighbour; together, retracing the stronger one first left the fading one on the
+other's crest (98.3 %, 1 layer): the order with fewer jumps off the stack (99.97 %, 0) is
+kept. Seed 2: a noise burst over all depths on a steep section (traces 1827-1910) that each
+layer alone crosses flat, coming out on another reflector (82 % within 2 samples, 20 of 32
+layers following a neighbour); together 99 % and 2."""
+
+
+@pytest.fixture(scope="module", params=sorted(FULL_SIZE))
+def full_size(request):
+    rg, truth = synthetic_close_firn(seed=request.param)
     seeds = [
         visible_seed(truth.amplitude[k], truth.peak_rows[k], 1000) for k in range(truth.n_layers)
     ]
     results = trace_layers(PreparedRadargram(rg.data), seeds)
-    return [(results[k], truth.peak_rows, k) for k in np.flatnonzero(truth.resolvable)]
+    layers = [(results[k], truth.peak_rows, k) for k in np.flatnonzero(truth.resolvable)]
+    return FULL_SIZE[request.param], layers
 
 
 @pytest.mark.slow
-def test_a_burst_over_a_steep_section_is_crossed_on_the_right_layers(full_size):
+def test_full_size_radargrams_are_held(full_size):
+    (least_within, most_following), layers = full_size
     within, following = [], 0
-    for r, rows, k in full_size:
+    for r, rows, k in layers:
         err = np.abs(r.picks - rows[k])
         within.append(np.mean((r.picks >= 0) & (err <= 2)))
         on_other = np.abs(np.delete(rows, k, axis=0) - r.picks).min(axis=0)
         following += int(np.sum((on_other <= 2) & (err > 4)) >= 20)
-    assert np.mean(within) >= 0.985
-    assert following <= 2
+    assert np.mean(within) >= least_within
+    assert following <= most_following
