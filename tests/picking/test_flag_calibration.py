@@ -74,7 +74,8 @@ def test_flags_catch_the_wrong_traces_of_the_hard_synthetic():
         results = trace_layers(PreparedRadargram(rg.data), seeds)
         for k in np.flatnonzero(truth.resolvable):
             counts.add(results[k].picks, truth.peak_rows[k], results[k].low_confidence)
-    assert counts.wrong >= 1000, "the radargrams no longer make the tracer go wrong"
+    # 510 wrong traces since the joint tracing keeps the order of the stack (2572 before)
+    assert counts.wrong >= 250, "the radargrams no longer make the tracer go wrong"
     assert counts.catch >= 0.8
     assert counts.false_rate <= 0.05
 
