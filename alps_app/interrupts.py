@@ -1,10 +1,11 @@
-"""Ctrl-C and SIGTERM in the command-line programs: a clean stop, never a traceback.
+"""Ctrl-C, SIGTERM and warnings in the command-line programs: a clean stop, never a traceback.
 
 SIGTERM (``kill PID``, a batch system's time limit) normally ends Python at once, so writers
 cannot remove their temporary files; :func:`run_command` turns it into the same
 :class:`KeyboardInterrupt` as Ctrl-C while a command runs, so every ``finally`` runs (the
 atomic writers remove their temporaries), and reports either as one line on standard error
-with the shell's exit code 130.
+with the shell's exit code 130. Warnings (a damaged GPS record ignored, a header value
+replaced) are printed as ``PROG: warning: MESSAGE``, without Python's source location.
 """
 
 from __future__ import annotations
@@ -13,8 +14,10 @@ import contextlib
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Callable, Iterator
 from types import FrameType
+from typing import TextIO
 
 INTERRUPTED_EXIT = 130
 """Exit code of an interrupted command (128 + SIGINT, as shells report Ctrl-C)."""
@@ -38,10 +41,31 @@ def sigterm_as_interrupt() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
+@contextlib.contextmanager
+def plain_warnings(prog: str) -> Iterator[None]:
+    """Within the block, a warning is one line ``PROG: warning: MESSAGE`` on standard error
+    (Python's default names the module and line that warned and repeats its source)."""
+
+    def show(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
+        print(f"{prog}: warning: {message}", file=sys.stderr if file is None else file)
+
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        yield
+
+
 def run_command(prog: str, command: Callable[[], int]) -> int:
-    """Run ``command()``; on Ctrl-C or SIGTERM print ``PROG: interrupted`` and return 130."""
+    """Run ``command()`` with :func:`plain_warnings`; on Ctrl-C or SIGTERM print
+    ``PROG: interrupted`` and return 130."""
     try:
-        with sigterm_as_interrupt():
+        with sigterm_as_interrupt(), plain_warnings(prog):
             return command()
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)

@@ -253,11 +253,18 @@ def test_a_400_digit_integer_in_a_density_profile_is_a_typed_error(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("key", "value"), [("mass_kg = 90.0", "inf"), ("mass_kg = 90.0", "nan"), ("n_wheels = 4", "0")]
+    ("key", "value"),
+    [
+        ("mass_kg = 90.0", "inf"),
+        ("mass_kg = 90.0", "nan"),
+        ("n_wheels = 4", "0"),
+        ("rated_voltage_V = 48.0", "0"),
+    ],
 )
 def test_a_rover_file_without_a_physical_mass_or_wheel_count_is_refused(tmp_path, key, value):
-    # mass_kg = inf reached the simulation (an IndexError deep in the wheel model) and
-    # n_wheels = 0 was simulated without complaint
+    # mass_kg = inf reached the simulation (an IndexError deep in the wheel model),
+    # n_wheels = 0 was simulated without complaint and rated_voltage_V = 0 ended in a
+    # ZeroDivisionError
     from alps_app.resources import resource_path
     from rover_tools.errors import ParameterError
     from rover_tools.wheel_design.rovers import load_rover

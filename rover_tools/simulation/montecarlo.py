@@ -280,6 +280,14 @@ def _run_pool(scenario, seeds, n_workers, task, finished, latch) -> None:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
+def _quiet_cancelled_tasks() -> None:
+    """Run on each local Dask worker: a run cancelled when the Monte Carlo is interrupted is not
+    worth a warning line (the command already says what it kept)."""
+    import logging
+
+    logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)
+
+
 def _run_dask(scenario, seeds, n_workers, scheduler, task, finished, latch) -> None:
     import dask
     from distributed import Client, LocalCluster
@@ -298,6 +306,8 @@ def _run_dask(scenario, seeds, n_workers, scheduler, task, finished, latch) -> N
             )
     client = Client(cluster if cluster is not None else scheduler)
     try:
+        if cluster is not None:
+            client.run(_quiet_cancelled_tasks)
         scattered = client.scatter(scenario, broadcast=True)
         futures = [client.submit(run_one, scattered, i, s, pure=False) for i, s in enumerate(seeds)]
         for future in dask_completed(futures):

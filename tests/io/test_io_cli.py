@@ -118,3 +118,25 @@ def test_info_on_a_2_gb_dzt_reads_its_header_only(tmp_path, radargram_factory):
     assert (info["n_samples"], info["n_traces"]) == (2047, n_scans)
     peak_mb = int(done.stderr.split()[-1]) / 1024  # kB
     assert peak_mb < 600, f"alps-cli info held {peak_mb:.0f} MB for a 2 GB file"
+
+
+def test_a_warning_is_one_line_naming_the_command_not_python_source(tmp_path, radargram_factory):
+    """A damaged GPS record is ignored with a warning: one line ``alps-cli info: warning: ...``
+    naming the file, not Python's module path, line number and repeated source line."""
+    path = tmp_path / "line.DZT"
+    write_dzt(path, radargram_factory(n_samples=64, n_traces=4, gps=False))
+    path.with_suffix(".DZG").write_bytes(b"\x00\xff not a GPS record\n")
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    done = subprocess.run(
+        [sys.executable, "-c", "import sys; from alps_app.cli import main; sys.exit(main())"]
+        + ["info", str(path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stderr.splitlines()
+    assert any("line.DZG" in line and "GPS record ignored" in line for line in lines), lines
+    assert lines and all(line.startswith("alps-cli info: warning: ") for line in lines), lines
+    assert ".py:" not in done.stderr and "UserWarning" not in done.stderr
