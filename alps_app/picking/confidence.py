@@ -28,8 +28,9 @@ grid over STACK_NEIGHBOURS 3/4/6, STACK_TOLERANCE_ROWS 2-4, STACK_TOLERANCE_GAP 
 stack threshold 0.7-1.2 and FLAG_AMPLITUDE_FRACTION 0.15/0.25, choosing the most wrong traces
 (more than 4 samples off) flagged with at most 3.5 % of the correct ones (within 2) flagged:
 99.5 % and 2.3 % there. The jump and coherence thresholds are those calibrated before on seeds
-0 and 1. Held out from both, seeds 2-5: 94.3 % and 2.2 %; the sample transect propagated
-through its three files: 2.2 % of its correct traces (none is wrong);
+0 and 1. Held out from both, seeds 2-5: 95.0 % and 2.3 % (with the joint tracer of the time of
+writing); the sample transect propagated through its three files: 2.2 % of its correct
+traces (none is wrong);
 ``tests/picking/test_flag_calibration.py`` asserts these against the issue's 80 % and 5 %.
 """
 

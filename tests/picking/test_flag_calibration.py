@@ -60,9 +60,8 @@ def visible_seed(amplitude: np.ndarray, peak_rows: np.ndarray, centre: int) -> t
 @pytest.mark.slow
 def test_flags_catch_the_wrong_traces_of_the_hard_synthetic():
     """Over the resolvable layers of the four radargrams (2000 traces each, every layer seeded
-    where it is visible, traced together): 94.3 % of 4393 wrong traces caught and 2.2 % of the
-    correct ones flagged when written (per radargram 91-100 % caught where more than 4 are
-    wrong, 1.1-3.0 % flagged)."""
+    where it is visible, traced together): 95.0 % of 994 wrong traces caught and 2.3 % of the
+    correct ones flagged when written."""
     counts = Counts()
     for seed in HELD_OUT_SEEDS:
         rg, truth = synthetic_close_firn(seed=seed)
