@@ -78,6 +78,14 @@ class FirnLayers:
     def n_layers(self) -> int:
         return int(self.rows.shape[0])
 
+    def visible_seed(self, k: int, centre: int) -> tuple[int, int]:
+        """``(trace, true peak row)`` of layer ``k`` at the trace nearest ``centre`` where its
+        amplitude is at least its median: where a user sees the layer and clicks (a seed inside
+        a fade to a tenth of the layer's strength would start on noise)."""
+        strong = np.flatnonzero(self.amplitude[k] >= np.median(self.amplitude[k]))
+        trace = int(strong[np.argmin(np.abs(strong - centre))])
+        return trace, int(self.peak_rows[k, trace])
+
     def select_traces(self, index: slice | np.ndarray) -> FirnLayers:
         """The same layers over a subset of traces (for splitting a transect into files)."""
         return replace(

@@ -29,33 +29,12 @@ import numpy as np
 
 from alps_app.io import read_radargram
 from alps_app.picking.commands import AddLayer
+from alps_app.picking.flag_score import FlagScore
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import propagate_transect
 from alps_app.picking.tracer import PreparedRadargram, trace_layers
 from alps_app.sample_truth import read_truth, read_truth_layers, sample_files
-from alps_app.synthetic import FirnLayers, synthetic_close_firn
-
-
-class Flags:
-    """Running counts of flagged wrong and flagged correct traces."""
-
-    def __init__(self) -> None:
-        self.wrong = self.caught = self.correct = self.false = 0
-
-    def add(self, picks: np.ndarray, truth: np.ndarray, flags: np.ndarray) -> None:
-        err = np.abs(picks - truth)
-        wrong, correct = (picks < 0) | (err > 4), (picks >= 0) & (err <= 2)
-        self.wrong += int(wrong.sum())
-        self.caught += int((flags & wrong).sum())
-        self.correct += int(correct.sum())
-        self.false += int((flags & correct).sum())
-
-    def __str__(self) -> str:
-        hit = self.caught / self.wrong if self.wrong else float("nan")
-        return (
-            f"flags catch {self.caught}/{self.wrong} wrong traces ({hit:.1%}), "
-            f"flag {self.false}/{self.correct} correct ones ({self.false / self.correct:.1%})"
-        )
+from alps_app.synthetic import synthetic_close_firn
 
 
 def sample_transect(mode: str) -> None:
@@ -67,7 +46,7 @@ def sample_transect(mode: str) -> None:
     for layer in layers:
         AddLayer(first, (500, int(truths[0][layer.id][500])), mode=mode, name=layer.name).do()
     sets = [first, *propagate_transect(first, radargrams[1:])]
-    flags = Flags()
+    flags = FlagScore()
     for f, (ls, truth) in enumerate(zip(sets, truths)):
         by_name = {layer.name: layer for layer in ls}
         worst, jumps = 1.0, 0
@@ -85,20 +64,12 @@ def sample_transect(mode: str) -> None:
     print(f"  resolvable layers: {flags}")
 
 
-def visible_seed(truth: FirnLayers, k: int, centre: int) -> tuple[int, int]:
-    """(trace, true peak row) of layer ``k`` nearest ``centre`` where its amplitude is at
-    least its median."""
-    strong = np.flatnonzero(truth.amplitude[k] >= np.median(truth.amplitude[k]))
-    trace = int(strong[np.argmin(np.abs(strong - centre))])
-    return trace, int(truth.peak_rows[k, trace])
-
-
 def hard_synthetic(mode: str, n_seeds: int, joint: bool = True) -> None:
     within, n_layers, following = [], 0, 0
-    flags = Flags()
+    flags = FlagScore()
     for seed in range(n_seeds):
         rg, truth = synthetic_close_firn(seed=seed)
-        seeds = [visible_seed(truth, k, rg.n_traces // 2) for k in range(truth.n_layers)]
+        seeds = [truth.visible_seed(k, rg.n_traces // 2) for k in range(truth.n_layers)]
         results = trace_layers(PreparedRadargram(rg.data), seeds, mode=mode, joint=joint)
         for k in np.flatnonzero(truth.resolvable):
             picks, own = results[k].picks, truth.peak_rows[k]

@@ -104,3 +104,13 @@ def test_a_layer_that_slides_onto_its_neighbour_is_flagged_not_the_neighbour():
     )
     two = stack_flags(picks[:2], anchors[:2])
     assert not two.any(), "with one neighbour nobody can tell which of the two is wrong"
+
+
+def test_flag_score_counts_wrong_and_correct_traces_by_hand():
+    from alps_app.picking.flag_score import FlagScore
+
+    score = FlagScore()
+    # trace 0 correct, 1 wrong (6 rows off), 2 wrong (untraced), 3 neither (3 rows off)
+    score.add(np.array([10, 20, -1, 13]), np.array([10, 26, 5, 10]), np.array([0, 1, 0, 1], bool))
+    assert (score.wrong, score.caught, score.correct, score.false) == (2, 1, 1, 0)
+    assert score.catch == 0.5 and score.false_rate == 0.0

@@ -15,6 +15,7 @@ import pytest
 from alps_app.io import read_radargram
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.confidence import stack_flags
+from alps_app.picking.flag_score import FlagScore
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.propagation import propagate_transect
 from alps_app.picking.tracer import PreparedRadargram, trace_layers
@@ -26,50 +27,16 @@ HELD_OUT_SEEDS = (2, 3, 4, 5)
 thresholds came from seeds 0 and 1, the stack thresholds from seeds 10-21)."""
 
 
-class Counts:
-    """Wrong and correct traces of layers against their truth, and how many are flagged."""
-
-    def __init__(self) -> None:
-        self.wrong = self.caught = self.correct = self.false = 0
-
-    def add(self, picks: np.ndarray, truth: np.ndarray, flags: np.ndarray) -> None:
-        err = np.abs(picks - truth)
-        wrong, correct = (picks < 0) | (err > 4), (picks >= 0) & (err <= 2)
-        self.wrong += int(wrong.sum())
-        self.caught += int((flags & wrong).sum())
-        self.correct += int(correct.sum())
-        self.false += int((flags & correct).sum())
-
-    @property
-    def catch(self) -> float:
-        return self.caught / self.wrong
-
-    @property
-    def false_rate(self) -> float:
-        return self.false / self.correct
-
-
-def visible_seed(amplitude: np.ndarray, peak_rows: np.ndarray, centre: int) -> tuple[int, int]:
-    """The trace nearest ``centre`` where the layer is at least its median strength, and its
-    true peak row there (where a user sees the layer and clicks)."""
-    strong = np.flatnonzero(amplitude >= np.median(amplitude))
-    trace = int(strong[np.argmin(np.abs(strong - centre))])
-    return trace, int(peak_rows[trace])
-
-
 @pytest.mark.slow
 def test_flags_catch_the_wrong_traces_of_the_hard_synthetic():
     """Over the resolvable layers of the four radargrams (2000 traces each, every layer seeded
     where it is visible, traced together): 95.0 % of 994 wrong traces caught and 2.3 % of the
     correct ones flagged when written."""
-    counts = Counts()
+    counts = FlagScore()
     for seed in HELD_OUT_SEEDS:
         rg, truth = synthetic_close_firn(seed=seed)
         centre = rg.n_traces // 2
-        seeds = [
-            visible_seed(truth.amplitude[k], truth.peak_rows[k], centre)
-            for k in range(len(truth.rows))
-        ]
+        seeds = [truth.visible_seed(k, centre) for k in range(len(truth.rows))]
         results = trace_layers(PreparedRadargram(rg.data), seeds)
         for k in np.flatnonzero(truth.resolvable):
             counts.add(results[k].picks, truth.peak_rows[k], results[k].low_confidence)
@@ -98,7 +65,7 @@ def sample_transect():
 
 def test_flags_on_the_propagated_sample_transect(sample_transect):
     layers, sets, truths = sample_transect
-    counts = Counts()
+    counts = FlagScore()
     for layerset, truth in zip(sets, truths):
         by_name = {layer.name: layer for layer in layerset}
         for layer in layers:

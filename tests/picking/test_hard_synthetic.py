@@ -15,22 +15,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from alps_app.picking.flag_score import FlagScore
 from alps_app.picking.tracer import PreparedRadargram, trace_layers
 from alps_app.synthetic import synthetic_close_firn
-
-
-def visible_seed(amplitude: np.ndarray, peak_rows: np.ndarray, centre: int) -> tuple[int, int]:
-    """The trace nearest ``centre`` where the layer is at least its median strength."""
-    strong = np.flatnonzero(amplitude >= np.median(amplitude))
-    trace = int(strong[np.argmin(np.abs(strong - centre))])
-    return trace, int(peak_rows[trace])
 
 
 @pytest.fixture(scope="module")
 def traced():
     rg, truth = synthetic_close_firn(512, 800, seed=2)
     layers = np.flatnonzero(truth.resolvable)
-    seeds = [visible_seed(truth.amplitude[k], truth.peak_rows[k], 400) for k in layers]
+    seeds = [truth.visible_seed(k, 400) for k in layers]
     results = trace_layers(PreparedRadargram(rg.data), seeds)
     return [(r, truth.peak_rows[k]) for r, k in zip(results, layers)]
 
@@ -54,15 +48,12 @@ def test_at_most_one_layer_follows_a_neighbour(traced):
 
 @pytest.mark.slow
 def test_flags_point_at_the_wrong_traces(traced):
-    wrong = caught = correct = false = 0
+    score = FlagScore()
     for r, truth in traced:
-        err = np.abs(r.picks - truth)
-        bad, good = (r.picks < 0) | (err > 4), (r.picks >= 0) & (err <= 2)
-        wrong, caught = wrong + bad.sum(), caught + (r.low_confidence & bad).sum()
-        correct, false = correct + good.sum(), false + (r.low_confidence & good).sum()
-    assert wrong > 0, "the radargram no longer makes the tracer go wrong anywhere"
-    assert caught / wrong >= 0.8
-    assert false / correct <= 0.05
+        score.add(r.picks, truth, r.low_confidence)
+    assert score.wrong > 0, "the radargram no longer makes the tracer go wrong anywhere"
+    assert score.catch >= 0.8
+    assert score.false_rate <= 0.05
 
 
 FULL_SIZE = {
@@ -82,9 +73,7 @@ layers following a neighbour); together 99 % and 2."""
 @pytest.fixture(scope="module", params=sorted(FULL_SIZE))
 def full_size(request):
     rg, truth = synthetic_close_firn(seed=request.param)
-    seeds = [
-        visible_seed(truth.amplitude[k], truth.peak_rows[k], 1000) for k in range(truth.n_layers)
-    ]
+    seeds = [truth.visible_seed(k, 1000) for k in range(truth.n_layers)]
     results = trace_layers(PreparedRadargram(rg.data), seeds)
     layers = [(results[k], truth.peak_rows, k) for k in np.flatnonzero(truth.resolvable)]
     return FULL_SIZE[request.param], layers
