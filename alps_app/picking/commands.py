@@ -21,7 +21,14 @@ from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import DEFAULT_COLOURS, EDITABLE_ATTRIBUTES, Layer, LayerSet
 from alps_app.picking.seeded_trace import trace_from_seeds
-from alps_app.picking.tracer import DEFAULT_MODE, TraceResult, retrace, trace_layer, trace_layers
+from alps_app.picking.tracer import (
+    DEFAULT_MODE,
+    TraceResult,
+    retrace,
+    trace_layer,
+    trace_layer_in_stack,
+    trace_layers,
+)
 from alps_app.progress import Task
 
 
@@ -61,6 +68,10 @@ def _trace_kwargs(layer: Layer) -> dict[str, Any]:
 
 class AddLayer(Command):
     """Seed and trace a new layer across the whole file.
+
+    A ``global`` layer added to a file that already holds ``global`` layers of its polarity is
+    traced with them as its stack (:func:`~alps_app.picking.tracer.trace_layer_in_stack`):
+    steered by their slope and kept between its neighbours at its seed; they are not changed.
 
     Parameters
     ----------
@@ -118,14 +129,34 @@ class AddLayer(Command):
     def do(self) -> None:
         if not self._traced:
             rg = self.layerset.require_radargram()
-            self.result = trace_layer(
-                rg.data,
-                self.seed[0],
-                self.seed[1],
-                **_trace_kwargs(self.layer),
-                polarity=self.layer.polarity,
-                prepared=self.layerset.prepared(),
-            )
+            stack = [
+                other
+                for other in self.layerset
+                if other.mode == "global" and other.polarity == self.layer.polarity
+            ]
+            if self.layer.mode == "global" and stack:
+                self.result = trace_layer_in_stack(
+                    rg.data,
+                    self.seed[0],
+                    self.seed[1],
+                    np.array([other.picks for other in stack]),
+                    np.array([other.confidence for other in stack]),
+                    [other.seeds[0][0] if other.seeds else self.seed[0] for other in stack],
+                    self.layer.N,
+                    self.layer.H,
+                    self.layer.P,
+                    polarity=self.layer.polarity,
+                    prepared=self.layerset.prepared(),
+                )
+            else:
+                self.result = trace_layer(
+                    rg.data,
+                    self.seed[0],
+                    self.seed[1],
+                    **_trace_kwargs(self.layer),
+                    polarity=self.layer.polarity,
+                    prepared=self.layerset.prepared(),
+                )
             self.layer.picks = np.asarray(self.result.picks, np.int64).copy()
             self.layer.confidence = np.asarray(self.result.confidence, float).copy()
             self.layer.low_confidence = np.asarray(self.result.low_confidence, bool).copy()

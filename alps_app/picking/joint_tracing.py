@@ -114,6 +114,30 @@ def _own_anchors_inside(anchors: Sequence[tuple[int, int]], lo: np.ndarray, hi: 
     return all(lo[t] <= r <= hi[t] for t, r in anchors)
 
 
+def place_between(
+    k: int,
+    picks: np.ndarray,
+    order: np.ndarray,
+    accepted: dict[int, np.ndarray],
+    anchors: Sequence[Sequence[tuple[int, int]]],
+    n_samples: int,
+    retrace: Retrace,
+) -> tuple[np.ndarray, Any] | None:
+    """Retrace layer ``k`` (int ``picks`` ``[trace]``, -1 untraced) between its neighbours if
+    it leaves its place among them.
+
+    The bounds are :data:`SEPARATION_ROWS` rows below every layer above ``k`` in the depth
+    ``order`` and above every layer below it: the picks of the ``accepted`` layers (by index),
+    the ``anchors`` (per layer, its (trace, row) seed first, then its pins) of the others.
+    Returns what ``retrace(k, lo, hi)`` returns, or None when the layer already keeps within
+    the bounds, when its own anchors are outside them, or when ``retrace`` failed.
+    """
+    lo, hi = _bounds_from(k, order, accepted, anchors, picks.size, n_samples)
+    if _keeps(picks, lo, hi) or not _own_anchors_inside(anchors[k], lo, hi):
+        return None
+    return retrace(k, lo, hi)
+
+
 JUMP_ROWS = 6
 """Rows a layer moves off the stack's shape within :data:`JUMP_TRACES` traces that count as a
 jump (more than the jitter of raw peaks, less than the 9-10 rows to a close neighbour)."""
@@ -405,11 +429,9 @@ def joint_picks(
         done: dict[int, Any] = {}
         for k in sorted(todo, key=lambda k: sign * score[k]):
             del accepted[k]
-            lo, hi = _bounds_from(k, order, accepted, anchors, n_traces, n_samples)
-            if not _keeps(current[k], lo, hi) and _own_anchors_inside(anchors[k], lo, hi):
-                new = retrace(k, lo, hi)
-                if new is not None:
-                    current[k], done[k] = new
+            new = place_between(k, current[k], order, accepted, anchors, n_samples, retrace)
+            if new is not None:
+                current[k], done[k] = new
             accepted[k] = current[k]
         jumps = jump_traces(current)
         if best is None or jumps < best[0]:

@@ -610,6 +610,85 @@ def _trace_stack(
         results[group[j]] = result
 
 
+def trace_layer_in_stack(
+    data: Any,
+    seed_trace: int,
+    seed_sample: int,
+    stack: np.ndarray,
+    stack_confidence: np.ndarray,
+    stack_seed_traces: Sequence[int],
+    N: int = 200,
+    H: int = 20,
+    P: int = 4,
+    *,
+    polarity: int = 1,
+    prepared: PreparedRadargram | None = None,
+) -> TraceResult:
+    """Trace one new ``global`` layer with layers already picked as its stack.
+
+    The layers of ``stack`` (int rows ``[layer, trace]``, -1 untraced; the same polarity) stay
+    as they are; the new layer is traced as :func:`trace_layers` traces a layer of a stack
+    (:mod:`alps_app.picking.joint_tracing`): alone, then steered by the slope of the stack
+    around it (:func:`~alps_app.picking.joint_tracing.stack_guides`, weighted by
+    ``stack_confidence``, float ``[layer, trace]``, NaN for none), then, if it leaves its place,
+    retraced at least :data:`~alps_app.picking.joint_tracing.SEPARATION_ROWS` rows from the
+    layers above and below its seed (:func:`~alps_app.picking.joint_tracing.place_between`),
+    each over its trusted stretch around its seed trace (``stack_seed_traces``,
+    :func:`~alps_app.picking.joint_tracing.trusted_picks`): a layer of the stack that jumped
+    onto a neighbour's crest does not push the new layer off its own. Layers not picked at the
+    seed trace are left out of the stack. Other parameters as :func:`trace_layer` in
+    ``global`` mode.
+    """
+    from alps_app.picking.joint_tracing import (
+        depth_order,
+        place_between,
+        stack_guides,
+        trusted_picks,
+    )
+
+    prep = prepared if prepared is not None else PreparedRadargram.of(data)
+    alone = trace_layer(prep, seed_trace, seed_sample, N, H, P, "global", polarity=polarity)
+    t = int(seed_trace)
+    keep = np.asarray(stack)[:, t] >= 0 if np.ndim(stack) == 2 else np.zeros(0, bool)
+    if not np.any(keep):
+        return alone
+    fixed = np.asarray(stack, np.int64)[keep]
+    picks = np.vstack([fixed, alone.picks[None]])
+    confidence = np.vstack([np.asarray(stack_confidence, float)[keep], alone.confidence[None]])
+    guide = stack_guides(picks, confidence, float(N), prep.traces)[-1]
+    windows = validate_window_sizes(N, H, P)
+    seed = (t, int(alone.picks[t]))
+    span = (0, prep.n_traces - 1)
+
+    def steered(lo: np.ndarray, hi: np.ndarray) -> TraceResult | None:
+        result = _trace_global(prep, seed, [], windows, *span, polarity, lo, hi, False, guide)
+        return None if result.status != "ok" and alone.status == "ok" else result
+
+    free = (np.zeros(prep.n_traces, dtype=np.int64), np.full(prep.n_traces, prep.n_samples - 1))
+    result = steered(*free) or alone
+    new = len(fixed)
+    picks[new] = result.picks
+    anchors = [[(t, int(row))] for row in fixed[:, t]] + [[seed]]
+
+    def bounded(k: int, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, TraceResult] | None:
+        retraced = steered(lo, hi)
+        return None if retraced is None else (retraced.picks, retraced)
+
+    order = depth_order(picks, [a[0] for a in anchors])
+    seed_traces = [int(s) for s, k in zip(stack_seed_traces, keep) if k]
+    trusted = trusted_picks(picks, [*seed_traces, t])[:new]
+    placed = place_between(
+        new, result.picks, order, dict(enumerate(trusted)), anchors, prep.n_samples, bounded
+    )
+    if placed is not None:
+        result = placed[1]
+        picks[new] = result.picks
+    if result.flags is None:
+        return result
+    left = stack_flags(picks, [t] * len(picks))[new]
+    return replace(result, flags=join_stretches(result.flags | left, FLAG_JOIN_TRACES))
+
+
 def _map(fn: Callable[[int], Any], items: Sequence[int] | range, workers: int | None) -> list[Any]:
     """``[fn(i) for i in items]`` in threads (the compiled loops release the GIL)."""
     n_workers = min(len(items), workers if workers is not None else _cpu_count())
