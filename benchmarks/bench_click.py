@@ -6,7 +6,7 @@ Usage::
     python benchmarks/bench_click.py [--traces 20000] [--repeat 3]
 
 On :func:`alps_app.synthetic.synthetic_close_firn` (1024 samples, seed 0), every layer but the
-middle one is traced first (:func:`~alps_app.picking.tracer.trace_layers`); then the middle
+middle one is traced first (each alone, :func:`~alps_app.picking.tracer.trace_layers`); then the middle
 one is added by one click at its visible seed. Prints the best time of ``--repeat`` clicks.
 """
 
@@ -45,7 +45,7 @@ def main() -> None:
     seeds = [truth.visible_seed(k, rg.n_traces // 2) for k in range(truth.n_layers)]
     new = truth.n_layers // 2
     others = [s for k, s in enumerate(seeds) if k != new]
-    stack = trace_layers(prep, others)
+    stack = trace_layers(prep, others, joint=False)
     picks = np.array([r.picks for r in stack])
     confidence = np.array([r.confidence for r in stack])
     seed_traces = [t for t, _ in others]

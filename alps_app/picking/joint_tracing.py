@@ -177,22 +177,23 @@ def trusted_span(moves: np.ndarray, traced: np.ndarray, seed_trace: int) -> tupl
     :data:`JUMP_TRACES`, see :func:`stack_moves`) or its first untraced trace, each way."""
     n = moves.size
     w = JUMP_TRACES
-    last = seed_trace
-    for t in range(seed_trace + 1, n):
-        if not traced[t]:
-            break
-        if abs(np.nan_to_num(moves[t])) >= JUMP_ROWS:
-            last = max(t - w, seed_trace)
-            break
-        last = t
-    first = seed_trace
-    for t in range(seed_trace - 1, -1, -1):
-        if not traced[t]:
-            break
-        if t + w < n and abs(np.nan_to_num(moves[t + w])) >= JUMP_ROWS:
-            first = min(t + w, seed_trace)
-            break
-        first = t
+    jumpy = np.abs(np.nan_to_num(moves)) >= JUMP_ROWS
+    ahead = np.arange(seed_trace + 1, n)
+    stops = np.flatnonzero(~traced[ahead] | jumpy[ahead])
+    last = n - 1
+    if stops.size:
+        t = int(ahead[stops[0]])
+        last = t - 1 if not traced[t] else max(t - w, seed_trace)
+    behind = np.arange(seed_trace - 1, -1, -1)
+    after = behind + w
+    jump_after = np.zeros(behind.size, dtype=bool)
+    inside = after < n
+    jump_after[inside] = jumpy[after[inside]]
+    stops = np.flatnonzero(~traced[behind] | jump_after)
+    first = 0
+    if stops.size:
+        t = int(behind[stops[0]])
+        first = t + 1 if not traced[t] else min(t + w, seed_trace)
     return first, last
 
 
@@ -295,8 +296,10 @@ def stack_guides(
     confidence: np.ndarray,
     depth_scale: float,
     traces: np.ndarray | None = None,
+    layers: Sequence[int] | None = None,
 ) -> np.ndarray:
-    """int64 ``[layer, trace]``: per layer, a guide curve from the slope of the whole stack.
+    """int64 ``[layer, trace]``: per layer, a guide curve from the slope of the whole stack
+    (only for ``layers`` if given, 0 for the others).
 
     The slope of every traced layer (rows per trace, from its picks; not where it jumps off
     the stack's slope, see :func:`stack_moves`) is weighted by the confidence of its picks and
@@ -348,7 +351,7 @@ def stack_guides(
             bridged[a, b] = shift
         return float(bridged[a, b][k])
 
-    for k in range(n_layers):
+    for k in range(n_layers) if layers is None else layers:
         gap = position - position[k]
         near = np.exp(-0.5 * (np.nan_to_num(gap, nan=np.inf) / depth_scale) ** 2)
         near[:, ~traced[k]] = 1.0

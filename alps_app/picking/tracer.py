@@ -655,7 +655,8 @@ def trace_layer_in_stack(
     fixed = np.asarray(stack, np.int64)[keep]
     picks = np.vstack([fixed, alone.picks[None]])
     confidence = np.vstack([np.asarray(stack_confidence, float)[keep], alone.confidence[None]])
-    guide = stack_guides(picks, confidence, float(N), prep.traces)[-1]
+    new = len(fixed)
+    guide = stack_guides(picks, confidence, float(N), prep.traces, [new])[new]
     windows = validate_window_sizes(N, H, P)
     seed = (t, int(alone.picks[t]))
     span = (0, prep.n_traces - 1)
@@ -666,7 +667,6 @@ def trace_layer_in_stack(
 
     free = (np.zeros(prep.n_traces, dtype=np.int64), np.full(prep.n_traces, prep.n_samples - 1))
     result = steered(*free) or alone
-    new = len(fixed)
     picks[new] = result.picks
     anchors = [[(t, int(row))] for row in fixed[:, t]] + [[seed]]
 
