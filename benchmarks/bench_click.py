@@ -6,8 +6,9 @@ Usage::
     python benchmarks/bench_click.py [--traces 20000] [--repeat 3]
 
 On :func:`alps_app.synthetic.synthetic_close_firn` (1024 samples, seed 0), every layer but the
-middle one is traced first (each alone, :func:`~alps_app.picking.tracer.trace_layers`); then the middle
-one is added by one click at its visible seed. Prints the best time of ``--repeat`` clicks.
+middle one is traced first (each alone, :func:`~alps_app.picking.tracer.trace_layers`); then
+the middle one is added by one click at its visible seed. Prints the best time of
+``--repeat`` clicks.
 """
 
 from __future__ import annotations

@@ -161,13 +161,30 @@ def stack_moves(picks: np.ndarray) -> np.ndarray:
         return out
     ends = (picks[:, w:] >= 0) & (picks[:, :-w] >= 0)
     moves = np.where(ends, picks[:, w:] - picks[:, :-w], np.nan)
+    if n_layers > 1:
+        out[:, w:] = moves - _median_of_others(moves)
+    return out
+
+
+def _median_of_others(values: np.ndarray) -> np.ndarray:
+    """float ``[layer, trace]``: per layer, the median over the other layers of ``values``
+    (``[layer, trace]``, NaN ignored; NaN where no other layer has a value), from one sort: the
+    middle of the sorted column with the layer's own value taken out."""
+    n_layers, n = values.shape
+    valid = ~np.isnan(values)
+    ordered = np.sort(values, axis=0)  # NaN last
+    count = valid.sum(axis=0)
+    columns = np.arange(n)
+    out = np.full((n_layers, n), np.nan)
     for k in range(n_layers):
-        others = np.delete(moves, k, axis=0)
-        if others.size == 0:
-            continue
-        with np.errstate(all="ignore"):
-            med = np.nanmedian(others, axis=0)
-        out[k, w:] = moves[k] - med
+        own = valid[k]
+        others = count - own
+        rank = np.where(own, (ordered < values[k]).sum(axis=0), n_layers)
+        lower, upper = (others - 1) // 2, others // 2
+        lower = np.clip(lower + (lower >= rank), 0, n_layers - 1)
+        upper = np.clip(upper + (upper >= rank), 0, n_layers - 1)
+        middle = (ordered[lower, columns] + ordered[upper, columns]) / 2
+        out[k] = np.where(others > 0, middle, np.nan)
     return out
 
 
