@@ -43,8 +43,10 @@ def test_a_burst_of_mouse_moves_is_merged_into_one_edit_per_frame(
     assert len(moves) == 1, "the first move at once, the others wait for the frame"
     picks = tab.current_layerset()[layer.id].picks
     assert picks[trace] != row, "the first move was applied"
-    viewbox._frame.start(0)  # the frame comes: the latest position is handed on
-    qtbot.waitUntil(lambda: len(moves) == 2, timeout=2_000)
+    # the frame comes: the latest position is handed on, and the next frame is again a minute
+    # away (restarting the timer with interval 0 raced the next move under load)
+    viewbox._hand_on()
+    assert len(moves) == 2
     assert abs(moves[-1][3] - (row + 20)) < 1.0
     assert tab.current_layerset()[layer.id].picks[trace] == row_at(tab, trace, row + 20)
     QTest.mouseMove(viewport, widget_pos(tab, trace, row + 24))
