@@ -17,7 +17,7 @@ import threading
 import warnings
 from collections.abc import Callable, Iterator
 from types import FrameType
-from typing import TextIO
+from typing import Any, TextIO
 
 INTERRUPTED_EXIT = 130
 """Exit code of an interrupted command (128 + SIGINT, as shells report Ctrl-C)."""
@@ -28,17 +28,24 @@ def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
 
 
 @contextlib.contextmanager
-def sigterm_as_interrupt() -> Iterator[None]:
-    """Within the block, SIGTERM raises :class:`KeyboardInterrupt` in the main thread (no-op
-    outside the main thread or where SIGTERM cannot be handled)."""
+def signal_handled(signum: int, handler: Any) -> Iterator[None]:
+    """Within the block, ``handler`` (a function or ``signal.SIG_IGN``) handles ``signum``; the
+    previous handler is restored after it. No-op outside the main thread (only it receives
+    signals in Python)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    previous = signal.signal(signum, handler)
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        signal.signal(signum, previous)
+
+
+def sigterm_as_interrupt() -> contextlib.AbstractContextManager[None]:
+    """Within the block, SIGTERM raises :class:`KeyboardInterrupt` in the main thread (no-op
+    outside the main thread)."""
+    return signal_handled(signal.SIGTERM, _raise_interrupt)
 
 
 @contextlib.contextmanager

@@ -66,6 +66,13 @@ def _trace_kwargs(layer: Layer) -> dict[str, Any]:
     return {"N": layer.N, "H": layer.H, "P": layer.P, "mode": layer.mode}
 
 
+def _take_result(layer: Layer, result: TraceResult) -> None:
+    """Give a new ``layer`` the picks, confidence and review flags the tracer found (copies)."""
+    layer.picks = np.asarray(result.picks, np.int64).copy()
+    layer.confidence = np.asarray(result.confidence, float).copy()
+    layer.low_confidence = np.asarray(result.low_confidence, bool).copy()
+
+
 class AddLayer(Command):
     """Seed and trace a new layer across the whole file.
 
@@ -157,9 +164,7 @@ class AddLayer(Command):
                     polarity=self.layer.polarity,
                     prepared=self.layerset.prepared(),
                 )
-            self.layer.picks = np.asarray(self.result.picks, np.int64).copy()
-            self.layer.confidence = np.asarray(self.result.confidence, float).copy()
-            self.layer.low_confidence = np.asarray(self.result.low_confidence, bool).copy()
+            _take_result(self.layer, self.result)
             self._traced = True
         self.layerset.insert(self.layer.copy())
 
@@ -239,9 +244,7 @@ class AddLayers(Command):
                 prepared=self.layerset.prepared(),
             )
             for layer, result in zip(self.layers, self.results):
-                layer.picks = np.asarray(result.picks, np.int64).copy()
-                layer.confidence = np.asarray(result.confidence, float).copy()
-                layer.low_confidence = np.asarray(result.low_confidence, bool).copy()
+                _take_result(layer, result)
         for layer in self.layers:
             self.layerset.insert(layer.copy())
 

@@ -207,6 +207,12 @@ def _range(prep: PreparedRadargram, start: int | None, stop: int | None) -> tupl
     return first, last
 
 
+def _unbounded(prep: PreparedRadargram) -> tuple[np.ndarray, np.ndarray]:
+    """Row bounds that allow every row of every trace: ``(lo, hi)`` int ``[trace]``."""
+    lo = np.zeros(prep.n_traces, dtype=np.int64)
+    return lo, np.full(prep.n_traces, prep.n_samples - 1, dtype=np.int64)
+
+
 def _row_bounds(
     prep: PreparedRadargram, barriers: Any, seed: tuple[int, int]
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -215,8 +221,7 @@ def _row_bounds(
     Each barrier keeps the layer on the side where the seed is; a barrier without a pick at the
     seed trace is judged at its pick nearest to the seed trace.
     """
-    lo = np.zeros(prep.n_traces, dtype=np.int64)
-    hi = np.full(prep.n_traces, prep.n_samples - 1, dtype=np.int64)
+    lo, hi = _unbounded(prep)
     if barriers is None:
         return lo, hi
     rows = np.atleast_2d(np.asarray(barriers))
@@ -600,7 +605,7 @@ def _trace_stack(
             return None
         return result.picks, result
 
-    free = (np.zeros(prep.n_traces, dtype=np.int64), np.full(prep.n_traces, prep.n_samples - 1))
+    free = _unbounded(prep)
     for j, steered in enumerate(_map(lambda j: bounded(j, *free), range(len(group)), workers)):
         if steered is not None:
             results[group[j]] = steered[1]
@@ -665,7 +670,7 @@ def trace_layer_in_stack(
         result = _trace_global(prep, seed, [], windows, *span, polarity, lo, hi, False, guide)
         return None if result.status != "ok" and alone.status == "ok" else result
 
-    free = (np.zeros(prep.n_traces, dtype=np.int64), np.full(prep.n_traces, prep.n_samples - 1))
+    free = _unbounded(prep)
     result = steered(*free) or alone
     picks[new] = result.picks
     anchors = [[(t, int(row))] for row in fixed[:, t]] + [[seed]]

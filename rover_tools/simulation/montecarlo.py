@@ -13,7 +13,6 @@ import csv
 import dataclasses
 import os
 import signal
-import threading
 from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -23,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from alps_app.atomic import atomic_write
+from alps_app.interrupts import signal_handled
 from alps_app.progress import Task, ensure_task
 from rover_tools.errors import ParameterError, RoverToolsError
 from rover_tools.simulation.engine import simulate
@@ -210,17 +210,9 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-@contextlib.contextmanager
-def _workers_ignore_interrupts() -> Iterator[None]:
+def _workers_ignore_interrupts() -> contextlib.AbstractContextManager[None]:
     """Ignore SIGINT while worker processes are started, so that they inherit it ignored."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
+    return signal_handled(signal.SIGINT, signal.SIG_IGN)
 
 
 class _InterruptLatch:
@@ -249,14 +241,8 @@ def _interrupt_latch() -> Iterator[_InterruptLatch]:
     """Catch SIGINT with an :class:`_InterruptLatch` while the runs are collected (main thread
     only: elsewhere no signal arrives, and cancellation goes through the task)."""
     latch = _InterruptLatch()
-    if threading.current_thread() is not threading.main_thread():
+    with signal_handled(signal.SIGINT, latch.handle):
         yield latch
-        return
-    previous = signal.signal(signal.SIGINT, latch.handle)
-    try:
-        yield latch
-    finally:
-        signal.signal(signal.SIGINT, previous)
 
 
 def _collected(
