@@ -2,14 +2,16 @@
 
 Usage::
 
-    python benchmarks/accuracy_tracer.py [--mode global|alps] [--hard-seeds 4] [--alone]
+    python benchmarks/accuracy_tracer.py [--mode global|alps] [--hard-seeds 4 | 4:8] [--alone]
 
 Sample transect: every layer seeded on its true row at trace 500 of ``transect_001.DZT`` with
 the GUI defaults (raw data, N/H/P 200/20/4) and propagated through the three files; per file,
 the fraction of traces within 2 rows of the truth of the worst resolvable layer and the number
 of resolvable layers that ever sit closer to a neighbour's truth than to their own.
 
-Hard synthetic (:func:`alps_app.synthetic.synthetic_close_firn`, seeds ``0..K-1``, 2000 traces):
+Hard synthetic (:func:`alps_app.synthetic.synthetic_close_firn`, 2000 traces; ``--hard-seeds K``
+takes seeds ``0..K-1``, ``--hard-seeds A:B`` seeds ``A..B-1``, e.g. ``4:8`` held out from the
+seeds ``0..3`` the tracer was tuned on):
 every layer seeded on its true peak at the trace nearest trace 1000 where its amplitude is at
 least its median (where a user sees it and clicks; a seed inside a fade to 10 % of the layer's
 strength starts on noise); over the resolvable layers, the fraction of
@@ -64,10 +66,22 @@ def sample_transect(mode: str) -> None:
     print(f"  resolvable layers: {flags}")
 
 
-def hard_synthetic(mode: str, n_seeds: int, joint: bool = True) -> None:
+def seed_range(text: str) -> range:
+    """Seeds of ``--hard-seeds``: ``K`` for ``0..K-1``, ``A:B`` for ``A..B-1``."""
+    first, sep, stop = text.partition(":")
+    try:
+        seeds = range(int(first), int(stop)) if sep else range(int(first))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not K or A:B: {text!r}") from None
+    if not seeds:
+        raise argparse.ArgumentTypeError(f"no seeds in {text!r}")
+    return seeds
+
+
+def hard_synthetic(mode: str, seeds: range, joint: bool = True) -> None:
     within, n_layers, following = [], 0, 0
     flags = FlagScore()
-    for seed in range(n_seeds):
+    for seed in seeds:
         rg, truth = synthetic_close_firn(seed=seed)
         seeds = [truth.visible_seed(k, rg.n_traces // 2) for k in range(truth.n_layers)]
         results = trace_layers(PreparedRadargram(rg.data), seeds, mode=mode, joint=joint)
@@ -89,12 +103,13 @@ def hard_synthetic(mode: str, n_seeds: int, joint: bool = True) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mode", default="global", choices=("global", "alps"))
-    ap.add_argument("--hard-seeds", type=int, default=4)
+    ap.add_argument("--hard-seeds", type=seed_range, default=range(4), metavar="K|A:B")
     ap.add_argument("--alone", action="store_true", help="hard synthetic: each layer alone")
     args = ap.parse_args(argv)
     print(f"sample transect, mode {args.mode}, GUI defaults, seeded at trace 500:")
     sample_transect(args.mode)
-    print(f"hard synthetic (synthetic_close_firn seeds 0..{args.hard_seeds - 1}), {args.mode}:")
+    seeds = args.hard_seeds
+    print(f"hard synthetic (synthetic_close_firn seeds {seeds[0]}..{seeds[-1]}), {args.mode}:")
     hard_synthetic(args.mode, args.hard_seeds, joint=not args.alone)
     return 0
 

@@ -19,7 +19,9 @@ layers of a file traced together (:func:`alps_app.picking.tracer.trace_layers`):
    between their neighbours (:func:`joint_picks`): at least :data:`SEPARATION_ROWS` rows below
    every layer above and above every layer below (their trusted picks, or all picks of a layer
    already retraced), and on the right side of every layer's seed and pins, as barriers. A
-   layer that already keeps its place is not retraced.
+   layer that already keeps its place is not retraced. The same again least confident
+   first; each run of adjacent layers the two stacks place differently is taken from the one
+   in which it jumps less (:func:`conflict_choice`).
 
 The separation and the jump test assume crests of one polarity about a period apart or more
 (10 rows and more at 400 MHz and the GreenTrACS sample interval).
@@ -396,12 +398,6 @@ def trusted_picks(picks: np.ndarray, seed_traces: Sequence[int]) -> np.ndarray:
     return out
 
 
-def jump_traces(picks: np.ndarray) -> int:
-    """Number of (layer, trace) where a layer moved off the stack's slope by
-    :data:`JUMP_ROWS` or more within :data:`JUMP_TRACES` (:func:`stack_moves`)."""
-    return int(np.sum(np.abs(np.nan_to_num(stack_moves(picks))) >= JUMP_ROWS))
-
-
 def joint_picks(
     picks: np.ndarray,
     anchors: Sequence[Sequence[tuple[int, int]]],
@@ -412,10 +408,12 @@ def joint_picks(
     """Keep each layer's lone trace up to its first jump off the stack's shape, then retrace
     the layers that leave their place in the stack beyond it, one after the other.
 
-    The layers are retraced most confident first, and again least confident first; of the two
-    stacks, the one with fewer jumps off the stack's slope (:func:`jump_traces`) is kept: where
-    two layers compete for one crest beyond their trusted stretches, the one retraced first
-    takes it, and the wrong choice leaves the other one jumping.
+    The layers are retraced most confident first, and again least confident first: where two
+    layers compete for one crest beyond their trusted stretches, the one retraced first takes
+    it, and the wrong choice leaves the other one jumping. Each run of layers (adjacent in
+    depth) that the two stacks place differently is taken from the stack in which it jumps
+    less off the stack's slope (:func:`conflict_choice`): the competitions in different
+    parts of a file are decided each on its own.
 
     Parameters
     ----------
@@ -442,7 +440,7 @@ def joint_picks(
     order = depth_order(picks, [a[0] for a in anchors])
     trusted = trusted_picks(picks, [a[0][0] for a in anchors])
     todo = [k for k in range(n_layers) if np.any(trusted[k] != picks[k])]
-    best: tuple[int, np.ndarray, dict[int, Any]] | None = None
+    stacks: list[tuple[np.ndarray, dict[int, Any]]] = []
     for sign in (-1.0, 1.0):
         current = picks.copy()
         accepted = dict(enumerate(trusted))
@@ -453,11 +451,39 @@ def joint_picks(
             if new is not None:
                 current[k], done[k] = new
             accepted[k] = current[k]
-        jumps = jump_traces(current)
-        if best is None or jumps < best[0]:
-            best = (jumps, current, done)
+        stacks.append((current, done))
         if not done:
             break
-    assert best is not None
-    picks[:] = best[1]
-    return best[2]
+    first, first_done = stacks[0]
+    chosen, chosen_done = first.copy(), dict(first_done)
+    if len(stacks) == 2:
+        second, second_done = stacks[1]
+        for run in conflict_choice(first, second, order):
+            for k in run:
+                chosen[k] = second[k]
+                chosen_done.pop(k, None)
+                if k in second_done:
+                    chosen_done[k] = second_done[k]
+    picks[:] = chosen
+    return chosen_done
+
+
+def conflict_choice(first: np.ndarray, second: np.ndarray, order: np.ndarray) -> list[list[int]]:
+    """The runs of layers (consecutive in depth ``order``) whose picks differ between two
+    stacks ``first`` and ``second`` (int ``[layer, trace]``) and that jump less off the
+    stack's slope in ``second`` (fewer traces where a layer of the run moved
+    :data:`JUMP_ROWS` or more within :data:`JUMP_TRACES` beyond the others, see
+    :func:`stack_moves`; a tie keeps ``first``). A layer placed alike in both bounds the
+    layers above and below it alike, so the runs between such layers are independent."""
+    differ = np.any(first != second, axis=1)
+    jumps = [np.abs(np.nan_to_num(stack_moves(s))) >= JUMP_ROWS for s in (first, second)]
+    runs: list[list[int]] = []
+    run: list[int] = []
+    for k in [*order.tolist(), -1]:
+        if k >= 0 and differ[k]:
+            run.append(k)
+            continue
+        if run and jumps[1][run].sum() < jumps[0][run].sum():
+            runs.append(run)
+        run = []
+    return runs

@@ -59,15 +59,16 @@ def test_flags_point_at_the_wrong_traces(traced):
 FULL_SIZE = {
     # seed: (mean fraction within 2 samples, layers following a neighbour) reached
     0: (0.995, 0),
-    2: (0.985, 2),
+    2: (0.99, 1),
 }
 """Seeds at full size (1024 x 2000), every layer seeded. Seed 0: a layer fading beside its
 stronger neighbour after a noise burst; alone 91 % within 2 samples and 8 of 30 layers
 following a neighbour; together, retracing the stronger one first left the fading one on the
-other's crest (98.3 %, 1 layer): the order with fewer jumps off the stack (99.97 %, 0) is
-kept. Seed 2: a noise burst over all depths on a steep section (traces 1827-1910) that each
-layer alone crosses flat, coming out on another reflector (82 % within 2 samples, 20 of 32
-layers following a neighbour); together 99 % and 2."""
+other's crest (98.3 %, 1 layer): the stack with fewer jumps off the stack's slope there
+(99.97 %, 0) is kept. Seed 2: a noise burst over all depths on a steep section (traces
+1827-1910) that each layer alone crosses flat, coming out on another reflector (82 % within 2
+samples, 20 of 32 layers following a neighbour); together 99.5 % and 1 (99.1 % and 2 when
+one retrace order was kept for the whole file)."""
 
 
 @pytest.fixture(scope="module", params=sorted(FULL_SIZE))
@@ -90,3 +91,26 @@ def test_full_size_radargrams_are_held(full_size):
         following += int(np.sum((on_other <= 2) & (err > 4)) >= 20)
     assert np.mean(within) >= least_within
     assert following <= most_following
+
+
+HELD_OUT = [(8, 12)]
+"""Full-size seeds held out from the tuning of the joint tracing (seeds 0-3): every layer
+seeded, the acceptance of issue 11 over the resolvable layers of the set together."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seeds", HELD_OUT, ids=lambda s: f"seeds{s[0]}-{s[1] - 1}")
+def test_held_out_radargrams_meet_the_acceptance(seeds):
+    within, following = [], 0
+    for seed in range(*seeds):
+        rg, truth = synthetic_close_firn(seed=seed)
+        starts = [truth.visible_seed(k, 1000) for k in range(truth.n_layers)]
+        results = trace_layers(PreparedRadargram(rg.data), starts)
+        for k in np.flatnonzero(truth.resolvable):
+            picks, rows = results[k].picks, truth.peak_rows
+            err = np.abs(picks - rows[k])
+            within.append(np.mean((picks >= 0) & (err <= 2)))
+            on_other = np.abs(np.delete(rows, k, axis=0) - picks).min(axis=0)
+            following += int(np.sum((on_other <= 2) & (err > 4)) >= 20)
+    assert np.mean(within) >= 0.95
+    assert following <= len(within) / 20

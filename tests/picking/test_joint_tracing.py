@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 
 from alps_app.picking.joint_tracing import (
+    JUMP_ROWS,
     SEPARATION_ROWS,
+    conflict_choice,
     depth_order,
     stack_moves,
     stack_shifts,
@@ -113,6 +115,22 @@ def test_stack_shifts_outvote_a_window_on_a_wrong_crest():
     curves[2] = 0.6 * curves[2] + np.exp(-(((shifts - 12) / 3.0) ** 2))
     rows = np.array([100, 112, 125, 137, 150])
     np.testing.assert_array_equal(stack_shifts(curves, rows, reach), [-10] * 5)
+
+
+def test_each_conflict_is_taken_from_the_stack_where_it_does_not_jump():
+    """Five flat layers 12 rows apart in two retraced stacks that differ in two places: in the
+    first stack the top layer jumps onto its neighbour's crest at trace 100, in the second
+    the bottom one does at trace 300; the layers between are alike. The top layer comes from
+    the second stack, the bottom one stays from the first."""
+    rows = np.repeat(np.arange(100, 160, 12)[:, None], 400, axis=1)
+    first, second = rows.copy(), rows.copy()
+    first[0, 100:] += 12
+    second[4, 300:] -= 12
+    assert JUMP_ROWS <= 12
+    order = np.arange(5)
+    assert conflict_choice(first, second, order) == [[0]]
+    assert conflict_choice(second, first, order) == [[4]]
+    assert conflict_choice(first, first, order) == []
 
 
 def test_pins_are_kept_and_bound_the_neighbours(fading_beside_strong):
