@@ -162,9 +162,10 @@ def _peak_cost(trace, offs, band, polarity, amp, out):
             out[i] = min(out[i], c)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=True)
 def _window_moments(x, count, n, mean, inv_std):
-    """Mean and inverse standard deviation of ``x[i : i + n]`` for ``i < count`` (sliding sums).
+    """Mean and inverse standard deviation of ``x[i : i + n]`` for ``i < count`` (sliding sums;
+    ``x`` holds at least ``count + n - 1`` samples).
 
     The inverse is 0 for windows whose standard deviation is below ``1e-6`` of their RMS (constant
     windows, where the sliding sums leave only rounding noise).
@@ -174,41 +175,53 @@ def _window_moments(x, count, n, mean, inv_std):
     for k in range(n):
         s1 += x[k]
         s2 += x[k] * x[k]
+    # the sums slid along (in mean and inv_std), then the moments of all windows at once
+    mean[0], inv_std[0] = s1, s2
+    for i in range(1, count):
+        enter, leave = x[i - 1 + n], x[i - 1]
+        s1 += enter - leave
+        s2 += enter * enter - leave * leave
+        mean[i], inv_std[i] = s1, s2
+    inv_n = 1.0 / n
     for i in range(count):
-        mean[i] = s1 / n
-        power = max(s2 / n, 0.0)
-        var = power - mean[i] * mean[i]
+        m = mean[i] * inv_n
+        power = max(inv_std[i] * inv_n, 0.0)
+        var = power - m * m
+        mean[i] = m
         inv_std[i] = 1.0 / np.sqrt(var) if var > 1e-12 * power else 0.0
-        if i + n < x.size:
-            s1 += x[i + n] - x[i]
-            s2 += x[i + n] * x[i + n] - x[i] * x[i]
 
 
 @njit(cache=True, nogil=True)
 def _padded(trace, first, count, out):
     """``out[i] = trace[first + i]``, 0 outside the trace."""
     n = trace.size
+    if first >= 0 and first + count <= n:
+        out[:count] = trace[first : first + count]
+        return
     for i in range(count):
         k = first + i
         out[i] = trace[k] if 0 <= k < n else 0.0
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=True)
 def _sliding_products(a, b, count, m, n_shift, out):
     """``out[i, j] = sum(a[i + k] * b[i + k + j] for k < m)`` for ``i < count``, ``j < n_shift``:
     the first row summed, the next ones slid by one sample (add the entering product, remove the
     leaving one)."""
     for j in range(n_shift):
-        out[0, j] = 0.0
-    for k in range(m):
-        x = a[k]
-        for j in range(n_shift):
-            out[0, j] += x * b[k + j]
+        total = 0.0
+        for k in range(m):
+            total += a[k] * b[k + j]
+        out[0, j] = total
     for i in range(1, count):
         x_add = a[i - 1 + m]
         x_rem = a[i - 1]
+        previous = out[i - 1]
+        row = out[i]
+        entering = b[i - 1 + m : i - 1 + m + n_shift]
+        leaving = b[i - 1 : i - 1 + n_shift]
         for j in range(n_shift):
-            out[i, j] = out[i - 1, j] + (x_add * b[i - 1 + m + j] - x_rem * b[i - 1 + j])
+            row[j] = previous[j] + (x_add * entering[j] - x_rem * leaving[j])
 
 
 @njit(cache=True, nogil=True, fastmath={"nnan", "nsz"})
@@ -228,7 +241,7 @@ def _dissimilarity(
     n_shift = 2 * half_h + 1
     n = 2 * half_n
     span = band + n
-    a, b, ma, sa, mb, sb, sab, ma2, sa2, mb2, sb2, sab2 = bufs
+    a, b, ma, sa, mb, sb, sab, ma2, sa2, mb2, sb2, sab2, rho = bufs
     _padded(prev, offs - half_n, span, a)
     _padded(cur, offs - half_n - half_h, span + 2 * half_h, b)
     _window_moments(a, band, n, ma, sa)
@@ -239,34 +252,31 @@ def _dissimilarity(
     _window_moments(b[c0:], band + 2 * half_h, m, mb2, sb2)
     _sliding_products(a, b, band, n, n_shift, sab)
     _sliding_products(a[c0:], b[c0:], band, m, n_shift, sab2)
+    inv_n = 1.0 / n
+    inv_m = 1.0 / m
     for i in range(band):
-        # the local windows first, with out[i] as scratch
         m_i, s_i = ma2[i], sa2[i]
-        for j in range(n_shift):
-            out[i, j] = (sab2[i, j] / m - m_i * mb2[i + j]) * s_i * sb2[i + j]
         best = 0.0
         for j in range(n_shift):
-            best = out[i, j] if out[i, j] > best else best
+            best = max(best, (sab2[i, j] * inv_m - m_i * mb2[i + j]) * s_i * sb2[i + j])
         local[i] = min(best, 1.0)
         m_i, s_i = ma[i], sa[i]
-        for j in range(n_shift):
-            rho = (sab[i, j] / n - m_i * mb[i + j]) * s_i * sb[i + j]
-            rho = rho if rho > -1.0 else -1.0
-            out[i, j] = rho if rho < 1.0 else 1.0
         top = -1.0
         for j in range(n_shift):
-            top = out[i, j] if out[i, j] > top else top
+            r = (sab[i, j] * inv_n - m_i * mb[i + j]) * s_i * sb[i + j]
+            rho[j] = min(max(r, -1.0), 1.0)
+            top = max(top, rho[j])
         jt = 0
-        while out[i, jt] != top:
+        while rho[jt] != top:
             jt += 1
         frac = 0.0
         if 0 < jt < n_shift - 1:
-            curv = out[i, jt - 1] - 2.0 * top + out[i, jt + 1]
+            curv = rho[jt - 1] - 2.0 * top + rho[jt + 1]
             if curv < 0.0:
-                frac = min(max(0.5 * (out[i, jt - 1] - out[i, jt + 1]) / curv, -0.5), 0.5)
+                frac = min(max(0.5 * (rho[jt - 1] - rho[jt + 1]) / curv, -0.5), 0.5)
         slope[i] = jt - half_h + frac
         for j in range(n_shift):
-            out[i, j] = top - out[i, j]
+            out[i, j] = top - rho[j]
         coherence[i] = min(max(top, 0.0), 1.0)
 
 
@@ -317,6 +327,7 @@ def _chunk(
     offs = np.empty(n_steps + 1, dtype=np.int64)
     deficit = np.empty(band)
     trust = np.empty(band)
+    best_j = np.empty(band, dtype=np.int64)
     memo_trace, memo_offs, memo_dis, memo_coh, memo_dip, memo_lcoh = memo
     # penalty[m]: cost of a step deviating by m - 2 H/2 rows from the guide's drift
     deviation = np.abs(np.arange(4 * half_h + 1) - 2 * half_h)
@@ -327,7 +338,7 @@ def _chunk(
     bufs = (np.empty(span), np.empty(span + h), np.empty(band), np.empty(band),
             np.empty(band + h), np.empty(band + h), np.empty((band, n_shift)),
             np.empty(band), np.empty(band), np.empty(band + h), np.empty(band + h),
-            np.empty((band, n_shift)))  # fmt: skip
+            np.empty((band, n_shift)), np.empty(n_shift))  # fmt: skip
     offs[0] = r0 - width
     acc[0, width] = 0.0
     done = 0
@@ -359,19 +370,30 @@ def _chunk(
         choice = back[k]
         pen0 = half_h - drift
         for i in range(band):
-            # state ip reaches i with shift index j = i - ip + delta + half_h in 0..H
-            base = i + delta + half_h
-            peak = PEAK_WEIGHT * deficit[i]
-            best = _INF
-            best_j = half_h
-            for ip in range(max(0, base - h), min(band, base + 1)):
-                j = base - ip
-                v = acc[k - 1, ip] + trust[ip] * (dis[ip, j] + peak) + penalty[pen0 + j]
-                if v < best:
-                    best = v
-                    best_j = j
-            row[i] = best
-            choice[i] = best_j - half_h
+            deficit[i] *= PEAK_WEIGHT
+            best_j[i] = half_h
+        # state ip reaches i = ip + j - delta - H/2 with shift index j in 0..H; predecessors
+        # are visited in increasing order, so a tie keeps the lowest one
+        for ip in range(band):
+            start = acc[k - 1, ip]
+            if start == _INF:
+                continue
+            w = trust[ip]
+            shift0 = delta + half_h - ip
+            j0, j1 = max(0, shift0), min(h, band - 1 + shift0) + 1
+            step_dis = dis[ip, j0:j1]
+            step_pen = penalty[pen0 + j0 : pen0 + j1]
+            peak = deficit[j0 - shift0 : j1 - shift0]
+            reached = row[j0 - shift0 : j1 - shift0]
+            reached_j = best_j[j0 - shift0 : j1 - shift0]
+            for q in range(j1 - j0):
+                v = start + w * (step_dis[q] + peak[q]) + step_pen[q]
+                old = reached[q]
+                better = v < old
+                reached[q] = v if better else old
+                reached_j[q] = j0 + q if better else reached_j[q]
+        for i in range(band):
+            choice[i] = best_j[i] - half_h
         best_now = -1
         for i in range(band):
             r = offs[k] + i
@@ -456,7 +478,7 @@ def _memo(n_traces: int, h: int) -> tuple[np.ndarray, ...]:
     slot_bytes = 8 * (band * (h + 4) + 2)
     slots = max(1, min(n_traces, MEMO_BYTES // slot_bytes))
     empty = np.full(slots, -1, dtype=np.int64)
-    return (empty, empty.copy(), np.empty((slots, band, h + 1)), np.empty((slots, band)),
+    return (empty, empty.copy(), np.empty((slots, band, h + 1), dtype=np.float32), np.empty((slots, band)),
             np.empty((slots, band)), np.empty((slots, band)))  # fmt: skip
 
 
