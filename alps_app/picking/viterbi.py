@@ -96,6 +96,10 @@ MEMO_BYTES = 256 * 2**20
 """Most memory (bytes) kept of the dissimilarity of each step, so that the second pass and the
 overlap of consecutive chunks reuse it where they place the band of a trace at the same rows."""
 
+MEMO_MARGIN = 2
+"""Rows stored beyond each side of a step's band, so that a later band of the same trace
+shifted by up to this many rows (the second pass, a chunk's overlap) reuses the step."""
+
 _INF = np.inf
 
 
@@ -276,7 +280,7 @@ def _dissimilarity(
                 frac = min(max(0.5 * (rho[jt - 1] - rho[jt + 1]) / curv, -0.5), 0.5)
         slope[i] = jt - half_h + frac
         for j in range(n_shift):
-            out[i, j] = top - rho[j]
+            out[j, i] = top - rho[j]
         coherence[i] = min(max(top, 0.0), 1.0)
 
 
@@ -328,17 +332,20 @@ def _chunk(
     deficit = np.empty(band)
     trust = np.empty(band)
     best_j = np.empty(band, dtype=np.int64)
+    before = np.empty(band)
+    reach_cost = np.empty(band)
     memo_trace, memo_offs, memo_dis, memo_coh, memo_dip, memo_lcoh = memo
     # penalty[m]: cost of a step deviating by m - 2 H/2 rows from the guide's drift
     deviation = np.abs(np.arange(4 * half_h + 1) - 2 * half_h)
     fast = np.maximum(deviation - p // 2, 0) / half_h
     penalty = SHIFT_WEIGHT * deviation / half_h + JUMP_WEIGHT * fast * fast
-    span = band + 2 * half_n
+    stored = band + 2 * MEMO_MARGIN
+    span = stored + 2 * half_n
     half_l = max(min(half_n // LOCAL_DIVISOR, half_n), 1)
-    bufs = (np.empty(span), np.empty(span + h), np.empty(band), np.empty(band),
-            np.empty(band + h), np.empty(band + h), np.empty((band, n_shift)),
-            np.empty(band), np.empty(band), np.empty(band + h), np.empty(band + h),
-            np.empty((band, n_shift)), np.empty(n_shift))  # fmt: skip
+    bufs = (np.empty(span), np.empty(span + h), np.empty(stored), np.empty(stored),
+            np.empty(stored + h), np.empty(stored + h), np.empty((stored, n_shift)),
+            np.empty(stored), np.empty(stored), np.empty(stored + h), np.empty(stored + h),
+            np.empty((stored, n_shift)), np.empty(n_shift))  # fmt: skip
     offs[0] = r0 - width
     acc[0, width] = 0.0
     done = 0
@@ -354,12 +361,18 @@ def _chunk(
         offs[k] = centre - width
         delta = offs[k] - offs[k - 1]
         slot = t % memo_trace.size
-        dis, coh, dip, lcoh = memo_dis[slot], memo_coh[slot], memo_dip[slot], memo_lcoh[slot]
-        if memo_trace[slot] != t or memo_offs[slot] != offs[k - 1]:
-            _dissimilarity(data[tp], data[t], offs[k - 1], band, half_n, half_h, half_l, bufs,
-                           dis, coh, dip, lcoh)  # fmt: skip
+        d = offs[k - 1] - memo_offs[slot] + MEMO_MARGIN
+        if memo_trace[slot] != t or not 0 <= d <= 2 * MEMO_MARGIN:
+            _dissimilarity(data[tp], data[t], offs[k - 1] - MEMO_MARGIN, stored, half_n, half_h,
+                           half_l, bufs, memo_dis[slot], memo_coh[slot], memo_dip[slot],
+                           memo_lcoh[slot])  # fmt: skip
             memo_trace[slot] = t
             memo_offs[slot] = offs[k - 1]
+            d = MEMO_MARGIN
+        dis = memo_dis[slot]
+        coh = memo_coh[slot, d : d + band]
+        dip = memo_dip[slot, d : d + band]
+        lcoh = memo_lcoh[slot, d : d + band]
         _peak_cost(data[t], offs[k], band, polarity, amp, deficit)
         clear = 0.0
         for ip in range(band):
@@ -372,27 +385,30 @@ def _chunk(
         for i in range(band):
             deficit[i] *= PEAK_WEIGHT
             best_j[i] = half_h
-        # state ip reaches i = ip + j - delta - H/2 with shift index j in 0..H; predecessors
-        # are visited in increasing order, so a tie keeps the lowest one
-        for ip in range(band):
-            start = acc[k - 1, ip]
-            if start == _INF:
+            before[i] = acc[k - 1, i]
+            reach_cost[i] = _INF
+        # state ip reaches i = ip + j - delta - H/2 with shift index j in 0..H: for each j, all
+        # predecessors at once; a tie keeps the lowest predecessor (the last j to reach i)
+        for j in range(n_shift):
+            to = j - delta - half_h
+            ip0, ip1 = max(0, -to), min(band, band - to)
+            if ip1 <= ip0:
                 continue
-            w = trust[ip]
-            shift0 = delta + half_h - ip
-            j0, j1 = max(0, shift0), min(h, band - 1 + shift0) + 1
-            step_dis = dis[ip, j0:j1]
-            step_pen = penalty[pen0 + j0 : pen0 + j1]
-            peak = deficit[j0 - shift0 : j1 - shift0]
-            reached = row[j0 - shift0 : j1 - shift0]
-            reached_j = best_j[j0 - shift0 : j1 - shift0]
-            for q in range(j1 - j0):
-                v = start + w * (step_dis[q] + peak[q]) + step_pen[q]
+            start = before[ip0:ip1]
+            w = trust[ip0:ip1]
+            step_dis = dis[j, d + ip0 : d + ip1]
+            peak = deficit[ip0 + to : ip1 + to]
+            reached = reach_cost[ip0 + to : ip1 + to]
+            reached_j = best_j[ip0 + to : ip1 + to]
+            pen = penalty[pen0 + j]
+            for q in range(ip1 - ip0):
+                v = start[q] + w[q] * (step_dis[q] + peak[q]) + pen
                 old = reached[q]
-                better = v < old
+                better = v <= old
                 reached[q] = v if better else old
-                reached_j[q] = j0 + q if better else reached_j[q]
+                reached_j[q] = j if better else reached_j[q]
         for i in range(band):
+            row[i] = reach_cost[i]
             choice[i] = best_j[i] - half_h
         best_now = -1
         for i in range(band):
@@ -474,12 +490,12 @@ def _memo(n_traces: int, h: int) -> tuple[np.ndarray, ...]:
     ``coherence``, ``slope`` and ``local`` of :func:`_dissimilarity` (trace -1: empty). One slot
     per trace up to :data:`MEMO_BYTES` (pages are only touched for the traces traced); fewer
     slots only mean fewer reuses (a slot holding another trace is computed again)."""
-    band = 2 * BAND_HALF_WIDTH * (h // 2) + 1
-    slot_bytes = 8 * (band * (h + 4) + 2)
+    stored = 2 * BAND_HALF_WIDTH * (h // 2) + 1 + 2 * MEMO_MARGIN
+    slot_bytes = 4 * stored * (h + 1) + 8 * (3 * stored + 2)
     slots = max(1, min(n_traces, MEMO_BYTES // slot_bytes))
     empty = np.full(slots, -1, dtype=np.int64)
-    return (empty, empty.copy(), np.empty((slots, band, h + 1), dtype=np.float32), np.empty((slots, band)),
-            np.empty((slots, band)), np.empty((slots, band)))  # fmt: skip
+    return (empty, empty.copy(), np.empty((slots, h + 1, stored), dtype=np.float32),
+            np.empty((slots, stored)), np.empty((slots, stored)), np.empty((slots, stored)))  # fmt: skip
 
 
 @njit(cache=True, nogil=True)
