@@ -27,7 +27,7 @@ for deviations beyond ``P/2``)
   coherence in the band (the same correlation over windows of ``N / LOCAL_DIVISOR`` samples):
   where adjacent traces do not correlate (a noise burst) the data terms fade out and the path
   continues along the guide instead of wandering after noise.
-* ``g``, the guide's drift (dip steering, :func:`_dip_guide`): the layer is traced twice; the
+* ``g``, the guide's drift (dip steering, :class:`_DipGuide`): the layer is traced twice; the
   first pass (``g = 0``) measures the local slope (the shift of best correlation between
   adjacent traces, sub-sample), which is averaged along track weighted by coherence and
   summed into a guide curve. The linear penalty prices the path's deviation from that slope,
@@ -42,14 +42,22 @@ allowed by barriers. Towards a pinned point the band centre is kept inside the c
 which the pin can still be reached. Horizon: each dynamic-programming chunk looks ``HORIZON``
 traces ahead and commits ``COMMIT`` of them (see :func:`_segment`). Anchors (the seed and the
 pinned points) split the layer into segments: a backward segment from the first anchor, pinned
-segments between anchors and a forward segment from the last one. Picks are the extremum of the
-raw trace within ``P/2`` rows of the path, inside the barrier limits; anchors are picked exactly
-at their local raw peak.
+segments between anchors and a forward segment from the last one; each is guided by the slope
+of its own first pass. Picks are the extremum of the raw trace within ``P/2`` rows of the path,
+inside the barrier limits; anchors are picked exactly at their local raw peak.
+
+Speed: the dissimilarity of a step is kept (:func:`_memo`) for the second pass and the overlap
+of chunks; long segments run in parallel threads, and the second pass of a long segment runs in
+a thread of its own a few chunks behind its first pass (:class:`_DipGuide`); the picks are the
+same as those of one segment and one pass after the other.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 from numba import njit
@@ -450,7 +458,22 @@ def _chunk(
 
 
 def _segment(
-    data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp, guide, out, memo
+    data,
+    t0,
+    step,
+    n_steps,
+    r0,
+    end_row,
+    lo,
+    hi,
+    windows,
+    polarity,
+    amp,
+    guide,
+    out,
+    memo,
+    ready=None,
+    committed=None,
 ) -> int:
     """Run :func:`_chunk` with a receding horizon over one segment.
 
@@ -460,12 +483,16 @@ def _segment(
     them. After each chunk the reference amplitude ``amp`` is re-estimated along the committed
     path, so that a layer fading slowly along track keeps its own reference instead of losing to
     a stronger neighbour. ``out`` holds the per-trace ``path``, ``cost``, ``margin`` and
-    ``coherence`` arrays to fill. Returns the number of steps done.
+    ``coherence`` arrays to fill. ``ready(k)``, if given, is called before a chunk that needs
+    the guide up to step ``k``; ``committed(k)`` after each chunk, with the steps committed so
+    far. Returns the number of steps done.
     """
     k0, row = 0, r0
     while True:
         todo = n_steps - k0
         n_chunk = min(HORIZON, todo)
+        if ready is not None:
+            ready(k0 + n_chunk)
         rows = np.full(n_chunk + 1, -1, dtype=np.int64)
         per_step = [np.full(n_chunk + 1, np.nan) for _ in range(4)]
         pin_steps = todo if end_row >= 0 else -1
@@ -480,11 +507,13 @@ def _segment(
         amp = _path_reference(data, idx, rows[first : keep + 1], polarity, amp)
         k0 += keep
         row = int(rows[keep])
+        if committed is not None:
+            committed(k0)
         if done < n_chunk or k0 == n_steps:
             return k0
 
 
-def _memo(n_traces: int, h: int) -> tuple[np.ndarray, ...]:
+def _memo(n_traces: int, h: int, budget: int = MEMO_BYTES) -> tuple[np.ndarray, ...]:
     """Store of the dissimilarity outputs of a trace's step, for both passes of
     :func:`trace_path`: per slot ``trace % slots``, the trace, the band's first row, ``out``,
     ``coherence``, ``slope`` and ``local`` of :func:`_dissimilarity` (trace -1: empty). One slot
@@ -492,10 +521,10 @@ def _memo(n_traces: int, h: int) -> tuple[np.ndarray, ...]:
     slots only mean fewer reuses (a slot holding another trace is computed again)."""
     stored = 2 * BAND_HALF_WIDTH * (h // 2) + 1 + 2 * MEMO_MARGIN
     slot_bytes = 4 * stored * (h + 1) + 8 * (3 * stored + 2)
-    slots = max(1, min(n_traces, MEMO_BYTES // slot_bytes))
+    slots = max(1, min(n_traces, budget // slot_bytes))
     empty = np.full(slots, -1, dtype=np.int64)
-    return (empty, empty.copy(), np.empty((slots, h + 1, stored), dtype=np.float32),
-            np.empty((slots, stored)), np.empty((slots, stored)), np.empty((slots, stored)))  # fmt: skip
+    per_row = [np.empty((slots, stored)) for _ in range(3)]
+    return (empty, empty.copy(), np.empty((slots, h + 1, stored), dtype=np.float32), *per_row)
 
 
 @njit(cache=True, nogil=True)
@@ -520,61 +549,228 @@ def _anchor_amplitude(data: np.ndarray, trace: int, row: int, half_n: int, polar
     return rms if rms > 0.0 else 1.0
 
 
-def _run_plan(data, anchors, first, last, lo, hi, windows, polarity, guide, memo):
-    """Trace the segments between and beyond ``anchors`` (see :func:`trace_path`)."""
-    n_traces = data.shape[0]
-    path = np.full(n_traces, -1, dtype=np.int64)
-    cost, margin, coherence, slope = (np.full(n_traces, np.nan) for _ in range(4))
-    notes: list[str] = []
-    plan = [(anchors[0], -1, anchors[0][0] - first, -1)]
-    plan += [(a, 1, b[0] - a[0], b[1]) for a, b in zip(anchors[:-1], anchors[1:])]
-    plan.append((anchors[-1], 1, last - anchors[-1][0], -1))
-    stopped = []
-    for (t0, r0), step, n_steps, end_row in plan:
-        amp = _anchor_amplitude(data, t0, r0, windows[0] // 2, polarity)
-        out = (path, cost, margin, coherence, slope)
-        done = _segment(data, t0, step, n_steps, r0, end_row, lo, hi, windows, polarity, amp,
-                        guide, out, memo)  # fmt: skip
-        stopped.append(done < n_steps)
-        if done < n_steps:
-            end = t0 + step * done
-            notes.append(f"barriers close the band after trace {end}: the path stops there")
-    return path, cost, margin, coherence, slope, stopped, notes
-
-
 GUIDE_SIGMA = 10.0
-"""Gaussian width (traces) over which the guide averages the local slope of the first path."""
+"""Gaussian width (steps) over which the guide averages the local slope of the first path."""
+
+GUIDE_RADIUS = int(4 * GUIDE_SIGMA + 0.5)
+"""Steps on each side over which that average reaches."""
 
 GUIDE_COHERENCE = 0.8
-"""Step coherence from which a trace's slope counts fully in the guide (less: weight falls
+"""Step coherence from which a step's slope counts fully in the guide (less: weight falls
 as the square of the excess over 0.5)."""
 
+PIPELINE_STEPS = 4 * HORIZON
+"""Paths of at least this many steps run each pass of each segment in a thread of its own, the
+second passes a few chunks behind the first (the results are the same as one after the other)."""
 
-def _dip_guide(slope, coherence, anchors):
-    """Integer guide rows: the cumulative local layer slope measured on a first path.
+_GAUSS = np.exp(-0.5 * (np.arange(-GUIDE_RADIUS, GUIDE_RADIUS + 1) / GUIDE_SIGMA) ** 2)
+_GAUSS /= _GAUSS.sum()
 
-    ``slope`` is the shift between adjacent traces where the correlation of their ``N``-sample
-    windows peaks (rows per trace, sub-sample, in the direction of travel of each segment),
-    ``coherence`` that peak. The slope is averaged with a Gaussian of :data:`GUIDE_SIGMA`
-    traces weighted by the coherence (normalised convolution), so that through a noise burst
-    the guide carries the slope of the coherent traces on both sides instead of a flat line:
-    firn layers are nearly conformal, so even a path on a neighbouring reflector measures the
-    right slope. Where nothing is coherent over several sigma the guide is flat.
+
+@dataclass
+class _Segment:
+    """One segment of a path: from anchor ``(t0, r0)`` ``n_steps`` traces in direction ``step``,
+    ending at row ``end_row`` (-1: free end); the per-trace outputs of its (second) pass."""
+
+    t0: int
+    r0: int
+    step: int
+    n_steps: int
+    end_row: int
+    outputs: tuple[np.ndarray, ...] = ()
+    guide: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    guide_steps: int = 0
+    measured_steps: int = 0
+    guide_total: np.ndarray = field(default_factory=lambda: np.zeros(1))
+    done: int = 0
+
+
+@njit(cache=True, nogil=True)
+def _smoothed_slope(slope, weight, kernel, t):
+    """Average of ``slope`` (rows per trace, NaN: not measured) weighted by ``weight`` and the
+    Gaussian ``kernel`` centred on trace ``t`` (normalised convolution; 0 where the weights
+    sum to at most ``1e-3``)."""
+    radius = kernel.size // 2
+    num = 0.0
+    den = 0.0
+    for u in range(max(t - radius, 0), min(t + radius, slope.size - 1) + 1):
+        if not np.isnan(slope[u]):
+            w = weight[u] * kernel[u - t + radius]
+            num += w * slope[u]
+            den += w
+    return num / den if den > 1e-3 else 0.0
+
+
+@njit(cache=True, nogil=True)
+def _integrate_guide(slope, weight, kernel, t0, step, first, last, smooth, total, rows):
+    """Guide rows of steps ``first..last`` of a segment from anchor ``t0`` in direction ``step``
+    (``first >= 1``, the steps before done): the smoothed slope at each trace (``smooth``, NaN
+    where not yet computed) summed by trapezoids from the anchor (``total[0]``: the running
+    sum)."""
+    for q in range(first - 1, last + 1):
+        t = t0 + step * q
+        if np.isnan(smooth[t]):
+            smooth[t] = _smoothed_slope(slope, weight, kernel, t)
+        if q >= first:
+            total[0] += step * 0.5 * (smooth[t] + smooth[t - step])
+            rows[t] = round(total[0])
+
+
+class _DipGuide:
+    """Guides of the second passes of a path: the cumulative local layer slope of its first path.
+
+    The first path's slope at each trace (the shift between adjacent traces where the
+    correlation of their ``N``-sample windows peaks, rows per trace along increasing traces,
+    sub-sample) is averaged with a Gaussian of :data:`GUIDE_SIGMA` traces weighted by the
+    step's coherence (normalised convolution), so that through a noise burst the guide carries
+    the slope of the coherent traces on both sides instead of a flat line: firn layers are
+    nearly conformal, so even a path on a neighbouring reflector measures the right slope.
+    Where nothing is coherent over several sigma the guide is flat. Each segment's guide is
+    that average summed from its anchor. The segments' first passes report each chunk they
+    commit (:meth:`committed`); a second pass waits (:meth:`ready`) until the slopes within
+    :data:`GUIDE_RADIUS` traces of the traces it needs are measured, so it can follow a few
+    chunks behind (the guide is the same as after the whole first pass).
     """
-    from scipy.ndimage import gaussian_filter1d
 
-    t_seed = anchors[0][0]
-    measured = ~np.isnan(slope)
-    forward = np.where(measured, slope, 0.0)
-    # slope[t] is the shift from the previous trace of the segment; backward segments step -1
-    forward[:t_seed] *= -1.0
-    coh = np.nan_to_num(coherence, nan=0.0)
-    weight = np.clip((coh - 0.5) / (GUIDE_COHERENCE - 0.5), 0.0, 1.0) ** 2 * measured
-    num = gaussian_filter1d(forward * weight, GUIDE_SIGMA, mode="constant")
-    den = gaussian_filter1d(weight, GUIDE_SIGMA, mode="constant")
-    smooth = np.where(den > 1e-3, num / np.maximum(den, 1e-3), 0.0)
-    ref = np.concatenate([[0.0], np.cumsum(0.5 * (smooth[1:] + smooth[:-1]))])
-    return np.round(ref - ref[t_seed]).astype(np.int64)
+    def __init__(self, n_traces: int, plan: list[_Segment]) -> None:
+        self.plan = plan
+        self.slope = np.full(n_traces, np.nan)  # along increasing traces; NaN at anchors
+        self.weight = np.zeros(n_traces)
+        self.smooth = np.full(n_traces, np.nan)
+        self.final = np.ones(n_traces, dtype=bool)  # slope known (or never measured)
+        for seg in plan:
+            self.final[seg.t0 + seg.step * np.arange(1, seg.n_steps + 1)] = False
+        for seg in plan:
+            self.final[seg.t0] = True
+        self._failed = False
+        self._changed = threading.Condition()
+
+    def committed(self, seg: _Segment, measured: tuple[np.ndarray, ...], k: int) -> None:
+        """The first pass of ``seg`` has committed steps ``1..k`` into ``measured`` (its
+        per-trace outputs, :func:`_outputs`)."""
+        idx = seg.t0 + seg.step * np.arange(seg.measured_steps + 1, k + 1)
+        seg.measured_steps = k
+        idx = idx[~np.isin(idx, [s.t0 for s in self.plan])]
+        coherence = measured[3][idx]
+        self.slope[idx] = seg.step * measured[4][idx]
+        self.weight[idx] = np.clip((coherence - 0.5) / (GUIDE_COHERENCE - 0.5), 0.0, 1.0) ** 2
+        with self._changed:
+            self.final[idx] = True
+            self._changed.notify_all()
+
+    def finish(self, seg: _Segment, ok: bool) -> None:
+        """The first pass of ``seg`` ended (``ok``: after its last committed chunk)."""
+        with self._changed:
+            self._failed |= not ok
+            self.final[seg.t0 + seg.step * np.arange(1, seg.n_steps + 1)] = True
+            self._changed.notify_all()
+
+    def ready(self, seg: _Segment, k: int) -> None:
+        """Wait until the guide of ``seg`` is known up to step ``k``, and make it."""
+        k = min(k, seg.n_steps)
+        ends = (seg.t0, seg.t0 + seg.step * k)
+        lo = max(min(ends) - GUIDE_RADIUS, 0)
+        hi = max(ends) + GUIDE_RADIUS + 1
+        with self._changed:
+            self._changed.wait_for(lambda: self._failed or bool(self.final[lo:hi].all()))
+            if self._failed:
+                raise RuntimeError("a first pass of the path failed")
+        done = seg.guide_steps
+        if k > done:
+            _integrate_guide(self.slope, self.weight, _GAUSS, seg.t0, seg.step, done + 1, k,
+                             self.smooth, seg.guide_total, seg.guide)  # fmt: skip
+            seg.guide_steps = k
+
+
+def _plan(anchors: list[tuple[int, int]], first: int, last: int) -> list[_Segment]:
+    """The segments of a path: backward from the first anchor, between consecutive anchors
+    (pinned at both ends), forward from the last anchor."""
+    plan = [_Segment(*anchors[0], -1, anchors[0][0] - first, -1)]
+    plan += [_Segment(*a, 1, b[0] - a[0], b[1]) for a, b in zip(anchors[:-1], anchors[1:])]
+    plan.append(_Segment(*anchors[-1], 1, last - anchors[-1][0], -1))
+    return plan
+
+
+def _outputs(n_traces: int) -> tuple[np.ndarray, ...]:
+    """Per-trace ``path``, ``cost``, ``margin``, ``coherence`` and ``slope`` of a pass."""
+    path = np.full(n_traces, -1, dtype=np.int64)
+    return (path, *(np.full(n_traces, np.nan) for _ in range(4)))
+
+
+def _segment_args(seg, data, lo, hi, windows, polarity):
+    """The leading arguments of :func:`_segment` for ``seg`` (with its anchor's amplitude)."""
+    amp = _anchor_amplitude(data, seg.t0, seg.r0, windows[0] // 2, polarity)
+    return (data, seg.t0, seg.step, seg.n_steps, seg.r0, seg.end_row, lo, hi, windows, polarity,
+            amp)  # fmt: skip
+
+
+def _first_pass(seg, args, dip, memo):
+    """Trace ``seg`` with a flat guide, reporting each committed chunk to ``dip``."""
+    measured = _outputs(args[0].shape[0])
+    ok = False
+    try:
+        _segment(*args, np.zeros(args[0].shape[0], dtype=np.int64), measured, memo,
+                 committed=lambda k: dip.committed(seg, measured, k))  # fmt: skip
+        ok = True
+    finally:
+        dip.finish(seg, ok)
+
+
+def _second_pass(seg, args, dip, memo):
+    """Trace ``seg`` along its guide (``dip``: made as the first passes go, else given)."""
+    seg.outputs = _outputs(args[0].shape[0])
+    ready = None if dip is None else (lambda k: dip.ready(seg, k))
+    seg.done = _segment(*args, seg.guide, seg.outputs, memo, ready=ready)
+
+
+def _trace_plan(data, plan, lo, hi, windows, polarity, guide, memo_bytes):
+    """Trace the segments of ``plan`` (see :func:`trace_path`), each with a memo of its own:
+    with ``guide`` given (int64 rows per trace) in one pass, else a first pass with a flat guide
+    measures the slope for the second (:class:`_DipGuide`). Long paths run in threads (the
+    compiled loops release the GIL): every first pass, and every second pass beside them."""
+    n_traces = data.shape[0]
+    total = sum(max(seg.n_steps, 1) for seg in plan)
+    memos = [_memo(seg.n_steps + 1, windows[1], memo_bytes * max(seg.n_steps, 1) // total)
+             for seg in plan]  # fmt: skip
+    args = [_segment_args(seg, data, lo, hi, windows, polarity) for seg in plan]
+    dip = None if guide is not None else _DipGuide(n_traces, plan)
+    for seg in plan:
+        seg.guide = guide if guide is not None else np.zeros(n_traces, dtype=np.int64)
+    jobs = [] if dip is None else [partial(_first_pass, *job, dip, memo)
+                                   for job, memo in zip(zip(plan, args), memos)]  # fmt: skip
+    jobs += [partial(_second_pass, seg, a, dip, memo) for seg, a, memo in zip(plan, args, memos)]
+    # beside the first passes only where no memo slot serves two traces of a segment (else a
+    # first pass could overwrite a step before the second pass reads it)
+    pipelined = total >= PIPELINE_STEPS and all(
+        memo[0].size >= seg.n_steps for seg, memo in zip(plan, memos)
+    )
+    if not pipelined:
+        for job in jobs:
+            job()
+        return
+    with ThreadPoolExecutor(max_workers=len(jobs)) as pool:
+        running = [pool.submit(job) for job in jobs]
+        for future in running:
+            future.result()
+
+
+def _joined(
+    plan: list[_Segment], n_traces: int, given: np.ndarray | None
+) -> tuple[tuple[np.ndarray, ...], np.ndarray]:
+    """The outputs of all segments in per-trace arrays, and the guide: ``given``, or the
+    segments' guides joined into one curve (each shifted to continue the previous one at
+    their common anchor)."""
+    outputs = _outputs(n_traces)
+    guide = np.zeros(n_traces, dtype=np.int64)
+    offset = 0
+    for seg in plan:
+        idx = seg.t0 + seg.step * np.arange(seg.done + 1)
+        for target, values in zip(outputs, seg.outputs):
+            target[idx] = values[idx]
+        guide[idx] = seg.guide[idx] + (offset if seg.step > 0 else 0)
+        if seg.step > 0:
+            offset = int(guide[idx[-1]])
+    return outputs, (given if given is not None else guide)
 
 
 def trace_path(
@@ -614,7 +810,7 @@ def trace_path(
     guide
         int64 ``[n_traces]`` guide rows (only their differences between adjacent traces
         count), e.g. the slope of a layer stack; default: measured on a first path
-        (:func:`_dip_guide`).
+        (:class:`_DipGuide`).
 
     Raises
     ------
@@ -637,15 +833,15 @@ def trace_path(
                 f"pinned points (trace {ta}, row {ra}) and (trace {tb}, row {rb}) are more than "
                 f"H/2 = {h // 2} rows per trace apart"
             )
-    memo = _memo(n_traces, h)
-    if guide is None:
-        flat = np.zeros(n_traces, dtype=np.int64)
-        first_pass = _run_plan(data, anchors, first, last, lo, hi, (n, h, p), polarity, flat,
-                               memo)  # fmt: skip
-        guide = _dip_guide(first_pass[4], first_pass[3], anchors)
-    path, cost, margin, coherence, _, stopped, notes = _run_plan(
-        data, anchors, first, last, lo, hi, (n, h, p), polarity, guide, memo
-    )
+    plan = _plan(anchors, first, last)
+    _trace_plan(data, plan, lo, hi, (n, h, p), polarity, guide, MEMO_BYTES)
+    (path, cost, margin, coherence, _), guide = _joined(plan, n_traces, guide)
+    stopped = [seg.done < seg.n_steps for seg in plan]
+    notes = [
+        f"barriers close the band after trace {seg.t0 + seg.step * seg.done}: the path stops there"
+        for seg in plan
+        if seg.done < seg.n_steps
+    ]
     picks = _snap(data, path, half_p, lo, hi, polarity)
     incoherent = coherence < SNAP_COHERENCE
     picks[incoherent] = path[incoherent]

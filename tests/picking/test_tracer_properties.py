@@ -169,7 +169,8 @@ def test_global_does_not_jump_where_alps_does():
 @pytest.mark.parametrize("memo_bytes", [0, 200_000])
 def test_global_reuse_of_dissimilarity_changes_nothing(monkeypatch, memo_bytes):
     """The second pass and overlapping chunks reuse stored dissimilarities (every trace, or a
-    ring of a few slots here); computing every step afresh (no store) gives the same path."""
+    ring of a few slots here); computing every step afresh (no store) gives the same path (the
+    costs to rounding: a step reused was computed for a band a row or two away)."""
     from alps_app.picking import viterbi
 
     rng = np.random.default_rng(5)
@@ -185,5 +186,61 @@ def test_global_reuse_of_dissimilarity_changes_nothing(monkeypatch, memo_bytes):
     stored = path()
     monkeypatch.setattr(viterbi, "MEMO_BYTES", memo_bytes)
     afresh = path()
-    for name in ("picks", "cost", "margin", "coherence", "deviation"):
+    for name in ("picks", "deviation"):
         np.testing.assert_array_equal(getattr(afresh, name), getattr(stored, name))
+    for name in ("cost", "margin", "coherence"):
+        np.testing.assert_allclose(getattr(afresh, name), getattr(stored, name), rtol=1e-9)
+
+
+def threaded_case() -> tuple[PreparedRadargram, tuple[int, int], list[tuple[int, int]]]:
+    """Noisy layers over 1500 traces, a seed and a pin: three segments of 200-800 steps."""
+    rng = np.random.default_rng(7)
+    prep = PreparedRadargram(layered(300, 1500, rng, noise=0.2))
+    seed = (700, int(np.argmax(prep.traces[700])))
+    return (
+        prep,
+        seed,
+        [(500, int(np.argmax(prep.traces[500, seed[1] - 2 : seed[1] + 3])) + seed[1] - 2)],
+    )
+
+
+def test_global_threads_change_nothing(monkeypatch):
+    """Segments run in parallel threads and each second pass a few chunks behind its first
+    pass; one segment and one pass after the other gives the same path, bit for bit."""
+    from alps_app.picking import viterbi
+
+    prep, seed, pins = threaded_case()
+    lo = np.zeros(1500, dtype=np.int64)
+    hi = np.full(1500, 299, dtype=np.int64)
+
+    def path() -> viterbi.Path:
+        return viterbi.trace_path(prep.traces, seed, pins, 60, 10, 4, 0, 1499, 1, lo, hi)
+
+    monkeypatch.setattr(viterbi, "PIPELINE_STEPS", 1)
+    threaded = path()
+    monkeypatch.setattr(viterbi, "PIPELINE_STEPS", 10**9)
+    alone = path()
+    assert np.all(threaded.picks >= 0)
+    for name in ("picks", "cost", "margin", "coherence", "deviation"):
+        np.testing.assert_array_equal(getattr(threaded, name), getattr(alone, name))
+
+
+def test_a_failing_first_pass_is_raised_not_waited_for(monkeypatch):
+    """An error in the first pass of a segment, running in its own thread, reaches the caller
+    (the second pass waiting for its guide is released)."""
+    from alps_app.picking import viterbi
+
+    prep, seed, pins = threaded_case()
+    lo = np.zeros(1500, dtype=np.int64)
+    hi = np.full(1500, 299, dtype=np.int64)
+    segment = viterbi._segment
+
+    def failing(*args, committed=None, **kw):
+        if committed is not None:
+            raise MemoryError("first pass")
+        return segment(*args, committed=committed, **kw)
+
+    monkeypatch.setattr(viterbi, "PIPELINE_STEPS", 1)
+    monkeypatch.setattr(viterbi, "_segment", failing)
+    with pytest.raises(MemoryError, match="first pass"):
+        viterbi.trace_path(prep.traces, seed, pins, 60, 10, 4, 0, 1499, 1, lo, hi)
