@@ -8,7 +8,9 @@ The oracle (the numpy reference implementation of the original tracer) is looked
 ``--oracle``, else at ``$ALPS_REFERENCE_TRACER``, else at
 ``../shared/tools/alps_reference_tracer.py`` next to the repository; its line is skipped when it
 is absent. The plain-Python baseline is a straightforward scalar loop of the same forward pass.
-Timings are the best of a few repeats (numba compilation excluded).
+Timings are the best of a few repeats (numba compilation excluded). ``global`` is timed seeded at
+the first trace (one segment: its second pass runs in a thread beside the first), seeded
+mid-file (two segments, four threads) and in one thread.
 """
 
 from __future__ import annotations
@@ -16,7 +18,9 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import os
+import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +50,20 @@ def best_time(fn, repeats: int = 3) -> float:
         fn()
         times.append(time.perf_counter() - t0)
     return min(times)
+
+
+@contextmanager
+def one_thread():
+    """The ``global`` tracer without its threads (both passes of every segment one after the
+    other in the calling thread; the same picks)."""
+    from alps_app.picking import viterbi
+
+    saved = viterbi.PIPELINE_STEPS
+    viterbi.PIPELINE_STEPS = sys.maxsize
+    try:
+        yield
+    finally:
+        viterbi.PIPELINE_STEPS = saved
 
 
 def python_forward(data: np.ndarray, seed_trace: int, seed_row: int, last: int) -> list[int]:
@@ -103,6 +121,10 @@ def main(argv: list[str] | None = None) -> int:
 
     alps_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="alps"))
     global_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="global"))
+    mid = (m // 2, seeds[0][1])
+    mid_s = best_time(lambda: trace_layer(prep, *mid, N, H, P, mode="global"))
+    with one_thread():
+        serial_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="global"))
     many_1 = best_time(lambda: trace_layers(prep, seeds, N, H, P, mode="alps", workers=1))
     many_s = best_time(lambda: trace_layers(PreparedRadargram(data), seeds, N, H, P, mode="alps"))
 
@@ -110,6 +132,8 @@ def main(argv: list[str] | None = None) -> int:
         ("prepare radargram (s)", prep_s, ""),
         ("alps: traces/s per layer", m / alps_s, "1.0 (reference)"),
         ("global: traces/s per layer", m / global_s, f"{alps_s / global_s:.3f} of alps"),
+        ("global, seed mid-file: traces/s", m / mid_s, f"{alps_s / mid_s:.3f} of alps"),
+        ("global, one thread: traces/s", m / serial_s, f"{alps_s / serial_s:.3f} of alps"),
         (f"{args.layers} layers alps, 1 thread (s)", many_1, ""),
         (f"{args.layers} layers alps, all CPUs + prepare (s)", many_s, ""),
     ]
