@@ -102,7 +102,8 @@ COMMIT = 96
 
 MEMO_BYTES = 256 * 2**20
 """Most memory (bytes) kept of the dissimilarity of each step, so that the second pass and the
-overlap of consecutive chunks reuse it where they place the band of a trace at the same rows."""
+overlap of consecutive chunks reuse it where they place the band of a trace at nearly the same
+rows (:data:`MEMO_MARGIN`); shared among the segments of a path by their lengths."""
 
 MEMO_MARGIN = 2
 """Rows stored beyond each side of a step's band, so that a later band of the same trace
@@ -240,11 +241,11 @@ def _sliding_products(a, b, count, m, n_shift, out):
 def _dissimilarity(
     prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coherence, slope, local
 ):
-    """Waveform dissimilarity for each band state (row of ``out``) and each shift (column).
+    """Waveform dissimilarity for each band state (column of ``out``) and each shift (row).
 
     With ``rho[i, j]`` the correlation coefficient of the ``N``-sample window centred on row
     ``offs + i`` of ``prev`` and the window centred on row ``offs + i + j - H/2`` of ``cur``
-    (samples outside a trace count as 0), ``out[i, j] = max_j rho[i, :] - rho[i, j]`` and
+    (samples outside a trace count as 0), ``out[j, i] = max_j rho[i, :] - rho[i, j]`` and
     ``coherence[i] = max_j rho[i, :]`` clipped to [0, 1]; ``slope[i]`` is the shift (rows,
     refined by a parabola through the best three shifts) where ``rho[i, :]`` peaks;
     ``local[i]`` is the best correlation coefficient (clipped to [0, 1]) of the shorter
@@ -323,8 +324,9 @@ def _chunk(
     ``rows[k]``, ``cost[k]`` (cost of the step into it), ``margin[k]`` and ``coherence[k]``
     (see :class:`Path`). Returns the number of steps done (``n_steps`` unless barriers closed
     the band). ``memo`` (see :func:`_memo`) holds the dissimilarity of steps computed before
-    (by the previous chunk or the first pass), reused where the band of a trace starts at the
-    same row: the outputs are then bit for bit those a new computation would give.
+    (by the previous chunk or the first pass), reused where the band of a trace lies within
+    :data:`MEMO_MARGIN` rows of the band stored (the values of a row are those a new computation
+    would give, to rounding).
     """
     half_n = n // 2
     half_h = h // 2
@@ -514,11 +516,12 @@ def _segment(
 
 
 def _memo(n_traces: int, h: int, budget: int = MEMO_BYTES) -> tuple[np.ndarray, ...]:
-    """Store of the dissimilarity outputs of a trace's step, for both passes of
+    """Store of the dissimilarity outputs of a segment's steps, for both passes of
     :func:`trace_path`: per slot ``trace % slots``, the trace, the band's first row, ``out``,
-    ``coherence``, ``slope`` and ``local`` of :func:`_dissimilarity` (trace -1: empty). One slot
-    per trace up to :data:`MEMO_BYTES` (pages are only touched for the traces traced); fewer
-    slots only mean fewer reuses (a slot holding another trace is computed again)."""
+    ``coherence``, ``slope`` and ``local`` of :func:`_dissimilarity` over the band and
+    :data:`MEMO_MARGIN` rows on each side (trace -1: empty). One slot per trace of a segment of
+    ``n_traces`` traces, up to ``budget`` bytes (pages are only touched for the traces traced);
+    fewer slots only mean fewer reuses (a slot holding another trace is computed again)."""
     stored = 2 * BAND_HALF_WIDTH * (h // 2) + 1 + 2 * MEMO_MARGIN
     slot_bytes = 4 * stored * (h + 1) + 8 * (3 * stored + 2)
     slots = max(1, min(n_traces, budget // slot_bytes))
