@@ -238,18 +238,16 @@ def _sliding_products(a, b, count, m, n_shift, out):
 
 
 @njit(cache=True, nogil=True, fastmath={"nnan", "nsz"})
-def _dissimilarity(
-    prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coherence, slope, local
-):
+def _dissimilarity(prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coherence, local):
     """Waveform dissimilarity for each band state (column of ``out``) and each shift (row).
 
     With ``rho[i, j]`` the correlation coefficient of the ``N``-sample window centred on row
     ``offs + i`` of ``prev`` and the window centred on row ``offs + i + j - H/2`` of ``cur``
     (samples outside a trace count as 0), ``out[j, i] = max_j rho[i, :] - rho[i, j]`` and
-    ``coherence[i] = max_j rho[i, :]`` clipped to [0, 1]; ``slope[i]`` is the shift (rows,
-    refined by a parabola through the best three shifts) where ``rho[i, :]`` peaks;
-    ``local[i]`` is the best correlation coefficient (clipped to [0, 1]) of the shorter
-    ``2 half_l``-sample windows centred on the same rows: the coherence of the layer itself.
+    ``coherence[i] = max_j rho[i, :]`` clipped to [0, 1] (``out`` float32; the shift where
+    ``rho[i, :]`` peaks: :func:`_best_shift`); ``local[i]`` is the best correlation
+    coefficient (clipped to [0, 1]) of the shorter ``2 half_l``-sample windows centred on the
+    same rows: the coherence of the layer itself.
     """
     n_shift = 2 * half_h + 1
     n = 2 * half_n
@@ -279,18 +277,44 @@ def _dissimilarity(
             r = (sab[i, j] * inv_n - m_i * mb[i + j]) * s_i * sb[i + j]
             rho[j] = min(max(r, -1.0), 1.0)
             top = max(top, rho[j])
-        jt = 0
-        while rho[jt] != top:
-            jt += 1
-        frac = 0.0
-        if 0 < jt < n_shift - 1:
-            curv = rho[jt - 1] - 2.0 * top + rho[jt + 1]
-            if curv < 0.0:
-                frac = min(max(0.5 * (rho[jt - 1] - rho[jt + 1]) / curv, -0.5), 0.5)
-        slope[i] = jt - half_h + frac
         for j in range(n_shift):
             out[j, i] = top - rho[j]
         coherence[i] = min(max(top, 0.0), 1.0)
+
+
+@njit(cache=True, nogil=True)
+def _stored_step(data, tp, t, offs, memo, bufs, sizes):
+    """Slot of ``memo`` (see :func:`_memo`) holding the dissimilarity of the step from trace
+    ``tp`` to ``t`` with the band from row ``offs``, computed now if it is not stored, and the
+    band's first column in it."""
+    memo_trace, memo_offs, memo_dis, memo_coh, memo_lcoh = memo
+    half_n, half_h, half_l, stored = sizes
+    slot = t % memo_trace.size
+    d = offs - memo_offs[slot] + MEMO_MARGIN
+    if memo_trace[slot] != t or not 0 <= d <= 2 * MEMO_MARGIN:
+        _dissimilarity(data[tp], data[t], offs - MEMO_MARGIN, stored, half_n, half_h, half_l,
+                       bufs, memo_dis[slot], memo_coh[slot], memo_lcoh[slot])  # fmt: skip
+        memo_trace[slot] = t
+        memo_offs[slot] = offs
+        d = MEMO_MARGIN
+    return slot, d
+
+
+@njit(cache=True, nogil=True)
+def _best_shift(dis, i, half_h):
+    """Shift (rows, sub-sample) of best correlation of band state ``i`` of a step's
+    dissimilarity ``dis`` (``[shift, state]``, see :func:`_dissimilarity`): the first shift
+    where it is 0, refined by a parabola through it and its neighbours."""
+    n_shift = dis.shape[0]
+    jt = 0
+    while dis[jt, i] != 0.0:
+        jt += 1
+    frac = 0.0
+    if 0 < jt < n_shift - 1:
+        below, above = float(dis[jt - 1, i]), float(dis[jt + 1, i])
+        if below + above > 0.0:
+            frac = min(max(0.5 * (below - above) / (below + above), -0.5), 0.5)
+    return jt - half_h + frac
 
 
 @njit(cache=True, nogil=True)
@@ -337,14 +361,13 @@ def _chunk(
     back = np.zeros((n_steps + 1, band), dtype=np.int16)
     local = np.full((n_steps + 1, band), _INF)
     coh_in = np.zeros((n_steps + 1, band))
-    slope_in = np.zeros((n_steps + 1, band))
     offs = np.empty(n_steps + 1, dtype=np.int64)
     deficit = np.empty(band)
     trust = np.empty(band)
     best_j = np.empty(band, dtype=np.int64)
     before = np.empty(band)
     reach_cost = np.empty(band)
-    memo_trace, memo_offs, memo_dis, memo_coh, memo_dip, memo_lcoh = memo
+    memo_dis, memo_coh, memo_lcoh = memo[2:]
     # penalty[m]: cost of a step deviating by m - 2 H/2 rows from the guide's drift
     deviation = np.abs(np.arange(4 * half_h + 1) - 2 * half_h)
     fast = np.maximum(deviation - p // 2, 0) / half_h
@@ -356,6 +379,7 @@ def _chunk(
             np.empty(stored + h), np.empty(stored + h), np.empty((stored, n_shift)),
             np.empty(stored), np.empty(stored), np.empty(stored + h), np.empty(stored + h),
             np.empty((stored, n_shift)), np.empty(n_shift))  # fmt: skip
+    sizes = (half_n, half_h, half_l, stored)
     offs[0] = r0 - width
     acc[0, width] = 0.0
     done = 0
@@ -370,18 +394,9 @@ def _chunk(
             centre = min(max(centre, pin_row - reach), pin_row + reach)
         offs[k] = centre - width
         delta = offs[k] - offs[k - 1]
-        slot = t % memo_trace.size
-        d = offs[k - 1] - memo_offs[slot] + MEMO_MARGIN
-        if memo_trace[slot] != t or not 0 <= d <= 2 * MEMO_MARGIN:
-            _dissimilarity(data[tp], data[t], offs[k - 1] - MEMO_MARGIN, stored, half_n, half_h,
-                           half_l, bufs, memo_dis[slot], memo_coh[slot], memo_dip[slot],
-                           memo_lcoh[slot])  # fmt: skip
-            memo_trace[slot] = t
-            memo_offs[slot] = offs[k - 1]
-            d = MEMO_MARGIN
+        slot, d = _stored_step(data, tp, t, offs[k - 1], memo, bufs, sizes)
         dis = memo_dis[slot]
         coh = memo_coh[slot, d : d + band]
-        dip = memo_dip[slot, d : d + band]
         lcoh = memo_lcoh[slot, d : d + band]
         _peak_cost(data[t], offs[k], band, polarity, amp, deficit)
         clear = 0.0
@@ -432,7 +447,6 @@ def _chunk(
             ip = i + delta - choice[i]
             local[k, i] = row[i] - acc[k - 1, ip]
             coh_in[k, i] = coh[ip]
-            slope_in[k, i] = dip[ip]
             if best_now < 0 or row[i] < row[best_now]:
                 best_now = i
         if best_now < 0:
@@ -449,7 +463,10 @@ def _chunk(
         ip = rows[k] - back[k, i] - offs[k - 1]
         cost[k] = local[k, i]
         coherence[k] = coh_in[k, i]
-        slope[k] = slope_in[k, i]
+        # the slope of the step from the memo (computed again where a ring of few slots lost it)
+        tp = t0 + step * (k - 1)
+        slot, d = _stored_step(data, tp, tp + step, offs[k - 1], memo, bufs, sizes)
+        slope[k] = _best_shift(memo_dis[slot], d + ip, half_h)
         alt = _INF
         for m in range(band):
             if abs(m - i) > p and local[k, m] < alt:
@@ -518,15 +535,15 @@ def _segment(
 def _memo(n_traces: int, h: int, budget: int = MEMO_BYTES) -> tuple[np.ndarray, ...]:
     """Store of the dissimilarity outputs of a segment's steps, for both passes of
     :func:`trace_path`: per slot ``trace % slots``, the trace, the band's first row, ``out``,
-    ``coherence``, ``slope`` and ``local`` of :func:`_dissimilarity` over the band and
+    ``coherence`` and ``local`` of :func:`_dissimilarity` over the band and
     :data:`MEMO_MARGIN` rows on each side (trace -1: empty). One slot per trace of a segment of
     ``n_traces`` traces, up to ``budget`` bytes (pages are only touched for the traces traced);
     fewer slots only mean fewer reuses (a slot holding another trace is computed again)."""
     stored = 2 * BAND_HALF_WIDTH * (h // 2) + 1 + 2 * MEMO_MARGIN
-    slot_bytes = 4 * stored * (h + 1) + 8 * (3 * stored + 2)
+    slot_bytes = 4 * stored * (h + 1) + 8 * (2 * stored + 2)
     slots = max(1, min(n_traces, budget // slot_bytes))
     empty = np.full(slots, -1, dtype=np.int64)
-    per_row = [np.empty((slots, stored)) for _ in range(3)]
+    per_row = [np.empty((slots, stored)) for _ in range(2)]
     return (empty, empty.copy(), np.empty((slots, h + 1, stored), dtype=np.float32), *per_row)
 
 
