@@ -22,6 +22,7 @@ _EXPORTS = {
     "DeleteLayer": "commands",
     "ImportLayers": "commands",
     "MovePoint": "commands",
+    "RetraceAllLayers": "commands",
     "RetraceRegion": "commands",
     "SetLayerParams": "commands",
     "SmoothLayer": "commands",

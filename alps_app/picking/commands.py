@@ -20,7 +20,7 @@ from psygnal import Signal
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import DEFAULT_COLOURS, EDITABLE_ATTRIBUTES, Layer, LayerSet
-from alps_app.picking.seeded_trace import trace_from_seeds
+from alps_app.picking.seeded_trace import distinct_seeds, trace_from_seeds
 from alps_app.picking.tracer import (
     DEFAULT_MODE,
     TraceResult,
@@ -29,7 +29,7 @@ from alps_app.picking.tracer import (
     trace_layer_in_stack,
     trace_layers,
 )
-from alps_app.progress import Task
+from alps_app.progress import Task, ensure_task
 
 
 class Command(ABC):
@@ -131,40 +131,55 @@ class AddLayer(Command):
             self.layer.name = f"Layer {self.layer.id}"
         self.text = f"Add {self.layer.name}"
         self.result: TraceResult | None = None
+        self._stack = self._stack_of(layerset)
         self._traced = False
+
+    def _stack_of(self, layerset: LayerSet) -> tuple[np.ndarray, np.ndarray, list[int]] | None:
+        """Copies of the picks, confidence and seed traces of the ``global`` layers of the new
+        layer's polarity, taken now: the layer is traced with the stack as it was clicked on,
+        even if :meth:`trace` runs later on another thread."""
+        stack = [
+            other
+            for other in layerset
+            if other.mode == "global" and other.polarity == self.layer.polarity
+        ]
+        if self.layer.mode != "global" or not stack:
+            return None
+        return (
+            np.array([other.picks for other in stack]),
+            np.array([other.confidence for other in stack]),
+            [other.seeds[0][0] if other.seeds else self.seed[0] for other in stack],
+        )
+
+    def trace(self, task: Task | None = None) -> TraceResult:
+        """Trace the new layer (once; later calls return the same result).
+
+        Reads only the radargram's tracer cache and the stack copied when the command was
+        made, changes nothing: any thread (the GUI's worker), while :meth:`do` applies the
+        result. ``task`` is checked before the trace (a trace is one step).
+        """
+        if self.result is None:
+            task = ensure_task(task)
+            task.check("tracing the new layer")
+            prepared = self.layerset.prepared()
+            layer = self.layer
+            if self._stack is not None:
+                picks, confidence, seed_traces = self._stack
+                self.result = trace_layer_in_stack(
+                    prepared, self.seed[0], self.seed[1], picks, confidence, seed_traces,
+                    layer.N, layer.H, layer.P, polarity=layer.polarity, prepared=prepared,
+                )  # fmt: skip
+            else:
+                self.result = trace_layer(
+                    prepared, self.seed[0], self.seed[1], **_trace_kwargs(layer),
+                    polarity=layer.polarity, prepared=prepared,
+                )  # fmt: skip
+            task.progress(1.0, f"Traced {layer.name}")
+        return self.result
 
     def do(self) -> None:
         if not self._traced:
-            rg = self.layerset.require_radargram()
-            stack = [
-                other
-                for other in self.layerset
-                if other.mode == "global" and other.polarity == self.layer.polarity
-            ]
-            if self.layer.mode == "global" and stack:
-                self.result = trace_layer_in_stack(
-                    rg.data,
-                    self.seed[0],
-                    self.seed[1],
-                    np.array([other.picks for other in stack]),
-                    np.array([other.confidence for other in stack]),
-                    [other.seeds[0][0] if other.seeds else self.seed[0] for other in stack],
-                    self.layer.N,
-                    self.layer.H,
-                    self.layer.P,
-                    polarity=self.layer.polarity,
-                    prepared=self.layerset.prepared(),
-                )
-            else:
-                self.result = trace_layer(
-                    rg.data,
-                    self.seed[0],
-                    self.seed[1],
-                    **_trace_kwargs(self.layer),
-                    polarity=self.layer.polarity,
-                    prepared=self.layerset.prepared(),
-                )
-            _take_result(self.layer, self.result)
+            _take_result(self.layer, self.trace())
             self._traced = True
         self.layerset.insert(self.layer.copy())
 
@@ -499,6 +514,77 @@ class RetraceWithSettings(_TraceEdit):
     def undo(self) -> None:
         super().undo()
         self.settings.undo()
+
+
+class RetraceAllLayers(Command):
+    """Retrace every ``global`` layer of the file together, through all its seeds: one undo step.
+
+    Layers added one click at a time are each traced with the layers picked before them
+    (:class:`AddLayer`): one may have jumped onto the crest of a reflector picked later. Here
+    all the ``global`` layers with a seed are traced again jointly
+    (:func:`~alps_app.picking.tracer.trace_layers`: steered by the stack's slope, kept in
+    their depth order), each through its first seed with the seeds of its region retraces
+    pinned (:func:`~alps_app.picking.seeded_trace.distinct_seeds`), with its own N, H, P
+    (samples, thesis eq. 2.1) and polarity. ``alps`` layers and layers without a seed are
+    left as they are. The tracing may be done beforehand, on any thread, with :meth:`trace`
+    (the GUI's worker); :meth:`do` then only applies it; undo restores every layer's picks,
+    confidence and flags exactly.
+
+    Raises
+    ------
+    ALPSParameterError
+        When the file has no ``global`` layer with a seed.
+    """
+
+    def __init__(self, layerset: LayerSet) -> None:
+        layers = [layer for layer in layerset if layer.mode == "global" and layer.seeds]
+        if not layers:
+            raise ALPSParameterError("no global layer with a seed to retrace")
+        super().__init__(layerset, f"Retrace {len(layers)} layers together")
+        self.old = [layer.copy() for layer in layers]
+        self.results: list[TraceResult] | None = None
+
+    @property
+    def layer_ids(self) -> list[int]:
+        """The layers retraced, in the file's order."""
+        return [layer.id for layer in self.old]
+
+    def trace(self, task: Task | None = None) -> list[TraceResult]:
+        """Trace the layers together (once; later calls return the same results). Reads only
+        the radargram's tracer cache and the layers as they were when the command was made:
+        any thread; ``task`` as for :func:`~alps_app.picking.tracer.trace_layers`."""
+        if self.results is None:
+            seeds = [distinct_seeds(layer.seeds) for layer in self.old]
+            self.results = trace_layers(
+                self.layerset.prepared(),
+                [points[0] for points in seeds],
+                N=[layer.N for layer in self.old],
+                H=[layer.H for layer in self.old],
+                P=[layer.P for layer in self.old],
+                mode="global",
+                polarity=[layer.polarity for layer in self.old],
+                extra_seeds=[points[1:] for points in seeds],
+                task=task,
+            )
+        return self.results
+
+    def do(self) -> None:
+        every = np.arange(self.layerset.n_traces)
+        for layer, result in zip(self.old, self.trace()):
+            self.layerset.write_traces(
+                layer.id,
+                every,
+                np.asarray(result.picks, np.int64),
+                np.asarray(result.confidence, float),
+                np.asarray(result.low_confidence, bool),
+            )
+
+    def undo(self) -> None:
+        every = np.arange(self.layerset.n_traces)
+        for layer in self.old:
+            self.layerset.write_traces(
+                layer.id, every, layer.picks, layer.confidence, layer.low_confidence
+            )
 
 
 class ImportLayers(Command):

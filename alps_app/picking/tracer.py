@@ -26,6 +26,7 @@ or a :class:`PreparedRadargram`; samples and traces are 0-based rows and columns
 from __future__ import annotations
 
 import functools
+import itertools
 import numbers
 import os
 from collections.abc import Callable, Sequence
@@ -42,6 +43,7 @@ from alps_app.picking.confidence import (
     review_flags,
     stack_flags,
 )
+from alps_app.progress import Task, ensure_task
 
 MODES = ("alps", "global")
 """Tracing modes: ``"alps"``, the original ALPS algorithm; ``"global"``."""
@@ -491,6 +493,7 @@ def trace_layers(
     prepared: PreparedRadargram | None = None,
     workers: int | None = None,
     joint: bool = True,
+    task: Task | None = None,
 ) -> list[TraceResult]:
     """Trace one layer per seed; same semantics as :func:`trace_layer`.
 
@@ -515,6 +518,10 @@ def trace_layers(
         Number of threads (default: the number of CPUs, at most the number of layers).
     joint
         Trace the ``global`` layers together (False: each alone, as :func:`trace_layer`).
+    task
+        Progress (the fraction of the layers traced alone, then of the stack's retraces) and
+        cancellation, checked before each layer's trace
+        (:class:`~alps_app.progress.Cancelled`).
 
     Returns
     -------
@@ -536,8 +543,12 @@ def trace_layers(
     for i in range(k):
         validate_window_sizes(per["N"][i], per["H"][i], per["P"][i])
 
+    task = ensure_task(task)
+    done = itertools.count(1)
+
     def one(i: int) -> TraceResult:
-        return trace_layer(
+        task.check("tracing the layers")
+        result = trace_layer(
             prep,
             seeds[i][0],
             seeds[i][1],
@@ -551,6 +562,8 @@ def trace_layers(
             extra_seeds=per["pins"][i],
             barriers=barriers,
         )
+        task.progress(0.5 * next(done) / k, "Tracing each layer")
+        return result
 
     if k == 0:
         return []
@@ -562,7 +575,9 @@ def trace_layers(
                 i for i in range(k) if per["mode"][i] == "global" and per["polarity"][i] == sign
             ]
             if len(group) > 1:
-                _trace_stack(prep, group, seeds, per, (first, last), barriers, results, workers)
+                _trace_stack(
+                    prep, group, seeds, per, (first, last), barriers, results, workers, task
+                )
     return _with_stack_flags(results, [int(s[0]) for s in seeds])
 
 
@@ -575,10 +590,12 @@ def _trace_stack(
     barriers: np.ndarray | None,
     results: list[TraceResult],
     workers: int | None,
+    task: Task,
 ) -> None:
     """Retrace, in ``results``, the ``global`` layers ``group`` of one polarity as a stack:
     first each along the stack's slope, then those that leave their place between their
-    neighbours (:mod:`alps_app.picking.joint_tracing`)."""
+    neighbours (:mod:`alps_app.picking.joint_tracing`); ``task`` is checked before each
+    retrace."""
     from alps_app.picking.joint_tracing import joint_picks, stack_guides
 
     alone = np.array([results[i].picks for i in group])
@@ -594,6 +611,7 @@ def _trace_stack(
     ]
 
     def bounded(j: int, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, TraceResult] | None:
+        task.check("tracing the layers together")
         i = group[j]
         (seed, *pins), alone = anchors[j], results[i]
         b_lo, b_hi = _row_bounds(prep, barriers, seed)
@@ -606,6 +624,7 @@ def _trace_stack(
         return result.picks, result
 
     free = _unbounded(prep)
+    task.progress(0.6, "Tracing the layers together")
     for j, steered in enumerate(_map(lambda j: bounded(j, *free), range(len(group)), workers)):
         if steered is not None:
             results[group[j]] = steered[1]
