@@ -97,7 +97,8 @@ class TaskPanel(QWidget):
     on the GUI thread, errors to ``on_error`` (by default :func:`show_error`); a cancelled task
     (or one that raised :class:`~alps_app.progress.Cancelled`) calls neither, unless
     ``keep_result_on_cancel``: then a task that stops early and returns what it did (such as
-    the files propagated so far) hands that to ``on_success``.
+    the files propagated so far) hands that to ``on_success``. ``on_cancel`` is called (on the
+    GUI thread) when a cancelled task has ended.
 
     Signals
     -------
@@ -138,6 +139,7 @@ class TaskPanel(QWidget):
         on_error: Callable[[BaseException], None] | None = None,
         cancellable: bool = True,
         keep_result_on_cancel: bool = False,
+        on_cancel: Callable[[], None] | None = None,
     ) -> bool:
         """Start ``fn(task)`` on a worker thread; return False if already busy."""
         if self._task is not None:
@@ -155,6 +157,8 @@ class TaskPanel(QWidget):
             self._on_finished()
             if not isinstance(exc, Cancelled):
                 error_handler(exc)
+            elif on_cancel is not None:
+                on_cancel()
 
         # The panel is idle again before the handlers run, so they may start the next task.
         task.signals.succeeded.connect(succeeded)

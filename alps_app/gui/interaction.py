@@ -10,6 +10,7 @@ mode; Ctrl+click in *modify* moves a point. Esc leaves the mode.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any, Protocol
@@ -89,6 +90,14 @@ class PickingHost(Protocol):
     def tracing_parameters(self) -> dict[str, Any]: ...
 
     def push(self, command: Any) -> bool: ...
+
+    def add_layer(
+        self,
+        layerset: LayerSet,
+        point: tuple[float, float],
+        make: Callable[[], AddLayer],
+        describe: Callable[[AddLayer], str],
+    ) -> bool: ...
 
     def confirm(self, title: str, text: str) -> bool: ...
 
@@ -233,8 +242,12 @@ class PickingInteraction(QObject):
         params = self.host.tracing_parameters()
         data = layerset.require_radargram().data
         row = snap_to_reflector(data, trace, row, self.snap_radius(), params.get("polarity", 1))
-        if self.host.push(AddLayer(layerset, (trace, row), **params)):
-            self.host.say(f"Layer traced from trace {trace}, sample {row}.")
+        self.host.add_layer(
+            layerset,
+            (trace + self.host.current_offset(), row),
+            lambda: AddLayer(layerset, (trace, row), **params),
+            lambda command: f"{command.layer.name} traced from trace {trace}, sample {row}.",
+        )
 
     def _delete_at(self, trace: int, row: int) -> None:
         layer_id = self.layer_near(trace, row)

@@ -17,7 +17,12 @@ from PySide6.QtWidgets import QComboBox, QStyledItemDelegate, QStyleOptionViewIt
 
 from alps_app.gui import dialogs
 from alps_app.gui.common import TaskPanel
-from alps_app.picking.commands import TRACING_ATTRIBUTES, RetraceWithSettings, SetLayerParams
+from alps_app.picking.commands import (
+    TRACING_ATTRIBUTES,
+    RetraceAllLayers,
+    RetraceWithSettings,
+    SetLayerParams,
+)
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.tracer import MODES
 
@@ -78,19 +83,19 @@ class RetraceHost(Protocol):
     def push(self, command: Any) -> bool: ...
 
 
-def retrace_in_worker(host: RetraceHost, command: RetraceWithSettings) -> bool:
-    """Trace ``command`` (:meth:`~alps_app.picking.commands.RetraceWithSettings.trace`) on a
-    worker thread with progress and Cancel, then push it (one undoable step) if the file
-    shown and its layers are still those it was made on. Cancel, or a failure (shown in an
-    error dialog), changes nothing. False when another task is running."""
+def retrace_in_worker(host: RetraceHost, command: RetraceWithSettings | RetraceAllLayers) -> bool:
+    """Trace ``command`` (its ``trace(task)``: a retrace with new settings, or of all layers
+    together) on a worker thread with progress and Cancel, then push it (one undoable step)
+    if the file shown and its layers are still those it was made on. Cancel, or a failure
+    (shown in an error dialog), changes nothing. False when another task is running."""
     index = host.current
-    name = command.layerset[command.layer_id].name
 
     def traced(_result: object) -> None:
         if host.current == index and host.current_layerset() is command.layerset:
             host.push(command)  # traced: recorded at once, its warnings said
 
-    return host.task_panel.run(command.trace, traced, label=f"Retracing {name}")
+    label = "Retracing " + command.text.removeprefix("Retrace ")
+    return host.task_panel.run(command.trace, traced, label=label)
 
 
 class ChoiceDelegate(QStyledItemDelegate):

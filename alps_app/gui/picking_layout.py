@@ -95,6 +95,11 @@ def build_actions(tab: PickingTab) -> None:
         "F",
         tip="Zoom to the next stretch where a layer is flagged for review",
     )
+    tab.act_retrace_all = a(
+        "Retrace All Layers &Together",
+        tab.retrace_all,
+        tip="Retrace every global layer of the file jointly, through its seeds (one undo step)",
+    )
     for action in (tab.act_escape, tab.act_apply, tab.act_delete, tab.act_next_flag):
         action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
         # Enter and Esc act on the radargram only: in the layer table they end a cell edit
@@ -115,6 +120,7 @@ def file_actions(tab: PickingTab) -> list[QAction]:
         tab.act_process,
         tab.act_process_file,
         tab.act_edit_recipe,
+        tab.act_retrace_all,
         *tab.mode_actions.values(),
     ]
 
@@ -219,6 +225,8 @@ def build_layout(tab: PickingTab) -> None:
     lv = QVBoxLayout(layers)
     lv.setContentsMargins(0, 0, 0, 0)
     lv.addWidget(tab.table, 1)
+    tab.table.setContextMenuPolicy(Qt.ContextMenuPolicy.ActionsContextMenu)
+    tab.table.addAction(tab.act_retrace_all)
     lv.addWidget(tab.typed_seed)
     tab.crossovers = CrossoverPanel(tab)
     bottom = QSplitter(Qt.Orientation.Horizontal, tab)

@@ -137,6 +137,11 @@ class RadargramView(pg.PlotWidget):
         )
         self._marker.setZValue(30)
         self.addItem(self._marker, ignoreBounds=True)
+        self._pending = pg.ScatterPlotItem(
+            size=16, symbol="o", pen=pg.mkPen((255, 140, 0), width=2.5), brush=None
+        )
+        self._pending.setZValue(31)
+        self.addItem(self._pending, ignoreBounds=True)
         self.viewbox.sigRangeChanged.connect(self._update_images)
         self.viewbox.sigResized.connect(self._update_images)
         self.scene().sigMouseClicked.connect(self._on_click)
@@ -282,6 +287,15 @@ class RadargramView(pg.PlotWidget):
         self._marker.setData(
             [] if point is None else [point[0]], [] if point is None else [point[1]]
         )
+
+    def set_pending(self, points: Sequence[tuple[float, float]]) -> None:
+        """Mark the seeds of the new layers still being traced (hollow orange circles)."""
+        self._pending.setData([x for x, _ in points], [y for _, y in points])
+
+    def pending_points(self) -> list[tuple[float, float]]:
+        """The seeds marked as still being traced (view coordinates)."""
+        x, y = self._pending.getData()
+        return [(float(a), float(b)) for a, b in zip(x, y)]
 
     # --- appearance ---------------------------------------------------------------------------
     def set_colormap(self, name: str) -> None:

@@ -4,11 +4,13 @@ The row of the typed depth (m, through the session's depth model) or two-way tim
 below the surface of the chosen trace as the axes and the read-out count them, is snapped to the
 strongest reflector of the Settings' polarity within a few samples and traced like a click
 (:func:`alps_app.picking.seeding.typed_seed`, then
-:class:`~alps_app.picking.commands.AddLayer`, one undoable step).
+:class:`~alps_app.picking.commands.AddLayer`, one undoable step, traced in a worker on a large
+file: :mod:`alps_app.gui.new_layers`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, Protocol
 
 from PySide6.QtWidgets import (
@@ -41,9 +43,15 @@ class SeedHost(Protocol):
 
     def tracing_parameters(self) -> dict[str, Any]: ...
 
-    def push(self, command: Any) -> bool: ...
+    def current_offset(self) -> int: ...
 
-    def say(self, message: str) -> None: ...
+    def add_layer(
+        self,
+        layerset: LayerSet,
+        point: tuple[float, float],
+        make: Callable[[], AddLayer],
+        describe: Callable[[AddLayer], str],
+    ) -> bool: ...
 
 
 class TypedSeedControl(QWidget):
@@ -98,7 +106,8 @@ class TypedSeedControl(QWidget):
             self.spin_trace.setMaximum(layerset.n_traces - 1)
 
     def seed(self) -> bool:
-        """Seed and trace a layer at the typed position; False (with a message) on failure."""
+        """Seed and trace a layer at the typed position (in a worker on a large file); False
+        (with a message) when refused."""
         layerset = self.host.current_layerset()
         if layerset is None:
             return False
@@ -113,8 +122,14 @@ class TypedSeedControl(QWidget):
             show_error(self.window(), exc)
             return False
         _label, suffix, _decimals = UNITS[unit]
-        name = f"Layer {layerset.new_id()} ({value:g}{suffix} at trace {trace})"
-        if not self.host.push(AddLayer(layerset, seed, **params, name=name)):
-            return False
-        self.host.say(f"{name}: traced from sample {seed[1]}.")
-        return True
+
+        def make() -> AddLayer:
+            name = f"Layer {layerset.new_id()} ({value:g}{suffix} at trace {trace})"
+            return AddLayer(layerset, seed, **params, name=name)
+
+        return self.host.add_layer(
+            layerset,
+            (seed[0] + self.host.current_offset(), seed[1]),
+            make,
+            lambda command: f"{command.layer.name}: traced from sample {seed[1]}.",
+        )

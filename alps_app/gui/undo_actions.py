@@ -24,9 +24,10 @@ class UndoActions(QObject):
         self.undo.setShortcuts([QKeySequence(QKeySequence.StandardKey.Undo)])
         self.redo = QAction("&Redo", parent)
         self.redo.setShortcuts([QKeySequence("Ctrl+Y"), QKeySequence("Ctrl+Shift+Z")])
-        self.undo.triggered.connect(lambda _checked=False: self._stack and self._stack.undo())
-        self.redo.triggered.connect(lambda _checked=False: self._stack and self._stack.redo())
+        self.undo.triggered.connect(lambda _checked=False: self._run("undo"))
+        self.redo.triggered.connect(lambda _checked=False: self._run("redo"))
         self._stack: CommandStack | None = None
+        self._blocked = False
         self.refresh()
 
     @property
@@ -43,11 +44,20 @@ class UndoActions(QObject):
             stack.index_changed.connect(self.refresh)
         self.refresh()
 
+    def set_blocked(self, blocked: bool) -> None:
+        """Refuse undo and redo while ``blocked`` (a worker reads the layers)."""
+        self._blocked = bool(blocked)
+        self.refresh()
+
+    def _run(self, name: str) -> None:
+        if self._stack is not None and not self._blocked:
+            getattr(self._stack, name)()
+
     def refresh(self, *_args: Any) -> None:
         """Enable and name the actions after the bound stack's state."""
         stack = self._stack
-        can_undo = stack is not None and stack.can_undo()
-        can_redo = stack is not None and stack.can_redo()
+        can_undo = stack is not None and stack.can_undo() and not self._blocked
+        can_redo = stack is not None and stack.can_redo() and not self._blocked
         self.undo.setEnabled(can_undo)
         self.redo.setEnabled(can_redo)
         self.undo.setText(f"&Undo {stack.undo_text()}" if can_undo else "&Undo")

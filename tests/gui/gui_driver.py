@@ -37,10 +37,12 @@ def widget_pos(tab, trace: float, row: float) -> QPoint:
 def click(
     qtbot, tab, trace, row, button=Qt.MouseButton.LeftButton, mod=Qt.KeyboardModifier.NoModifier
 ) -> int:
-    """Click at data point (trace, row); returns the row under the mouse at that moment."""
+    """Click at data point (trace, row); returns the row under the mouse at that moment. A
+    new layer (Add Layer mode) traced in a worker has landed when this returns."""
     landed = row_at(tab, trace, row)
     QTest.mouseClick(tab.view.viewport(), button, mod, widget_pos(tab, trace, row))
     qtbot.wait(5)
+    qtbot.waitUntil(lambda: not tab.new_layers.busy, timeout=60_000)
     return landed
 
 

@@ -32,6 +32,7 @@ def test_seed_at_a_typed_depth_and_time(qtbot, make_window, transect, answers):
     control.combo_unit.setCurrentIndex(control.combo_unit.findData("depth"))
     _type(control.spin_value, f"{depth - 0.05:.3f}")
     QTest.mouseClick(control.button, Qt.MouseButton.LeftButton)
+    tab.wait_idle()  # traced in a worker on a large file
 
     assert len(layerset) == 1
     layer = layerset[layerset.ids[0]]
@@ -48,6 +49,7 @@ def test_seed_at_a_typed_depth_and_time(qtbot, make_window, transect, answers):
     assert control.spin_value.suffix() == " ns"
     _type(control.spin_value, f"{twtt:.2f}")
     QTest.mouseClick(control.button, Qt.MouseButton.LeftButton)
+    tab.wait_idle()  # traced in a worker on a large file
     layer = layerset[layerset.ids[0]]
     assert abs(layer.seeds[0][1] - truth) <= 1
 
@@ -55,4 +57,5 @@ def test_seed_at_a_typed_depth_and_time(qtbot, make_window, transect, answers):
     _type(control.spin_value, "99999")
     control.combo_unit.setCurrentIndex(control.combo_unit.findData("depth"))
     QTest.mouseClick(control.button, Qt.MouseButton.LeftButton)
+    tab.wait_idle()  # traced in a worker on a large file
     assert len(layerset) == 1 and "outside" in answers["errors"][-1]

@@ -1,4 +1,4 @@
-""""Retrace all layers together" (:class:`~alps_app.picking.commands.RetraceAllLayers`): the
+""" "Retrace all layers together" (:class:`~alps_app.picking.commands.RetraceAllLayers`): the
 ``global`` layers of a file added one click at a time, retraced jointly with their seeds and
 pins, against the truth of a hard synthetic radargram; undo restores every pick exactly.
 
