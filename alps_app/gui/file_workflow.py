@@ -10,7 +10,7 @@ the user, runs the long parts on a :class:`~alps_app.gui.common.TaskPanel` (whic
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Protocol
 
@@ -92,6 +92,8 @@ class FileWorkflow:
         self._gps: dict[Path, Track | None] = {}
         self.autosave_problem = ""
         """Why the last autosave failed ("" when it worked): shown until one succeeds."""
+        self.before_close: Callable[[], None] = lambda: None
+        """Called first by :meth:`confirm_close` (the tab lets its new layers land)."""
 
     @property
     def _parent(self) -> QWidget:
@@ -403,6 +405,7 @@ class FileWorkflow:
 
     def confirm_close(self) -> bool:
         """Ask to save each file with unsaved edits; False when the user cancels."""
+        self.before_close()
         t = self.transect
         for index, state in enumerate(t.files):
             if not state.modified:

@@ -10,7 +10,6 @@ mode; Ctrl+click in *modify* moves a point. Esc leaves the mode.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any, Protocol
@@ -18,6 +17,7 @@ from typing import Any, Protocol
 import numpy as np
 from PySide6.QtCore import QObject, Qt, Signal
 
+from alps_app.gui.new_layers import NewLayerQueue
 from alps_app.gui.radargram_view import RadargramView
 from alps_app.gui.surface_drag import SurfaceDrag
 from alps_app.picking.commands import (
@@ -91,13 +91,7 @@ class PickingHost(Protocol):
 
     def push(self, command: Any) -> bool: ...
 
-    def add_layer(
-        self,
-        layerset: LayerSet,
-        point: tuple[float, float],
-        make: Callable[[], AddLayer],
-        describe: Callable[[AddLayer], str],
-    ) -> bool: ...
+    new_layers: NewLayerQueue
 
     def confirm(self, title: str, text: str) -> bool: ...
 
@@ -242,7 +236,7 @@ class PickingInteraction(QObject):
         params = self.host.tracing_parameters()
         data = layerset.require_radargram().data
         row = snap_to_reflector(data, trace, row, self.snap_radius(), params.get("polarity", 1))
-        self.host.add_layer(
+        self.host.new_layers.submit(
             layerset,
             (trace + self.host.current_offset(), row),
             lambda: AddLayer(layerset, (trace, row), **params),

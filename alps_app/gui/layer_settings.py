@@ -6,6 +6,8 @@ with the new settings, through all its seeds (the first one and those of its reg
 Retracing is one undoable :class:`~alps_app.picking.commands.RetraceWithSettings` step, traced
 in a worker with progress and Cancel (undo restores the old picks and settings together);
 "Keep the picks" changes only the settings (:class:`~alps_app.picking.commands.SetLayerParams`).
+Edit > Retrace All Layers Together (:func:`retrace_all`) retraces every ``global`` layer of the
+file jointly in the same worker, one undoable step.
 """
 
 from __future__ import annotations
@@ -15,8 +17,9 @@ from typing import Any, Protocol
 from PySide6.QtCore import QAbstractItemModel, QModelIndex, QPersistentModelIndex, Qt
 from PySide6.QtWidgets import QComboBox, QStyledItemDelegate, QStyleOptionViewItem, QWidget
 
+from alps_app.errors import ALPSError
 from alps_app.gui import dialogs
-from alps_app.gui.common import TaskPanel
+from alps_app.gui.common import TaskPanel, show_error
 from alps_app.picking.commands import (
     TRACING_ATTRIBUTES,
     RetraceAllLayers,
@@ -81,6 +84,24 @@ class RetraceHost(Protocol):
     def current_layerset(self) -> LayerSet | None: ...
 
     def push(self, command: Any) -> bool: ...
+
+    def widget(self) -> QWidget: ...
+
+
+def retrace_all(host: RetraceHost) -> bool:
+    """Edit > Retrace All Layers Together: every ``global`` layer of the file shown traced
+    again jointly through its seeds and pins, in a worker with progress and Cancel; one
+    undoable step (:class:`~alps_app.picking.commands.RetraceAllLayers`). False (with the
+    reason shown) when there is nothing to retrace or another task runs."""
+    layerset = host.current_layerset()
+    if layerset is None:
+        return False
+    try:
+        command = RetraceAllLayers(layerset)
+    except ALPSError as exc:
+        show_error(host.widget(), exc)
+        return False
+    return host.push(command)
 
 
 def retrace_in_worker(host: RetraceHost, command: RetraceWithSettings | RetraceAllLayers) -> bool:

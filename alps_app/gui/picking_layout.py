@@ -27,7 +27,9 @@ from alps_app.gui.control_panel import DisplaySettings, TracingSettings, side_pa
 from alps_app.gui.crossover_panel import CrossoverPanel
 from alps_app.gui.flag_navigation import FlagNavigator
 from alps_app.gui.interaction import Mode
+from alps_app.gui.layer_settings import retrace_all
 from alps_app.gui.navigation import mode_action, view_actions
+from alps_app.gui.new_layers import NewLayerQueue
 from alps_app.gui.typed_seed import TypedSeedControl
 
 if TYPE_CHECKING:
@@ -95,9 +97,11 @@ def build_actions(tab: PickingTab) -> None:
         "F",
         tip="Zoom to the next stretch where a layer is flagged for review",
     )
+    tab.new_layers = NewLayerQueue(tab)
+    w.before_close = tab.new_layers.finish  # new layers being traced land before closing
     tab.act_retrace_all = a(
         "Retrace All Layers &Together",
-        tab.retrace_all,
+        lambda: retrace_all(tab),
         tip="Retrace every global layer of the file jointly, through its seeds (one undo step)",
     )
     for action in (tab.act_escape, tab.act_apply, tab.act_delete, tab.act_next_flag):

@@ -10,7 +10,6 @@ file: :mod:`alps_app.gui.new_layers`).
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any, Protocol
 
 from PySide6.QtWidgets import (
@@ -25,6 +24,7 @@ from PySide6.QtWidgets import (
 
 from alps_app.errors import ALPSError
 from alps_app.gui.common import show_error
+from alps_app.gui.new_layers import NewLayerQueue
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.seeding import typed_seed
@@ -45,13 +45,7 @@ class SeedHost(Protocol):
 
     def current_offset(self) -> int: ...
 
-    def add_layer(
-        self,
-        layerset: LayerSet,
-        point: tuple[float, float],
-        make: Callable[[], AddLayer],
-        describe: Callable[[AddLayer], str],
-    ) -> bool: ...
+    new_layers: NewLayerQueue
 
 
 class TypedSeedControl(QWidget):
@@ -127,7 +121,7 @@ class TypedSeedControl(QWidget):
             name = f"Layer {layerset.new_id()} ({value:g}{suffix} at trace {trace})"
             return AddLayer(layerset, seed, **params, name=name)
 
-        return self.host.add_layer(
+        return self.host.new_layers.submit(
             layerset,
             (seed[0] + self.host.current_offset(), seed[1]),
             make,

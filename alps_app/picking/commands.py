@@ -488,6 +488,11 @@ class RetraceWithSettings(_TraceEdit):
         self._retraced = layer.copy(**changes)
         self.result: TraceResult | None = None
 
+    @property
+    def traced(self) -> bool:
+        """True once :meth:`trace` has run."""
+        return self.result is not None
+
     def trace(self, task: Task | None = None) -> TraceResult:
         """Trace the layer with the new settings through all its seeds (once; later calls
         return the same result). Changes nothing: any thread, while the layers are not
@@ -543,6 +548,11 @@ class RetraceAllLayers(Command):
         super().__init__(layerset, f"Retrace {len(layers)} layers together")
         self.old = [layer.copy() for layer in layers]
         self.results: list[TraceResult] | None = None
+
+    @property
+    def traced(self) -> bool:
+        """True once :meth:`trace` has run."""
+        return self.results is not None
 
     @property
     def layer_ids(self) -> list[int]:

@@ -11,6 +11,7 @@ import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 
+from alps_app.gui.layer_settings import retrace_all
 from alps_app.io import write_radargram
 from alps_app.picking import commands
 from alps_app.picking.commands import AddLayer
@@ -66,5 +67,5 @@ def test_retrace_all_layers_together_in_a_worker(
 def test_retrace_all_without_global_layers_says_why(qtbot, make_window, transect, answers):
     tab = tab_of(make_window())
     open_first(qtbot, tab, transect)
-    assert not tab.retrace_all()
+    assert not retrace_all(tab)
     assert "no global layer" in answers["errors"][-1]

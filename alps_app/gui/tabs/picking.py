@@ -11,7 +11,6 @@ file workflows live in :mod:`alps_app.gui.file_workflow`, the widgets are built 
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 from PySide6.QtCore import QDeadlineTimer, QEventLoop, Qt, Signal
@@ -28,7 +27,6 @@ from alps_app.gui.layer_settings import retrace_in_worker
 from alps_app.gui.layer_table import LayerTable, LayerTableModel
 from alps_app.gui.map_view import TrackMap
 from alps_app.gui.navigation import shortcuts_html
-from alps_app.gui.new_layers import NewLayerQueue
 from alps_app.gui.picking_layout import build_actions, build_layout, file_actions
 from alps_app.gui.radargram_view import RadargramView
 from alps_app.gui.recipe_editor import open_recipe_editor
@@ -36,13 +34,7 @@ from alps_app.gui.settings import AppSettings, recovery_dir
 from alps_app.gui.transect_view import cursor_readout, layer_curves, sections
 from alps_app.gui.undo_actions import UndoActions
 from alps_app.io.radargram import Radargram
-from alps_app.picking.commands import (
-    AddLayer,
-    AddLayers,
-    Command,
-    RetraceAllLayers,
-    RetraceWithSettings,
-)
+from alps_app.picking.commands import AddLayers, Command, RetraceAllLayers, RetraceWithSettings
 from alps_app.picking.layers import LayerSet
 from alps_app.picking.session import RecoveryStore
 from alps_app.picking.transect import FileState, SetDepthModel, Transect
@@ -66,6 +58,7 @@ _WORKFLOW = (
     "process",
     "autosave",
     "offer_recovery",
+    "confirm_close",
 )
 """Methods of :class:`FileWorkflow` the tab offers as its own (menus, app start-up, tests)."""
 
@@ -99,7 +92,6 @@ class PickingTab(QWidget):
             setattr(self, name, getattr(self.workflow, name))
         self.view = RadargramView(self)
         self.interaction = PickingInteraction(self.view, self, self)
-        self.new_layers = NewLayerQueue(self)
         self.interaction.modeChanged.connect(self._on_mode)
         self.table_model = LayerTableModel(self.push, self)
         self.table = LayerTable(self.table_model, self)
@@ -191,9 +183,7 @@ class PickingTab(QWidget):
         if self.task_panel.busy:
             self.say("Wait for the running task to finish (or cancel it) before editing.")
             return False
-        if (isinstance(command, RetraceWithSettings) and command.result is None) or (
-            isinstance(command, RetraceAllLayers) and command.results is None
-        ):
+        if isinstance(command, (RetraceWithSettings, RetraceAllLayers)) and not command.traced:
             return retrace_in_worker(self, command)
         try:
             self.transect.push(command)
@@ -204,37 +194,6 @@ class PickingTab(QWidget):
         for warning in getattr(result, "warnings", ()):
             self.say(warning)
         return True
-
-    def add_layer(
-        self,
-        layerset: LayerSet,
-        point: tuple[float, float],
-        make: Callable[[], AddLayer],
-        describe: Callable[[AddLayer], str],
-    ) -> bool:
-        """Trace a new layer seeded at ``point`` (view coordinates), in a worker on a large
-        file (:class:`~alps_app.gui.new_layers.NewLayerQueue`); one undoable step."""
-        return self.new_layers.submit(layerset, point, make, describe)
-
-    def retrace_all(self) -> bool:
-        """Edit > Retrace All Layers Together: every ``global`` layer of the file traced again
-        jointly through its seeds and pins, in a worker with progress and Cancel; one undoable
-        step (:class:`~alps_app.picking.commands.RetraceAllLayers`)."""
-        layerset = self.current_layerset()
-        if layerset is None:
-            return False
-        try:
-            command = RetraceAllLayers(layerset)
-        except ALPSError as exc:
-            show_error(self, exc)
-            return False
-        return self.push(command)
-
-    def confirm_close(self) -> bool:
-        """Before the window closes: let the new layers being traced land, then ask to save
-        each file with unsaved edits (:meth:`FileWorkflow.confirm_close`)."""
-        self.new_layers.finish()
-        return self.workflow.confirm_close()
 
     def confirm(self, title: str, text: str) -> bool:
         return dialogs.confirm(self, title, text)
