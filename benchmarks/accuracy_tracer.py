@@ -16,7 +16,11 @@ every layer seeded on its true peak at the trace nearest trace 1000 where its am
 least its median (where a user sees it and clicks; a seed inside a fade to 10 % of the layer's
 strength starts on noise); over the resolvable layers, the fraction of
 traces within 2 samples, and the layers following a neighbour (at least 20 traces within 2
-samples of another layer while more than 4 from their own). The layers of a file are traced
+samples of another layer while more than 4 from their own); and the same count over the
+traces where the layer is observable, its amplitude at least the RMS of the noise of the
+trace (from the radargram less its noise-free twin, ``noise=0``): under the core of a noise
+burst (4-8 times the background) a layer is 0.1-0.2 of the noise, and a path across it
+cannot follow the true shape of a steep section there. The layers of a file are traced
 together (:mod:`alps_app.picking.joint_tracing`); ``--alone`` traces each alone.
 
 Flags: the share of wrong traces (more than 4 off, or untraced) that ``low_confidence`` flags,
@@ -79,12 +83,14 @@ def seed_range(text: str) -> range:
 
 
 def hard_synthetic(mode: str, seeds: range, joint: bool = True) -> None:
-    within, n_layers, following = [], 0, 0
+    within, n_layers, following, observed = [], 0, 0, 0
     flags = FlagScore()
     for seed in seeds:
         rg, truth = synthetic_close_firn(seed=seed)
-        seeds = [truth.visible_seed(k, rg.n_traces // 2) for k in range(truth.n_layers)]
-        results = trace_layers(PreparedRadargram(rg.data), seeds, mode=mode, joint=joint)
+        noise = rg.data - synthetic_close_firn(seed=seed, noise=0.0)[0].data
+        noise_rms = np.sqrt(np.mean(noise.astype(float) ** 2, axis=0))
+        starts = [truth.visible_seed(k, rg.n_traces // 2) for k in range(truth.n_layers)]
+        results = trace_layers(PreparedRadargram(rg.data), starts, mode=mode, joint=joint)
         for k in np.flatnonzero(truth.resolvable):
             picks, own = results[k].picks, truth.peak_rows[k]
             err = np.abs(picks - own)
@@ -92,11 +98,13 @@ def hard_synthetic(mode: str, seeds: range, joint: bool = True) -> None:
             on_neighbour = (np.abs(others - picks).min(axis=0) <= 2) & (err > 4)
             within.append(float(np.mean((picks >= 0) & (err <= 2))))
             following += int(on_neighbour.sum() >= 20)
+            observed += int(np.sum(on_neighbour & (truth.amplitude[k] >= noise_rms)) >= 20)
             n_layers += 1
             flags.add(picks, own, results[k].low_confidence)
     print(f"  {n_layers} resolvable layers: {np.mean(within):.1%} of traces within 2 samples "
           f"(worst layer {min(within):.1%}), {following} follow a neighbour "
-          f"({following / n_layers:.1%})")  # fmt: skip
+          f"({following / n_layers:.1%}); {observed} counting only the traces where the "
+          f"layer is observable")  # fmt: skip
     print(f"  {flags}")
 
 
