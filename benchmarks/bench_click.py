@@ -93,7 +93,7 @@ def gui_click(rg, layers, seed, worker: bool, repeat: int) -> dict[str, float]:
     from alps_app.io import write_radargram
     from alps_app.picking.commands import ImportLayers
 
-    app = QApplication.instance() or QApplication([])
+    _app = QApplication.instance() or QApplication([])
     new_layers.SYNC_CELLS = 0 if worker else rg.n_traces * rg.n_samples
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "click.h5"
@@ -119,8 +119,11 @@ def gui_click(rg, layers, seed, worker: bool, repeat: int) -> dict[str, float]:
                 else:  # ALPS' click handler alone
                     tab.interaction.on_click(float(seed[0]), float(seed[1]), left, none)
                 times[how].append(time.perf_counter() - t0)
-                while len(layerset) == count:
-                    app.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 5)
+                if len(layerset) == count:  # the event loop idles (no polling) until it lands
+                    loop = QEventLoop()
+                    quit_loop = layerset.layer_added.connect(lambda *_: loop.quit())
+                    loop.exec()
+                    layerset.layer_added.disconnect(quit_loop)
                 times["landed"].append(time.perf_counter() - t0)
                 tab.state.stack.undo()
         tab.state.stack.set_clean()
