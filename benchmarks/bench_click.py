@@ -80,11 +80,21 @@ def main() -> None:
                   f"{ms['landed']:.0f} ms")  # fmt: skip
 
 
+def wait_for_layer(layerset) -> None:
+    """Run the Qt event loop (idle, no polling) until a layer is added to ``layerset``."""
+    from PySide6.QtCore import QEventLoop
+
+    loop = QEventLoop()
+    quit_loop = layerset.layer_added.connect(lambda *_: loop.quit())
+    loop.exec()
+    layerset.layer_added.disconnect(quit_loop)
+
+
 def gui_click(rg, layers, seed, worker: bool, repeat: int) -> dict[str, float]:
     """Best times (ms) of ``repeat`` clicks at ``seed`` in the picking tab holding ``layers``:
     until a real mouse click returns (``mouse``), until ALPS' click handler returns
     (``handler``), and until the new layer is in the file (``landed``)."""
-    from PySide6.QtCore import QEventLoop, Qt
+    from PySide6.QtCore import Qt
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QApplication
 
@@ -120,10 +130,7 @@ def gui_click(rg, layers, seed, worker: bool, repeat: int) -> dict[str, float]:
                     tab.interaction.on_click(float(seed[0]), float(seed[1]), left, none)
                 times[how].append(time.perf_counter() - t0)
                 if len(layerset) == count:  # the event loop idles (no polling) until it lands
-                    loop = QEventLoop()
-                    quit_loop = layerset.layer_added.connect(lambda *_: loop.quit())
-                    loop.exec()
-                    layerset.layer_added.disconnect(quit_loop)
+                    wait_for_layer(layerset)
                 times["landed"].append(time.perf_counter() - t0)
                 tab.state.stack.undo()
         tab.state.stack.set_clean()
