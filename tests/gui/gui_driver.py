@@ -75,3 +75,13 @@ def seed_by_click(qtbot, tab, files, layer=LAYER, trace=SEED_TRACE):
     (seed_trace, seed_row), radius = new.seeds[0], tab.interaction.snap_radius()
     assert seed_trace == trace and abs(seed_row - clicked) <= radius
     return new, truth
+
+
+def assert_undo_redo(tab, layerset, before, message: str) -> None:
+    """Ctrl+Z in the view restores the layers' snapshot ``before`` exactly (``message`` if
+    not), and Ctrl+Y the state undone."""
+    done = layerset.snapshot()
+    QTest.keyClick(tab.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert layerset.snapshot() == before, message
+    QTest.keyClick(tab.view, Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier)
+    assert layerset.snapshot() == done

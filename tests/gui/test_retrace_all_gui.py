@@ -16,7 +16,7 @@ from alps_app.io import write_radargram
 from alps_app.picking import commands
 from alps_app.picking.commands import AddLayer
 from alps_app.synthetic import synthetic_close_firn
-from tests.gui.gui_driver import open_first, tab_of
+from tests.gui.gui_driver import assert_undo_redo, open_first, tab_of
 from tests.picking.test_click_joint import figures
 
 
@@ -57,11 +57,7 @@ def test_retrace_all_layers_together_in_a_worker(
     assert following == 0 and within >= 0.95
     assert stack.count == steps + 1 and stack.undo_text() == "Retrace 12 layers together"
     assert answers["errors"] == []
-    retraced = layerset.snapshot()
-    QTest.keyClick(tab.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
-    assert layerset.snapshot() == before, "undo restores every layer's picks exactly"
-    QTest.keyClick(tab.view, Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier)
-    assert layerset.snapshot() == retraced
+    assert_undo_redo(tab, layerset, before, "undo restores every layer's picks exactly")
 
 
 def test_retrace_all_without_global_layers_says_why(qtbot, make_window, transect, answers):

@@ -16,7 +16,7 @@ from alps_app.io import write_radargram
 from alps_app.picking import commands
 from alps_app.picking.commands import AddLayer, RetraceRegion
 from alps_app.picking.tracer import trace_layer
-from tests.gui.gui_driver import open_first, seed_by_click, tab_of
+from tests.gui.gui_driver import assert_undo_redo, open_first, seed_by_click, tab_of
 from tests.picking.forked_layer import SPLIT_TRACE, STEM_ROW, forked_reflector
 
 
@@ -172,8 +172,4 @@ def test_retrace_with_settings_in_a_worker_keeps_both_seeds(
     assert np.mean(np.abs(layer.picks[160:] - branch[160:]) <= 2) >= 0.95
     assert np.mean(np.abs(alone[160:] - branch[160:]) <= 2) == 0, "the second seed matters"
     assert answers["errors"] == []
-    retraced = layerset.snapshot()
-    QTest.keyClick(tab.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
-    assert layerset.snapshot() == before, "undo restores the picks and settings exactly"
-    QTest.keyClick(tab.view, Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier)
-    assert layerset.snapshot() == retraced
+    assert_undo_redo(tab, layerset, before, "undo restores the picks and settings exactly")
