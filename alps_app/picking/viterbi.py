@@ -570,10 +570,10 @@ def _anchor_amplitude(data: np.ndarray, trace: int, row: int, half_n: int, polar
 
 
 GUIDE_SIGMA = 10.0
-"""Gaussian width (steps) over which the guide averages the local slope of the first path."""
+"""Gaussian width (traces) over which the guide averages the local slope of the first path."""
 
 GUIDE_RADIUS = int(4 * GUIDE_SIGMA + 0.5)
-"""Steps on each side over which that average reaches."""
+"""Traces on each side over which that average reaches."""
 
 GUIDE_COHERENCE = 0.8
 """Step coherence from which a step's slope counts fully in the guide (less: weight falls
@@ -653,15 +653,14 @@ class _DipGuide:
     """
 
     def __init__(self, n_traces: int, plan: list[_Segment]) -> None:
-        self.plan = plan
+        self.anchors = [seg.t0 for seg in plan]
         self.slope = np.full(n_traces, np.nan)  # along increasing traces; NaN at anchors
         self.weight = np.zeros(n_traces)
         self.smooth = np.full(n_traces, np.nan)
         self.final = np.ones(n_traces, dtype=bool)  # slope known (or never measured)
         for seg in plan:
             self.final[seg.t0 + seg.step * np.arange(1, seg.n_steps + 1)] = False
-        for seg in plan:
-            self.final[seg.t0] = True
+        self.final[self.anchors] = True
         self._failed = False
         self._changed = threading.Condition()
 
@@ -670,7 +669,7 @@ class _DipGuide:
         per-trace outputs, :func:`_outputs`)."""
         idx = seg.t0 + seg.step * np.arange(seg.measured_steps + 1, k + 1)
         seg.measured_steps = k
-        idx = idx[~np.isin(idx, [s.t0 for s in self.plan])]
+        idx = idx[~np.isin(idx, self.anchors)]
         coherence = measured[3][idx]
         self.slope[idx] = seg.step * measured[4][idx]
         self.weight[idx] = np.clip((coherence - 0.5) / (GUIDE_COHERENCE - 0.5), 0.0, 1.0) ** 2
@@ -781,16 +780,16 @@ def _joined(
     segments' guides joined into one curve (each shifted to continue the previous one at
     their common anchor)."""
     outputs = _outputs(n_traces)
-    guide = np.zeros(n_traces, dtype=np.int64)
+    guide = np.zeros(n_traces, dtype=np.int64) if given is None else given
     offset = 0
     for seg in plan:
         idx = seg.t0 + seg.step * np.arange(seg.done + 1)
         for target, values in zip(outputs, seg.outputs):
             target[idx] = values[idx]
-        guide[idx] = seg.guide[idx] + (offset if seg.step > 0 else 0)
-        if seg.step > 0:
-            offset = int(guide[idx[-1]])
-    return outputs, (given if given is not None else guide)
+        if given is None:
+            guide[idx] = seg.guide[idx] + (offset if seg.step > 0 else 0)
+            offset = int(guide[idx[-1]]) if seg.step > 0 else offset
+    return outputs, guide
 
 
 def trace_path(
