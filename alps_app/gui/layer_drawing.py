@@ -20,12 +20,38 @@ from PySide6.QtWidgets import QGraphicsItem
 from alps_app.gui.decimated_curve import DecimatedCurve, thin_indices
 
 
+class ReviewMarks(pg.ScatterPlotItem):
+    """The low-confidence markers of one layer: a scatter whose bounding rectangle is kept until
+    its points or the view change.
+
+    Qt asks every item under the mouse for its bounding rectangle at each mouse event (hover and
+    click dispatch, several times per event); a scatter computes it from its device transform
+    each time, so with 36 layers a click spent about 25 ms there.
+    """
+
+    def __init__(self) -> None:
+        super().__init__(symbol="o", size=4)
+        self._rect: tuple[tuple, QRectF] | None = None
+
+    def prepareGeometryChange(self) -> None:  # noqa: N802 (Qt name)
+        """Forget the kept rectangle (called by pyqtgraph when the points or the view change)."""
+        self._rect = None
+        super().prepareGeometryChange()
+
+    def boundingRect(self) -> QRectF:  # noqa: N802 (Qt name)
+        """The scatter's rectangle, recomputed only after a change of points or view."""
+        key = (len(self.data), self._maxSpotPxWidth, self._maxSpotWidth)
+        if self._rect is None or self._rect[0] != key:
+            self._rect = (key, super().boundingRect())
+        return self._rect[1]
+
+
 @dataclass
 class _Drawn:
     """What is drawn for one layer, and the state it was drawn from."""
 
     curve: DecimatedCurve
-    marks: pg.ScatterPlotItem
+    marks: ReviewMarks
     style: tuple = ()
     picks: np.ndarray | None = None
     flagged: np.ndarray | None = None
@@ -51,7 +77,7 @@ class LayerDrawing:
         for c in curves:
             drawn = self._drawn.get(c.key)
             if drawn is None:
-                drawn = _Drawn(DecimatedCurve(z=5), pg.ScatterPlotItem(symbol="o", size=4))
+                drawn = _Drawn(DecimatedCurve(z=5), ReviewMarks())
                 # unchanged layers are copied from a pixmap while another one is dragged
                 drawn.curve.item.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
                 drawn.marks.setZValue(6)

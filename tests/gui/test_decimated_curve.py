@@ -7,7 +7,7 @@ import pyqtgraph as pg
 from PySide6.QtCore import QRectF
 
 from alps_app.gui.decimated_curve import DecimatedCurve, block_width, envelope, thin_indices
-from alps_app.gui.layer_drawing import LayerDrawing
+from alps_app.gui.layer_drawing import LayerDrawing, ReviewMarks
 from alps_app.gui.layer_table import COLUMNS, LayerTableModel
 from alps_app.gui.radargram_view import LayerCurve
 from alps_app.picking.commands import MovePoint
@@ -97,3 +97,32 @@ def test_table_rows_of_a_drag_are_re_read_once_per_interval(qtbot):
     qtbot.waitUntil(lambda: changes == [(0, len(COLUMNS) - 1)], timeout=2_000)
     MovePoint(layerset, 1, 10, 20).do()
     qtbot.waitUntil(lambda: len(changes) == 2, timeout=2_000)
+
+
+def test_review_marks_keep_the_rectangle_a_plain_scatter_has_through_data_and_zoom(qtbot):
+    """The kept rectangle of the low-confidence markers is the one pyqtgraph's scatter computes,
+    after new points and after a zoom that changes the size of a pixel in data units."""
+    plot = pg.PlotWidget()
+    qtbot.addWidget(plot)
+    plot.resize(600, 400)
+    plot.show()
+    marks, plain = ReviewMarks(), pg.ScatterPlotItem(symbol="o", size=4)
+    for item in (marks, plain):
+        plot.addItem(item)
+
+    def same_rectangle() -> None:
+        kept, fresh = marks.boundingRect(), plain.boundingRect()
+        for a, b in ((kept.left(), fresh.left()), (kept.right(), fresh.right())):
+            assert a == b
+        assert kept.top() == fresh.top() and kept.bottom() == fresh.bottom()
+
+    for x, y, view in (([10, 20], [5, 6], (0, 100)), ([30, 900], [1, 40], (0, 5000))):
+        for item in (marks, plain):
+            item.setData(np.array(x, float), np.array(y, float), pen=pg.mkPen("r"))
+        plot.setXRange(*view, padding=0)
+        qtbot.wait(10)
+        same_rectangle()
+        assert marks.boundingRect().right() > x[-1]  # the pixel padding is added
+        plot.setXRange(view[0], view[1] / 10, padding=0)  # a zoom: a pixel is 10x narrower
+        qtbot.wait(10)
+        same_rectangle()
