@@ -667,9 +667,12 @@ class _DipGuide:
     def committed(self, seg: _Segment, measured: tuple[np.ndarray, ...], k: int) -> None:
         """The first pass of ``seg`` has committed steps ``1..k`` into ``measured`` (its
         per-trace outputs, :func:`_outputs`)."""
-        idx = seg.t0 + seg.step * np.arange(seg.measured_steps + 1, k + 1)
+        first, last = seg.measured_steps + 1, k
         seg.measured_steps = k
-        idx = idx[~np.isin(idx, self.anchors)]
+        if seg.end_row >= 0 and last == seg.n_steps:
+            last -= 1  # the end of a pinned segment is the next anchor
+        ends = sorted((seg.t0 + seg.step * first, seg.t0 + seg.step * last))
+        idx = slice(ends[0], ends[1] + 1) if last >= first else slice(0, 0)
         coherence = measured[3][idx]
         self.slope[idx] = seg.step * measured[4][idx]
         self.weight[idx] = np.clip((coherence - 0.5) / (GUIDE_COHERENCE - 0.5), 0.0, 1.0) ** 2
