@@ -175,13 +175,14 @@ def _peak_cost(trace, offs, band, polarity, amp, out):
             out[i] = min(out[i], c)
 
 
-@njit(cache=True, nogil=True, fastmath=True)
+@njit(cache=True, nogil=True, fastmath=True, error_model="numpy")
 def _window_moments(x, count, n, mean, inv_std):
     """Mean and inverse standard deviation of ``x[i : i + n]`` for ``i < count`` (sliding sums;
     ``x`` holds at least ``count + n - 1`` samples).
 
     The inverse is 0 for windows whose standard deviation is below ``1e-6`` of their RMS (constant
-    windows, where the sliding sums leave only rounding noise).
+    windows, where the sliding sums leave only rounding noise). The divisions raise nothing
+    (``error_model="numpy"``), so that the last loop runs on vectors.
     """
     s1 = 0.0
     s2 = 0.0
