@@ -267,16 +267,21 @@ def _dissimilarity(prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coh
     inv_n = 1.0 / n
     inv_m = 1.0 / m
     for i in range(band):
+        # the correlations of a state on vectors, then their best (a scalar loop)
         m_i, s_i = ma2[i], sa2[i]
+        products, means, scales = sab2[i], mb2[i : i + n_shift], sb2[i : i + n_shift]
+        for j in range(n_shift):
+            rho[j] = (products[j] * inv_m - m_i * means[j]) * s_i * scales[j]
         best = 0.0
         for j in range(n_shift):
-            best = max(best, (sab2[i, j] * inv_m - m_i * mb2[i + j]) * s_i * sb2[i + j])
+            best = max(best, rho[j])
         local[i] = min(best, 1.0)
         m_i, s_i = ma[i], sa[i]
+        products, means, scales = sab[i], mb[i : i + n_shift], sb[i : i + n_shift]
+        for j in range(n_shift):
+            rho[j] = min(max((products[j] * inv_n - m_i * means[j]) * s_i * scales[j], -1.0), 1.0)
         top = -1.0
         for j in range(n_shift):
-            r = (sab[i, j] * inv_n - m_i * mb[i + j]) * s_i * sb[i + j]
-            rho[j] = min(max(r, -1.0), 1.0)
             top = max(top, rho[j])
         for j in range(n_shift):
             out[j, i] = top - rho[j]
