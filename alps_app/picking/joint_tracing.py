@@ -21,7 +21,10 @@ layers of a file traced together (:func:`alps_app.picking.tracer.trace_layers`):
    already retraced), and on the right side of every layer's seed and pins, as barriers. A
    layer that already keeps its place is not retraced. The same again least confident
    first; each run of adjacent layers the two stacks place differently is taken from the one
-   in which it jumps less (:func:`conflict_choice`).
+   in which it jumps less (:func:`conflict_choice`);
+5. where a guide bridged a noise burst, the layers that leave it off the position the guide
+   carries across are retraced between their neighbours with a prior on that position
+   (:func:`bridge_prior`, :func:`held_across_bridges`).
 
 The separation and the jump test assume crests of one polarity about a period apart or more
 (10 rows and more at 400 MHz and the GreenTrACS sample interval).
@@ -267,14 +270,24 @@ SHIFT_CHANGE_ROWS = 2.0
 SHIFT_CHANGE_PER_ROW = 0.2
 """Change of the shift across a blind stretch per row of depth between two layers."""
 
+SHIFT_CHANGE_COST = 0.5
+"""What the largest change of the shift allowed between adjacent layers costs in
+:func:`stack_shifts` (less in proportion), in units of a clear layer's correlation: a stack
+of conformal layers keeps its shift from layer to layer, so layers whose correlation is weak
+take the shift of the clear ones instead of drifting from noise peak to noise peak within
+the allowed change, while a clear layer far from the others keeps its own."""
+
 
 def stack_shifts(curves: np.ndarray, rows: np.ndarray, reach: int) -> np.ndarray:
     """int ``[layer]``: the shifts (rows) of layers at ``rows`` (sorted from the top) that
     maximise the sum of their correlation ``curves`` (``[layer, 2 reach + 1]``) while the
     shift changes by at most :data:`SHIFT_CHANGE_ROWS` plus :data:`SHIFT_CHANGE_PER_ROW` per
     row from one layer to the next (dynamic programming over the stack): a steep section
-    moves neighbouring layers alike, so one window matching a wrong crest is outvoted."""
+    moves neighbouring layers alike, so one window matching a wrong crest is outvoted. Each
+    curve counts with its clarity (the square of its peak, clipped to [0, 1]), each change
+    costs :data:`SHIFT_CHANGE_COST` times its fraction of the change allowed."""
     n, width = curves.shape
+    curves = curves * np.clip(curves.max(axis=1, keepdims=True), 0.0, 1.0) ** 2
     score = curves[0].copy()
     back = np.zeros((n, width), dtype=np.int64)
     idx = np.arange(width)
@@ -286,6 +299,7 @@ def stack_shifts(curves: np.ndarray, rows: np.ndarray, reach: int) -> np.ndarray
             src = idx - d
             ok = (src >= 0) & (src < width)
             cand = np.where(ok, score[np.clip(src, 0, width - 1)], -np.inf)
+            cand -= SHIFT_CHANGE_COST * abs(d) / allowed
             better = cand > best
             best = np.where(better, cand, best)
             arg = np.where(better, np.clip(src, 0, width - 1), arg)
@@ -316,6 +330,7 @@ def stack_guides(
     depth_scale: float,
     traces: np.ndarray | None = None,
     layers: Sequence[int] | None = None,
+    bridges: dict[int, list[tuple[int, int]]] | None = None,
 ) -> np.ndarray:
     """int64 ``[layer, trace]``: per layer, a guide curve from the slope of the whole stack
     (only for ``layers`` if given, 0 for the others).
@@ -330,7 +345,8 @@ def stack_guides(
     guide crosses the stretch with the shift of the stack from one side to the other
     (:func:`correlation_curve` on ``traces``, float ``[trace, sample]``, over
     ``depth_scale / 4`` rows around each layer, :func:`stack_shifts`), so a steep section
-    under the burst is not crossed flat.
+    under the burst is not crossed flat. ``bridges``, if given, receives per layer the
+    stretches ``(a, b)`` crossed so (for :func:`bridge_prior`).
     """
     from scipy.ndimage import gaussian_filter1d, maximum_filter1d
 
@@ -379,12 +395,109 @@ def stack_guides(
         if traces is not None:
             seen = (near * weight).sum(axis=0)
             blind = seen < BLIND_FRACTION * np.median(seen)
-            for a, b in _blind_stretches(blind):
-                if traced[k, a]:
-                    shift = bridge(a, b, k)
-                    slope[a + 1 : b + 1] = shift / (b - a)
+            crossed = [(a, b) for a, b in _blind_stretches(blind) if traced[k, a]]
+            for a, b in crossed:
+                slope[a + 1 : b + 1] = bridge(a, b, k) / (b - a)
+            if bridges is not None:
+                bridges[k] = crossed
         guides[k] = np.round(np.cumsum(slope)).astype(np.int64)
     return guides
+
+
+PRIOR_TRACES = 80
+"""Traces beyond the far end of a bridged stretch over which the position prior holds a layer
+(:func:`bridge_prior`), its weight falling linearly to 0: past a burst, a layer fading right
+after it is held until it shows again."""
+
+PRIOR_EDGE_TRACES = 10
+"""Traces at the far end of a bridged stretch over which the offset of a path from the
+position carried across is measured (:func:`bridge_prior`)."""
+
+PRIOR_WEIGHT = 0.5
+"""Weight of the position prior at the far end of a bridged stretch (see
+:func:`alps_app.picking.viterbi.trace_path`): with H = 20, a path one crest (10 rows) off its
+target pays per trace half what a step of 10 rows costs, more than the data terms of a faint
+layer tell two crests apart."""
+
+
+def bridge_prior(
+    picks: np.ndarray, guide: np.ndarray, stretches: Sequence[tuple[int, int]], seed_trace: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Position prior (int64 target rows, float weights, ``[trace]``) of a layer past the
+    stretches its stack guide bridged (:func:`stack_guides`).
+
+    The guide prices only the slope, so a path crossing a noise burst over a steep section
+    can drift by a crest inside it and follow the neighbour from there. Its position is
+    known on both sides: a path from the seed enters a bridged stretch ``(a, b)`` on the
+    seed's side on its own reflector (``picks`` there, int rows, -1 untraced), and the layer
+    leaves it where the guide (``guide``, int rows) carries that pick: shifted as the stack
+    from one side to the other. The path's offset from that carried row over the first
+    :data:`PRIOR_EDGE_TRACES` traces beyond the far end (rounded median) says how far it
+    drifted; the target beyond the far end is the path shifted back by it (the carried row
+    where untraced): parallel to the path (conformal layers: a path on a neighbour has the
+    layer's shape) rather than to the guide, whose slope, averaged over the depths around
+    the layer, drifts from the layer's own by a few rows over tens of traces. The weight is
+    :data:`PRIOR_WEIGHT` at the far end, falling linearly to 0 over :data:`PRIOR_TRACES`
+    traces (0 elsewhere). Stretches around the seed are left alone.
+    """
+    n = picks.size
+    rows = np.zeros(n, dtype=np.int64)
+    weight = np.zeros(n)
+    for a, b in stretches:
+        if seed_trace >= b:
+            entry, far = b, np.arange(a, max(a - PRIOR_TRACES, -1), -1)
+        elif seed_trace <= a:
+            entry, far = a, np.arange(b, min(b + PRIOR_TRACES, n))
+        else:
+            continue
+        if picks[entry] < 0:
+            continue
+        carried = picks[entry] + guide[far] - guide[entry]
+        edge = (np.arange(far.size) < PRIOR_EDGE_TRACES) & (picks[far] >= 0)
+        if not edge.any():
+            continue
+        offset = int(np.round(np.median(carried[edge] - picks[far][edge])))
+        rows[far] = np.where(picks[far] >= 0, picks[far] + offset, carried)
+        weight[far] = PRIOR_WEIGHT * (1.0 - np.arange(far.size) / PRIOR_TRACES)
+    return rows, weight
+
+
+def prior_distance(picks: np.ndarray, prior: tuple[np.ndarray, np.ndarray]) -> float:
+    """Mean distance (rows) of ``picks`` (int rows, -1 untraced) from the target rows of a
+    position ``prior`` (:func:`bridge_prior`) where it holds (0 where it holds nowhere)."""
+    rows, weight = prior
+    held = (weight > 0) & (picks >= 0)
+    return float(np.mean(np.abs(picks[held] - rows[held]))) if held.any() else 0.0
+
+
+def held_across_bridges(
+    picks: np.ndarray,
+    anchors: Sequence[Sequence[tuple[int, int]]],
+    priors: Sequence[tuple[np.ndarray, np.ndarray] | None],
+    n_samples: int,
+    retrace: Retrace,
+) -> dict[int, Any]:
+    """Retrace the layers that leave a bridged noise burst off their position ``priors``
+    (:func:`bridge_prior`, None for none): more than :data:`SEPARATION_ROWS` rows from it on
+    average (:func:`prior_distance`), one after the other, between their neighbours (the
+    bounds of :func:`place_between` from all other layers' ``picks``, int ``[layer, trace]``,
+    replaced in place). ``retrace(k, lo, hi)`` traces layer ``k`` with its prior (as in
+    :func:`joint_picks`); a retrace no nearer its prior is dropped. Returns the objects of
+    the layers retraced, by layer."""
+    order = depth_order(picks, [a[0] for a in anchors])
+    n_traces = picks.shape[1]
+    done: dict[int, Any] = {}
+    for k, prior in enumerate(priors):
+        if prior is None or (before := prior_distance(picks[k], prior)) <= SEPARATION_ROWS:
+            continue
+        others = {j: picks[j] for j in range(len(picks)) if j != k}
+        lo, hi = _bounds_from(k, order, others, anchors, n_traces, n_samples)
+        if not _own_anchors_inside(anchors[k], lo, hi):
+            continue
+        new = retrace(k, lo, hi)
+        if new is not None and prior_distance(new[0], prior) < before:
+            picks[k], done[k] = new
+    return done
 
 
 def trusted_picks(picks: np.ndarray, seed_traces: Sequence[int]) -> np.ndarray:

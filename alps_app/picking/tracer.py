@@ -439,6 +439,7 @@ def _trace_global(
     hi: np.ndarray,
     snap: bool,
     guide: np.ndarray | None = None,
+    prior: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> TraceResult:
     for t, r in [seed, *pins]:
         if not lo[t] <= r <= hi[t]:
@@ -446,7 +447,7 @@ def _trace_global(
     from alps_app.picking import viterbi  # numba: imported when first traced
 
     path = viterbi.trace_path(
-        prep.traces, seed, pins, *windows, first, last, polarity, lo, hi, snap, guide
+        prep.traces, seed, pins, *windows, first, last, polarity, lo, hi, snap, guide, prior
     )
     traced = path.picks >= 0
     conf = np.where(np.isnan(path.cost), 1.0, path.coherence * np.clip(1.0 - path.cost, 0, 1))
@@ -595,16 +596,26 @@ def _trace_stack(
     """Retrace, in ``results``, the ``global`` layers ``group`` of one polarity as a stack:
     first each along the stack's slope, then those that leave their place between their
     neighbours (:mod:`alps_app.picking.joint_tracing`); ``task`` is checked before each
-    retrace."""
-    from alps_app.picking.joint_tracing import joint_picks, stack_guides
+    retrace. Then the layers that leave a noise burst their guide bridges off the position the
+    guide carries are retraced between their neighbours with that position as a prior
+    (:func:`~alps_app.picking.joint_tracing.held_across_bridges`)."""
+    from alps_app.picking.joint_tracing import (
+        bridge_prior,
+        held_across_bridges,
+        joint_picks,
+        stack_guides,
+    )
 
     alone = np.array([results[i].picks for i in group])
+    bridges: dict[int, list[tuple[int, int]]] = {}
     guides = stack_guides(
         alone,
         np.array([results[i].confidence for i in group]),
         float(np.median([per["N"][i] for i in group])),
         prep.traces,
+        bridges=bridges,
     )
+    priors: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(group)
     # the anchors as the lone traces snapped them: kept exactly when retracing
     anchors = [
         [(t, int(results[i].picks[t])) for t, _ in [seeds[i], *per["pins"][i]]] for i in group
@@ -618,7 +629,7 @@ def _trace_stack(
         windows = (per["N"][i], per["H"][i], per["P"][i])
         result = _trace_global(prep, seed, pins, windows, *span, per["polarity"][i],
                                np.maximum(lo, b_lo), np.minimum(hi, b_hi), False,
-                               guides[j])  # fmt: skip
+                               guides[j], priors[j])  # fmt: skip
         if result.status != "ok" and alone.status == "ok":
             return None
         return result.picks, result
@@ -631,6 +642,11 @@ def _trace_stack(
     picks = np.array([results[i].picks for i in group])
     score = np.array([np.mean(results[i].confidence[results[i].traced]) for i in group])
     for j, result in joint_picks(picks, anchors, score, prep.n_samples, bounded).items():
+        results[group[j]] = result
+    for j, i in enumerate(group):
+        if bridges.get(j):
+            priors[j] = bridge_prior(picks[j], guides[j], bridges[j], seeds[i][0])
+    for j, result in held_across_bridges(picks, anchors, priors, prep.n_samples, bounded).items():
         results[group[j]] = result
 
 

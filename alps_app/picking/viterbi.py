@@ -6,7 +6,8 @@ through the traces, with ``|r_t - r_{t-1}| <= H/2``. The cost of the step from r
 trace ``t-1`` to row ``r = r' + h`` of trace ``t`` is
 
 ``c = q * l * (d + PEAK_WEIGHT * e) + SHIFT_WEIGHT * |h - g| / (H/2)`` (plus ``JUMP_WEIGHT``
-for deviations beyond ``P/2``)
+for deviations beyond ``P/2``), and where a position prior is given (a target row ``r*`` and
+weight ``w`` per trace), ``w * |r - r*| / (H/2)`` for being at row ``r`` of trace ``t``
 
 * ``d``, waveform dissimilarity: with ``rho(h)`` the correlation coefficient of the ``N``-sample
   window centred on ``r'`` in trace ``t-1`` and the window centred on ``r' + h`` in trace ``t``
@@ -34,6 +35,10 @@ for deviations beyond ``P/2``)
   so a path crossing a noise burst on a steep section carries the slope of the coherent
   traces on both sides instead of going flat onto a neighbour, and drifting across to a
   neighbouring layer costs what jumping would.
+* the position prior (``w`` 0 unless given, e.g. past a noise burst the stack's shift across
+  it carries a layer over, :func:`alps_app.picking.joint_tracing.bridge_prior`): the guide
+  prices only the path's slope, the prior its position. It is not part of a step's cost
+  reported in :class:`Path`.
 
 Band: the states of trace ``t`` are the ``2 BAND_HALF_WIDTH (H/2) + 1`` rows centred on the
 cheapest state of trace ``t - 1``: a moving band re-centred at every trace, so it follows a
@@ -110,6 +115,9 @@ MEMO_MARGIN = 2
 shifted by up to this many rows (the second pass, a chunk's overlap) reuses the step."""
 
 _INF = np.inf
+
+_NO_PRIOR_ROWS = np.zeros(0, dtype=np.int64)
+_NO_PRIOR_WEIGHTS = np.zeros(0)
 
 
 @dataclass(frozen=True)
@@ -340,6 +348,8 @@ def _chunk(
     polarity,
     amp,
     guide,
+    prior_row,
+    prior_weight,
     rows,
     cost,
     margin,
@@ -352,8 +362,10 @@ def _chunk(
     ``pin_steps >= 0`` means the path must reach row ``pin_row`` ``pin_steps`` steps after
     ``t0`` (the band is kept inside the cone of rows from which it can). Writes, per step ``k``,
     ``rows[k]``, ``cost[k]`` (cost of the step into it), ``margin[k]`` and ``coherence[k]``
-    (see :class:`Path`). Returns the number of steps done (``n_steps`` unless barriers closed
-    the band). ``memo`` (see :func:`_memo`) holds the dissimilarity of steps computed before
+    (see :class:`Path`). ``prior_row`` and ``prior_weight`` (per trace, or empty for none): the
+    position prior, ``prior_weight * |r - prior_row| / (H/2)`` added to the path's cost at each
+    state (not to the step's ``cost``). Returns the number of steps done (``n_steps`` unless
+    barriers closed the band). ``memo`` (see :func:`_memo`) holds the dissimilarity of steps computed before
     (by the previous chunk or the first pass), reused where the band of a trace lies within
     :data:`MEMO_MARGIN` rows of the band stored (the values of a row are those a new computation
     would give, to rounding).
@@ -386,6 +398,7 @@ def _chunk(
             np.empty(stored), np.empty(stored), np.empty(stored + h), np.empty(stored + h),
             np.empty((stored, n_shift)), np.empty(n_shift))  # fmt: skip
     sizes = (half_n, half_h, half_l, stored)
+    with_prior = prior_weight.size > 0
     offs[0] = r0 - width
     acc[0, width] = 0.0
     done = 0
@@ -453,6 +466,8 @@ def _chunk(
             ip = i + delta - choice[i]
             local[k, i] = row[i] - acc[k - 1, ip]
             coh_in[k, i] = coh[ip]
+            if with_prior and prior_weight[t] > 0.0:
+                row[i] += prior_weight[t] * abs(r - prior_row[t]) / half_h
             if best_now < 0 or row[i] < row[best_now]:
                 best_now = i
         if best_now < 0:
@@ -494,6 +509,7 @@ def _segment(
     windows,
     polarity,
     amp,
+    prior,
     guide,
     out,
     memo,
@@ -507,7 +523,8 @@ def _segment(
     reflectors (which grows without bound along a long free-ended path) never decides between
     them. After each chunk the reference amplitude ``amp`` is re-estimated along the committed
     path, so that a layer fading slowly along track keeps its own reference instead of losing to
-    a stronger neighbour. ``out`` holds the per-trace ``path``, ``cost``, ``margin`` and
+    a stronger neighbour. ``prior``: the position prior's rows and weights per trace (see
+    :func:`_chunk`; empty arrays for none). ``out`` holds the per-trace ``path``, ``cost``, ``margin`` and
     ``coherence`` arrays to fill. ``ready(k)``, if given, is called before a chunk that needs
     the guide up to step ``k``; ``committed(k)`` after each chunk, with the steps committed so
     far. Returns the number of steps done.
@@ -523,7 +540,7 @@ def _segment(
         pin_steps = todo if end_row >= 0 else -1
         start = t0 + step * k0
         done = _chunk(data, start, step, n_chunk, row, pin_steps, end_row, lo, hi, *windows,
-                     polarity, amp, guide, rows, *per_step, memo)  # fmt: skip
+                     polarity, amp, guide, *prior, rows, *per_step, memo)  # fmt: skip
         keep = done if done < n_chunk or n_chunk == todo else COMMIT
         first = 1 if k0 else 0
         idx = start + step * np.arange(first, keep + 1)
@@ -609,6 +626,7 @@ class _Segment:
     measured_steps: int = 0
     guide_total: np.ndarray = field(default_factory=lambda: np.zeros(1))
     done: int = 0
+    prior: tuple[np.ndarray, np.ndarray] = (_NO_PRIOR_ROWS, _NO_PRIOR_WEIGHTS)
 
 
 @njit(cache=True, nogil=True)
@@ -726,10 +744,11 @@ def _outputs(n_traces: int) -> tuple[np.ndarray, ...]:
 
 
 def _segment_args(seg, data, lo, hi, windows, polarity):
-    """The leading arguments of :func:`_segment` for ``seg`` (with its anchor's amplitude)."""
+    """The leading arguments of :func:`_segment` for ``seg`` (with its anchor's amplitude and
+    its position prior)."""
     amp = _anchor_amplitude(data, seg.t0, seg.r0, windows[0] // 2, polarity)
     return (data, seg.t0, seg.step, seg.n_steps, seg.r0, seg.end_row, lo, hi, windows, polarity,
-            amp)  # fmt: skip
+            amp, seg.prior)  # fmt: skip
 
 
 def _first_pass(seg, args, dip, memo):
@@ -815,6 +834,7 @@ def trace_path(
     hi: np.ndarray,
     snap: bool = True,
     guide: np.ndarray | None = None,
+    prior: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Path:
     """Global path through ``seed`` and ``pins`` over traces ``first..last``.
 
@@ -839,6 +859,12 @@ def trace_path(
         int64 ``[n_traces]`` guide rows (only their differences between adjacent traces
         count), e.g. the slope of a layer stack; default: measured on a first path
         (:class:`_DipGuide`).
+    prior
+        Position prior: int64 target rows and float weights ``[n_traces]`` (weight 0: none),
+        adding ``weight * |r - target| / (H/2)`` to the cost of the path at row ``r`` of each
+        trace (in units of the shift penalty: a weight of 1 prices being ``H/2`` rows off the
+        target as a step of ``H/2`` rows), e.g. the layer's position carried across a noise
+        burst by the stack (:func:`alps_app.picking.joint_tracing.bridge_prior`).
 
     Raises
     ------
@@ -862,6 +888,9 @@ def trace_path(
                 f"H/2 = {h // 2} rows per trace apart"
             )
     plan = _plan(anchors, first, last)
+    if prior is not None:
+        for seg in plan:
+            seg.prior = (np.asarray(prior[0], np.int64), np.asarray(prior[1], np.float64))
     _trace_plan(data, plan, lo, hi, (n, h, p), polarity, guide, MEMO_BYTES)
     (path, cost, margin, coherence, _), guide = _joined(plan, n_traces, guide)
     stopped = [seg.done < seg.n_steps for seg in plan]
