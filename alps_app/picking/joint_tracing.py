@@ -284,22 +284,26 @@ def stack_shifts(curves: np.ndarray, rows: np.ndarray, reach: int) -> np.ndarray
     shift changes by at most :data:`SHIFT_CHANGE_ROWS` plus :data:`SHIFT_CHANGE_PER_ROW` per
     row from one layer to the next (dynamic programming over the stack): a steep section
     moves neighbouring layers alike, so one window matching a wrong crest is outvoted. Each
-    curve counts with its clarity (the square of its peak, clipped to [0, 1]), each change
-    costs :data:`SHIFT_CHANGE_COST` times its fraction of the change allowed."""
+    curve counts with its clarity ``c`` (the square of its peak, clipped to [0, 1]); a change
+    of the shift costs :data:`SHIFT_CHANGE_COST` times its fraction of the change allowed
+    times ``1 - c`` of the less clear of the two layers: a layer whose correlation is weak
+    takes the shift of its neighbours, a clear one keeps its own."""
     n, width = curves.shape
-    curves = curves * np.clip(curves.max(axis=1, keepdims=True), 0.0, 1.0) ** 2
+    clarity = np.clip(curves.max(axis=1), 0.0, 1.0) ** 2
+    curves = curves * clarity[:, None]
     score = curves[0].copy()
     back = np.zeros((n, width), dtype=np.int64)
     idx = np.arange(width)
     for j in range(1, n):
         allowed = int(SHIFT_CHANGE_ROWS + SHIFT_CHANGE_PER_ROW * abs(rows[j] - rows[j - 1]))
+        price = SHIFT_CHANGE_COST * (1.0 - min(clarity[j], clarity[j - 1])) / allowed
         best = np.full(width, -np.inf)
         arg = np.zeros(width, dtype=np.int64)
         for d in range(-allowed, allowed + 1):
             src = idx - d
             ok = (src >= 0) & (src < width)
             cand = np.where(ok, score[np.clip(src, 0, width - 1)], -np.inf)
-            cand -= SHIFT_CHANGE_COST * abs(d) / allowed
+            cand -= price * abs(d)
             better = cand > best
             best = np.where(better, cand, best)
             arg = np.where(better, np.clip(src, 0, width - 1), arg)
@@ -310,6 +314,11 @@ def stack_shifts(curves: np.ndarray, rows: np.ndarray, reach: int) -> np.ndarray
     for j in range(n - 1, 0, -1):
         out[j - 1] = back[j, out[j]]
     return out - reach
+
+
+CONFIRM_ROWS = 2
+"""Rows within which the peak of a layer's own correlation across a bridged stretch confirms
+the shift its guide carries it by (:func:`bridge_prior`)."""
 
 
 def _blind_stretches(blind: np.ndarray) -> list[tuple[int, int]]:
@@ -421,7 +430,12 @@ layer tell two crests apart."""
 
 
 def bridge_prior(
-    picks: np.ndarray, guide: np.ndarray, stretches: Sequence[tuple[int, int]], seed_trace: int
+    picks: np.ndarray,
+    guide: np.ndarray,
+    stretches: Sequence[tuple[int, int]],
+    seed_trace: int,
+    traces: np.ndarray,
+    depth_scale: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Position prior (int64 target rows, float weights, ``[trace]``) of a layer past the
     stretches its stack guide bridged (:func:`stack_guides`).
@@ -438,7 +452,11 @@ def bridge_prior(
     layer's shape) rather than to the guide, whose slope, averaged over the depths around
     the layer, drifts from the layer's own by a few rows over tens of traces. The weight is
     :data:`PRIOR_WEIGHT` at the far end, falling linearly to 0 over :data:`PRIOR_TRACES`
-    traces (0 elsewhere). Stretches around the seed are left alone.
+    traces (0 elsewhere). Only where the layer's own correlation across the stretch
+    (:func:`correlation_curve` on ``traces``, float ``[trace, sample]``, over
+    ``depth_scale / 4`` rows around the layer) peaks within :data:`CONFIRM_ROWS` of the
+    guide's shift: the stack's shift, where the clear layers outvote a faint one, need not be
+    the layer's own. Stretches around the seed are left alone.
     """
     n = picks.size
     rows = np.zeros(n, dtype=np.int64)
@@ -451,6 +469,12 @@ def bridge_prior(
         else:
             continue
         if picks[entry] < 0:
+            continue
+        shift = int(guide[b] - guide[a])
+        row = int(picks[a]) if entry == a else int(picks[b]) - shift
+        half = max(int(depth_scale // 4), 1)
+        curve = correlation_curve(traces, a, b, row, half, 2 * half)
+        if abs(int(np.argmax(curve)) - 2 * half - shift) > CONFIRM_ROWS:
             continue
         carried = picks[entry] + guide[far] - guide[entry]
         edge = (np.arange(far.size) < PRIOR_EDGE_TRACES) & (picks[far] >= 0)

@@ -608,10 +608,11 @@ def _trace_stack(
 
     alone = np.array([results[i].picks for i in group])
     bridges: dict[int, list[tuple[int, int]]] = {}
+    depth_scale = float(np.median([per["N"][i] for i in group]))
     guides = stack_guides(
         alone,
         np.array([results[i].confidence for i in group]),
-        float(np.median([per["N"][i] for i in group])),
+        depth_scale,
         prep.traces,
         bridges=bridges,
     )
@@ -645,7 +646,8 @@ def _trace_stack(
         results[group[j]] = result
     for j, i in enumerate(group):
         if bridges.get(j):
-            priors[j] = bridge_prior(picks[j], guides[j], bridges[j], seeds[i][0])
+            priors[j] = bridge_prior(picks[j], guides[j], bridges[j], seeds[i][0], prep.traces,
+                                     depth_scale)  # fmt: skip
     for j, result in held_across_bridges(picks, anchors, priors, prep.n_samples, bounded).items():
         results[group[j]] = result
 
