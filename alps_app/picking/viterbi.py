@@ -365,10 +365,10 @@ def _chunk(
     (see :class:`Path`). ``prior_row`` and ``prior_weight`` (per trace, or empty for none): the
     position prior, ``prior_weight * |r - prior_row| / (H/2)`` added to the path's cost at each
     state (not to the step's ``cost``). Returns the number of steps done (``n_steps`` unless
-    barriers closed the band). ``memo`` (see :func:`_memo`) holds the dissimilarity of steps computed before
-    (by the previous chunk or the first pass), reused where the band of a trace lies within
-    :data:`MEMO_MARGIN` rows of the band stored (the values of a row are those a new computation
-    would give, to rounding).
+    barriers closed the band). ``memo`` (see :func:`_memo`) holds the dissimilarity of steps
+    computed before (by the previous chunk or the first pass), reused where the band of a trace
+    lies within :data:`MEMO_MARGIN` rows of the band stored (the values of a row are those a new
+    computation would give, to rounding).
     """
     half_n = n // 2
     half_h = h // 2
@@ -524,10 +524,10 @@ def _segment(
     them. After each chunk the reference amplitude ``amp`` is re-estimated along the committed
     path, so that a layer fading slowly along track keeps its own reference instead of losing to
     a stronger neighbour. ``prior``: the position prior's rows and weights per trace (see
-    :func:`_chunk`; empty arrays for none). ``out`` holds the per-trace ``path``, ``cost``, ``margin`` and
-    ``coherence`` arrays to fill. ``ready(k)``, if given, is called before a chunk that needs
-    the guide up to step ``k``; ``committed(k)`` after each chunk, with the steps committed so
-    far. Returns the number of steps done.
+    :func:`_chunk`; empty arrays for none). ``out`` holds the per-trace ``path``, ``cost``,
+    ``margin`` and ``coherence`` arrays to fill. ``ready(k)``, if given, is called before a
+    chunk that needs the guide up to step ``k``; ``committed(k)`` after each chunk, with the
+    steps committed so far. Returns the number of steps done.
     """
     k0, row = 0, r0
     while True:

@@ -22,17 +22,14 @@ L13-L16) over traces 450-1049: a noise burst of 7 times the background (traces 6
 its 37 layers leaving that burst on a neighbour's crest)."""
 
 
-def traced(prior_weight: float) -> list[tuple[np.ndarray, np.ndarray]]:
+def traced() -> list[tuple[np.ndarray, np.ndarray]]:
+    """Picks of the layers of the cut seeded at their true peak near trace 1000, and the
+    rows of all their true peaks."""
     rg, truth = synthetic_close_firn(seed=6)
     data = rg.data[ROWS, TRACES]
     seeds = [truth.visible_seed(k, 1000) for k in LAYERS]
     seeds = [(t - TRACES.start, r - ROWS.start) for t, r in seeds]
-    old = joint_tracing.PRIOR_WEIGHT
-    joint_tracing.PRIOR_WEIGHT = prior_weight
-    try:
-        results = trace_layers(data, seeds)
-    finally:
-        joint_tracing.PRIOR_WEIGHT = old
+    results = trace_layers(data, seeds)
     rows = truth.peak_rows[list(LAYERS), TRACES] - ROWS.start
     return [(r.picks, rows) for r in results]
 
@@ -53,33 +50,45 @@ def outside_burst_scores(layers: list[tuple[np.ndarray, np.ndarray]]) -> tuple[f
 
 
 @pytest.mark.slow
-def test_layers_leave_a_burst_over_a_ramp_on_their_own_crests():
+def test_layers_leave_a_burst_over_a_ramp_on_their_own_crests(monkeypatch):
     """With the prior every layer is within 2 samples of its truth on at least 95 % of the
     traces outside the burst and none follows a neighbour; without it, L14 and L15 come out
     of the burst a crest low (62 % within 2 samples) and one of them follows its neighbour
     to the start of the cut."""
-    worst, following = outside_burst_scores(traced(PRIOR_WEIGHT))
+    worst, following = outside_burst_scores(traced())
     assert worst >= 0.95 and following == 0
-    worst, following = outside_burst_scores(traced(0.0))
+    monkeypatch.setattr(joint_tracing, "PRIOR_WEIGHT", 0.0)
+    worst, following = outside_burst_scores(traced())
     assert worst < 0.7 and following >= 1, "the cut no longer makes a layer leave the burst"
 
 
+def stack_data(centres: np.ndarray, n_samples: int = 200) -> np.ndarray:
+    """float ``[trace, sample]``: Gaussian pulses (width 2 rows) at ``centres``
+    (``[layer, trace]`` rows)."""
+    rows = np.arange(n_samples)[None, :]
+    return sum(np.exp(-(((rows - c[:, None]) / 2.0) ** 2)) for c in centres)
+
+
 def test_bridge_prior_holds_the_offset_carried_across():
-    """A path that entered a bridged stretch (100, 140) from a seed after it on row 50 and
-    left it 10 rows below where the guide's shift (+8 over the stretch) carries it: the
-    target is the path 10 rows up beyond the far end, its weight falling from
-    ``PRIOR_WEIGHT`` over ``PRIOR_TRACES`` traces; nothing elsewhere, nor for a stretch
-    around the seed."""
+    """Layers 11-17 rows apart that move 8 rows down across a bridged stretch (100, 140), a
+    path seeded after it that left the stretch on the crest below (11 rows too deep): beyond
+    the far end the target is the path 11 rows up, its weight falling from ``PRIOR_WEIGHT``
+    over ``PRIOR_TRACES`` traces; nothing elsewhere, nor for a stretch around the seed, nor
+    where the guide's shift is not the layer's own (off by 5 rows)."""
     n = 300
-    guide = np.zeros(n, dtype=np.int64)
-    guide[:100] = -8  # the stack moves 8 rows down across the stretch, towards the seed
-    guide[100:141] = np.round(np.linspace(-8, 0, 41)).astype(np.int64)
-    picks = np.full(n, 50, dtype=np.int64)
-    picks[:100] = 50 - 8 + 10 + np.arange(100) % 2  # on the crest below, with jitter
-    rows, weight = bridge_prior(picks, guide, [(100, 140)], seed_trace=200)
+    shift = np.clip((np.arange(n) - 100) / 40, 0, 1) * 8  # rows down, traces 100..140
+    guide = np.round(shift).astype(np.int64)
+    centres = np.array([60 + gap + shift for gap in (0, 12, 27, 38, 55, 68)])
+    traces = stack_data(centres)
+    picks = np.rint(centres[3]).astype(np.int64)
+    picks[140:] = np.rint(centres[2][140:]).astype(np.int64)  # on its crest from the entry on
+    rows, weight = bridge_prior(picks, guide, [(100, 140)], 200, traces, 40.0)
     held = np.flatnonzero(weight > 0)
     assert held.max() == 100 and held.min() == 100 - PRIOR_TRACES + 1
-    np.testing.assert_array_equal(rows[held], picks[held] - 10)
+    np.testing.assert_array_equal(rows[held], picks[held] - 11)
     assert weight[100] == PRIOR_WEIGHT and np.all(np.diff(weight[held]) > 0)
-    _, around = bridge_prior(picks, guide, [(100, 140)], seed_trace=120)
+    _, around = bridge_prior(picks, guide, [(100, 140)], 120, traces, 40.0)
     assert not around.any()
+    wrong = guide + np.round(np.clip((np.arange(n) - 100) / 40, 0, 1) * 5).astype(np.int64)
+    _, unconfirmed = bridge_prior(picks, wrong, [(100, 140)], 200, traces, 40.0)
+    assert not unconfirmed.any()

@@ -117,6 +117,22 @@ def test_stack_shifts_outvote_a_window_on_a_wrong_crest():
     np.testing.assert_array_equal(stack_shifts(curves, rows, reach), [-10] * 5)
 
 
+def test_stack_shifts_keep_faint_layers_with_the_clear_ones():
+    """Three clear layers (peak 0.9 at shift -10) above four faint ones (peak 0.3 at -10 and
+    0.4 at -2, 8 rows off, each within the change allowed from the layer above): the faint
+    ones take the clear layers' shift. A clear layer 200 rows below with its own shift (+25,
+    within the change allowed over 200 rows) keeps it."""
+    reach = 40
+    shifts = np.arange(-reach, reach + 1)
+
+    def peak(at: float, height: float) -> np.ndarray:
+        return height * np.exp(-(((shifts - at) / 3.0) ** 2))
+
+    curves = [peak(-10, 0.9)] * 3 + [peak(-10, 0.3) + peak(-2, 0.4)] * 4 + [peak(25, 0.9)]
+    rows = np.array([100, 112, 125, 140, 152, 166, 180, 380])
+    np.testing.assert_array_equal(stack_shifts(np.array(curves), rows, reach), [-10] * 7 + [25])
+
+
 def test_each_conflict_is_taken_from_the_stack_where_it_does_not_jump():
     """Five flat layers 12 rows apart in two retraced stacks that differ in two places: in the
     first stack the top layer jumps onto its neighbour's crest at trace 100, in the second
