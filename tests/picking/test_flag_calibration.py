@@ -30,8 +30,8 @@ thresholds came from seeds 0 and 1, the stack thresholds from seeds 10-21)."""
 @pytest.mark.slow
 def test_flags_catch_the_wrong_traces_of_the_hard_synthetic():
     """Over the resolvable layers of the four radargrams (2000 traces each, every layer seeded
-    where it is visible, traced together): 95.0 % of 994 wrong traces caught and 2.3 % of the
-    correct ones flagged when written."""
+    where it is visible, traced together): 95.9 % of 122 wrong traces caught and 2.0 % of the
+    correct ones flagged (95.0 % of 994 and 2.3 % when written)."""
     counts = FlagScore()
     for seed in HELD_OUT_SEEDS:
         rg, truth = synthetic_close_firn(seed=seed)
@@ -40,8 +40,9 @@ def test_flags_catch_the_wrong_traces_of_the_hard_synthetic():
         results = trace_layers(PreparedRadargram(rg.data), seeds)
         for k in np.flatnonzero(truth.resolvable):
             counts.add(results[k].picks, truth.peak_rows[k], results[k].low_confidence)
-    # 510 wrong traces since the joint tracing keeps the order of the stack (2572 before)
-    assert counts.wrong >= 250, "the radargrams no longer make the tracer go wrong"
+    # 122 wrong traces since the position prior past noise bursts (510 since the joint tracing
+    # keeps the order of the stack, 2572 before)
+    assert counts.wrong >= 60, "the radargrams no longer make the tracer go wrong"
     assert counts.catch >= 0.8
     assert counts.false_rate <= 0.05
 
