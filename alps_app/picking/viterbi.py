@@ -332,6 +332,20 @@ def _best_shift(dis, i, half_h):
 
 
 @njit(cache=True, nogil=True)
+def _add_prior(row, offs, target, weight):
+    """Add ``weight * |offs + i - target|`` to every reachable state ``i`` of ``row`` (the
+    position prior, see :func:`_chunk`); the cheapest state after it."""
+    best = -1
+    for i in range(row.size):
+        if row[i] == _INF:
+            continue
+        row[i] += weight * abs(offs + i - target)
+        if best < 0 or row[i] < row[best]:
+            best = i
+    return best
+
+
+@njit(cache=True, nogil=True)
 def _chunk(
     data,
     t0,
@@ -466,12 +480,12 @@ def _chunk(
             ip = i + delta - choice[i]
             local[k, i] = row[i] - acc[k - 1, ip]
             coh_in[k, i] = coh[ip]
-            if with_prior and prior_weight[t] > 0.0:
-                row[i] += prior_weight[t] * abs(r - prior_row[t]) / half_h
             if best_now < 0 or row[i] < row[best_now]:
                 best_now = i
         if best_now < 0:
             break
+        if with_prior and prior_weight[t] > 0.0:
+            best_now = _add_prior(row, offs[k], prior_row[t], prior_weight[t] / half_h)
         best_prev = best_now
         done = k
     i = best_prev
