@@ -433,7 +433,7 @@ def bridge_prior(
     picks: np.ndarray,
     guide: np.ndarray,
     stretches: Sequence[tuple[int, int]],
-    seed_trace: int,
+    anchor_traces: Sequence[int],
     traces: np.ndarray,
     depth_scale: float,
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -442,7 +442,7 @@ def bridge_prior(
 
     The guide prices only the slope, so a path crossing a noise burst over a steep section
     can drift by a crest inside it and follow the neighbour from there. Its position is
-    known on both sides: a path from the seed enters a bridged stretch ``(a, b)`` on the
+    known on both sides: a path from its anchors enters a bridged stretch ``(a, b)`` on the
     seed's side on its own reflector (``picks`` there, int rows, -1 untraced), and the layer
     leaves it where the guide (``guide``, int rows) carries that pick: shifted as the stack
     from one side to the other. The path's offset from that carried row over the first
@@ -456,15 +456,16 @@ def bridge_prior(
     (:func:`correlation_curve` on ``traces``, float ``[trace, sample]``, over
     ``depth_scale / 4`` rows around the layer) peaks within :data:`CONFIRM_ROWS` of the
     guide's shift: the stack's shift, where the clear layers outvote a faint one, need not be
-    the layer's own. Stretches around the seed are left alone.
+    the layer's own. ``anchor_traces``: the traces of the seed and the pins; a stretch with
+    anchors on both sides (or inside) is left alone.
     """
     n = picks.size
     rows = np.zeros(n, dtype=np.int64)
     weight = np.zeros(n)
     for a, b in stretches:
-        if seed_trace >= b:
+        if min(anchor_traces) >= b:
             entry, far = b, np.arange(a, max(a - PRIOR_TRACES, -1), -1)
-        elif seed_trace <= a:
+        elif max(anchor_traces) <= a:
             entry, far = a, np.arange(b, min(b + PRIOR_TRACES, n))
         else:
             continue

@@ -644,10 +644,10 @@ def _trace_stack(
     score = np.array([np.mean(results[i].confidence[results[i].traced]) for i in group])
     for j, result in joint_picks(picks, anchors, score, prep.n_samples, bounded).items():
         results[group[j]] = result
-    for j, i in enumerate(group):
+    for j in range(len(group)):
         if bridges.get(j):
-            priors[j] = bridge_prior(picks[j], guides[j], bridges[j], seeds[i][0], prep.traces,
-                                     depth_scale)  # fmt: skip
+            at = [t for t, _ in anchors[j]]
+            priors[j] = bridge_prior(picks[j], guides[j], bridges[j], at, prep.traces, depth_scale)
     for j, result in held_across_bridges(picks, anchors, priors, prep.n_samples, bounded).items():
         results[group[j]] = result
 

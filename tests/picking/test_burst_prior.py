@@ -73,8 +73,9 @@ def test_bridge_prior_holds_the_offset_carried_across():
     """Layers 11-17 rows apart that move 8 rows down across a bridged stretch (100, 140), a
     path seeded after it that left the stretch on the crest below (11 rows too deep): beyond
     the far end the target is the path 11 rows up, its weight falling from ``PRIOR_WEIGHT``
-    over ``PRIOR_TRACES`` traces; nothing elsewhere, nor for a stretch around the seed, nor
-    where the guide's shift is not the layer's own (off by 5 rows)."""
+    over ``PRIOR_TRACES`` traces; nothing elsewhere, nor for a stretch around the seed or
+    between the seed and a pin, nor where the guide's shift is not the layer's own (off by 5
+    rows)."""
     n = 300
     shift = np.clip((np.arange(n) - 100) / 40, 0, 1) * 8  # rows down, traces 100..140
     guide = np.round(shift).astype(np.int64)
@@ -82,13 +83,15 @@ def test_bridge_prior_holds_the_offset_carried_across():
     traces = stack_data(centres)
     picks = np.rint(centres[3]).astype(np.int64)
     picks[140:] = np.rint(centres[2][140:]).astype(np.int64)  # on its crest from the entry on
-    rows, weight = bridge_prior(picks, guide, [(100, 140)], 200, traces, 40.0)
+    rows, weight = bridge_prior(picks, guide, [(100, 140)], [200], traces, 40.0)
     held = np.flatnonzero(weight > 0)
     assert held.max() == 100 and held.min() == 100 - PRIOR_TRACES + 1
     np.testing.assert_array_equal(rows[held], picks[held] - 11)
     assert weight[100] == PRIOR_WEIGHT and np.all(np.diff(weight[held]) > 0)
-    _, around = bridge_prior(picks, guide, [(100, 140)], 120, traces, 40.0)
+    _, around = bridge_prior(picks, guide, [(100, 140)], [120], traces, 40.0)
     assert not around.any()
+    _, pinned = bridge_prior(picks, guide, [(100, 140)], [200, 30], traces, 40.0)
+    assert not pinned.any()
     wrong = guide + np.round(np.clip((np.arange(n) - 100) / 40, 0, 1) * 5).astype(np.int64)
-    _, unconfirmed = bridge_prior(picks, wrong, [(100, 140)], 200, traces, 40.0)
+    _, unconfirmed = bridge_prior(picks, wrong, [(100, 140)], [200], traces, 40.0)
     assert not unconfirmed.any()
