@@ -53,8 +53,9 @@ inside the barrier limits; anchors are picked exactly at their local raw peak.
 
 Speed: the dissimilarity of a step is kept (:func:`_memo`) for the second pass and the overlap
 of chunks; long segments run in parallel threads, and the second pass of a long segment runs in
-a thread of its own a few chunks behind its first pass (:class:`_DipGuide`); the picks are the
-same as those of one segment and one pass after the other.
+a thread of its own a few chunks behind its first pass (:class:`_DipGuide`), the memo a ring of
+:data:`RING_SLOTS` steps between them (:class:`_MemoRoom`); the picks are the same as those of
+one segment and one pass after the other.
 """
 
 from __future__ import annotations
@@ -573,9 +574,10 @@ def _memo(n_traces: int, h: int, budget: int = MEMO_BYTES) -> tuple[np.ndarray, 
     """Store of the dissimilarity outputs of a segment's steps, for both passes of
     :func:`trace_path`: per slot ``trace % slots``, the trace, the band's first row, ``out``,
     ``coherence`` and ``local`` of :func:`_dissimilarity` over the band and
-    :data:`MEMO_MARGIN` rows on each side (trace -1: empty). One slot per trace of a segment of
-    ``n_traces`` traces, up to ``budget`` bytes (pages are only touched for the traces traced);
-    fewer slots only mean fewer reuses (a slot holding another trace is computed again)."""
+    :data:`MEMO_MARGIN` rows on each side (trace -1: empty). ``n_traces`` slots (one per trace
+    of a segment, or a ring, see :func:`_trace_plan`), up to ``budget`` bytes (pages are only
+    touched for the slots used); fewer slots only mean fewer reuses (a slot holding another
+    trace is computed again)."""
     stored = 2 * BAND_HALF_WIDTH * (h // 2) + 1 + 2 * MEMO_MARGIN
     slot_bytes = 4 * stored * (h + 1) + 8 * (2 * stored + 2)
     slots = max(1, min(n_traces, budget // slot_bytes))
@@ -619,6 +621,12 @@ as the square of the excess over 0.5)."""
 PIPELINE_STEPS = 4 * HORIZON
 """Paths of at least this many steps run each pass of each segment in a thread of its own, the
 second passes a few chunks behind the first (the results are the same as one after the other)."""
+
+RING_SLOTS = 16 * HORIZON
+"""Slots of the memo of a segment of such a path (a ring, slot ``trace % slots``; about 9 MB for
+H = 20): its first pass stays at most this many steps ahead of its second pass
+(:class:`_MemoRoom`), so that the memo stays small and in cache, and is not paged in afresh for
+every trace of a long file."""
 
 _GAUSS = np.exp(-0.5 * (np.arange(-GUIDE_RADIUS, GUIDE_RADIUS + 1) / GUIDE_SIGMA) ** 2)
 _GAUSS /= _GAUSS.sum()
@@ -742,6 +750,30 @@ class _DipGuide:
             seg.guide_steps = k
 
 
+class _MemoRoom:
+    """Keeps the first pass of a segment at most its memo's ``slots`` steps ahead of the second
+    pass reading the memo (a ring, see :data:`RING_SLOTS`), so that the second pass reads every
+    step the first pass stored (and gives the picks of one pass after the other)."""
+
+    def __init__(self, slots: int) -> None:
+        self.slots = slots
+        self.read = 0  # steps the second pass has committed (it reads none of them again)
+        self._changed = threading.Condition()
+
+    def wait(self, k: int) -> None:
+        """Before the first pass stores steps up to ``k``: wait until their slots are read."""
+        if k - self.slots <= self.read:
+            return
+        with self._changed:
+            self._changed.wait_for(lambda: k - self.slots <= self.read)
+
+    def done(self, k: int) -> None:
+        """The second pass has committed steps ``1..k`` (or ended: ``k`` past the last step)."""
+        with self._changed:
+            self.read = k
+            self._changed.notify_all()
+
+
 def _plan(anchors: list[tuple[int, int]], first: int, last: int) -> list[_Segment]:
     """The segments of a path: backward from the first anchor, between consecutive anchors
     (pinned at both ends), forward from the last anchor."""
@@ -765,23 +797,31 @@ def _segment_args(seg, data, lo, hi, windows, polarity):
             amp, seg.prior)  # fmt: skip
 
 
-def _first_pass(seg, args, dip, memo):
-    """Trace ``seg`` with a flat guide, reporting each committed chunk to ``dip``."""
+def _first_pass(seg, args, dip, memo, room=None):
+    """Trace ``seg`` with a flat guide, reporting each committed chunk to ``dip`` (and waiting
+    for ``room`` in the memo, if given, before each chunk)."""
     measured = _outputs(args[0].shape[0])
     ok = False
     try:
         _segment(*args, np.zeros(args[0].shape[0], dtype=np.int64), measured, memo,
+                 ready=None if room is None else room.wait,
                  committed=lambda k: dip.committed(seg, measured, k))  # fmt: skip
         ok = True
     finally:
         dip.finish(seg, ok)
 
 
-def _second_pass(seg, args, dip, memo):
-    """Trace ``seg`` along its guide (``dip``: made as the first passes go, else given)."""
+def _second_pass(seg, args, dip, memo, room=None):
+    """Trace ``seg`` along its guide (``dip``: made as the first passes go, else given),
+    reporting each committed chunk to ``room``, if given."""
     seg.outputs = _outputs(args[0].shape[0])
     ready = None if dip is None else (lambda k: dip.ready(seg, k))
-    seg.done = _segment(*args, seg.guide, seg.outputs, memo, ready=ready)
+    try:
+        seg.done = _segment(*args, seg.guide, seg.outputs, memo, ready=ready,
+                            committed=None if room is None else room.done)  # fmt: skip
+    finally:
+        if room is not None:
+            room.done(seg.n_steps + room.slots)
 
 
 def _trace_plan(data, plan, lo, hi, windows, polarity, guide, memo_bytes):
@@ -791,20 +831,25 @@ def _trace_plan(data, plan, lo, hi, windows, polarity, guide, memo_bytes):
     compiled loops release the GIL): every first pass, and every second pass beside them."""
     n_traces = data.shape[0]
     total = sum(max(seg.n_steps, 1) for seg in plan)
-    memos = [_memo(seg.n_steps + 1, windows[1], memo_bytes * max(seg.n_steps, 1) // total)
-             for seg in plan]  # fmt: skip
+    # a ring of slots per segment where one pass reads only its chunk's steps again, or where
+    # a second pass reads beside its first pass (threads, _MemoRoom); a slot per step where a
+    # second pass follows the whole first pass
+    cap = RING_SLOTS if total >= PIPELINE_STEPS or guide is not None else n_traces
+    slots = [min(seg.n_steps, cap) + 1 for seg in plan]
+    memos = [_memo(k, windows[1], memo_bytes * k // sum(slots)) for k in slots]
     args = [_segment_args(seg, data, lo, hi, windows, polarity) for seg in plan]
     dip = None if guide is not None else _DipGuide(n_traces, plan)
     for seg in plan:
         seg.guide = guide if guide is not None else np.zeros(n_traces, dtype=np.int64)
-    jobs = [] if dip is None else [partial(_first_pass, *job, dip, memo)
-                                   for job, memo in zip(zip(plan, args), memos)]  # fmt: skip
-    jobs += [partial(_second_pass, seg, a, dip, memo) for seg, a, memo in zip(plan, args, memos)]
-    # beside the first passes only where no memo slot serves two traces of a segment (else a
-    # first pass could overwrite a step before the second pass reads it)
+    # threads only where the memo holds every slot asked for (else a first pass could
+    # overwrite a step before the second pass reads it)
     pipelined = total >= PIPELINE_STEPS and all(
-        memo[0].size >= seg.n_steps for seg, memo in zip(plan, memos)
+        memo[0].size >= k - 1 for k, memo in zip(slots, memos)
     )
+    rooms = [_MemoRoom(memo[0].size) if pipelined and dip else None for memo in memos]
+    passes = list(zip(plan, args, memos, rooms))
+    jobs = [] if dip is None else [partial(_first_pass, s, a, dip, m, r) for s, a, m, r in passes]
+    jobs += [partial(_second_pass, s, a, dip, m, r) for s, a, m, r in passes]
     if not pipelined:
         for job in jobs:
             job()

@@ -204,11 +204,16 @@ def threaded_case() -> tuple[PreparedRadargram, tuple[int, int], list[tuple[int,
     )
 
 
-def test_global_threads_change_nothing(monkeypatch):
+@pytest.mark.parametrize("ring", [None, 300])
+def test_global_threads_change_nothing(monkeypatch, ring):
     """Segments run in parallel threads and each second pass a few chunks behind its first
-    pass; one segment and one pass after the other gives the same path, bit for bit."""
+    pass (here also with a memo ring of 300 slots, shorter than the 800-step segment, so that
+    its first pass waits for its second pass); one segment and one pass after the other gives
+    the same path, bit for bit."""
     from alps_app.picking import viterbi
 
+    if ring is not None:
+        monkeypatch.setattr(viterbi, "RING_SLOTS", ring)
     prep, seed, pins = threaded_case()
     lo = np.zeros(1500, dtype=np.int64)
     hi = np.full(1500, 299, dtype=np.int64)
