@@ -9,8 +9,9 @@ The oracle (the numpy reference implementation of the original tracer) is looked
 ``../shared/tools/alps_reference_tracer.py`` next to the repository; its line is skipped when it
 is absent. The plain-Python baseline is a straightforward scalar loop of the same forward pass.
 Timings are the best of a few repeats (numba compilation excluded). ``global`` is timed seeded at
-the first trace (one segment: its second pass runs in a thread beside the first), seeded
-mid-file (two segments, four threads) and in one thread.
+the first trace (one segment: its second pass runs in a thread beside the first; with the CPU
+time of each pass's thread, its ratio the alps wall time over it), seeded mid-file (two
+segments, four threads) and in one thread.
 """
 
 from __future__ import annotations
@@ -64,6 +65,33 @@ def one_thread():
         yield
     finally:
         viterbi.PIPELINE_STEPS = saved
+
+
+@contextmanager
+def pass_cpu_times():
+    """CPU seconds of the thread of each pass of ``global`` (``{"first": [...], "second":
+    [...]}``, one entry per segment and call): less sensitive to the load of a shared machine
+    than wall time."""
+    from alps_app.picking import viterbi
+
+    saved = viterbi._first_pass, viterbi._second_pass
+    times: dict[str, list[float]] = {"first": [], "second": []}
+
+    def timed(name, fn):
+        def run(*args, **kwargs):
+            t0 = time.thread_time()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                times[name].append(time.thread_time() - t0)
+
+        return run
+
+    viterbi._first_pass, viterbi._second_pass = timed("first", saved[0]), timed("second", saved[1])
+    try:
+        yield times
+    finally:
+        viterbi._first_pass, viterbi._second_pass = saved
 
 
 def python_forward(data: np.ndarray, seed_trace: int, seed_row: int, last: int) -> list[int]:
@@ -120,7 +148,10 @@ def main(argv: list[str] | None = None) -> int:
     trace_layer(prep, 0, seeds[0][1], N, H, P, mode="global", stop=300)
 
     alps_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="alps"))
-    global_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="global"))
+    with pass_cpu_times() as cpu:
+        global_s = best_time(lambda: trace_layer(prep, *seeds[0], N, H, P, mode="global"))
+    # per call, the forward segment's pass (the backward one from trace 0 has no steps)
+    first_cpu, second_cpu = (min(map(max, zip(v[::2], v[1::2]))) for v in cpu.values())
     mid = (m // 2, seeds[0][1])
     mid_s = best_time(lambda: trace_layer(prep, *mid, N, H, P, mode="global"))
     with one_thread():
@@ -132,6 +163,8 @@ def main(argv: list[str] | None = None) -> int:
         ("prepare radargram (s)", prep_s, ""),
         ("alps: traces/s per layer", m / alps_s, "1.0 (reference)"),
         ("global: traces/s per layer", m / global_s, f"{alps_s / global_s:.3f} of alps"),
+        ("global: CPU of its first pass (s)", first_cpu, f"{alps_s / first_cpu:.3f} of alps"),
+        ("global: CPU of its second pass (s)", second_cpu, f"{alps_s / second_cpu:.3f} of alps"),
         ("global, seed mid-file: traces/s", m / mid_s, f"{alps_s / mid_s:.3f} of alps"),
         ("global, one thread: traces/s", m / serial_s, f"{alps_s / serial_s:.3f} of alps"),
         (f"{args.layers} layers alps, 1 thread (s)", many_1, ""),
