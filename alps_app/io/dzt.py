@@ -45,7 +45,7 @@ from alps_app.errors import ALPSFormatError, ALPSParameterError
 from alps_app.io.dzg import dzg_text
 from alps_app.io.geolocate import TraceGeolocation, geolocate_traces, sibling_file
 from alps_app.io.jsonable import json_safe
-from alps_app.io.radargram import PERMITTIVITY_RANGE, Radargram
+from alps_app.io.radargram import PERMITTIVITY_RANGE, SAMPLE_INTERVAL_RANGE_NS, Radargram
 
 HEADER_BYTES = 1024
 """Size of one channel header, bytes."""
@@ -140,6 +140,13 @@ def _layout(path: str | os.PathLike[str], head: bytes, size: int) -> DztLayout:
         raise ALPSFormatError(path, f"invalid channel count rh_nchan={nchan}")
     if not (math.isfinite(range_ns) and range_ns > 0):
         raise ALPSFormatError(path, f"invalid time range rhf_range={range_ns} ns")
+    low, high = SAMPLE_INTERVAL_RANGE_NS
+    if not low <= range_ns / nsamp <= high:
+        raise ALPSFormatError(
+            path,
+            f"time range rhf_range={range_ns:g} ns over {nsamp} samples is a sample interval "
+            f"outside {low:g}-{high:g} ns",
+        )
     offset = HEADER_BYTES * rh_data if 0 < rh_data < HEADER_BYTES else HEADER_BYTES * nchan
     if offset < HEADER_BYTES * nchan:
         raise ALPSFormatError(path, f"invalid data offset rh_data={rh_data}")

@@ -194,6 +194,18 @@ def _patched(path, offset, raw):
     path.write_bytes(bytes(data))
 
 
+@pytest.mark.parametrize("range_ns", [1e-30, 1e-3, 1e9])
+def test_a_time_range_that_is_no_radar_sampling_names_the_file(tmp_path, radargram, range_ns):
+    """A damaged rhf_range (finite, positive) whose sample interval is outside 0.1 ps - 10 us
+    is a format error naming the file, not a parameter error of the radargram built from it."""
+    path = tmp_path / "a.DZT"
+    write_dzt(path, radargram, gps=False)
+    _patched(path, 26, struct.pack("<f", range_ns))
+    with pytest.raises(ALPSFormatError, match="sample interval") as info:
+        read_dzt(path)
+    assert info.value.path == str(path)
+
+
 @pytest.mark.parametrize("epsr", [0.0, -3.0, float("nan"), float("inf"), 1e30])
 def test_a_permittivity_that_is_not_a_medium_falls_back_to_firn(tmp_path, radargram, epsr):
     path = tmp_path / "a.DZT"
