@@ -248,8 +248,9 @@ def _sliding_products(a, b, count, m, n_shift, out):
 
 
 @njit(cache=True, nogil=True, fastmath={"nnan", "nsz"})
-def _dissimilarity(prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coherence, local):
-    """Waveform dissimilarity for each band state (column of ``out``) and each shift (row).
+def _dissimilarity(data, tp, t, offs, band, half_n, half_h, half_l, bufs, out, coherence, local):
+    """Waveform dissimilarity for each band state (column of ``out``) and each shift (row) of
+    the step from trace ``prev = data[tp]`` to ``cur = data[t]``.
 
     With ``rho[i, j]`` the correlation coefficient of the ``N``-sample window centred on row
     ``offs + i`` of ``prev`` and the window centred on row ``offs + i + j - H/2`` of ``cur``
@@ -257,20 +258,29 @@ def _dissimilarity(prev, cur, offs, band, half_n, half_h, half_l, bufs, out, coh
     ``coherence[i] = max_j rho[i, :]`` clipped to [0, 1] (``out`` float32; the shift where
     ``rho[i, :]`` peaks: :func:`_best_shift`); ``local[i]`` is the best correlation
     coefficient (clipped to [0, 1]) of the shorter ``2 half_l``-sample windows centred on the
-    same rows: the coherence of the layer itself.
+    same rows: the coherence of the layer itself. ``bufs[-1]`` holds the trace and first row of
+    the windows of ``cur`` whose moments the buffers hold (trace -1: none): where the step
+    before ended on ``prev`` (a pass steps trace by trace) the moments of ``prev`` are taken
+    from them.
     """
     n_shift = 2 * half_h + 1
     n = 2 * half_n
     span = band + n
-    a, b, ma, sa, mb, sb, sab, ma2, sa2, mb2, sb2, sab2, rho = bufs
-    _padded(prev, offs - half_n, span, a)
-    _padded(cur, offs - half_n - half_h, span + 2 * half_h, b)
-    _window_moments(a, band, n, ma, sa)
-    _window_moments(b, band + 2 * half_h, n, mb, sb)
     m = 2 * half_l
     c0 = half_n - half_l
-    _window_moments(a[c0:], band, m, ma2, sa2)
+    a, b, ma, sa, mb, sb, sab, ma2, sa2, mb2, sb2, sab2, rho, held = bufs
+    _padded(data[tp], offs - half_n, span, a)
+    _padded(data[t], offs - half_n - half_h, span + 2 * half_h, b)
+    shift = offs - half_n - held[1]
+    if held[0] == tp and 0 <= shift <= 2 * half_h:
+        ma[:band], sa[:band] = mb[shift : shift + band], sb[shift : shift + band]
+        ma2[:band], sa2[:band] = mb2[shift : shift + band], sb2[shift : shift + band]
+    else:
+        _window_moments(a, band, n, ma, sa)
+        _window_moments(a[c0:], band, m, ma2, sa2)
+    _window_moments(b, band + 2 * half_h, n, mb, sb)
     _window_moments(b[c0:], band + 2 * half_h, m, mb2, sb2)
+    held[0], held[1] = t, offs - half_n - half_h
     _sliding_products(a, b, band, n, n_shift, sab)
     _sliding_products(a[c0:], b[c0:], band, m, n_shift, sab2)
     inv_n = 1.0 / n
@@ -307,8 +317,8 @@ def _stored_step(data, tp, t, offs, memo, bufs, sizes):
     slot = t % memo_trace.size
     d = offs - memo_offs[slot] + MEMO_MARGIN
     if memo_trace[slot] != t or not 0 <= d <= 2 * MEMO_MARGIN:
-        _dissimilarity(data[tp], data[t], offs - MEMO_MARGIN, stored, half_n, half_h, half_l,
-                       bufs, memo_dis[slot], memo_coh[slot], memo_lcoh[slot])  # fmt: skip
+        _dissimilarity(data, tp, t, offs - MEMO_MARGIN, stored, half_n, half_h, half_l, bufs,
+                       memo_dis[slot], memo_coh[slot], memo_lcoh[slot])  # fmt: skip
         memo_trace[slot] = t
         memo_offs[slot] = offs
         d = MEMO_MARGIN
@@ -411,7 +421,7 @@ def _chunk(
     bufs = (np.empty(span), np.empty(span + h), np.empty(stored), np.empty(stored),
             np.empty(stored + h), np.empty(stored + h), np.empty((stored, n_shift)),
             np.empty(stored), np.empty(stored), np.empty(stored + h), np.empty(stored + h),
-            np.empty((stored, n_shift)), np.empty(n_shift))  # fmt: skip
+            np.empty((stored, n_shift)), np.empty(n_shift), np.full(2, -1))  # fmt: skip
     sizes = (half_n, half_h, half_l, stored)
     with_prior = prior_weight.size > 0
     offs[0] = r0 - width
