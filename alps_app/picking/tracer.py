@@ -677,12 +677,16 @@ def trace_layer_in_stack(
     layers above and below its seed (:func:`~alps_app.picking.joint_tracing.place_between`),
     each over its trusted stretch around its seed trace (``stack_seed_traces``,
     :func:`~alps_app.picking.joint_tracing.trusted_picks`): a layer of the stack that jumped
-    onto a neighbour's crest does not push the new layer off its own. Layers not picked at the
-    seed trace are left out of the stack. Other parameters as :func:`trace_layer` in
-    ``global`` mode.
+    onto a neighbour's crest does not push the new layer off its own; if it leaves a noise
+    burst the stack's guide bridges off the position the guide carries it to, it is retraced
+    there with that position as a prior (:func:`~alps_app.picking.joint_tracing.bridge_prior`,
+    as :func:`trace_layers` does). Layers not picked at the seed trace are left out of the
+    stack. Other parameters as :func:`trace_layer` in ``global`` mode.
     """
     from alps_app.picking.joint_tracing import (
+        bridge_prior,
         depth_order,
+        held_across_bridges,
         place_between,
         stack_guides,
         trusted_picks,
@@ -698,13 +702,18 @@ def trace_layer_in_stack(
     picks = np.vstack([fixed, alone.picks[None]])
     confidence = np.vstack([np.asarray(stack_confidence, float)[keep], alone.confidence[None]])
     new = len(fixed)
-    guide = stack_guides(picks, confidence, float(N), prep.traces, [new])[new]
+    bridges: dict[int, list[tuple[int, int]]] = {}
+    guide = stack_guides(picks, confidence, float(N), prep.traces, [new], bridges)[new]
     windows = validate_window_sizes(N, H, P)
     seed = (t, int(alone.picks[t]))
     span = (0, prep.n_traces - 1)
 
+    prior: tuple[np.ndarray, np.ndarray] | None = None
+
     def steered(lo: np.ndarray, hi: np.ndarray) -> TraceResult | None:
-        result = _trace_global(prep, seed, [], windows, *span, polarity, lo, hi, False, guide)
+        result = _trace_global(
+            prep, seed, [], windows, *span, polarity, lo, hi, False, guide, prior
+        )
         return None if result.status != "ok" and alone.status == "ok" else result
 
     free = _unbounded(prep)
@@ -725,6 +734,11 @@ def trace_layer_in_stack(
     if placed is not None:
         result = placed[1]
         picks[new] = result.picks
+    if bridges.get(new):
+        prior = bridge_prior(picks[new], guide, bridges[new], [t], prep.traces, float(N))
+        priors = [None] * new + [prior]
+        held = held_across_bridges(picks, anchors, priors, prep.n_samples, bounded)
+        result = held.get(new, result)
     if result.flags is None:
         return result
     left = stack_flags(picks, [t] * len(picks))[new]

@@ -9,7 +9,12 @@ import pytest
 
 from alps_app.picking import joint_tracing
 from alps_app.picking.joint_tracing import PRIOR_TRACES, PRIOR_WEIGHT, bridge_prior
-from alps_app.picking.tracer import trace_layers
+from alps_app.picking.tracer import (
+    PreparedRadargram,
+    trace_layer,
+    trace_layer_in_stack,
+    trace_layers,
+)
 from alps_app.synthetic import synthetic_close_firn
 
 TRACES = slice(450, 1050)
@@ -60,6 +65,32 @@ def test_layers_leave_a_burst_over_a_ramp_on_their_own_crests(monkeypatch):
     monkeypatch.setattr(joint_tracing, "PRIOR_WEIGHT", 0.0)
     worst, following = outside_burst_scores(traced())
     assert worst < 0.7 and following >= 1, "the cut no longer makes a layer leave the burst"
+
+
+@pytest.mark.slow
+def test_a_layer_clicked_beside_a_picked_one_leaves_the_burst_on_its_own_crest(monkeypatch):
+    """One click (``trace_layer_in_stack``) on L12 of the cut beside L14, picked before by a
+    click of its own: the stack's guide bridges the burst and the prior holds L12 within 2
+    samples of its truth on at least 95 % of the traces outside it; without the prior it comes
+    out of the burst a crest off (62 %)."""
+    rg, truth = synthetic_close_firn(seed=6)
+    prep = PreparedRadargram(rg.data[ROWS, TRACES])
+    (t0, r0), (t1, r1) = (truth.visible_seed(k, 1000) for k in (LAYERS[0], LAYERS[2]))
+    picked = trace_layer(prep, t1 - TRACES.start, r1 - ROWS.start)
+    rows = truth.peak_rows[LAYERS[0], TRACES] - ROWS.start
+    t = np.arange(TRACES.start, TRACES.stop)
+    outside = (t < BURST[0]) | (t >= BURST[1])
+
+    def clicked() -> float:
+        new = trace_layer_in_stack(
+            prep, t0 - TRACES.start, r0 - ROWS.start, picked.picks[None],
+            picked.confidence[None], [t1 - TRACES.start],
+        )  # fmt: skip
+        return float(np.mean(np.abs(new.picks - rows)[outside] <= 2))
+
+    assert clicked() >= 0.95
+    monkeypatch.setattr(joint_tracing, "PRIOR_WEIGHT", 0.0)
+    assert clicked() < 0.8, "the cut no longer makes a clicked layer leave the burst"
 
 
 def stack_data(centres: np.ndarray, n_samples: int = 200) -> np.ndarray:
