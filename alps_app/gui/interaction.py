@@ -240,7 +240,7 @@ class PickingInteraction(QObject):
             layerset,
             (trace + self.host.current_offset(), row),
             lambda: AddLayer(layerset, (trace, row), **params),
-            lambda command: f"{command.layer.name} traced from trace {trace}, sample {row}.",
+            lambda command: added_message(command, layerset, trace, row),
         )
 
     def _delete_at(self, trace: int, row: int) -> None:
@@ -414,3 +414,19 @@ class PickingInteraction(QObject):
         self.delete_layer(layer_id)
         self._announce()
         return True
+
+
+def added_message(command: AddLayer, layerset: LayerSet, trace: int, row: int) -> str:
+    """Status line after a click added a layer: where it was seeded, how many of its traces
+    are flagged for review (F visits them) and, once the file holds several ``global`` layers,
+    that tracing them together holds close layers better than one click at a time (a layer
+    clicked follows the layers picked before it; retraced together, each follows them all)."""
+    layer = command.layer
+    text = f"{layer.name} traced from trace {trace}, sample {row}"
+    flagged = int(np.count_nonzero(layer.low_confidence & layer.valid))
+    if flagged:
+        traces = "trace" if flagged == 1 else "traces"
+        text += f"; {flagged} {traces} flagged for review (F: next flagged stretch)"
+    if sum(other.mode == "global" for other in layerset) >= 3:
+        text += ". Once all layers are seeded, Edit > Retrace All Layers Together holds them best"
+    return text + "."

@@ -90,3 +90,26 @@ def test_snap_on_the_real_gssi_file_at_two_zoom_levels(qtbot, make_window, share
         seeds.append((radius, seed))
     (full, _), (near, near_seed) = seeds
     assert full >= 10 > 4 >= near and abs(near_seed - row) <= near
+
+
+def test_the_status_after_a_click_counts_the_flags_and_names_retracing_together(
+    qtbot, make_window, transect
+):
+    """After each click the status line says how many traces of the new layer are flagged
+    (as many as the layer holds) and, from the third ``global`` layer of the file on, points to
+    Edit > Retrace All Layers Together."""
+    tab = tab_of(make_window())
+    open_first(qtbot, tab, transect)
+    tab.set_mode("add")
+    said: list[str] = []
+    tab.statusMessage.connect(said.append)
+    for n, layer_id in enumerate((1, 2, 3), start=1):
+        click(qtbot, tab, SEED_TRACE, truth_rows(transect[0], layer_id)[SEED_TRACE])
+        layerset = tab.current_layerset()
+        layer = layerset[layerset.ids[-1]]
+        flagged = int((layer.low_confidence & layer.valid).sum())
+        message = said[-1]
+        assert message.startswith(f"{layer.name} traced from trace {SEED_TRACE}")
+        traces = "trace" if flagged == 1 else "traces"
+        assert (f"; {flagged} {traces} flagged for review" in message) == (flagged > 0)
+        assert ("Retrace All Layers Together" in message) == (n >= 3)
