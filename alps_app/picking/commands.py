@@ -167,12 +167,12 @@ class AddLayer(Command):
                 picks, confidence, seed_traces = self._stack
                 self.result = trace_layer_in_stack(
                     prepared, self.seed[0], self.seed[1], picks, confidence, seed_traces,
-                    layer.N, layer.H, layer.P, polarity=layer.polarity, prepared=prepared,
+                    layer.N, layer.H, layer.P, polarity=layer.polarity,
                 )  # fmt: skip
             else:
                 self.result = trace_layer(
                     prepared, self.seed[0], self.seed[1], **_trace_kwargs(layer),
-                    polarity=layer.polarity, prepared=prepared,
+                    polarity=layer.polarity,
                 )  # fmt: skip
             task.progress(1.0, f"Traced {layer.name}")
         return self.result

@@ -45,6 +45,11 @@ the GreenTrACS sample interval) at which two same-polarity crests are still sepa
 Bounds = tuple[np.ndarray, np.ndarray]
 Retrace = Callable[[int, np.ndarray, np.ndarray], "tuple[np.ndarray, Any] | None"]
 
+Prior = tuple[np.ndarray, np.ndarray]
+"""A position prior: int64 target rows and float weights per trace (:func:`bridge_prior`)."""
+
+PriorRetrace = Callable[[int, np.ndarray, np.ndarray, Prior], "tuple[np.ndarray, Any] | None"]
+
 
 ORDER_NEIGHBOURS = 5
 """Layers (the layer itself and the nearest others) whose common shape places a seed in the
@@ -436,7 +441,7 @@ def bridge_prior(
     anchor_traces: Sequence[int],
     traces: np.ndarray,
     depth_scale: float,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> Prior:
     """Position prior (int64 target rows, float weights, ``[trace]``) of a layer past the
     stretches its stack guide bridged (:func:`stack_guides`).
 
@@ -487,7 +492,28 @@ def bridge_prior(
     return rows, weight
 
 
-def prior_distance(picks: np.ndarray, prior: tuple[np.ndarray, np.ndarray]) -> float:
+def bridge_priors(
+    picks: np.ndarray,
+    guides: np.ndarray,
+    bridges: dict[int, list[tuple[int, int]]],
+    anchors: Sequence[Sequence[tuple[int, int]]],
+    traces: np.ndarray,
+    depth_scale: float,
+) -> list[Prior | None]:
+    """Per layer of ``picks`` (int ``[layer, trace]``), its :func:`bridge_prior` over the
+    stretches ``bridges`` its guide (``guides``, int ``[layer, trace]``) bridged, with the
+    traces of its ``anchors`` (seed and pins); None for a layer without such stretches."""
+    return [
+        bridge_prior(
+            picks[k], guides[k], stretches, [t for t, _ in anchors[k]], traces, depth_scale
+        )
+        if (stretches := bridges.get(k))
+        else None
+        for k in range(len(picks))
+    ]
+
+
+def prior_distance(picks: np.ndarray, prior: Prior) -> float:
     """Mean distance (rows) of ``picks`` (int rows, -1 untraced) from the target rows of a
     position ``prior`` (:func:`bridge_prior`) where it holds (0 where it holds nowhere)."""
     rows, weight = prior
@@ -498,20 +524,22 @@ def prior_distance(picks: np.ndarray, prior: tuple[np.ndarray, np.ndarray]) -> f
 def held_across_bridges(
     picks: np.ndarray,
     anchors: Sequence[Sequence[tuple[int, int]]],
-    priors: Sequence[tuple[np.ndarray, np.ndarray] | None],
+    priors: Sequence[Prior | None],
     n_samples: int,
-    retrace: Retrace,
+    retrace: PriorRetrace,
 ) -> dict[int, Any]:
     """Retrace the layers that leave a bridged noise burst off their position ``priors``
     (:func:`bridge_prior`, None for none): more than :data:`SEPARATION_ROWS` rows from it on
     average (:func:`prior_distance`), one after the other, between their neighbours (the
     bounds of :func:`place_between` from all other layers' ``picks``, int ``[layer, trace]``,
-    replaced in place). ``retrace(k, lo, hi)`` traces layer ``k`` with its prior (as in
-    :func:`joint_picks`); a retrace no nearer its prior is dropped. Returns the objects of
+    replaced in place). ``retrace(k, lo, hi, prior)`` traces layer ``k`` with its prior (as
+    in :func:`joint_picks`); a retrace no nearer its prior is dropped. Returns the objects of
     the layers retraced, by layer."""
+    done: dict[int, Any] = {}
+    if all(prior is None for prior in priors):
+        return done
     order = depth_order(picks, [a[0] for a in anchors])
     n_traces = picks.shape[1]
-    done: dict[int, Any] = {}
     for k, prior in enumerate(priors):
         if prior is None or (before := prior_distance(picks[k], prior)) <= SEPARATION_ROWS:
             continue
@@ -519,7 +547,7 @@ def held_across_bridges(
         lo, hi = _bounds_from(k, order, others, anchors, n_traces, n_samples)
         if not _own_anchors_inside(anchors[k], lo, hi):
             continue
-        new = retrace(k, lo, hi)
+        new = retrace(k, lo, hi, prior)
         if new is not None and prior_distance(new[0], prior) < before:
             picks[k], done[k] = new
     return done

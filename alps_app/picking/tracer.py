@@ -600,7 +600,8 @@ def _trace_stack(
     guide carries are retraced between their neighbours with that position as a prior
     (:func:`~alps_app.picking.joint_tracing.held_across_bridges`)."""
     from alps_app.picking.joint_tracing import (
-        bridge_prior,
+        Prior,
+        bridge_priors,
         held_across_bridges,
         joint_picks,
         stack_guides,
@@ -616,13 +617,14 @@ def _trace_stack(
         prep.traces,
         bridges=bridges,
     )
-    priors: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(group)
     # the anchors as the lone traces snapped them: kept exactly when retracing
     anchors = [
         [(t, int(results[i].picks[t])) for t, _ in [seeds[i], *per["pins"][i]]] for i in group
     ]
 
-    def bounded(j: int, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, TraceResult] | None:
+    def bounded(
+        j: int, lo: np.ndarray, hi: np.ndarray, prior: Prior | None = None
+    ) -> tuple[np.ndarray, TraceResult] | None:
         task.check("tracing the layers together")
         i = group[j]
         (seed, *pins), alone = anchors[j], results[i]
@@ -630,7 +632,7 @@ def _trace_stack(
         windows = (per["N"][i], per["H"][i], per["P"][i])
         result = _trace_global(prep, seed, pins, windows, *span, per["polarity"][i],
                                np.maximum(lo, b_lo), np.minimum(hi, b_hi), False,
-                               guides[j], priors[j])  # fmt: skip
+                               guides[j], prior)  # fmt: skip
         if result.status != "ok" and alone.status == "ok":
             return None
         return result.picks, result
@@ -644,10 +646,7 @@ def _trace_stack(
     score = np.array([np.mean(results[i].confidence[results[i].traced]) for i in group])
     for j, result in joint_picks(picks, anchors, score, prep.n_samples, bounded).items():
         results[group[j]] = result
-    for j in range(len(group)):
-        if bridges.get(j):
-            at = [t for t, _ in anchors[j]]
-            priors[j] = bridge_prior(picks[j], guides[j], bridges[j], at, prep.traces, depth_scale)
+    priors = bridge_priors(picks, guides, bridges, anchors, prep.traces, depth_scale)
     for j, result in held_across_bridges(picks, anchors, priors, prep.n_samples, bounded).items():
         results[group[j]] = result
 
@@ -684,7 +683,8 @@ def trace_layer_in_stack(
     stack. Other parameters as :func:`trace_layer` in ``global`` mode.
     """
     from alps_app.picking.joint_tracing import (
-        bridge_prior,
+        Prior,
+        bridge_priors,
         depth_order,
         held_across_bridges,
         place_between,
@@ -703,14 +703,13 @@ def trace_layer_in_stack(
     confidence = np.vstack([np.asarray(stack_confidence, float)[keep], alone.confidence[None]])
     new = len(fixed)
     bridges: dict[int, list[tuple[int, int]]] = {}
-    guide = stack_guides(picks, confidence, float(N), prep.traces, [new], bridges)[new]
+    guides = stack_guides(picks, confidence, float(N), prep.traces, [new], bridges)
+    guide = guides[new]
     windows = validate_window_sizes(N, H, P)
     seed = (t, int(alone.picks[t]))
     span = (0, prep.n_traces - 1)
 
-    prior: tuple[np.ndarray, np.ndarray] | None = None
-
-    def steered(lo: np.ndarray, hi: np.ndarray) -> TraceResult | None:
+    def steered(lo: np.ndarray, hi: np.ndarray, prior: Prior | None = None) -> TraceResult | None:
         result = _trace_global(
             prep, seed, [], windows, *span, polarity, lo, hi, False, guide, prior
         )
@@ -721,8 +720,10 @@ def trace_layer_in_stack(
     picks[new] = result.picks
     anchors = [[(t, int(row))] for row in fixed[:, t]] + [[seed]]
 
-    def bounded(k: int, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, TraceResult] | None:
-        retraced = steered(lo, hi)
+    def bounded(
+        k: int, lo: np.ndarray, hi: np.ndarray, prior: Prior | None = None
+    ) -> tuple[np.ndarray, TraceResult] | None:
+        retraced = steered(lo, hi, prior)
         return None if retraced is None else (retraced.picks, retraced)
 
     order = depth_order(picks, [a[0] for a in anchors])
@@ -734,11 +735,8 @@ def trace_layer_in_stack(
     if placed is not None:
         result = placed[1]
         picks[new] = result.picks
-    if bridges.get(new):
-        prior = bridge_prior(picks[new], guide, bridges[new], [t], prep.traces, float(N))
-        priors = [None] * new + [prior]
-        held = held_across_bridges(picks, anchors, priors, prep.n_samples, bounded)
-        result = held.get(new, result)
+    priors = bridge_priors(picks, guides, bridges, anchors, prep.traces, float(N))
+    result = held_across_bridges(picks, anchors, priors, prep.n_samples, bounded).get(new, result)
     if result.flags is None:
         return result
     left = stack_flags(picks, [t] * len(picks))[new]
