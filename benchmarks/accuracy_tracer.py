@@ -2,7 +2,8 @@
 
 Usage::
 
-    python benchmarks/accuracy_tracer.py [--mode global|alps] [--hard-seeds 4 | 4:8] [--alone]
+    python benchmarks/accuracy_tracer.py [--mode global|alps] [--hard-seeds 4 | 4:8]
+        [--alone | --clicks]
 
 Sample transect: every layer seeded on its true row at trace 500 of ``transect_001.DZT`` with
 the GUI defaults (raw data, N/H/P 200/20/4) and propagated through the three files; per file,
@@ -21,7 +22,9 @@ traces where the layer is observable, its amplitude at least the RMS of the nois
 trace (from the radargram less its noise-free twin, ``noise=0``): under the core of a noise
 burst (4-8 times the background) a layer is 0.1-0.2 of the noise, and a path across it
 cannot follow the true shape of a steep section there. The layers of a file are traced
-together (:mod:`alps_app.picking.joint_tracing`); ``--alone`` traces each alone.
+together (:mod:`alps_app.picking.joint_tracing`); ``--alone`` traces each alone; ``--clicks``
+adds them one click at a time from the top, as the window does (each traced with the layers
+clicked before it).
 
 Flags: the share of wrong traces (more than 4 off, or untraced) that ``low_confidence`` flags,
 and the share of correct traces (within 2) it flags.
@@ -82,7 +85,17 @@ def seed_range(text: str) -> range:
     return seeds
 
 
-def hard_synthetic(mode: str, seeds: range, joint: bool = True) -> None:
+def clicked_one_by_one(rg, starts: list[tuple[int, int]], mode: str) -> list:
+    """The layers added one click at a time at ``starts``, in their order, as the window adds
+    them (:class:`~alps_app.picking.commands.AddLayer`: each traced with the layers clicked
+    before it as its stack)."""
+    layerset = LayerSet(radargram=rg)
+    for start in starts:
+        AddLayer(layerset, start, mode=mode).do()
+    return list(layerset)
+
+
+def hard_synthetic(mode: str, seeds: range, joint: bool = True, clicks: bool = False) -> None:
     within, n_layers, following, observed = [], 0, 0, 0
     flags = FlagScore()
     for seed in seeds:
@@ -90,7 +103,10 @@ def hard_synthetic(mode: str, seeds: range, joint: bool = True) -> None:
         noise = rg.data - synthetic_close_firn(seed=seed, noise=0.0)[0].data
         noise_rms = np.sqrt(np.mean(noise.astype(float) ** 2, axis=0))
         starts = [truth.visible_seed(k, rg.n_traces // 2) for k in range(truth.n_layers)]
-        results = trace_layers(PreparedRadargram(rg.data), starts, mode=mode, joint=joint)
+        if clicks:
+            results = clicked_one_by_one(rg, starts, mode)
+        else:
+            results = trace_layers(PreparedRadargram(rg.data), starts, mode=mode, joint=joint)
         for k in np.flatnonzero(truth.resolvable):
             picks, own = results[k].picks, truth.peak_rows[k]
             err = np.abs(picks - own)
@@ -113,12 +129,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--mode", default="global", choices=("global", "alps"))
     ap.add_argument("--hard-seeds", type=seed_range, default=range(4), metavar="K|A:B")
     ap.add_argument("--alone", action="store_true", help="hard synthetic: each layer alone")
+    ap.add_argument(
+        "--clicks", action="store_true", help="hard synthetic: one click per layer, top to bottom"
+    )
     args = ap.parse_args(argv)
     print(f"sample transect, mode {args.mode}, GUI defaults, seeded at trace 500:")
     sample_transect(args.mode)
     seeds = args.hard_seeds
     print(f"hard synthetic (synthetic_close_firn seeds {seeds[0]}..{seeds[-1]}), {args.mode}:")
-    hard_synthetic(args.mode, args.hard_seeds, joint=not args.alone)
+    hard_synthetic(args.mode, args.hard_seeds, joint=not args.alone, clicks=args.clicks)
     return 0
 
 
