@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def terzaghi_factors(phi_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def terzaghi_factors(phi_deg: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
     """Terzaghi's bearing capacity factors ``N_c`` and ``N_gamma`` at friction angle phi.
 
     ``N_q = a^2 / (2 cos^2(45 deg + phi/2))`` with ``a = exp((3 pi/4 - phi/2) tan phi)`` and
@@ -33,7 +33,7 @@ def terzaghi_factors(phi_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return n_c, n_gamma
 
 
-def bulldozing_coefficients(phi_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def bulldozing_coefficients(phi_deg: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
     """Bulldozing coefficients ``K_c`` and ``K_gamma`` of eq. 3.14 from Terzaghi's factors.
 
     ``K_c = (N_c - tan phi) cos^2 phi`` and ``K_gamma = (2 N_gamma / tan phi + 1) cos^2 phi``
@@ -56,11 +56,11 @@ def bulldozing_coefficients(phi_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 def bulldozing_resistance_N(
-    width_m: np.ndarray,
-    depth_m: np.ndarray,
-    c_kPa: np.ndarray,
-    phi_deg: np.ndarray,
-    gamma_kN_per_m3: np.ndarray,
+    width_m: np.ndarray | float,
+    depth_m: np.ndarray | float,
+    c_kPa: np.ndarray | float,
+    phi_deg: np.ndarray | float,
+    gamma_kN_per_m3: np.ndarray | float,
     cohesion_scale: float = 1.0,
 ) -> np.ndarray:
     """Bulldozing resistance ``R_b = b (0.667 z_t c K_c + 0.5 z_t^2 gamma K_gamma)``, N.

@@ -40,7 +40,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, fields
 from os import PathLike
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import tomli_w
 
@@ -50,19 +50,31 @@ from rover_tools.errors import LogFormatError, ParameterError
 from rover_tools.terramechanics.terrain import (
     Bekker,
     PoorlyBonded,
+    PressureModel,
     PrestonThomas,
+    ShearModel,
     Terrain,
     WellBonded,
     WheelTerrain,
 )
 
-PRESSURE_MODELS = {"bekker": Bekker, "preston-thomas": PrestonThomas}
+PRESSURE_MODELS: dict[str, type[PressureModel]] = {
+    "bekker": Bekker,
+    "preston-thomas": PrestonThomas,
+}
 """Pressure-sinkage laws by their ``[pressure] model`` name."""
-SHEAR_MODELS = {"poorly-bonded": PoorlyBonded, "well-bonded": WellBonded}
+SHEAR_MODELS: dict[str, type[ShearModel]] = {
+    "poorly-bonded": PoorlyBonded,
+    "well-bonded": WellBonded,
+}
 """Shear laws by their ``[shear] model`` name."""
 
+_Model = TypeVar("_Model", PressureModel, ShearModel)
 
-def model_parameters(models: Mapping[str, type]) -> dict[str, tuple[str, ...]]:
+
+def model_parameters(
+    models: Mapping[str, type[PressureModel] | type[ShearModel]],
+) -> dict[str, tuple[str, ...]]:
     """The parameter names of each model of :data:`PRESSURE_MODELS` or :data:`SHEAR_MODELS`."""
     return {name: tuple(f.name for f in fields(cls)) for name, cls in models.items()}
 
@@ -119,10 +131,11 @@ def _table(document: Mapping[str, Any], key: str) -> dict[str, Any]:
     table = document.get(key, {})
     if not isinstance(table, Mapping):
         raise TypeError(f"[{key}] must be a table")
-    return {_TOML_ALIASES.get(k, k): v for k, v in table.items()}
+    entries: Mapping[str, Any] = table
+    return {_TOML_ALIASES.get(k, k): v for k, v in entries.items()}
 
 
-def _model(table: dict[str, Any], key: str, models: dict[str, type]) -> Any:
+def _model(table: dict[str, Any], key: str, models: Mapping[str, type[_Model]]) -> _Model:
     kind = table.pop("model", None)
     if kind not in models:
         raise TypeError(f"[{key}] model must be one of {', '.join(models)}, got {kind!r}")

@@ -11,7 +11,10 @@ LYASKO_SLIP_LIMIT = 0.33
 
 
 def slip_sinkage(
-    static_sinkage_m: np.ndarray, slip: np.ndarray, S: float = 1.82, model: str = "lyasko"
+    static_sinkage_m: np.ndarray | float,
+    slip: np.ndarray | float,
+    S: float = 1.82,
+    model: str = "lyasko",
 ) -> np.ndarray:
     """Extra sinkage ``dz`` due to slip, m, added to the static sinkage ``z0``.
 

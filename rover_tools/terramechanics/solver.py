@@ -42,8 +42,8 @@ class WheelState(WheelForces):
         :data:`STATUS_OK` or :data:`STATUS_IMMOBILIZED` (array of str for array inputs).
     """
 
-    load_N: np.ndarray
-    static_sinkage_m: np.ndarray
+    load_N: np.ndarray | float
+    static_sinkage_m: np.ndarray | float
     status: np.ndarray | str
 
     @property
@@ -104,7 +104,7 @@ def solve_wheel(
 
 def _static_sinkage(
     terrain: Terrain, load: np.ndarray, i: np.ndarray, r: np.ndarray, b: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray | np.bool_]:
     """Static sinkage (m, the radius where not carried) and whether the load is carried."""
     scan = r[..., None] * np.geomspace(1e-4, 1.0, BRACKET_POINTS)
     grid = [np.broadcast_to(a[..., None], scan.shape) for a in (i, r, b)]
@@ -126,7 +126,9 @@ def _static_sinkage(
             )
         return z0, carried
 
-    def balance(z, load_, i_, r_, b_):
+    def balance(
+        z: np.ndarray, load_: np.ndarray, i_: np.ndarray, r_: np.ndarray, b_: np.ndarray
+    ) -> np.ndarray:
         return forces_at(terrain, z, i_, r_, b_).normal_force_N - load_
 
     if carried.any():

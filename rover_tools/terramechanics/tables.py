@@ -90,7 +90,7 @@ class WheelForceTable:
                     values[name][:, :, a, d] = getattr(forces, name)
         return cls((z, i, k, c), values)
 
-    def _points(self, *coordinates: np.ndarray) -> np.ndarray:
+    def _points(self, *coordinates: np.ndarray | float) -> np.ndarray:
         arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in coordinates))
         lows = [axis[0] for axis in self.axes]
         highs = [axis[-1] for axis in self.axes]
@@ -108,7 +108,11 @@ class WheelForceTable:
         normal, pull, torque = (self._interpolators[name](points) for name in _QUANTITIES)
         return normal, pull, torque
 
-    def _normal_along_sinkage(self, slip, k, c) -> tuple[np.ndarray, np.ndarray]:
+    def _normal_along_sinkage(
+        self, slip: np.ndarray | float, k: np.ndarray | float, c: np.ndarray | float
+    ) -> tuple[np.ndarray, tuple[int, ...]]:
+        """Normal force (N) along the sinkage axis, on a new last axis, and the broadcast shape
+        of ``slip``, ``k`` and ``c``."""
         base = self._points(self.sinkage_m[0], slip, k, c)
         points = np.repeat(base[..., None, :], self.sinkage_m.size, axis=-2)
         points[..., 0] = self.sinkage_m

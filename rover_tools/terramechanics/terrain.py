@@ -40,12 +40,12 @@ BULLDOZING_COHESION_SCALE = {"thesis-code": 1e-3, "si": 1.0, "none": 0.0}
 for ``"thesis-code"`` and ``"si"``)."""
 
 
-def _require(condition: Any, message: str) -> None:
+def _require(condition: np.ndarray | np.bool_ | bool, message: str) -> None:
     if not np.all(condition):
         raise ParameterError(message)
 
 
-def _finite(**values: Any) -> None:
+def _finite(**values: object) -> None:
     for name, value in values.items():
         try:
             if isinstance(value, str | bytes):
@@ -56,8 +56,14 @@ def _finite(**values: Any) -> None:
         _require(np.isfinite(number), f"{name} must be a finite number, got {value!r}")
 
 
+@dataclass(frozen=True)
 class PressureModel:
-    """Pressure-sinkage law of a terrain: ``pressure_Pa(sinkage_m, width_m)``."""
+    """Pressure-sinkage law of a terrain: ``pressure_Pa(sinkage_m, width_m)``.
+
+    A frozen dataclass of the law's parameters; ``model`` is its name in terrain files.
+    """
+
+    model: ClassVar[str]
 
     def pressure_Pa(self, sinkage_m: np.ndarray, width_m: np.ndarray) -> np.ndarray:
         """Normal pressure, Pa, under a plate or wheel of width ``width_m`` sunk ``sinkage_m``."""
@@ -134,16 +140,20 @@ class PrestonThomas(PressureModel):
         return log_law + (k / DENSE_LAYER_BLEND) * np.maximum(z - z_join, 0.0)
 
 
+@dataclass(frozen=True)
 class ShearModel:
     """Shear stress-shear displacement law: ``shear_stress_Pa(normal_Pa, displacement_m)``.
 
     Both laws are Mohr-Coulomb failure (thesis eq. 3.7) times a mobilisation factor of the shear
     displacement ``j``. The stress takes the sign of ``j`` and the factor is evaluated at ``|j|``
     (the printed laws are for ``j >= 0``; this extends them to the backward shear of braking).
+    A frozen dataclass of the law's parameters; ``model`` is its name in terrain files.
     """
 
     c_kPa: float
     phi_deg: float
+
+    model: ClassVar[str]
 
     def shear_strength_Pa(self, normal_Pa: np.ndarray) -> np.ndarray:
         """Mohr-Coulomb shear strength ``c + sigma tan(phi)``, Pa (thesis eq. 3.7)."""
@@ -361,7 +371,7 @@ class Terrain:
         Example: ``terrain.with_values(k_kPa_per_m=40.0, c_kPa=1.2, theta2_deg=-12.0)``.
         Names that no part has raise :class:`~rover_tools.errors.ParameterError`.
         """
-        parts = {
+        parts: dict[str, PressureModel | ShearModel | WheelTerrain] = {
             "pressure": self.pressure,
             "shear": self.shear,
             "wheel_terrain": self.wheel_terrain,
@@ -382,11 +392,14 @@ class Terrain:
             changes["wheel_terrain"]["sinkage_ratio"] = None
         if "sinkage_ratio" in changes["wheel_terrain"] and "theta2_deg" not in values:
             changes["wheel_terrain"]["theta2_deg"] = None
-        new_parts = {p: dataclasses.replace(parts[p], **changes[p]) for p in parts}
         return dataclasses.replace(
-            self, **new_parts, **{k: v for k, v in values.items() if k in own}
+            self,
+            pressure=dataclasses.replace(self.pressure, **changes["pressure"]),
+            shear=dataclasses.replace(self.shear, **changes["shear"]),
+            wheel_terrain=dataclasses.replace(self.wheel_terrain, **changes["wheel_terrain"]),
+            **{k: v for k, v in values.items() if k in own},
         )
 
 
-def _field_names(obj: object) -> set[str]:
+def _field_names(obj: PressureModel | ShearModel | WheelTerrain) -> set[str]:
     return {f.name for f in dataclasses.fields(obj)}

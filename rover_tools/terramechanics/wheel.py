@@ -115,7 +115,7 @@ def _plain(value: np.ndarray) -> np.ndarray | float:
     return float(array) if array.ndim == 0 else array
 
 
-def check_slip(slip: np.ndarray) -> np.ndarray:
+def check_slip(slip: np.ndarray | float) -> np.ndarray:
     """Slip as a float array, or :class:`~rover_tools.errors.ParameterError` outside [-1, 1]."""
     i = np.asarray(slip, dtype=float)
     if not np.all(np.isfinite(i)) or np.any(np.abs(i) > 1.0):
@@ -124,7 +124,7 @@ def check_slip(slip: np.ndarray) -> np.ndarray:
 
 
 def contact_angles(
-    radius_m: np.ndarray, terrain: Terrain, sinkage_m: np.ndarray, slip: np.ndarray
+    radius_m: np.ndarray | float, terrain: Terrain, sinkage_m: np.ndarray, slip: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Entry, maximum-stress and exit angles ``theta_1, theta_m, theta_2``, rad.
 
