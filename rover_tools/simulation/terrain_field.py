@@ -56,7 +56,7 @@ class TerrainStep:
         """Whether the step has happened at time ``t_s`` and distance ``distance_m``."""
         if self.time_s is not None:
             return t_s >= self.time_s
-        return distance_m >= self.distance_m
+        return self.distance_m is not None and distance_m >= self.distance_m
 
 
 @dataclass(frozen=True)
@@ -140,7 +140,8 @@ class TerrainField:
     walk_step_m
         Spatial step of the walks, m.
     k_walk, c_walk
-        Precomputed walks, kPa/m and kPa, indexed by distance since the walk start / step.
+        Precomputed walks, kPa/m and kPa, indexed by distance since the walk start / step
+        (``None``: that parameter keeps its nominal value).
     """
 
     k_nominal_kPa_per_m: float
@@ -222,13 +223,21 @@ class TerrainField:
         """
         k = np.full(4, self.k_nominal_kPa_per_m)
         c = np.full(4, self.c_nominal_kPa)
-        if self.k_walk is not None and walk_start_distance_m is not None:
+        if walk_start_distance_m is not None:
             pos = self.walk_distance(distance_m, walk_start_distance_m)
-            index = np.clip(np.floor(pos / self.walk_step_m).astype(int), 0, self.k_walk.size - 1)
-            k = self.k_walk[index]
-            c = self.c_walk[index]
+            k = self._read_walk(self.k_walk, pos, k)
+            c = self._read_walk(self.c_walk, pos, c)
         for step in self.steps:
             if step.active(t_s, distance_m):
                 target = k if step.parameter == "k" else c
                 target[list(step.wheels)] = step.value
         return k, c
+
+    def _read_walk(
+        self, walk: np.ndarray | None, pos: np.ndarray, nominal: np.ndarray
+    ) -> np.ndarray:
+        """The walk at positions ``pos`` (m, clipped to its ends), or ``nominal`` without one."""
+        if walk is None:
+            return nominal
+        index = np.clip(np.floor(pos / self.walk_step_m).astype(int), 0, walk.size - 1)
+        return walk[index]

@@ -173,6 +173,21 @@ def test_terrain_step_applies_under_the_chosen_wheels_from_its_time():
     np.testing.assert_array_equal(field.at(4.0, 0.0, None)[0], [65, 40, 40, 65])
 
 
+def test_a_walk_of_k_alone_or_c_alone_varies_that_parameter_only():
+    """A field with one walk read it and kept the other parameter nominal; a k walk without a
+    c walk failed ("'NoneType' object is not subscriptable") and a c walk alone was ignored."""
+    walk = np.linspace(1.0, 2.0, 11)
+    k_only = TerrainField(40.0, 1.2, 1.0, walk_start_time_s=0.0, walk_step_m=0.1, k_walk=40 * walk)
+    c_only = TerrainField(40.0, 1.2, 1.0, walk_start_time_s=0.0, walk_step_m=0.1, c_walk=walk)
+    # front wheels 0.55 m along the walk (point 5), rear wheels 1 m behind (before its start)
+    k, c = k_only.at(1.0, 0.55, 0.0)
+    np.testing.assert_allclose(k, [60.0, 60.0, 40.0, 40.0])
+    np.testing.assert_array_equal(c, 1.2)
+    k, c = c_only.at(1.0, 0.55, 0.0)
+    np.testing.assert_array_equal(k, 40.0)
+    np.testing.assert_allclose(c, [1.5, 1.5, 1.0, 1.0])
+
+
 def test_grid_model_matches_the_direct_solver():
     scenario = load_scenario("fig6_12")
     field = terrain_field(scenario, np.random.default_rng(0))
