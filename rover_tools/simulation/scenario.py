@@ -55,7 +55,9 @@ from rover_tools.simulation.motor import MotorModel
 from rover_tools.simulation.rover import DEFAULT_ROVER, RoverBody
 from rover_tools.simulation.terrain_field import RandomWalkSpec, TerrainStep
 from rover_tools.simulation.wheel_model import BulldozingOptions
-from rover_tools.terramechanics import Terrain, Wheel, load_terrain
+from rover_tools.terramechanics.presets import load_terrain
+from rover_tools.terramechanics.terrain import PrestonThomas, Terrain
+from rover_tools.terramechanics.wheel import Wheel
 from rover_tools.wheel_design.rovers import Drivetrain, load_rover
 
 DEFAULT_TERRAIN = "simulation-sinkage-ratio"
@@ -67,6 +69,28 @@ MAX_STEPS = 1_000_000
 """Most integration steps of one run (``duration_s / dt_s``): 10 s at 10 us. About half an hour
 and 400 MB of per-step results; a smaller ``dt_s`` is a typo, not a simulation."""
 """Folder of the scenario presets under ``resources/``."""
+
+
+def default_terrain() -> Terrain:
+    """The table 6.2 snow with ``lambda`` = 0.07 (eq. 6.14), ``k`` = 40 kPa/m, ``c`` = 1.2 kPa."""
+    return load_terrain(DEFAULT_TERRAIN).with_values(k_kPa_per_m=40.0, c_kPa=1.2)
+
+
+def preston_thomas(terrain: Terrain) -> PrestonThomas:
+    """The Preston-Thomas law of a simulated terrain, whose ``k`` (kPa/m) the runs vary.
+
+    Raises
+    ------
+    ParameterError
+        When the terrain uses another pressure-sinkage law (Bekker).
+    """
+    if not isinstance(terrain.pressure, PrestonThomas):
+        raise ParameterError(
+            f"the simulator varies the Preston-Thomas stiffness k, but terrain "
+            f"{terrain.name or terrain.source or '(unnamed)'} uses the "
+            f"{terrain.pressure.model} pressure-sinkage law"
+        )
+    return terrain.pressure
 
 
 @dataclass(frozen=True)
@@ -129,7 +153,7 @@ class Scenario:
     name: str
     rover: RoverBody = field(default_factory=RoverBody.preset)
     wheel: Wheel = field(default_factory=lambda: load_rover(DEFAULT_ROVER).wheel)
-    terrain: Terrain | None = None
+    terrain: Terrain = field(default_factory=default_terrain)
     sinkage: SinkageModel = field(default_factory=SinkageModel)
     bulldozing: BulldozingOptions = field(default_factory=BulldozingOptions)
     motor: MotorModel = field(
@@ -149,8 +173,7 @@ class Scenario:
     description: str = ""
 
     def __post_init__(self) -> None:
-        if self.terrain is None:
-            object.__setattr__(self, "terrain", default_terrain())
+        preston_thomas(self.terrain)
         for name in ("duration_s", "dt_s", "initial_speed_m_s", "stop_speed_m_s"):
             if not math.isfinite(getattr(self, name)):
                 raise ParameterError(f"scenario {name} must be finite, got {getattr(self, name)}")
@@ -177,7 +200,7 @@ class Scenario:
     @property
     def k_nominal_kPa_per_m(self) -> float:
         """Nominal Preston-Thomas stiffness of the run's snow, kPa/m."""
-        return float(self.terrain.pressure.k_kPa_per_m)
+        return float(preston_thomas(self.terrain).k_kPa_per_m)
 
     @property
     def c_nominal_kPa(self) -> float:
@@ -187,11 +210,6 @@ class Scenario:
     def replace(self, **changes: Any) -> Scenario:
         """Copy with some fields replaced."""
         return dataclasses.replace(self, **changes)
-
-
-def default_terrain() -> Terrain:
-    """The table 6.2 snow with ``lambda`` = 0.07 (eq. 6.14), ``k`` = 40 kPa/m, ``c`` = 1.2 kPa."""
-    return load_terrain(DEFAULT_TERRAIN).with_values(k_kPa_per_m=40.0, c_kPa=1.2)
 
 
 def scenario_names() -> list[str]:

@@ -27,6 +27,7 @@ from rover_tools.simulation.engine import build_table, terrain_field
 from rover_tools.simulation.kinematics import G, axle_loads, slip_ratio
 from rover_tools.simulation.scenario import scenario_file
 from rover_tools.simulation.wheel_model import DirectWheelTerrain, GridWheelTerrain
+from rover_tools.terramechanics import load_terrain
 from rover_tools.wheel_design.rovers import Drivetrain, load_rover
 
 
@@ -405,6 +406,13 @@ def test_scenario_run_settings_are_checked_before_a_run(changes, reason):
     integration rate must fail when the scenario is built, not during or after the run."""
     with pytest.raises(ParameterError, match=reason):
         load_scenario("fig6_10").replace(**changes)
+
+
+def test_a_scenario_on_a_bekker_snow_is_refused_when_built():
+    """The runs vary the Preston-Thomas stiffness k: a Bekker terrain given in code was
+    accepted and failed in the run with "'Bekker' object has no attribute 'k_kPa_per_m'"."""
+    with pytest.raises(ParameterError, match="Preston-Thomas stiffness k, but terrain bekker-1"):
+        Scenario(name="bekker", terrain=load_terrain("bekker-1"), duration_s=1.0)
 
 
 @pytest.mark.parametrize(
