@@ -64,11 +64,11 @@ DEFAULT_TERRAIN = "simulation-sinkage-ratio"
 """Snow preset of the simulations: thesis table 6.2 with the wheel sinkage ratio of eq. 6.14."""
 
 SCENARIO_DIR = ("scenarios",)
+"""Folder of the scenario presets under ``resources/``."""
 
 MAX_STEPS = 1_000_000
 """Most integration steps of one run (``duration_s / dt_s``): 10 s at 10 us. About half an hour
 and 400 MB of per-step results; a smaller ``dt_s`` is a typo, not a simulation."""
-"""Folder of the scenario presets under ``resources/``."""
 
 
 def default_terrain() -> Terrain:
