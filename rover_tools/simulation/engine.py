@@ -26,6 +26,7 @@ resistances).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -41,7 +42,7 @@ from rover_tools.simulation.wheel_model import (
     GridWheelTerrain,
     WheelTerrainModel,
 )
-from rover_tools.terramechanics import WheelForceTable
+from rover_tools.terramechanics.tables import WheelForceTable
 
 SLIP_SPEED_FLOOR_M_S = 0.05
 """Smallest denominator of the slip ratio, m/s (keeps eq. 5.3 continuous at standstill)."""
@@ -54,6 +55,23 @@ STOP = "stop"
 
 COMMANDED_STOP = "commanded_stop"
 """Event of a commanded stop: the speed below the stop speed when the command asks for it."""
+
+
+class DetectorSample(Protocol):
+    """What the integrator reads of a detector's output for one sample."""
+
+    @property
+    def flag(self) -> bool:
+        """Whether an immobilization is flagged at this sample."""
+        ...
+
+
+class StreamingDetector(Protocol):
+    """A streaming immobilization detector such as :class:`rover_tools.idea.Detector`."""
+
+    def update(self, torques: np.ndarray, speeds: np.ndarray, v: float) -> DetectorSample:
+        """Feed one sample: wheel torques (Nm) and speeds (rad/s), ground speed ``v`` (m/s)."""
+        ...
 
 
 def sinkage_axis(radius_m: float, n: int) -> np.ndarray:
@@ -161,7 +179,7 @@ def simulate(
     scenario: Scenario,
     seed: int | None = None,
     model: WheelTerrainModel | None = None,
-    detector: object | None = None,
+    detector: StreamingDetector | None = None,
     task: Task | None = None,
 ) -> SimulationResult:
     """Run one scenario.
@@ -210,7 +228,14 @@ def simulate(
 
 
 class _Integrator:
-    def __init__(self, scenario, field, model, rng, detector) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        field: TerrainField,
+        model: WheelTerrainModel,
+        rng: np.random.Generator,
+        detector: StreamingDetector | None,
+    ) -> None:
         self.sc = scenario
         self.field = field
         self.model = model

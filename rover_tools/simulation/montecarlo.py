@@ -246,7 +246,11 @@ def _interrupt_latch() -> Iterator[_InterruptLatch]:
 
 
 def _collected(
-    summary: RunSummary, finished: dict, total: int, task: Task, latch: _InterruptLatch
+    summary: RunSummary,
+    finished: dict[int, RunSummary],
+    total: int,
+    task: Task,
+    latch: _InterruptLatch,
 ) -> None:
     """Keep one finished run and report it; raise if the Monte Carlo was cancelled or
     interrupted."""
@@ -256,7 +260,14 @@ def _collected(
     task.check("Monte Carlo")
 
 
-def _run_pool(scenario, seeds, n_workers, task, finished, latch) -> None:
+def _run_pool(
+    scenario: Scenario,
+    seeds: Sequence[int],
+    n_workers: int,
+    task: Task,
+    finished: dict[int, RunSummary],
+    latch: _InterruptLatch,
+) -> None:
     pool = ProcessPoolExecutor(max_workers=n_workers, initializer=_ignore_interrupts)
     try:
         futures = [pool.submit(run_one, scenario, i, s) for i, s in enumerate(seeds)]
@@ -274,7 +285,15 @@ def _quiet_cancelled_tasks() -> None:
     logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)
 
 
-def _run_dask(scenario, seeds, n_workers, scheduler, task, finished, latch) -> None:
+def _run_dask(
+    scenario: Scenario,
+    seeds: Sequence[int],
+    n_workers: int,
+    scheduler: str | None,
+    task: Task,
+    finished: dict[int, RunSummary],
+    latch: _InterruptLatch,
+) -> None:
     import dask
     from distributed import Client, LocalCluster
     from distributed import as_completed as dask_completed

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -141,13 +142,13 @@ class SimulationResult:
         """Every ``stride``-th sample (events mapped to the nearest kept sample at or after)."""
         if stride < 1:
             raise ParameterError(f"stride must be >= 1, got {stride}")
-        values = {}
+        values: dict[str, Any] = {}
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
             values[f.name] = value[::stride] if isinstance(value, np.ndarray) else value
-        values["events"] = {k: -(-v // stride) for k, v in self.events.items()}
+        events = {k: -(-v // stride) for k, v in self.events.items()}
         n = values["t"].shape[0]
-        values["events"] = {k: v for k, v in values["events"].items() if v < n}
+        values["events"] = {k: v for k, v in events.items() if v < n}
         return SimulationResult(**values)
 
     def at_rate(self, rate_Hz: float) -> SimulationResult:

@@ -18,16 +18,11 @@ from typing import Protocol
 import numpy as np
 
 from rover_tools.errors import ParameterError
-from rover_tools.terramechanics import (
-    Terrain,
-    Wheel,
-    WheelForceTable,
-    bulldozing_coefficients,
-    contact_angles,
-    first_crossing_sinkage,
-    solve_wheel,
-    wheel_forces,
-)
+from rover_tools.terramechanics.bulldozing import bulldozing_coefficients
+from rover_tools.terramechanics.solver import solve_wheel
+from rover_tools.terramechanics.tables import WheelForceTable, first_crossing_sinkage
+from rover_tools.terramechanics.terrain import Terrain
+from rover_tools.terramechanics.wheel import Wheel, contact_angles, wheel_forces
 
 BULLDOZING_COHESION = ("wheel", "global")
 
@@ -123,7 +118,7 @@ class DirectWheelTerrain:
         self.terrain = terrain.with_values(slip_sinkage="none", bulldozing_model="none")
         self.bulldozing = Bulldozing(wheel, terrain, bulldozing)
 
-    def _terrain(self, k: float, c: float) -> Terrain:
+    def _terrain(self, k: np.ndarray | float, c: np.ndarray | float) -> Terrain:
         return self.terrain.with_values(k_kPa_per_m=float(k), c_kPa=float(c))
 
     def __call__(
