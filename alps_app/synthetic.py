@@ -15,6 +15,7 @@ the same radargram.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any, TypedDict, Unpack
 
 import numpy as np
 
@@ -199,7 +200,7 @@ def layer_rows(
         + own_amp * smooth_undulation(rng, n_traces, (150.0, 1200.0))
         for b, f in zip(base, depth_fraction)
     ]
-    partners = rng.choice(n_single, size=n_pairs, replace=False) if n_pairs else []
+    partners = rng.choice(n_single, size=n_pairs, replace=False) if n_pairs else np.zeros(0, int)
     for p in partners:
         gap = rng.uniform(10.0, 30.0) + 1.5 * smooth_undulation(rng, n_traces, (200.0, 800.0))
         rows.append(rows[p] + np.clip(gap, 10.0, 30.0))
@@ -208,9 +209,18 @@ def layer_rows(
     return np.clip(out, 0.0, n_samples - 1.0)
 
 
+class GpsTrack(TypedDict):
+    """Per-trace positions and times of a synthetic profile (:func:`gps_track`)."""
+
+    lat: np.ndarray
+    lon: np.ndarray
+    elevation: np.ndarray
+    trace_time: np.ndarray
+
+
 def gps_track(
     rng: np.random.Generator, n_traces: int, scans_per_s: float, speed_m_per_s: float = 4.6
-) -> dict[str, np.ndarray]:
+) -> GpsTrack:
     """A snowmobile-like GPS track: variable speed around ``speed_m_per_s``, slowly turning.
 
     Returns per-trace ``lat``, ``lon`` (decimal degrees), ``elevation`` (m) and
@@ -228,7 +238,7 @@ def gps_track(
     lon = lon0 + east / (_M_PER_DEG_LAT * np.cos(np.radians(lat)))
     elevation = 2700.0 + 15.0 * smooth_undulation(rng, n_traces, (1000.0, 4000.0))
     trace_time = START_TIME_S + np.arange(n_traces) / scans_per_s
-    return {"lat": lat, "lon": lon, "elevation": elevation, "trace_time": trace_time}
+    return GpsTrack(lat=lat, lon=lon, elevation=elevation, trace_time=trace_time)
 
 
 def _resolvable(
@@ -279,6 +289,22 @@ def _noise(
         start = int(rng.integers(0, max(1, n_traces - width)))
         scale[start : start + width] *= rng.uniform(4.0, 8.0)
     return rng.standard_normal(shape, dtype=np.float32) * scale[None, :]
+
+
+class FirnOptions(TypedDict, total=False):
+    """The keyword options of :func:`synthetic_firn`, for the functions that pass them on."""
+
+    layers: int
+    pairs: int
+    noise: float
+    bursts: int
+    diffractions: int
+    attenuation_db: float
+    direct_row: float
+    frequency_mhz: float
+    sample_interval_ns: float
+    gps: bool
+    scans_per_s: float
 
 
 def synthetic_firn(
@@ -371,15 +397,15 @@ def synthetic_firn(
         names=tuple(f"L{i + 1:02d}" for i in range(layers)),
         resolvable=_resolvable(rows, amplitude, noise, period_rows),
     )
-    per_trace = gps_track(rng, n_traces, scans_per_s) if gps else {}
     rg = Radargram(
         data=data,
         sample_interval_ns=sample_interval_ns,
         frequency_mhz=frequency_mhz,
         antenna="synthetic",
         scans_per_s=scans_per_s,
-        **per_trace,
     )
+    if gps:
+        rg = replace(rg, **gps_track(rng, n_traces, scans_per_s))
     return rg, truth
 
 
@@ -396,7 +422,7 @@ def _direct_wave(
 
 
 def synthetic_radargram(
-    n_samples: int = 2048, n_traces: int = 1000, *, seed: int, **options: object
+    n_samples: int = 2048, n_traces: int = 1000, *, seed: int, **options: Unpack[FirnOptions]
 ) -> tuple[Radargram, np.ndarray]:
     """A synthetic raw firn radargram and its true layer rows ``[n_layers, n_traces]``.
 
@@ -413,7 +439,7 @@ def synthetic_transect(
     traces_per_file: int = 1000,
     *,
     seed: int,
-    **options: object,
+    **options: Unpack[FirnOptions],
 ) -> tuple[list[Radargram], list[FirnLayers]]:
     """Consecutive radargram files of one transect, with layers continuous across files.
 
@@ -430,8 +456,10 @@ def synthetic_transect(
     files, truths = [], []
     for i in range(n_files):
         part = slice(i * traces_per_file, (i + 1) * traces_per_file)
-        data = np.ascontiguousarray(rg.data[:, part])
-        files.append(replace(rg, data=data, **rg.select_traces(part)))
+        # Radargram fields by name: the data and every per-trace attribute.
+        changes: dict[str, Any] = {"data": np.ascontiguousarray(rg.data[:, part])}
+        changes.update(rg.select_traces(part))
+        files.append(replace(rg, **changes))
         truths.append(truth.select_traces(part))
     return files, truths
 
