@@ -71,6 +71,9 @@ class Wheel:
 class WheelForces:
     """Forces and contact angles of a wheel at one sinkage and slip (arrays broadcast together).
 
+    :func:`wheel_forces` gives arrays (0-d for scalar inputs); the :class:`WheelState` of
+    :func:`~rover_tools.terramechanics.solver.solve_wheel` for scalar inputs holds floats.
+
     Attributes
     ----------
     sinkage_m
@@ -93,24 +96,24 @@ class WheelForces:
         Entry angle, angle of maximum stress (eq. 3.3) and exit angle, rad.
     """
 
-    sinkage_m: np.ndarray
-    slip: np.ndarray
-    normal_force_N: np.ndarray
-    thrust_N: np.ndarray
-    compaction_resistance_N: np.ndarray
-    bulldozing_resistance_N: np.ndarray
-    drawbar_pull_N: np.ndarray
-    resistive_torque_Nm: np.ndarray
-    theta1_rad: np.ndarray
-    thetam_rad: np.ndarray
-    theta2_rad: np.ndarray
+    sinkage_m: np.ndarray | float
+    slip: np.ndarray | float
+    normal_force_N: np.ndarray | float
+    thrust_N: np.ndarray | float
+    compaction_resistance_N: np.ndarray | float
+    bulldozing_resistance_N: np.ndarray | float
+    drawbar_pull_N: np.ndarray | float
+    resistive_torque_Nm: np.ndarray | float
+    theta1_rad: np.ndarray | float
+    thetam_rad: np.ndarray | float
+    theta2_rad: np.ndarray | float
 
     def as_dict(self) -> dict[str, np.ndarray | float]:
         """The fields by name, 0-d arrays as Python floats."""
         return {f.name: _plain(getattr(self, f.name)) for f in fields(self)}
 
 
-def _plain(value: np.ndarray) -> np.ndarray | float:
+def _plain(value: np.ndarray | float) -> np.ndarray | float:
     array = np.asarray(value)
     return float(array) if array.ndim == 0 else array
 
