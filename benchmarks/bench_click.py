@@ -7,8 +7,10 @@ Usage::
 
 On :func:`alps_app.synthetic.synthetic_close_firn` (1024 samples, seed 0), every layer but the
 middle one is traced first (each alone, :func:`~alps_app.picking.tracer.trace_layers`); then
-the middle one is added by one click at its visible seed. Prints the best time of
-``--repeat`` clicks.
+the middle one is added by one click at its visible seed: its trace in the stack
+(:func:`~alps_app.picking.tracer.trace_layer_in_stack`) and the whole click
+(:class:`~alps_app.picking.commands.AddLayer`, which also retraces the layers beside it,
+:mod:`alps_app.picking.neighbour_retrace`). Prints the best time of ``--repeat`` clicks.
 
 With ``--gui``, the same click in the picking tab (offscreen Qt: ``QT_QPA_PLATFORM=offscreen``),
 as the GUI thread sees it: the time until the click handler returns (a real mouse click on the
@@ -25,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from alps_app.picking.layers import Layer
+from alps_app.picking.commands import AddLayer
+from alps_app.picking.layers import Layer, LayerSet
 from alps_app.picking.tracer import (
     PreparedRadargram,
     trace_layer,
@@ -65,13 +68,17 @@ def main() -> None:
         lambda: trace_layer_in_stack(prep, *seeds[new], picks, confidence, seed_traces),
         args.repeat,
     )
+    layers = [
+        Layer(k + 1, r.picks, r.confidence, r.low_confidence, seeds=[s])
+        for k, (r, s) in enumerate(zip(stack, others))
+    ]
+    layerset = LayerSet(radargram=rg, layers=[layer.copy() for layer in layers])
+    layerset.prepared()
+    walked = best_ms(lambda: AddLayer(layerset, seeds[new]).trace(), args.repeat)
     print(f"{rg.n_traces} traces, {len(others)} layers picked: one click alone {alone:.0f} ms, "
-          f"with the stack {joint:.0f} ms ({joint / alone:.1f} x)")  # fmt: skip
+          f"with the stack {joint:.0f} ms ({joint / alone:.1f} x), with the stack and its "
+          f"neighbours retraced (AddLayer) {walked:.0f} ms ({walked / alone:.1f} x)")  # fmt: skip
     if args.gui:
-        layers = [
-            Layer(k + 1, r.picks, r.confidence, r.low_confidence, seeds=[s])
-            for k, (r, s) in enumerate(zip(stack, others))
-        ]
         for worker in (True, False):
             ms = gui_click(rg, layers, seeds[new], worker, args.repeat)
             where = "in the worker" if worker else "on the GUI thread"

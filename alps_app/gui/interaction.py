@@ -417,12 +417,17 @@ class PickingInteraction(QObject):
 
 
 def added_message(command: AddLayer, layerset: LayerSet, trace: int, row: int) -> str:
-    """Status line after a click added a layer: where it was seeded, how many of its traces
-    are flagged for review (F visits them) and, once the file holds several ``global`` layers,
-    that tracing them together holds close layers better than one click at a time (a layer
-    clicked follows the layers picked before it; retraced together, each follows them all)."""
+    """Status line after a click added a layer: where it was seeded, which neighbours were
+    retraced beside it, how many of its traces are flagged for review (F visits them) and,
+    once the file holds several ``global`` layers, that tracing them together holds close
+    layers best (a layer clicked follows the layers picked before it and moves only its
+    nearest neighbours; retraced together, each follows them all)."""
     layer = command.layer
     text = f"{layer.name} traced from trace {trace}, sample {row}"
+    if command.retraced:
+        names = ", ".join(other.name for other in command.retraced)
+        them = "it" if len(command.retraced) == 1 else "them"
+        text += f"; {names} retraced beside it (undo restores {them})"
     flagged = int(np.count_nonzero(layer.low_confidence & layer.valid))
     if flagged:
         traces = "trace" if flagged == 1 else "traces"

@@ -1,12 +1,13 @@
 """New layers seeded by a click, or at a typed depth or time, traced off the GUI thread.
 
 A click in Add Layer mode (and the seed row under the layer table) makes an
-:class:`~alps_app.picking.commands.AddLayer`. Tracing it takes 0.1-1 s on a large file, more
-with many layers (the new layer is traced with them as its stack): too long for the GUI thread.
+:class:`~alps_app.picking.commands.AddLayer`. Tracing it takes 0.1-4 s on a large file, more
+with many layers (the new layer is traced with them as its stack, then the layers next to it
+are retraced with it): too long for the GUI thread.
 :class:`NewLayerQueue`
 
 * traces the layer of a small file at once (at most :data:`SYNC_CELLS` samples x traces: about
-  20 ms, measured on the 2,047 x 345 GSSI file of ``../shared`` with layers picked);
+  30 ms with the neighbours it retraces, measured on a 512 x 300 synthetic with 10 layers);
 * otherwise marks the seed as pending in the view (a hollow orange circle) and traces the
   command (:meth:`~alps_app.picking.commands.AddLayer.trace`) in the tab's
   :class:`~alps_app.gui.common.TaskPanel` worker, with Cancel: the click handler returns at once;
@@ -34,7 +35,7 @@ from alps_app.gui.radargram_view import RadargramView
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.layers import LayerSet
 
-SYNC_CELLS = 500_000
+SYNC_CELLS = 150_000
 """Largest file (samples x traces) whose new layers are traced on the GUI thread."""
 
 MakeLayer = Callable[[], AddLayer]

@@ -20,6 +20,7 @@ from psygnal import Signal
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import DEFAULT_COLOURS, EDITABLE_ATTRIBUTES, Layer, LayerSet
+from alps_app.picking.neighbour_retrace import retrace_neighbours
 from alps_app.picking.seeded_trace import distinct_seeds, trace_from_seeds
 from alps_app.picking.tracer import (
     DEFAULT_MODE,
@@ -78,7 +79,10 @@ class AddLayer(Command):
 
     A ``global`` layer added to a file that already holds ``global`` layers of its polarity is
     traced with them as its stack (:func:`~alps_app.picking.tracer.trace_layer_in_stack`):
-    steered by their slope and kept between its neighbours at its seed; they are not changed.
+    steered by their slope and kept between its neighbours at its seed. The layers next to it
+    are then retraced with it in their stack, as long as that moves them
+    (:func:`~alps_app.picking.neighbour_retrace.retrace_neighbours`; layers edited by hand are
+    kept); undo restores them exactly.
 
     Parameters
     ----------
@@ -132,48 +136,62 @@ class AddLayer(Command):
         self.text = f"Add {self.layer.name}"
         self.result: TraceResult | None = None
         self._stack = self._stack_of(layerset)
+        self._neighbours: dict[int, TraceResult] = {}
+        self._applied: list[Layer] = []
         self._traced = False
 
-    def _stack_of(self, layerset: LayerSet) -> tuple[np.ndarray, np.ndarray, list[int]] | None:
-        """Copies of the picks, confidence and seed traces of the ``global`` layers of the new
-        layer's polarity, taken now: the layer is traced with the stack as it was clicked on,
-        even if :meth:`trace` runs later on another thread."""
-        stack = [
-            other
+    def _stack_of(self, layerset: LayerSet) -> list[Layer]:
+        """Copies of the ``global`` layers of the new layer's polarity, taken now: the layer is
+        traced with the stack as it was clicked on, even if :meth:`trace` runs later on another
+        thread."""
+        if self.layer.mode != "global":
+            return []
+        return [
+            other.copy()
             for other in layerset
             if other.mode == "global" and other.polarity == self.layer.polarity
         ]
-        if self.layer.mode != "global" or not stack:
-            return None
-        return (
-            np.array([other.picks for other in stack]),
-            np.array([other.confidence for other in stack]),
-            [other.seeds[0][0] if other.seeds else self.seed[0] for other in stack],
-        )
+
+    @property
+    def retraced(self) -> list[Layer]:
+        """The neighbours the last :meth:`do` changed by retracing them, as they were before."""
+        return list(self._applied)
 
     def trace(self, task: Task | None = None) -> TraceResult:
-        """Trace the new layer (once; later calls return the same result).
+        """Trace the new layer, then retrace its neighbours (once; later calls return the
+        same result).
 
         Reads only the radargram's tracer cache and the stack copied when the command was
         made, changes nothing: any thread (the GUI's worker), while :meth:`do` applies the
-        result. ``task`` is checked before the trace (a trace is one step).
+        result. ``task`` is checked before each trace.
         """
         if self.result is None:
             task = ensure_task(task)
             task.check("tracing the new layer")
             prepared = self.layerset.prepared()
             layer = self.layer
-            if self._stack is not None:
-                picks, confidence, seed_traces = self._stack
-                self.result = trace_layer_in_stack(
-                    prepared, self.seed[0], self.seed[1], picks, confidence, seed_traces,
+            if self._stack:
+                stack = self._stack
+                result = trace_layer_in_stack(
+                    prepared, self.seed[0], self.seed[1],
+                    np.array([other.picks for other in stack]),
+                    np.array([other.confidence for other in stack]),
+                    [other.seeds[0][0] if other.seeds else self.seed[0] for other in stack],
                     layer.N, layer.H, layer.P, polarity=layer.polarity,
                 )  # fmt: skip
+                task.progress(0.3, f"Traced {layer.name}")
+                traced = layer.copy()
+                _take_result(traced, result)
+                retraced = retrace_neighbours(
+                    prepared, [*stack, traced], len(stack), task.sub(0.3, 1.0)
+                )
+                self._neighbours = {stack[k].id: r for k, r in retraced.items()}
             else:
-                self.result = trace_layer(
+                result = trace_layer(
                     prepared, self.seed[0], self.seed[1], **_trace_kwargs(layer),
                     polarity=layer.polarity,
                 )  # fmt: skip
+            self.result = result
             task.progress(1.0, f"Traced {layer.name}")
         return self.result
 
@@ -182,8 +200,26 @@ class AddLayer(Command):
             _take_result(self.layer, self.trace())
             self._traced = True
         self.layerset.insert(self.layer.copy())
+        every = np.arange(self.layerset.n_traces)
+        before = {other.id: other for other in self._stack}
+        self._applied = []
+        for layer_id, result in self._neighbours.items():
+            old = before[layer_id]
+            if layer_id not in self.layerset or self.layerset[layer_id] != old:
+                continue  # changed since the click (or gone): the user's version stays
+            retraced = old.copy()
+            _take_result(retraced, result)
+            if retraced == old:
+                continue
+            self.layerset.write_traces(
+                layer_id, every, retraced.picks, retraced.confidence, retraced.low_confidence
+            )
+            self._applied.append(old)
 
     def undo(self) -> None:
+        every = np.arange(self.layerset.n_traces)
+        for old in self._applied:
+            self.layerset.write_traces(old.id, every, old.picks, old.confidence, old.low_confidence)
         self.layerset.remove(self.layer.id)
 
 
@@ -290,8 +326,12 @@ class _TraceEdit(Command):
     """A command replacing a layer's picks/confidence/flags at some traces.
 
     Edits that compute their new values when constructed (:class:`MovePoint`,
-    :class:`SmoothLayer`) capture the layer's state then: push them right away.
+    :class:`SmoothLayer`) capture the layer's state then: push them right away. An edit by
+    hand marks the layer :attr:`~alps_app.picking.layers.Layer.edited` (undo restores the mark).
     """
+
+    by_hand = True
+    """The edit marks the layer edited (False: it retraces the layer from its seeds)."""
 
     def __init__(self, layerset: LayerSet, layer_id: int, text: str) -> None:
         super().__init__(layerset, text)
@@ -299,6 +339,7 @@ class _TraceEdit(Command):
         self.traces = np.zeros(0, np.int64)
         self._old: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._new: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._was_edited = layerset[layer_id].edited
 
     def _remember(self, traces: np.ndarray, new: tuple[np.ndarray, ...]) -> None:
         layer = self.layerset[self.layer_id]
@@ -313,11 +354,12 @@ class _TraceEdit(Command):
 
     def do(self) -> None:
         assert self._new is not None, "the edit's new values are set when it is made"
-        self.layerset.write_traces(self.layer_id, self.traces, *self._new)
+        self._was_edited = self.layerset[self.layer_id].edited
+        self.layerset.write_traces(self.layer_id, self.traces, *self._new, edited=self.by_hand)
 
     def undo(self) -> None:
         assert self._old is not None, "the edit's old values are set when it is made"
-        self.layerset.write_traces(self.layer_id, self.traces, *self._old)
+        self.layerset.write_traces(self.layer_id, self.traces, *self._old, edited=self._was_edited)
 
 
 class RetraceRegion(_TraceEdit):
@@ -465,8 +507,9 @@ class RetraceWithSettings(_TraceEdit):
 
     The layer is traced again as it was, through its first seed and the seeds of its region
     retraces (:func:`~alps_app.picking.seeded_trace.trace_from_seeds`), so the fixes those
-    made are kept. The tracing may be done beforehand, on any thread, with :meth:`trace`
-    (the GUI's worker); :meth:`do` then only applies it.
+    made are kept, and the layer is no longer marked edited. The tracing may be done
+    beforehand, on any thread, with :meth:`trace` (the GUI's worker); :meth:`do` then only
+    applies it.
 
     Parameters
     ----------
@@ -484,6 +527,7 @@ class RetraceWithSettings(_TraceEdit):
             raise ALPSParameterError(f"{sorted(unknown)} are not tracing settings")
         if not layer.seeds:
             raise ALPSParameterError(f"{layer.name} has no seed to retrace from")
+        self.by_hand = False
         self.settings = SetLayerParams(layerset, layer_id, **changes)
         self._retraced = layer.copy(**changes)
         self.result: TraceResult | None = None
@@ -531,9 +575,9 @@ class RetraceAllLayers(Command):
     their depth order), each through its first seed with the seeds of its region retraces
     pinned (:func:`~alps_app.picking.seeded_trace.distinct_seeds`), with its own N, H, P
     (samples, thesis eq. 2.1) and polarity. ``alps`` layers and layers without a seed are
-    left as they are. The tracing may be done beforehand, on any thread, with :meth:`trace`
-    (the GUI's worker); :meth:`do` then only applies it; undo restores every layer's picks,
-    confidence and flags exactly.
+    left as they are. The retraced layers are no longer marked edited. The tracing may be
+    done beforehand, on any thread, with :meth:`trace` (the GUI's worker); :meth:`do` then only
+    applies it; undo restores every layer's picks, confidence, flags and mark exactly.
 
     Raises
     ------
@@ -587,14 +631,16 @@ class RetraceAllLayers(Command):
                 np.asarray(result.picks, np.int64),
                 np.asarray(result.confidence, float),
                 np.asarray(result.low_confidence, bool),
+                edited=False,
             )
 
     def undo(self) -> None:
         every = np.arange(self.layerset.n_traces)
         for layer in self.old:
             self.layerset.write_traces(
-                layer.id, every, layer.picks, layer.confidence, layer.low_confidence
-            )
+                layer.id, every, layer.picks, layer.confidence, layer.low_confidence,
+                edited=layer.edited,
+            )  # fmt: skip
 
 
 class ImportLayers(Command):

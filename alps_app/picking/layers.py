@@ -90,6 +90,11 @@ class Layer:
         The clicked ``(trace, sample)`` points the layer was traced from, in order: the first
         seeds the layer, later ones come from region retraces (and pin ``global`` paths).
         Imported layers have none.
+    edited
+        True once the picks were changed by hand (points placed, the layer smoothed, a region
+        retraced) since it was last traced from its seeds. A layer added beside an unedited
+        layer may retrace it (:class:`~alps_app.picking.commands.AddLayer`); an edited one is
+        never retraced but by the user.
     visible, notes
         Display flag and free text.
     """
@@ -106,6 +111,7 @@ class Layer:
     mode: str = DEFAULT_MODE
     polarity: int = 1
     seeds: list[tuple[int, int]] = field(default_factory=list)
+    edited: bool = False
     visible: bool = True
     notes: str = ""
 
@@ -130,6 +136,7 @@ class Layer:
             raise ALPSParameterError(f"polarity must be +1 or -1, got {self.polarity}")
         self.seeds = _as_seeds(self.seeds)
         self.visible = bool(self.visible)
+        self.edited = bool(self.edited)
         self.name = str(self.name)
         self.notes = str(self.notes)
 
@@ -532,10 +539,14 @@ class LayerSet:
         picks: np.ndarray,
         confidence: np.ndarray,
         low_confidence: np.ndarray,
+        edited: bool | None = None,
     ) -> None:
-        """Set picks, confidence and flags of a layer at the given (sorted) ``traces``."""
+        """Set picks, confidence and flags of a layer at the given (sorted) ``traces``, and its
+        :attr:`Layer.edited` mark unless ``edited`` is None."""
         layer = self[layer_id]
         traces = np.asarray(traces, np.int64)
+        if edited is not None:
+            layer.edited = bool(edited)
         if traces.size == 0:
             return
         layer.picks[traces] = picks

@@ -13,7 +13,8 @@ Layout (``version`` 1)::
     /radargram/data       optional: the picked-on radargram itself (alps_app.io.hdf5)
     /layers               attrs: order (layer ids, in display order)
     /layers/<id>          attrs: id, name, colour (RGB in [0, 1]), N, H, P, mode, polarity,
-                                 visible, notes
+                                 visible, notes, edited (optional: picks changed by hand
+                                 since traced; absent: False)
                           datasets: picks int64, confidence float64, low_confidence bool,
                                     seeds int64 [k, 2] (trace, row)
     /link                 optional, attrs: previous_source, previous_uid;
@@ -92,6 +93,7 @@ def _write_layer(group: h5py.Group, layer: Layer) -> None:
             "polarity": layer.polarity,
             "visible": layer.visible,
             "notes": layer.notes,
+            "edited": layer.edited,
         }
     )
     create_dataset(group, "picks", layer.picks)
@@ -197,6 +199,7 @@ def _read_layer(group: h5py.Group) -> Layer:
         seeds=[tuple(s) for s in group["seeds"][()].tolist()],
         visible=bool(a["visible"]),
         notes=_text(a["notes"]),
+        edited=bool(a.get("edited", False)),
     )
 
 

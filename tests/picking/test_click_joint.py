@@ -1,14 +1,16 @@
 """A layer added by one click (:class:`~alps_app.picking.commands.AddLayer`) on a file that
 already holds ``global`` layers is traced with them as its stack
-(:func:`~alps_app.picking.tracer.trace_layer_in_stack`), checked against the truth of a hard
-synthetic radargram.
+(:func:`~alps_app.picking.tracer.trace_layer_in_stack`) and its neighbours are retraced with it
+(:func:`~alps_app.picking.neighbour_retrace.retrace_neighbours`), checked against the truth of a
+hard synthetic radargram.
 
 On ``synthetic_close_firn(512, 1000, seed=2)``, its 12 layers added one click at a time from the
-top at their visible seeds: 95.6 % of the traces of the 10 resolvable layers within 2 samples
-and 1 layer following a neighbour; each traced alone (the click before), 87.5 % and 4 layers;
-all traced together by :func:`~alps_app.picking.tracer.trace_layers`, 99.8 % and none. The
-layer still following a neighbour jumped, traced at its click, onto the crest of a layer not
-yet picked below it; the layers already picked are not retraced by a click.
+top at their visible seeds: 99.8 % of the traces of the 10 resolvable layers within 2 samples
+and none following a neighbour, as when all are traced together by
+:func:`~alps_app.picking.tracer.trace_layers` (99.8 %, none); each traced alone (the click of
+two versions ago), 87.5 % and 4 layers; with its stack but no neighbour retraced (the last
+version), 95.6 % and 1 layer, which had jumped at its click onto the crest of a layer not yet
+picked below it.
 """
 
 from __future__ import annotations
@@ -57,27 +59,23 @@ def test_one_click_at_a_time_is_near_the_joint_trace(clicked):
     alone = figures(np.array([r.picks for r in trace_layers(prep, seeds, joint=False)]), truth)
     joint = figures(np.array([r.picks for r in trace_layers(prep, seeds)]), truth)
     assert alone[0] < 0.9 and alone[1] >= 3, "the synthetic should be hard for lone traces"
-    assert click[0] >= alone[0] + 0.05
-    assert click[0] >= joint[0] - 0.05
-    assert click[1] <= 1 < alone[1]
+    assert click[0] >= alone[0] + 0.1
+    assert click[0] >= joint[0] - 0.02
+    assert click[1] == joint[1] == 0 < alone[1]
 
 
 @pytest.mark.slow
-def test_a_click_leaves_the_layers_picked_before_and_undoes_exactly(clicked):
-    _, _, seeds, layerset, stack, states = clicked
-    before = [layer.copy() for layer in layerset]
-    for layer, old in zip(layerset, states[-1]):
-        np.testing.assert_array_equal(layer.picks, old.picks)
-        np.testing.assert_array_equal(layer.confidence, old.confidence)
-    stack.undo()
-    assert [layer.id for layer in layerset] == [layer.id for layer in states[-1]]
-    for layer, old in zip(layerset, states[-1]):
-        np.testing.assert_array_equal(layer.picks, old.picks)
-        np.testing.assert_array_equal(layer.low_confidence, old.low_confidence)
-    stack.redo()
-    for layer, old in zip(layerset, before):
-        np.testing.assert_array_equal(layer.picks, old.picks)
-        np.testing.assert_array_equal(layer.low_confidence, old.low_confidence)
+def test_every_click_undoes_to_the_layers_before_it_and_redoes(clicked):
+    _, _, _, layerset, stack, states = clicked
+    after = [layer.copy() for layer in layerset]
+    moved = [stack.command(i).retraced for i in range(stack.count)]
+    assert any(moved), "some click should have retraced a neighbour"
+    for state in reversed(states):
+        stack.undo()
+        assert list(layerset) == state
+    for _ in states:
+        stack.redo()
+    assert list(layerset) == after
 
 
 def test_alps_clicks_are_traced_alone():

@@ -40,6 +40,15 @@ def test_session_round_trip_without_data(tmp_path, picked):
     np.testing.assert_array_equal(ref.lat, orig.lat)
     with h5py.File(path) as h5:
         assert h5.attrs["version"] == 1 and list(h5["layers"].attrs["order"]) == [1, 2]
+    assert [layer.edited for layer in back] == [True, False], "the moved layer keeps its mark"
+
+
+def test_a_session_written_before_the_edited_mark_reads_unedited(tmp_path, picked, monkeypatch):
+    path = save_session(tmp_path / "s.h5", picked)
+    with h5py.File(path, "r+") as h5:
+        del h5["layers/1"].attrs["edited"]
+    monkeypatch.setenv("ALPS_TRUSTED_HDF5", str(path))  # changed on purpose: no seal check
+    assert [layer.edited for layer in load_session(path)] == [False, False]
 
 
 def test_session_with_data_restores_the_radargram(tmp_path, picked):

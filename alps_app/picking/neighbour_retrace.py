@@ -1,0 +1,161 @@
+"""The layers beside a layer added one click at a time, retraced with it in their stack.
+
+A layer clicked into a file is traced with the layers picked before it as its stack
+(:func:`~alps_app.picking.tracer.trace_layer_in_stack`), but they were traced without it. On
+close firn layers (10-17 samples apart) one of them may have slid onto the new layer's
+reflector, or shifted the other way by one reflector, over a long stretch, and the new layer is
+then held off its own crest or left to follow a wrong one. :func:`retrace_neighbours` retraces
+the layers just above and below the new one at its seed trace, each with all the others (the
+new one included) as its stack. A retrace that moves a layer (:func:`moved`) is taken only if
+the tracer's review flags prefer the new position (:data:`FLAG_DROP`), and then the next layer
+beyond it on that side is retraced too, up to :data:`WALK_LAYERS` layers on each side; a
+retrace that moves nothing is taken (its flags are those of the new stack) and ends the walk
+on its side. A layer the user edited by hand (:attr:`~alps_app.picking.layers.Layer.edited`),
+pinned by a region retrace (more than one seed) or traced in ``alps`` mode is kept as it is
+and ends the walk on its side.
+
+Measured with ``PYTHONPATH=. python benchmarks/accuracy_tracer.py --clicks --hard-seeds A:B``
+(:func:`~alps_app.synthetic.synthetic_close_firn`, every layer clicked from the top down at its
+visible seed; before -> with the walk, layers following a neighbour and traces within 2
+samples): seeds 0-3 26 -> 3 of 117 layers, 93.8 -> 99.6 %; 4-7 27 -> 7 of 114, 93.6 -> 98.9 %;
+8-11 24 -> 2 of 113, 93.8 -> 99.4 %; 12-15 24 -> 7 of 107, 93.1 -> 98.4 %; 16-19 27 -> 5 of
+119, 95.3 -> 99.6 %; 20-23 19 -> 1 of 108, 94.8 -> 99.9 %. All traced together
+(:func:`~alps_app.picking.tracer.trace_layers`) leaves 0-4 per group. A click costs its own
+trace in the stack and one more per layer retraced: on 20,000 traces with 37 layers 3.6 s (3
+retraced, the stack traced together) to 5.5 s (the stack of lone traces of
+``benchmarks/bench_click.py``) instead of 0.8 s, in the window's worker.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from alps_app.picking.joint_tracing import SEPARATION_ROWS
+from alps_app.picking.layers import Layer
+from alps_app.picking.seeded_trace import distinct_seeds
+from alps_app.picking.tracer import PreparedRadargram, TraceResult, trace_layer_in_stack
+from alps_app.progress import Task, ensure_task
+
+WALK_LAYERS = 4
+"""Most layers retraced on each side of a new layer."""
+
+MOVE_ROWS = SEPARATION_ROWS
+"""A retrace that changes a pick by more than this (rows) moves the layer there."""
+
+MOVE_TRACES = 20
+"""Traces a retrace must move (:data:`MOVE_ROWS`) for the walk to go on to the next layer:
+a neighbour retraced with one more layer in its stack changes a few tens of picks by a row or
+two without leaving its reflector."""
+
+
+FLAG_DROP = 0.1
+"""Least drop of the share of flagged traces over the traces a retrace moves a layer on for
+the move to be taken. A layer that slid onto a neighbour's crest is flagged there nearly
+everywhere and not once back on its own; a layer moved inside a noise burst, or onto the
+wrong crest by a stack that is itself wrong there, is flagged as much as before: on
+``synthetic_close_firn(512, 1000, seed=21)`` taking every move left 74.7 % of the traces
+within 2 samples and 6 layers following a neighbour, this rule 95.3 % and 1."""
+
+
+def retraceable(layer: Layer) -> bool:
+    """Whether a neighbour may be retraced: ``global``, not edited by hand, one seed."""
+    return layer.mode == "global" and not layer.edited and len(distinct_seeds(layer.seeds)) == 1
+
+
+def moved(old: np.ndarray, new: np.ndarray) -> bool:
+    """Whether picks ``new`` left ``old`` (int rows, -1 untraced) by more than
+    :data:`MOVE_ROWS` rows, or were traced or untraced, on :data:`MOVE_TRACES` traces or more."""
+    old, new = np.asarray(old), np.asarray(new)
+    left = ((old >= 0) != (new >= 0)) | (np.abs(new - old) > MOVE_ROWS)
+    return int(np.count_nonzero(left)) >= MOVE_TRACES
+
+
+def _clears_flags(layer: Layer, result: TraceResult, old: np.ndarray) -> bool:
+    """Whether the traces ``result`` moves ``layer`` on (from picks ``old``, by more than
+    :data:`MOVE_ROWS` rows) are flagged for review at least :data:`FLAG_DROP` less often
+    than before: the tracer's own flags prefer the new position."""
+    left = np.abs(np.asarray(result.picks) - old) > MOVE_ROWS
+    before = float(np.mean(layer.low_confidence[left]))
+    return float(np.mean(np.asarray(result.low_confidence)[left])) <= before - FLAG_DROP
+
+
+def retrace_neighbours(
+    prepared: PreparedRadargram,
+    layers: Sequence[Layer],
+    new: int,
+    task: Task | None = None,
+) -> dict[int, TraceResult]:
+    """Retrace the layers beside ``layers[new]`` with it in their stack (see the module).
+
+    Parameters
+    ----------
+    prepared
+        The file's radargram, prepared for the tracer.
+    layers
+        The ``global`` layers of one polarity of the file, the new one (traced) at index
+        ``new``; only read.
+    task
+        Checked before each retrace (``Cancelled``), given the fraction of the walk done.
+
+    Returns
+    -------
+    dict
+        Index in ``layers`` -> the layer's new trace, for the layers retraced (a layer not
+        retraced, or whose retrace failed, is absent).
+    """
+    task = ensure_task(task)
+    picks = np.array([layer.picks for layer in layers], np.int64)
+    confidence = np.array([layer.confidence for layer in layers], float)
+    seed_traces = [layer.seeds[0][0] if layer.seeds else 0 for layer in layers]
+    t = seed_traces[new]
+    at_seed = [k for k in np.argsort(picks[:, t], kind="stable") if picks[k, t] >= 0]
+    if new not in at_seed:
+        return {}
+    here = at_seed.index(new)
+    sides = [at_seed[here - 1 :: -1] if here else [], at_seed[here + 1 :]]
+    walk = [side[:WALK_LAYERS] for side in sides]
+    total, done = max(1, sum(map(len, walk))), 0
+    results: dict[int, TraceResult] = {}
+    for side in walk:
+        for k in side:
+            layer = layers[k]
+            if not retraceable(layer) or not layer.seeds:
+                break
+            task.check(f"retracing {layer.name} beside the new layer")
+            result = _retrace(prepared, layer, k, picks, confidence, seed_traces)
+            done += 1
+            task.progress(done / total, f"Retraced {layer.name}")
+            if result is None:
+                break
+            went = moved(picks[k], result.picks)
+            if went and not _clears_flags(layer, result, picks[k]):
+                break
+            results[int(k)] = result
+            picks[k], confidence[k] = result.picks, result.confidence
+            if not went:
+                break
+    return results
+
+
+def _retrace(
+    prepared: PreparedRadargram,
+    layer: Layer,
+    k: int,
+    picks: np.ndarray,
+    confidence: np.ndarray,
+    seed_traces: list[int],
+) -> TraceResult | None:
+    """Layer ``k`` traced again from its seed with all the other layers as its stack; None
+    when the tracer did not trace it (the layer is kept)."""
+    t, row = layer.seeds[0]
+    if picks[k, t] >= 0:
+        row = int(picks[k, t])  # the row the seed snapped to
+    others = np.arange(len(picks)) != k
+    result = trace_layer_in_stack(
+        prepared, t, row, picks[others], confidence[others],
+        [s for s, keep in zip(seed_traces, others) if keep],
+        layer.N, layer.H, layer.P, polarity=layer.polarity,
+    )  # fmt: skip
+    return result if result.status == "ok" else None
