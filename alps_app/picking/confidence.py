@@ -111,7 +111,9 @@ def review_flags(
     return join_stretches(flags, FLAG_JOIN_TRACES) & traced
 
 
-def stack_residual(picks: np.ndarray, anchors: Sequence[int]) -> np.ndarray:
+def stack_residual(
+    picks: np.ndarray, anchors: Sequence[int], layers: Sequence[int] | None = None
+) -> np.ndarray:
     """float ``[layer, trace]``: how far each layer left its place in the stack, in tolerances.
 
     For layer ``k`` seeded at trace ``anchors[k]`` and each of its :data:`STACK_NEIGHBOURS`
@@ -120,12 +122,13 @@ def stack_residual(picks: np.ndarray, anchors: Sequence[int]) -> np.ndarray:
     ``STACK_TOLERANCE_ROWS + STACK_TOLERANCE_GAP * |g|``; the value is the median over the
     neighbours traced at the trace (0 where fewer than two are, or the layer is untraced).
 
-    ``picks`` are int rows ``[layer, trace]`` (-1 untraced) of the layers of one radargram.
+    ``picks`` are int rows ``[layer, trace]`` (-1 untraced) of the layers of one radargram;
+    only the rows of ``layers`` (default: all) are computed, the others are 0.
     """
     picks = np.asarray(picks, dtype=np.int64)
     n_layers, n_traces = picks.shape
     out = np.zeros((n_layers, n_traces))
-    for k in range(n_layers):
+    for k in range(n_layers) if layers is None else layers:
         s = int(anchors[k])
         others = np.array([j for j in range(n_layers) if j != k and picks[j, s] >= 0], int)
         if picks[k, s] < 0 or others.size < 2:
@@ -144,10 +147,13 @@ def stack_residual(picks: np.ndarray, anchors: Sequence[int]) -> np.ndarray:
     return out
 
 
-def stack_flags(picks: np.ndarray, anchors: Sequence[int]) -> np.ndarray:
+def stack_flags(
+    picks: np.ndarray, anchors: Sequence[int], layers: Sequence[int] | None = None
+) -> np.ndarray:
     """bool ``[layer, trace]``: traces where a layer left its place in the stack of the layers
-    traced with it (:func:`stack_residual` of at least 1), joined into stretches."""
-    flagged = stack_residual(picks, anchors) >= 1.0
+    traced with it (:func:`stack_residual` of at least 1), joined into stretches; only for
+    ``layers`` (default: all; the others are False)."""
+    flagged = stack_residual(picks, anchors, layers) >= 1.0
     return np.array([join_stretches(f, FLAG_JOIN_TRACES) for f in flagged]).reshape(flagged.shape)
 
 

@@ -29,6 +29,7 @@ import functools
 import itertools
 import numbers
 import os
+import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
@@ -121,6 +122,10 @@ class TraceResult:
         return self.traced & (self.confidence < self.review_threshold)
 
 
+LONE_TRACES_KEPT = 64
+"""Lone traces a :class:`PreparedRadargram` keeps (about 33 bytes per trace each)."""
+
+
 class PreparedRadargram:
     """A radargram converted once for the tracer: float64, trace-major, validated.
 
@@ -153,6 +158,32 @@ class PreparedRadargram:
         self.traces = traces
         """float64 ``[trace, sample]`` copy of the data."""
         self.n_traces, self.n_samples = traces.shape
+        self._lone: dict[tuple[int, ...], TraceResult] = {}
+        self._lone_lock = threading.Lock()
+
+    def lone_trace(
+        self, seed_trace: int, seed_sample: int, N: int, H: int, P: int, polarity: int
+    ) -> TraceResult:
+        """The ``global`` trace of one layer alone from a seed (:func:`trace_layer`), kept for
+        the next :data:`LONE_TRACES_KEPT` other seeds: a layer traced in a stack
+        (:func:`trace_layer_in_stack`) starts from it, and a layer retraced beside a new one
+        (:mod:`alps_app.picking.neighbour_retrace`) from the same seed again. Its arrays are
+        read-only. Any thread."""
+        N, H, P = validate_window_sizes(N, H, P)
+        key = (int(seed_trace), int(seed_sample), N, H, P, int(polarity))
+        with self._lone_lock:
+            kept = self._lone.get(key)
+        if kept is not None:
+            return kept
+        result = trace_layer(self, *key[:5], "global", polarity=polarity)
+        for value in vars(result).values():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+        with self._lone_lock:
+            while len(self._lone) >= LONE_TRACES_KEPT:
+                self._lone.pop(next(iter(self._lone)))
+            self._lone[key] = result
+        return result
 
     @classmethod
     def of(cls, data: Any) -> PreparedRadargram:
@@ -693,7 +724,7 @@ def trace_layer_in_stack(
     )
 
     prep = prepared if prepared is not None else PreparedRadargram.of(data)
-    alone = trace_layer(prep, seed_trace, seed_sample, N, H, P, "global", polarity=polarity)
+    alone = prep.lone_trace(seed_trace, seed_sample, N, H, P, polarity)
     t = int(seed_trace)
     keep = np.asarray(stack)[:, t] >= 0 if np.ndim(stack) == 2 else np.zeros(0, bool)
     if not np.any(keep):
@@ -739,7 +770,7 @@ def trace_layer_in_stack(
     result = held_across_bridges(picks, anchors, priors, prep.n_samples, bounded).get(new, result)
     if result.flags is None:
         return result
-    left = stack_flags(picks, [t] * len(picks))[new]
+    left = stack_flags(picks, [t] * len(picks), [new])[new]
     return replace(result, flags=join_stretches(result.flags | left, FLAG_JOIN_TRACES))
 
 

@@ -104,6 +104,10 @@ def test_a_layer_that_slides_onto_its_neighbour_is_flagged_not_the_neighbour():
     )
     two = stack_flags(picks[:2], anchors[:2])
     assert not two.any(), "with one neighbour nobody can tell which of the two is wrong"
+    one = stack_flags(picks, anchors, [2])
+    assert np.array_equal(one[2], flags[2]) and not np.delete(one, 2, axis=0).any(), (
+        "the flags of one layer alone are its flags among all"
+    )
 
 
 def test_flag_score_counts_wrong_and_correct_traces_by_hand():
