@@ -7,8 +7,9 @@ reflector, or shifted the other way by one reflector, over a long stretch, and t
 then held off its own crest or left to follow a wrong one. :func:`retrace_neighbours` retraces
 the layers just above and below the new one at its seed trace, each with all the others (the
 new one included) as its stack. A retrace that moves a layer (:func:`moved`) is taken only if
-the tracer's review flags prefer the new position (:data:`FLAG_DROP`), and then the next layer
-beyond it on that side is retraced too, up to :data:`WALK_LAYERS` layers on each side; a
+the tracer's review flags prefer the new position (:data:`FLAG_DROP`) or the layer sat on the
+crest of the layer beside it, the new one or the one retraced before it (:func:`_sat_on`), and
+then the next layer beyond it on that side is retraced too, up to :data:`WALK_LAYERS` layers on each side; a
 retrace that moves nothing is taken (its flags are those of the new stack) and ends the walk
 on its side. A layer the user edited by hand (:attr:`~alps_app.picking.layers.Layer.edited`),
 pinned by a region retrace (more than one seed) or traced in ``alps`` mode is kept as it is
@@ -17,8 +18,8 @@ and ends the walk on its side.
 Measured with ``PYTHONPATH=. python benchmarks/accuracy_tracer.py --clicks --hard-seeds A:B``
 (:func:`~alps_app.synthetic.synthetic_close_firn`, every layer clicked from the top down at its
 visible seed; before -> with the walk, layers following a neighbour and traces within 2
-samples): seeds 0-3 26 -> 3 of 117 layers, 93.8 -> 99.6 %; 4-7 27 -> 7 of 114, 93.6 -> 98.9 %;
-8-11 24 -> 2 of 113, 93.8 -> 99.4 %; 12-15 24 -> 7 of 107, 93.1 -> 98.4 %; 16-19 27 -> 5 of
+samples): seeds 0-3 26 -> 2 of 117 layers, 93.8 -> 99.7 %; 4-7 27 -> 7 of 114, 93.6 -> 98.6 %;
+8-11 24 -> 2 of 113, 93.8 -> 99.4 %; 12-15 24 -> 6 of 107, 93.1 -> 98.6 %; 16-19 27 -> 5 of
 119, 95.3 -> 99.6 %; 20-23 19 -> 1 of 108, 94.8 -> 99.9 %. All traced together
 (:func:`~alps_app.picking.tracer.trace_layers`) leaves 0-4 per group. A click costs its own
 trace in the stack and one more per layer retraced: on 20,000 traces with 37 layers 3.6 s (3
@@ -81,6 +82,20 @@ def _clears_flags(layer: Layer, result: TraceResult, old: np.ndarray) -> bool:
     return float(np.mean(np.asarray(result.low_confidence)[left])) <= before - FLAG_DROP
 
 
+SAT_ON_ROWS = 2
+"""A layer within this many rows of another sits on the other's crest."""
+
+
+def _sat_on(old: np.ndarray, result: TraceResult, other: np.ndarray) -> bool:
+    """Whether ``old`` picks sat on the crest of the ``other`` layer (:data:`SAT_ON_ROWS`) on
+    at least half of the traces ``result`` moves them on: two layers never share a crest, and
+    the one retraced with the other in its stack is the one that left it."""
+    left = np.abs(np.asarray(result.picks) - old) > MOVE_ROWS
+    both = (old[left] >= 0) & (other[left] >= 0)
+    on = both & (np.abs(old[left] - other[left]) <= SAT_ON_ROWS)
+    return bool(np.mean(on) >= 0.5)
+
+
 def retrace_neighbours(
     prepared: PreparedRadargram,
     layers: Sequence[Layer],
@@ -119,6 +134,7 @@ def retrace_neighbours(
     total, done = max(1, sum(map(len, walk))), 0
     results: dict[int, TraceResult] = {}
     for side in walk:
+        beside = new  # the layer next to ``k`` on the new layer's side
         for k in side:
             layer = layers[k]
             if not retraceable(layer) or not layer.seeds:
@@ -130,8 +146,11 @@ def retrace_neighbours(
             if result is None:
                 break
             went = moved(picks[k], result.picks)
-            if went and not _clears_flags(layer, result, picks[k]):
+            if went and not (
+                _clears_flags(layer, result, picks[k]) or _sat_on(picks[k], result, picks[beside])
+            ):
                 break
+            beside = k
             results[int(k)] = result
             picks[k], confidence[k] = result.picks, result.confidence
             if not went:

@@ -22,7 +22,15 @@ from alps_app.picking.commands import (
     SmoothLayer,
 )
 from alps_app.picking.layers import Layer, LayerSet
-from alps_app.picking.neighbour_retrace import MOVE_ROWS, MOVE_TRACES, moved, retraceable
+from alps_app.picking.neighbour_retrace import (
+    MOVE_ROWS,
+    MOVE_TRACES,
+    SAT_ON_ROWS,
+    _sat_on,
+    moved,
+    retraceable,
+)
+from alps_app.picking.tracer import TraceResult
 from alps_app.synthetic import synthetic_close_firn
 
 
@@ -141,3 +149,17 @@ def test_only_unedited_global_layers_with_one_seed_are_retraceable():
     assert not retraceable(layer.copy(mode="alps"))
     assert not retraceable(layer.copy(seeds=[(5, 0), (7, 1)]))
     assert retraceable(layer.copy(seeds=[(5, 0), (5, 1)])), "a trace seeded twice keeps one"
+
+
+def test_a_layer_sat_on_its_neighbour_where_half_the_moved_traces_were_on_its_crest():
+    n = 100
+    other = np.full(n, 80)
+    old = np.full(n, 60)
+    old[:20] = other[:20] + SAT_ON_ROWS  # on the other's crest over 20 traces
+    new = old.copy()
+    new[:60] = 60 - MOVE_ROWS - 5  # the retrace moves the first 60 traces
+    result = TraceResult(new, np.zeros(n), np.zeros(n), np.ones(n), "ok")
+    assert not _sat_on(old, result, other), "20 of the 60 moved traces: less than half"
+    old[20:30] = other[20:30] - SAT_ON_ROWS
+    assert _sat_on(old, result, other), "30 of 60: half"
+    assert not _sat_on(old, result, np.full(n, -1)), "an untraced neighbour has no crest"
