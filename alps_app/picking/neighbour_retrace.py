@@ -9,11 +9,11 @@ the layers just above and below the new one at its seed trace, each with all the
 new one included) as its stack. A retrace that moves a layer (:func:`moved`) is taken only if
 the tracer's review flags prefer the new position (:data:`FLAG_DROP`) or the layer sat on the
 crest of the layer beside it, the new one or the one retraced before it (:func:`_sat_on`), and
-then the next layer beyond it on that side is retraced too, up to :data:`WALK_LAYERS` layers on each side; a
-retrace that moves nothing is taken (its flags are those of the new stack) and ends the walk
-on its side. A layer the user edited by hand (:attr:`~alps_app.picking.layers.Layer.edited`),
-pinned by a region retrace (more than one seed) or traced in ``alps`` mode is kept as it is
-and ends the walk on its side.
+then the next layer beyond it on that side is retraced too, up to :data:`WALK_LAYERS` layers
+on each side; a retrace that moves nothing is taken (its flags are those of the new stack) and
+ends the walk on its side. A layer the user edited by hand
+(:attr:`~alps_app.picking.layers.Layer.edited`), pinned by a region retrace (more than one
+seed) or traced in ``alps`` mode is kept as it is and ends the walk on its side.
 
 Measured with ``PYTHONPATH=. python benchmarks/accuracy_tracer.py --clicks --hard-seeds A:B``
 (:func:`~alps_app.synthetic.synthetic_close_firn`, every layer clicked from the top down at its
