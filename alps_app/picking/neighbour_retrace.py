@@ -22,9 +22,9 @@ samples): seeds 0-3 26 -> 2 of 117 layers, 93.8 -> 99.7 %; 4-7 27 -> 7 of 114, 9
 8-11 24 -> 2 of 113, 93.8 -> 99.4 %; 12-15 24 -> 6 of 107, 93.1 -> 98.6 %; 16-19 27 -> 5 of
 119, 95.3 -> 99.6 %; 20-23 19 -> 1 of 108, 94.8 -> 99.9 %. All traced together
 (:func:`~alps_app.picking.tracer.trace_layers`) leaves 0-4 per group. A click costs its own
-trace in the stack and one more per layer retraced: on 20,000 traces with 37 layers 3.6 s (3
-retraced, the stack traced together) to 5.5 s (the stack of lone traces of
-``benchmarks/bench_click.py``) instead of 0.8 s, in the window's worker.
+trace in the stack and one more per layer retraced: on 20,000 traces with 37 layers 2.6-3.3 s
+(3 retraced on a stack traced together; more on the stack of lone traces of
+``benchmarks/bench_click.py``) instead of 0.4 s, in the window's worker.
 """
 
 from __future__ import annotations
