@@ -123,8 +123,8 @@ def retrace_neighbours(
     task = ensure_task(task)
     picks = np.array([layer.picks for layer in layers], np.int64)
     confidence = np.array([layer.confidence for layer in layers], float)
-    seed_traces = [layer.seeds[0][0] if layer.seeds else 0 for layer in layers]
-    t = seed_traces[new]
+    t = layers[new].seeds[0][0]
+    seed_traces = [layer.seeds[0][0] if layer.seeds else t for layer in layers]
     at_seed = [k for k in np.argsort(picks[:, t], kind="stable") if picks[k, t] >= 0]
     if new not in at_seed:
         return {}
@@ -137,7 +137,7 @@ def retrace_neighbours(
         beside = new  # the layer next to ``k`` on the new layer's side
         for k in side:
             layer = layers[k]
-            if not retraceable(layer) or not layer.seeds:
+            if not retraceable(layer):
                 break
             task.check(f"retracing {layer.name} beside the new layer")
             result = _retrace(prepared, layer, k, picks, confidence, seed_traces)

@@ -105,6 +105,7 @@ def propagate_layerset(
                 confidence=result.confidence,
                 low_confidence=result.low_confidence,
                 seeds=[(0, row)],
+                edited=False,
             )
         )
         layer_map[layer.id] = layer.id

@@ -7,7 +7,7 @@ import pytest
 
 from alps_app.errors import ALPSParameterError
 from alps_app.io import read_radargram
-from alps_app.picking.commands import AddLayer
+from alps_app.picking.commands import AddLayer, SmoothLayer
 from alps_app.picking.layers import Layer, LayerSet, RadargramRef
 from alps_app.picking.propagation import (
     PropagationCancelled,
@@ -64,6 +64,15 @@ def test_propagate_layerset_seeds_first_trace_with_own_parameters(transect):
             old.name,
         )
         np.testing.assert_array_equal(new.picks, result.picks)
+
+
+def test_a_layer_edited_by_hand_is_traced_afresh_in_the_next_file(transect):
+    files, truths = transect
+    first = LayerSet(radargram=files[0])
+    AddLayer(first, (0, int(round(truths[0][0, 0]))), N=60, H=8, P=4).do()
+    SmoothLayer(first, 1).do()
+    assert first[1].edited
+    assert not propagate_layerset(first, files[1])[1].edited, "its picks there are the tracer's"
 
 
 def test_seed_row_is_clipped_into_the_next_file(transect):
