@@ -428,6 +428,10 @@ def added_message(command: AddLayer, layerset: LayerSet, trace: int, row: int) -
         names = ", ".join(other.name for other in command.retraced)
         them = "it" if len(command.retraced) == 1 else "them"
         text += f"; {names} retraced beside it (undo restores {them})"
+    if command.reflagged:
+        count = len(command.reflagged)
+        layers = "layer" if count == 1 else "layers"
+        text += f"; {count} other {layers} newly flagged where the stack shows them off their place"
     flagged = int(np.count_nonzero(layer.low_confidence & layer.valid))
     if flagged:
         traces = "trace" if flagged == 1 else "traces"

@@ -20,7 +20,7 @@ from psygnal import Signal
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import DEFAULT_COLOURS, EDITABLE_ATTRIBUTES, Layer, LayerSet
-from alps_app.picking.neighbour_retrace import retrace_neighbours
+from alps_app.picking.neighbour_retrace import retrace_neighbours, stack_review
 from alps_app.picking.seeded_trace import distinct_seeds, trace_from_seeds
 from alps_app.picking.tracer import (
     DEFAULT_MODE,
@@ -81,8 +81,10 @@ class AddLayer(Command):
     traced with them as its stack (:func:`~alps_app.picking.tracer.trace_layer_in_stack`):
     steered by their slope and kept between its neighbours at its seed. The layers next to it
     are then retraced with it in their stack, as long as that moves them
-    (:func:`~alps_app.picking.neighbour_retrace.retrace_neighbours`; layers edited by hand are
-    kept); undo restores them exactly.
+    (:func:`~alps_app.picking.neighbour_retrace.retrace_neighbours`), and the others are
+    flagged where they left their place in the new stack
+    (:func:`~alps_app.picking.neighbour_retrace.stack_review`); layers edited by hand are
+    kept as they are; undo restores them all exactly.
 
     Parameters
     ----------
@@ -136,7 +138,8 @@ class AddLayer(Command):
         self.text = f"Add {self.layer.name}"
         self.result: TraceResult | None = None
         self._stack = self._stack_of(layerset)
-        self._neighbours: dict[int, TraceResult] = {}
+        self._updates: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._retraced_ids: set[int] = set()
         self._applied: list[Layer] = []
         self._traced = False
 
@@ -155,7 +158,13 @@ class AddLayer(Command):
     @property
     def retraced(self) -> list[Layer]:
         """The neighbours the last :meth:`do` changed by retracing them, as they were before."""
-        return list(self._applied)
+        return [old for old in self._applied if old.id in self._retraced_ids]
+
+    @property
+    def reflagged(self) -> list[Layer]:
+        """The other layers the last :meth:`do` gave review flags where they left their place in
+        the stack (:func:`~alps_app.picking.neighbour_retrace.stack_review`), as they were."""
+        return [old for old in self._applied if old.id not in self._retraced_ids]
 
     def trace(self, task: Task | None = None) -> TraceResult:
         """Trace the new layer, then retrace its neighbours (once; later calls return the
@@ -182,10 +191,15 @@ class AddLayer(Command):
                 task.progress(0.3, f"Traced {layer.name}")
                 traced = layer.copy()
                 _take_result(traced, result)
-                retraced = retrace_neighbours(
-                    prepared, [*stack, traced], len(stack), task.sub(0.3, 1.0)
-                )
-                self._neighbours = {stack[k].id: r for k, r in retraced.items()}
+                layers, new = [*stack, traced], len(stack)
+                retraced = retrace_neighbours(prepared, layers, new, task.sub(0.3, 1.0))
+                self._updates = {
+                    stack[k].id: (r.picks, r.confidence, r.low_confidence)
+                    for k, r in retraced.items()
+                }
+                self._retraced_ids = set(self._updates)
+                for k, flags in stack_review(layers, new, retraced).items():
+                    self._updates[stack[k].id] = (stack[k].picks, stack[k].confidence, flags)
             else:
                 result = trace_layer(
                     prepared, self.seed[0], self.seed[1], **_trace_kwargs(layer),
@@ -203,16 +217,15 @@ class AddLayer(Command):
         every = np.arange(self.layerset.n_traces)
         before = {other.id: other for other in self._stack}
         self._applied = []
-        for layer_id, result in self._neighbours.items():
+        for layer_id, (picks, confidence, flags) in self._updates.items():
             old = before[layer_id]
             if layer_id not in self.layerset or self.layerset[layer_id] != old:
                 continue  # changed since the click (or gone): the user's version stays
-            retraced = old.copy()
-            _take_result(retraced, result)
-            if retraced == old:
+            changed = old.copy(picks=picks, confidence=confidence, low_confidence=flags)
+            if changed == old:
                 continue
             self.layerset.write_traces(
-                layer_id, every, retraced.picks, retraced.confidence, retraced.low_confidence
+                layer_id, every, changed.picks, changed.confidence, changed.low_confidence
             )
             self._applied.append(old)
 

@@ -33,6 +33,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from alps_app.picking.confidence import stack_flags
 from alps_app.picking.joint_tracing import SEPARATION_ROWS
 from alps_app.picking.layers import Layer
 from alps_app.picking.seeded_trace import distinct_seeds
@@ -178,3 +179,28 @@ def _retrace(
         layer.N, layer.H, layer.P, polarity=layer.polarity,
     )  # fmt: skip
     return result if result.status == "ok" else None
+
+
+def stack_review(
+    layers: Sequence[Layer], new: int, retraced: dict[int, TraceResult]
+) -> dict[int, np.ndarray]:
+    """The review flags of the layers a click did not retrace, with the stretches where they
+    left their place in the stack (:func:`~alps_app.picking.confidence.stack_flags`, from each
+    layer's seed) added.
+
+    A layer traced before the layers around it were picked (the first of a file, alone) could
+    not be flagged where it leaves them; the stack of ``layers`` (``retraced`` ones at their
+    new picks, the new one at ``new``) now shows it. Only :func:`retraceable` layers, and only
+    those whose flags gain a trace: index in ``layers`` -> bool ``[trace]`` flags. Flags are
+    only added: those a retrace of the layer would drop stay until it is retraced.
+    """
+    picks = np.array(
+        [retraced[k].picks if k in retraced else layer.picks for k, layer in enumerate(layers)]
+    )
+    anchors = [layer.seeds[0][0] if layer.seeds else 0 for layer in layers]  # read for `review`
+    review = [
+        k for k, layer in enumerate(layers) if k != new and k not in retraced and retraceable(layer)
+    ]
+    left = stack_flags(picks, anchors, review)
+    flags = {k: layers[k].low_confidence | (left[k] & (picks[k] >= 0)) for k in review}
+    return {k: f for k, f in flags.items() if np.any(f & ~layers[k].low_confidence)}

@@ -163,3 +163,30 @@ def test_a_layer_sat_on_its_neighbour_where_half_the_moved_traces_were_on_its_cr
     old[20:30] = other[20:30] - SAT_ON_ROWS
     assert _sat_on(old, result, other), "30 of 60: half"
     assert not _sat_on(old, result, np.full(n, -1)), "an untraced neighbour has no crest"
+
+
+def test_a_layer_traced_alone_is_flagged_where_the_layers_picked_since_leave_it():
+    """``synthetic_close_firn(seed=10)``: its top layer, clicked first and traced alone, stays
+    flat across a steep section where the stack dives about 100 rows, at full confidence and
+    almost unflagged; from the third layer on the stack shows it left its place."""
+    rg, truth = synthetic_close_firn(seed=10)
+    layerset, stack = LayerSet(radargram=rg), CommandStack()
+    for k in range(2):
+        stack.push(AddLayer(layerset, truth.visible_seed(k, rg.n_traces // 2)))
+    top = list(layerset)[0]
+    wrong = np.abs(top.picks - truth.peak_rows[0]) > 4
+    assert wrong.sum() > 400 and np.mean(top.low_confidence[wrong]) < 0.2
+    before = top.copy()
+    click = AddLayer(layerset, truth.visible_seed(2, rg.n_traces // 2))
+    stack.push(click)
+    assert top.id in [layer.id for layer in click.reflagged]
+    flagged = layerset[top.id]
+    np.testing.assert_array_equal(flagged.picks, before.picks)
+    assert np.mean(flagged.low_confidence[wrong]) > 0.95
+    right = np.flatnonzero(
+        flagged.low_confidence & (np.abs(flagged.picks - truth.peak_rows[0]) <= 2)
+    )
+    first, last = np.flatnonzero(wrong)[[0, -1]]
+    assert np.all((first <= right) & (right <= last)), "only the stretch it left is flagged"
+    stack.undo()
+    assert layerset[top.id] == before
