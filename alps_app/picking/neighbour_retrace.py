@@ -13,7 +13,9 @@ then the next layer beyond it on that side is retraced too, up to :data:`WALK_LA
 on each side; a retrace that moves nothing is taken (its flags are those of the new stack) and
 ends the walk on its side. A layer the user edited by hand
 (:attr:`~alps_app.picking.layers.Layer.edited`), pinned by a region retrace (more than one
-seed) or traced in ``alps`` mode is kept as it is and ends the walk on its side.
+seed) or traced in ``alps`` mode is kept as it is and ends the walk on its side. The other
+layers that may be retraced get review flags where the new stack shows they left their place
+(:func:`stack_review`): a layer traced alone before the stack existed is flagged once it does.
 
 Measured with ``PYTHONPATH=. python benchmarks/accuracy_tracer.py --clicks --hard-seeds A:B``
 (:func:`~alps_app.synthetic.synthetic_close_firn`, every layer clicked from the top down at its
