@@ -140,6 +140,7 @@ class AddLayer(Command):
         self._stack = self._stack_of(layerset)
         self._updates: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._retraced_ids: set[int] = set()
+        self._before: dict[int, Layer] = {}
         self._applied: list[Layer] = []
         self._traced = False
 
@@ -200,6 +201,8 @@ class AddLayer(Command):
                 self._retraced_ids = set(self._updates)
                 for k, flags in stack_review(layers, new, retraced).items():
                     self._updates[stack[k].id] = (stack[k].picks, stack[k].confidence, flags)
+                self._before = {other.id: other for other in stack if other.id in self._updates}
+                self._stack = []  # only the layers changed are kept for undo
             else:
                 result = trace_layer(
                     prepared, self.seed[0], self.seed[1], **_trace_kwargs(layer),
@@ -215,10 +218,9 @@ class AddLayer(Command):
             self._traced = True
         self.layerset.insert(self.layer.copy())
         every = np.arange(self.layerset.n_traces)
-        before = {other.id: other for other in self._stack}
         self._applied = []
         for layer_id, (picks, confidence, flags) in self._updates.items():
-            old = before[layer_id]
+            old = self._before[layer_id]
             if layer_id not in self.layerset or self.layerset[layer_id] != old:
                 continue  # changed since the click (or gone): the user's version stays
             changed = old.copy(picks=picks, confidence=confidence, low_confidence=flags)
