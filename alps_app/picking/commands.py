@@ -20,7 +20,7 @@ from psygnal import Signal
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import DEFAULT_COLOURS, EDITABLE_ATTRIBUTES, Layer, LayerSet
-from alps_app.picking.neighbour_retrace import retrace_neighbours, stack_review
+from alps_app.picking.neighbour_retrace import retrace_neighbours, seed_traces, stack_review
 from alps_app.picking.seeded_trace import distinct_seeds, trace_from_seeds
 from alps_app.picking.tracer import (
     DEFAULT_MODE,
@@ -186,7 +186,7 @@ class AddLayer(Command):
                     prepared, self.seed[0], self.seed[1],
                     np.array([other.picks for other in stack]),
                     np.array([other.confidence for other in stack]),
-                    [other.seeds[0][0] if other.seeds else self.seed[0] for other in stack],
+                    seed_traces(stack, self.seed[0]),
                     layer.N, layer.H, layer.P, polarity=layer.polarity,
                 )  # fmt: skip
                 task.progress(0.3, f"Traced {layer.name}")

@@ -68,32 +68,39 @@ def retraceable(layer: Layer) -> bool:
     return layer.mode == "global" and not layer.edited and len(distinct_seeds(layer.seeds)) == 1
 
 
-def moved(old: np.ndarray, new: np.ndarray) -> bool:
-    """Whether picks ``new`` left ``old`` (int rows, -1 untraced) by more than
-    :data:`MOVE_ROWS` rows, or were traced or untraced, on :data:`MOVE_TRACES` traces or more."""
+def seed_traces(layers: Sequence[Layer], default: int) -> list[int]:
+    """The trace of each layer's first seed; ``default`` for a layer without one (imported)."""
+    return [layer.seeds[0][0] if layer.seeds else default for layer in layers]
+
+
+def moved_traces(old: np.ndarray, new: np.ndarray) -> np.ndarray:
+    """bool ``[trace]``: where picks ``new`` left ``old`` (int rows, -1 untraced) by more than
+    :data:`MOVE_ROWS` rows, or were traced or untraced."""
     old, new = np.asarray(old), np.asarray(new)
-    left = ((old >= 0) != (new >= 0)) | (np.abs(new - old) > MOVE_ROWS)
-    return int(np.count_nonzero(left)) >= MOVE_TRACES
+    return ((old >= 0) != (new >= 0)) | (np.abs(new - old) > MOVE_ROWS)
 
 
-def _clears_flags(layer: Layer, result: TraceResult, old: np.ndarray) -> bool:
-    """Whether the traces ``result`` moves ``layer`` on (from picks ``old``, by more than
-    :data:`MOVE_ROWS` rows) are flagged for review at least :data:`FLAG_DROP` less often
-    than before: the tracer's own flags prefer the new position."""
-    left = np.abs(np.asarray(result.picks) - old) > MOVE_ROWS
-    before = float(np.mean(layer.low_confidence[left]))
-    return float(np.mean(np.asarray(result.low_confidence)[left])) <= before - FLAG_DROP
+def moved(old: np.ndarray, new: np.ndarray) -> bool:
+    """Whether picks ``new`` left ``old`` (:func:`moved_traces`) on :data:`MOVE_TRACES` traces
+    or more."""
+    return int(np.count_nonzero(moved_traces(old, new))) >= MOVE_TRACES
+
+
+def _clears_flags(old_flags: np.ndarray, new_flags: np.ndarray, left: np.ndarray) -> bool:
+    """Whether the traces ``left`` (bool, where a retrace moves a layer) are flagged for review
+    at least :data:`FLAG_DROP` less often with ``new_flags`` than with ``old_flags``: the
+    tracer's own flags prefer the new position."""
+    return float(np.mean(new_flags[left])) <= float(np.mean(old_flags[left])) - FLAG_DROP
 
 
 SAT_ON_ROWS = 2
 """A layer within this many rows of another sits on the other's crest."""
 
 
-def _sat_on(old: np.ndarray, result: TraceResult, other: np.ndarray) -> bool:
+def _sat_on(old: np.ndarray, other: np.ndarray, left: np.ndarray) -> bool:
     """Whether ``old`` picks sat on the crest of the ``other`` layer (:data:`SAT_ON_ROWS`) on
-    at least half of the traces ``result`` moves them on: two layers never share a crest, and
-    the one retraced with the other in its stack is the one that left it."""
-    left = np.abs(np.asarray(result.picks) - old) > MOVE_ROWS
+    at least half of the traces ``left`` (bool, where a retrace moves them): two layers never
+    share a crest, and the one retraced with the other in its stack is the one that left it."""
     both = (old[left] >= 0) & (other[left] >= 0)
     on = both & (np.abs(old[left] - other[left]) <= SAT_ON_ROWS)
     return bool(np.mean(on) >= 0.5)
@@ -127,7 +134,7 @@ def retrace_neighbours(
     picks = np.array([layer.picks for layer in layers], np.int64)
     confidence = np.array([layer.confidence for layer in layers], float)
     t = layers[new].seeds[0][0]
-    seed_traces = [layer.seeds[0][0] if layer.seeds else t for layer in layers]
+    seeds = seed_traces(layers, t)
     at_seed = [k for k in np.argsort(picks[:, t], kind="stable") if picks[k, t] >= 0]
     if new not in at_seed:
         return {}
@@ -143,14 +150,16 @@ def retrace_neighbours(
             if not retraceable(layer):
                 break
             task.check(f"retracing {layer.name} beside the new layer")
-            result = _retrace(prepared, layer, k, picks, confidence, seed_traces)
+            result = _retrace(prepared, layer, k, picks, confidence, seeds)
             done += 1
             task.progress(done / total, f"Retraced {layer.name}")
             if result is None:
                 break
-            went = moved(picks[k], result.picks)
+            left = moved_traces(picks[k], result.picks)
+            went = int(np.count_nonzero(left)) >= MOVE_TRACES
             if went and not (
-                _clears_flags(layer, result, picks[k]) or _sat_on(picks[k], result, picks[beside])
+                _clears_flags(layer.low_confidence, result.low_confidence, left)
+                or _sat_on(picks[k], picks[beside], left)
             ):
                 break
             beside = k
@@ -167,7 +176,7 @@ def _retrace(
     k: int,
     picks: np.ndarray,
     confidence: np.ndarray,
-    seed_traces: list[int],
+    seeds: list[int],
 ) -> TraceResult | None:
     """Layer ``k`` traced again from its seed with all the other layers as its stack; None
     when the tracer did not trace it (the layer is kept)."""
@@ -177,7 +186,7 @@ def _retrace(
     others = np.arange(len(picks)) != k
     result = trace_layer_in_stack(
         prepared, t, row, picks[others], confidence[others],
-        [s for s, keep in zip(seed_traces, others) if keep],
+        [s for s, keep in zip(seeds, others) if keep],
         layer.N, layer.H, layer.P, polarity=layer.polarity,
     )  # fmt: skip
     return result if result.status == "ok" else None
@@ -199,7 +208,7 @@ def stack_review(
     picks = np.array(
         [retraced[k].picks if k in retraced else layer.picks for k, layer in enumerate(layers)]
     )
-    anchors = [layer.seeds[0][0] if layer.seeds else 0 for layer in layers]  # read for `review`
+    anchors = seed_traces(layers, 0)  # read only for the layers of `review`, all seeded
     review = [
         k for k, layer in enumerate(layers) if k != new and k not in retraced and retraceable(layer)
     ]

@@ -28,9 +28,9 @@ from alps_app.picking.neighbour_retrace import (
     SAT_ON_ROWS,
     _sat_on,
     moved,
+    moved_traces,
     retraceable,
 )
-from alps_app.picking.tracer import TraceResult
 from alps_app.synthetic import synthetic_close_firn
 
 
@@ -158,11 +158,11 @@ def test_a_layer_sat_on_its_neighbour_where_half_the_moved_traces_were_on_its_cr
     old[:20] = other[:20] + SAT_ON_ROWS  # on the other's crest over 20 traces
     new = old.copy()
     new[:60] = 60 - MOVE_ROWS - 5  # the retrace moves the first 60 traces
-    result = TraceResult(new, np.zeros(n), np.zeros(n), np.ones(n), "ok")
-    assert not _sat_on(old, result, other), "20 of the 60 moved traces: less than half"
+    left = moved_traces(old, new)
+    assert not _sat_on(old, other, left), "20 of the 60 moved traces: less than half"
     old[20:30] = other[20:30] - SAT_ON_ROWS
-    assert _sat_on(old, result, other), "30 of 60: half"
-    assert not _sat_on(old, result, np.full(n, -1)), "an untraced neighbour has no crest"
+    assert _sat_on(old, other, left), "30 of 60: half"
+    assert not _sat_on(old, np.full(n, -1), left), "an untraced neighbour has no crest"
 
 
 def test_a_layer_traced_alone_is_flagged_where_the_layers_picked_since_leave_it():
