@@ -36,7 +36,6 @@ traces (none is wrong);
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -139,11 +138,12 @@ def stack_residual(
         tolerance = STACK_TOLERANCE_ROWS + STACK_TOLERANCE_GAP * np.abs(g)
         both = (picks[j] >= 0) & (picks[k] >= 0)
         ratio = np.where(both, np.abs(picks[k] - picks[j] - g) / tolerance, np.nan)
-        enough = both.sum(axis=0) >= 2
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns: not enough
-            median = np.nanmedian(ratio, axis=0)
-        out[k] = np.where(enough, median, 0.0)
+        count = both.sum(axis=0)
+        ordered = np.sort(ratio, axis=0)  # NaN last: the middle of the first ``count``
+        columns = np.arange(n_traces)
+        lower = ordered[np.maximum(count - 1, 0) // 2, columns]
+        upper = ordered[np.minimum(count // 2, len(j) - 1), columns]
+        out[k] = np.where(count >= 2, (lower + upper) / 2, 0.0)
     return out
 
 
