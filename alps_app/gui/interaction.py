@@ -417,17 +417,18 @@ class PickingInteraction(QObject):
 
 
 def added_message(command: AddLayer, layerset: LayerSet, trace: int, row: int) -> str:
-    """Status line after a click added a layer: where it was seeded, which neighbours were
-    retraced beside it, how many of its traces are flagged for review (F visits them) and,
-    once the file holds several ``global`` layers, that tracing them together holds close
-    layers best (a layer clicked follows the layers picked before it and moves only its
-    nearest neighbours; retraced together, each follows them all)."""
+    """Status line after a click added a layer: where it was seeded, which other layers were
+    retraced with it in their stack, how many of its traces are flagged for review (F visits
+    them) and, once the file holds several ``global`` layers, that tracing them together holds
+    close layers best (a layer clicked follows the layers picked before it and moves only the
+    layers it is beside or the stack shows off their place; retraced together, each follows
+    them all)."""
     layer = command.layer
     text = f"{layer.name} traced from trace {trace}, sample {row}"
     if command.retraced:
         names = ", ".join(other.name for other in command.retraced)
         them = "it" if len(command.retraced) == 1 else "them"
-        text += f"; {names} retraced beside it (undo restores {them})"
+        text += f"; {names} retraced with it in their stack (undo restores {them})"
     if command.reflagged:
         count = len(command.reflagged)
         layers = "layer" if count == 1 else "layers"

@@ -20,7 +20,11 @@ from psygnal import Signal
 from alps_app.errors import ALPSParameterError
 from alps_app.picking.editing import SMOOTH_WINDOW_TRACES, clip_rows, smooth_picks
 from alps_app.picking.layers import DEFAULT_COLOURS, EDITABLE_ATTRIBUTES, Layer, LayerSet
-from alps_app.picking.neighbour_retrace import retrace_neighbours, seed_traces, stack_review
+from alps_app.picking.neighbour_retrace import (
+    retrace_neighbours,
+    review_stack,
+    seed_traces,
+)
 from alps_app.picking.seeded_trace import distinct_seeds, trace_from_seeds
 from alps_app.picking.tracer import (
     DEFAULT_MODE,
@@ -81,9 +85,9 @@ class AddLayer(Command):
     traced with them as its stack (:func:`~alps_app.picking.tracer.trace_layer_in_stack`):
     steered by their slope and kept between its neighbours at its seed. The layers next to it
     are then retraced with it in their stack, as long as that moves them
-    (:func:`~alps_app.picking.neighbour_retrace.retrace_neighbours`), and the others are
-    flagged where they left their place in the new stack
-    (:func:`~alps_app.picking.neighbour_retrace.stack_review`); layers edited by hand are
+    (:func:`~alps_app.picking.neighbour_retrace.retrace_neighbours`), and the others that
+    left their place in the new stack are retraced in it or flagged there
+    (:func:`~alps_app.picking.neighbour_retrace.review_stack`); layers edited by hand are
     kept as they are; undo restores them all exactly.
 
     Parameters
@@ -158,18 +162,19 @@ class AddLayer(Command):
 
     @property
     def retraced(self) -> list[Layer]:
-        """The neighbours the last :meth:`do` changed by retracing them, as they were before."""
+        """The layers the last :meth:`do` changed by retracing them (beside the new one or
+        where the new stack showed them off their place), as they were before."""
         return [old for old in self._applied if old.id in self._retraced_ids]
 
     @property
     def reflagged(self) -> list[Layer]:
         """The other layers the last :meth:`do` gave review flags where they left their place in
-        the stack (:func:`~alps_app.picking.neighbour_retrace.stack_review`), as they were."""
+        the stack (:func:`~alps_app.picking.neighbour_retrace.review_stack`), as they were."""
         return [old for old in self._applied if old.id not in self._retraced_ids]
 
     def trace(self, task: Task | None = None) -> TraceResult:
-        """Trace the new layer, then retrace its neighbours (once; later calls return the
-        same result).
+        """Trace the new layer, then retrace its neighbours and review the others (once;
+        later calls return the same result).
 
         Reads only the radargram's tracer cache and the stack copied when the command was
         made, changes nothing: any thread (the GUI's worker), while :meth:`do` applies the
@@ -193,13 +198,17 @@ class AddLayer(Command):
                 traced = layer.copy()
                 _take_result(traced, result)
                 layers, new = [*stack, traced], len(stack)
-                retraced = retrace_neighbours(prepared, layers, new, task.sub(0.3, 1.0))
+                retraced = retrace_neighbours(prepared, layers, new, task.sub(0.3, 0.8))
+                reviewed, flagged = review_stack(
+                    prepared, layers, new, retraced, task.sub(0.8, 1.0)
+                )
+                retraced |= reviewed
                 self._updates = {
                     stack[k].id: (r.picks, r.confidence, r.low_confidence)
                     for k, r in retraced.items()
                 }
                 self._retraced_ids = set(self._updates)
-                for k, flags in stack_review(layers, new, retraced).items():
+                for k, flags in flagged.items():
                     self._updates[stack[k].id] = (stack[k].picks, stack[k].confidence, flags)
                 self._before = {other.id: other for other in stack if other.id in self._updates}
                 self._stack = []  # only the layers changed are kept for undo

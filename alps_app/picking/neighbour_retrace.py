@@ -14,8 +14,9 @@ on each side; a retrace that moves nothing is taken (its flags are those of the 
 ends the walk on its side. A layer the user edited by hand
 (:attr:`~alps_app.picking.layers.Layer.edited`), pinned by a region retrace (more than one
 seed) or traced in ``alps`` mode is kept as it is and ends the walk on its side. The other
-layers that may be retraced get review flags where the new stack shows they left their place
-(:func:`stack_review`): a layer traced alone before the stack existed is flagged once it does.
+layers the new stack shows off their place (:func:`review_stack`) are retraced in it too, the
+nearest first, with the same test of their flags, or else flagged there: a layer traced alone
+before the stack existed is put back on its reflector, or flagged, once the stack shows it.
 
 Measured with ``PYTHONPATH=. python benchmarks/accuracy_tracer.py --clicks --hard-seeds A:B``
 (:func:`~alps_app.synthetic.synthetic_close_firn`, every layer clicked from the top down at its
@@ -192,26 +193,78 @@ def _retrace(
     return result if result.status == "ok" else None
 
 
-def stack_review(
-    layers: Sequence[Layer], new: int, retraced: dict[int, TraceResult]
-) -> dict[int, np.ndarray]:
-    """The review flags of the layers a click did not retrace, with the stretches where they
-    left their place in the stack (:func:`~alps_app.picking.confidence.stack_flags`, from each
-    layer's seed) added.
+REVIEW_LAYERS = 4
+"""Most layers a click retraces where the new stack shows them off their place
+(:func:`review_stack`), those nearest the new layer first."""
 
-    A layer traced before the layers around it were picked (the first of a file, alone) could
-    not be flagged where it leaves them; the stack of ``layers`` (``retraced`` ones at their
-    new picks, the new one at ``new``) now shows it. Only :func:`retraceable` layers, and only
-    those whose flags gain a trace: index in ``layers`` -> bool ``[trace]`` flags. Flags are
-    only added: those a retrace of the layer would drop stay until it is retraced.
+
+def review_stack(
+    prepared: PreparedRadargram,
+    layers: Sequence[Layer],
+    new: int,
+    retraced: dict[int, TraceResult],
+    task: Task | None = None,
+) -> tuple[dict[int, TraceResult], dict[int, np.ndarray]]:
+    """Retrace, or flag, the other layers where the new stack shows them off their place.
+
+    A layer traced before the layers around it were picked (the first of a file, alone)
+    follows the stack it was traced in; the stack of ``layers`` (``retraced`` ones, see
+    :func:`retrace_neighbours`, at their new picks, the new one at ``new``) may now show it
+    left its place (:func:`~alps_app.picking.confidence.stack_flags`, from each layer's seed),
+    and a trace with them all in its stack can put it back. Of the :func:`retraceable` layers
+    not retraced yet, those the stack shows off their place on at least :data:`MOVE_TRACES`
+    traces, at most :data:`REVIEW_LAYERS` of them, the nearest the new one at its seed trace
+    first, are retraced with all the others as their stack. A retrace is taken only if it
+    moves the layer (:func:`moved`) and its flags over the moved traces are at least
+    :data:`FLAG_DROP` fewer than its review flags with the stack's added: a retrace that
+    moves a layer by a row or two on a few traces is not worth a change of picks the user did
+    not ask for. The other layers get the stack's flags added (only added: those a retrace
+    would drop stay until the layer is retraced).
+
+    ``task`` is checked before each retrace. Returns index in ``layers`` -> the new trace of
+    each layer retraced, and index -> bool ``[trace]`` flags of each layer whose flags gain a
+    trace.
     """
+    task = ensure_task(task)
     picks = np.array(
-        [retraced[k].picks if k in retraced else layer.picks for k, layer in enumerate(layers)]
+        [retraced[k].picks if k in retraced else layer.picks for k, layer in enumerate(layers)],
+        np.int64,
     )
     anchors = seed_traces(layers, 0)  # read only for the layers of `review`, all seeded
     review = [
         k for k, layer in enumerate(layers) if k != new and k not in retraced and retraceable(layer)
     ]
-    left = stack_flags(picks, anchors, review)
-    flags = {k: layers[k].low_confidence | (left[k] & (picks[k] >= 0)) for k in review}
-    return {k: f for k, f in flags.items() if np.any(f & ~layers[k].low_confidence)}
+    shown = stack_flags(picks, anchors, review)
+    left = {k: shown[k] & (picks[k] >= 0) for k in review}
+    flags = {k: layers[k].low_confidence | left[k] for k in review}
+    t = layers[new].seeds[0][0]
+    depth = {int(k): n for n, k in enumerate(np.argsort(picks[:, t], kind="stable"))}
+    chosen = sorted(
+        (k for k in review if np.count_nonzero(left[k]) >= MOVE_TRACES),
+        key=lambda k: abs(depth[k] - depth[new]) if picks[k, t] >= 0 else len(layers),
+    )[:REVIEW_LAYERS]
+    confidence = np.array(
+        [
+            retraced[k].confidence if k in retraced else layer.confidence
+            for k, layer in enumerate(layers)
+        ]
+    )
+    results: dict[int, TraceResult] = {}
+    for done, k in enumerate(chosen):
+        layer = layers[k]
+        task.check(f"retracing {layer.name} in the new stack")
+        result = _retrace(prepared, layer, k, picks, confidence, anchors)
+        task.progress((done + 1) / len(chosen), f"Retraced {layer.name}")
+        if result is None:
+            continue
+        went = moved_traces(picks[k], result.picks)
+        if np.count_nonzero(went) < MOVE_TRACES or not _clears_flags(
+            flags[k], result.low_confidence, went
+        ):
+            continue
+        results[k] = result
+        picks[k], confidence[k] = result.picks, result.confidence
+    gained = {
+        k: f for k, f in flags.items() if k not in results and np.any(f & ~layers[k].low_confidence)
+    }
+    return results, gained

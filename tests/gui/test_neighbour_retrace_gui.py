@@ -42,6 +42,6 @@ def test_the_status_names_the_neighbour_a_click_retraced_and_undo_restores_it(
 
     click(qtbot, tab, *seeds[5])
     assert len(layerset) == 6
-    assert f"{fourth.name}, " in said[-1] and "retraced beside it" in said[-1]
+    assert f"{fourth.name}, " in said[-1] and "retraced with it in their stack" in said[-1]
     assert np.mean(np.abs(layerset[fourth.id].picks - own) <= 2) > 0.95
     assert_undo_redo(tab, layerset, before, "Ctrl+Z removes the layer and restores its neighbour")

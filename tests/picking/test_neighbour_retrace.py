@@ -68,8 +68,8 @@ def test_the_click_on_a_reflector_moves_the_layer_that_followed_it_back(first_fi
     stack = CommandStack()
     click = AddLayer(layerset, seeds[5])
     stack.push(click)
-    assert click.retraced[0].id == fourth.id, "moved, so the walk went on above it"
-    assert len(click.retraced) == 2
+    walked = [layer.id for layer in click.retraced][:2]
+    assert walked == [fourth.id, list(layerset)[3].id], "moved, so the walk went on above it"
     assert on_own(layerset[fourth.id].picks, truth.peak_rows[4]) > 0.95
     assert on_own(layerset[click.layer.id].picks, truth.peak_rows[5]) > 0.95
     assert not layerset[fourth.id].edited
@@ -190,3 +190,29 @@ def test_a_layer_traced_alone_is_flagged_where_the_layers_picked_since_leave_it(
     assert np.all((first <= right) & (right <= last)), "only the stretch it left is flagged"
     stack.undo()
     assert layerset[top.id] == before
+
+
+def test_the_layers_a_stack_shows_off_their_place_are_put_back_on_their_reflectors():
+    """``synthetic_close_firn(seed=13)``: its two top layers, clicked first, follow the layer
+    below them over a third to a half of the file, and the retrace of the second beside the
+    third click is refused (its own flags do not prefer it). Once the stack shows them off
+    their place, a click puts them both back, names them, and undoes exactly."""
+    rg, truth = synthetic_close_firn(seed=13)
+    layerset, stack = LayerSet(radargram=rg), CommandStack()
+    for k in range(2):
+        stack.push(AddLayer(layerset, truth.visible_seed(k, rg.n_traces // 2)))
+    top = [layer.copy() for layer in layerset]
+    for k, layer in enumerate(top):
+        assert on_own(layer.picks, truth.peak_rows[k]) < 0.7, layer.name
+    states, put_back = [], set()
+    for k in (2, 3):
+        states.append(list(copy_of(layerset)))
+        click = AddLayer(layerset, truth.visible_seed(k, rg.n_traces // 2))
+        stack.push(click)
+        put_back |= {layer.id for layer in click.retraced}
+    for k, layer in enumerate(top):
+        assert on_own(layerset[layer.id].picks, truth.peak_rows[k]) > 0.99, layer.name
+    assert {layer.id for layer in top} <= put_back, "named in the status line"
+    for state in reversed(states):
+        stack.undo()
+        assert list(layerset) == state
