@@ -20,10 +20,11 @@ before the stack existed is put back on its reflector, or flagged, once the stac
 
 Measured with ``PYTHONPATH=. python benchmarks/accuracy_tracer.py --clicks --hard-seeds A:B``
 (:func:`~alps_app.synthetic.synthetic_close_firn`, every layer clicked from the top down at its
-visible seed; before -> with the walk, layers following a neighbour and traces within 2
-samples): seeds 0-3 26 -> 2 of 117 layers, 93.8 -> 99.7 %; 4-7 27 -> 7 of 114, 93.6 -> 98.6 %;
-8-11 24 -> 2 of 113, 93.8 -> 99.4 %; 12-15 24 -> 6 of 107, 93.1 -> 98.6 %; 16-19 27 -> 5 of
-119, 95.3 -> 99.6 %; 20-23 19 -> 1 of 108, 94.8 -> 99.9 %. All traced together
+visible seed; layers following a neighbour and traces within 2 samples, before -> with the
+walk -> with the review of the stack too): seeds 0-3 26 -> 2 -> 1 of 117 layers, 93.8 -> 99.7
+-> 99.7 %; 4-7 27 -> 7 -> 2 of 114, 93.6 -> 98.6 -> 99.5 %; 8-11 24 -> 2 -> 1 of 113, 93.8 ->
+99.4 -> 99.5 %; 12-15 24 -> 6 -> 0 of 107, 93.1 -> 98.6 -> 99.9 %; 16-19 27 -> 5 -> 2 of 119,
+95.3 -> 99.6 -> 99.8 %; 20-23 19 -> 1 -> 0 of 108, 94.8 -> 99.9 -> 99.9 %. All traced together
 (:func:`~alps_app.picking.tracer.trace_layers`) leaves 0-4 per group. A click costs its own
 trace in the stack and one more per layer retraced: on 20,000 traces with 37 layers 2.6-3.3 s
 (3 retraced on a stack traced together; more on the stack of lone traces of

@@ -1,6 +1,6 @@
 """Edit > Retrace All Layers Together: the layers of a file clicked one at a time retraced
 jointly in a worker with progress and Cancel, one undoable step, against the truth of a hard
-synthetic radargram (``synthetic_close_firn(512, 1000, seed=23)``: clicked one at a time, two
+synthetic radargram (``synthetic_close_firn(512, 1000, seed=19)``: clicked one at a time, two
 layers follow a neighbour; retraced together, none)."""
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from tests.picking.test_click_joint import figures
 def test_retrace_all_layers_together_in_a_worker(
     qtbot, make_window, tmp_path, answers, monkeypatch
 ):
-    rg, truth = synthetic_close_firn(512, 1000, seed=23)
+    rg, truth = synthetic_close_firn(512, 1000, seed=19)
     path = tmp_path / "close_firn.h5"
     write_radargram(path, rg)
     tab = tab_of(make_window())
@@ -44,7 +44,7 @@ def test_retrace_all_layers_together_in_a_worker(
     assert tab.act_retrace_all in tab.table.actions(), "offered in the layer table's menu"
     tab.act_retrace_all.trigger()
     qtbot.waitUntil(lambda: tab.task_panel.busy, timeout=3000)
-    assert "Retracing 11 layers together" in tab.task_panel._label.text()
+    assert "Retracing 14 layers together" in tab.task_panel._label.text()
     assert not tab.act_undo.isEnabled() and not tab.act_retrace_all.isEnabled()
     QTest.mouseClick(tab.task_panel._cancel, Qt.MouseButton.LeftButton)
     gate.set()
@@ -55,7 +55,7 @@ def test_retrace_all_layers_together_in_a_worker(
     tab.wait_idle()
     within, following = figures(np.array([layer.picks for layer in layerset]), truth)
     assert following == 0 and within >= 0.95
-    assert stack.count == steps + 1 and stack.undo_text() == "Retrace 11 layers together"
+    assert stack.count == steps + 1 and stack.undo_text() == "Retrace 14 layers together"
     assert answers["errors"] == []
     assert_undo_redo(tab, layerset, before, "undo restores every layer's picks exactly")
 

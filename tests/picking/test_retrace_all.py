@@ -2,10 +2,10 @@
 ``global`` layers of a file added one click at a time, retraced jointly with their seeds and
 pins, against the truth of a hard synthetic radargram; undo restores every pick exactly.
 
-On ``synthetic_close_firn(512, 1000, seed=23)`` its 11 layers clicked one at a time from the top
-leave 2 resolvable layers following a neighbour and 97.6 % of the traces within 2 samples (a
-click retraces only the layers next to it, see ``test_click_joint``); retraced together, none
-and 99.9 %.
+On ``synthetic_close_firn(512, 1000, seed=19)`` its 14 layers clicked one at a time from the top
+leave 2 resolvable layers following a neighbour and 96.0 % of the traces within 2 samples (a
+click retraces only the layers next to it and those the stack shows off their place, see
+``test_click_joint``); retraced together, none and 99.7 %.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from tests.picking.test_click_joint import figures
 
 @pytest.fixture(scope="module")
 def clicked():
-    rg, truth = synthetic_close_firn(512, 1000, seed=23)
+    rg, truth = synthetic_close_firn(512, 1000, seed=19)
     layerset, stack = LayerSet(radargram=rg), CommandStack()
     for k in range(truth.n_layers):
         stack.push(AddLayer(layerset, truth.visible_seed(k, rg.n_traces // 2), mode="global"))
@@ -48,7 +48,7 @@ def test_retracing_together_fixes_the_layer_that_followed_a_neighbour(clicked):
     assert following == 0
     assert within >= 0.95 and within > within_click
     assert progress == sorted(progress) and progress[-1] >= 0.5
-    assert stack.count == steps + 1 and stack.undo_text() == "Retrace 11 layers together"
+    assert stack.count == steps + 1 and stack.undo_text() == "Retrace 14 layers together"
     for old, layer in zip(before, layerset):
         assert layer.seeds == old.seeds and layer.N == old.N
     retraced = layerset.snapshot()
