@@ -7,8 +7,8 @@ are retraced with it): too long for the GUI thread.
 :class:`NewLayerQueue`
 
 * traces the layer of a small file at once (at most :data:`SYNC_CELLS` samples x traces:
-  8-26 ms with the layers it retraces and the stack review, measured on 1024 x 48 and
-  512 x 97 synthetics with 10 layers; up to 75 ms on 1024 x 97);
+  7-22 ms with the layers it retraces and the stack review, measured on 1024 x 24 and
+  512 x 48 synthetics with 10 layers; up to 47 ms on 1024 x 48, 126 ms on 1024 x 97);
 * otherwise marks the seed as pending in the view (a hollow orange circle) and traces the
   command (:meth:`~alps_app.picking.commands.AddLayer.trace`) in the tab's
   :class:`~alps_app.gui.common.TaskPanel` worker, with Cancel: the click handler returns at once;
@@ -36,7 +36,7 @@ from alps_app.gui.radargram_view import RadargramView
 from alps_app.picking.commands import AddLayer
 from alps_app.picking.layers import LayerSet
 
-SYNC_CELLS = 50_000
+SYNC_CELLS = 25_000
 """Largest file (samples x traces) whose new layers are traced on the GUI thread."""
 
 MakeLayer = Callable[[], AddLayer]

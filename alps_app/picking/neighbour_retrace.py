@@ -26,9 +26,9 @@ walk -> with the review of the stack too): seeds 0-3 26 -> 2 -> 1 of 117 layers,
 99.4 -> 99.5 %; 12-15 24 -> 6 -> 0 of 107, 93.1 -> 98.6 -> 99.9 %; 16-19 27 -> 5 -> 2 of 119,
 95.3 -> 99.6 -> 99.8 %; 20-23 19 -> 1 -> 0 of 108, 94.8 -> 99.9 -> 99.9 %. All traced together
 (:func:`~alps_app.picking.tracer.trace_layers`) leaves 0-4 per group. A click costs its own
-trace in the stack and one more per layer retraced: on 20,000 traces with 37 layers 2.6-3.3 s
-(3 retraced on a stack traced together; more on the stack of lone traces of
-``benchmarks/bench_click.py``) instead of 0.4 s, in the window's worker.
+trace in the stack and one more per layer retraced: on the 20,000 traces with 37 layers traced
+alone of ``benchmarks/bench_click.py`` 4.0-4.4 s (3.1 s with the walk alone, same run) instead
+of 0.4 s, in the window's worker.
 """
 
 from __future__ import annotations
@@ -194,9 +194,11 @@ def _retrace(
     return result if result.status == "ok" else None
 
 
-REVIEW_LAYERS = 4
+REVIEW_LAYERS = 2
 """Most layers a click retraces where the new stack shows them off their place
-(:func:`review_stack`), those nearest the new layer first."""
+(:func:`review_stack`), those nearest the new layer first. Over the seeds 0-23 of
+``benchmarks/accuracy_tracer.py --clicks``, 1 leaves 11 of 678 layers following a neighbour,
+2 and 4 leave 6."""
 
 
 def review_stack(
