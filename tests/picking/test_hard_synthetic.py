@@ -15,7 +15,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from alps_app.picking.commands import AddLayer
 from alps_app.picking.flag_score import FlagScore
+from alps_app.picking.layers import LayerSet
 from alps_app.picking.tracer import PreparedRadargram, trace_layers
 from alps_app.synthetic import synthetic_close_firn
 
@@ -97,20 +99,45 @@ HELD_OUT = [(8, 12)]
 """Full-size seeds held out from the tuning of the joint tracing (seeds 0-3): every layer
 seeded, the acceptance of issue 11 over the resolvable layers of the set together."""
 
+HELD_OUT_CLICKS = [(4, 8)]
+"""Full-size seeds whose layers are clicked one at a time from the top, as the window adds
+them (:class:`~alps_app.picking.commands.AddLayer`, each traced with the layers clicked before
+it): 27 of their 114 resolvable layers followed a neighbour with each click traced in its
+stack alone, 7 with the layers beside it retraced too, 2 once the other layers the stack shows
+off their place are retraced as well (:mod:`alps_app.picking.neighbour_retrace`)."""
+
+
+def traced_together(rg, starts: list[tuple[int, int]]) -> list:
+    return trace_layers(PreparedRadargram(rg.data), starts)
+
+
+def clicked_one_at_a_time(rg, starts: list[tuple[int, int]]) -> list:
+    layerset = LayerSet(radargram=rg)
+    for start in starts:
+        AddLayer(layerset, start).do()
+    return list(layerset)
+
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seeds", HELD_OUT, ids=lambda s: f"seeds{s[0]}-{s[1] - 1}")
-def test_held_out_radargrams_meet_the_acceptance(seeds):
-    within, following = [], 0
+@pytest.mark.parametrize(
+    "seeds, trace",
+    [(s, traced_together) for s in HELD_OUT]
+    + [(s, clicked_one_at_a_time) for s in HELD_OUT_CLICKS],
+    ids=lambda v: f"seeds{v[0]}-{v[1] - 1}" if isinstance(v, tuple) else v.__name__,
+)
+def test_held_out_radargrams_meet_the_acceptance(seeds, trace):
+    within, following, score = [], 0, FlagScore()
     for seed in range(*seeds):
         rg, truth = synthetic_close_firn(seed=seed)
-        starts = [truth.visible_seed(k, 1000) for k in range(truth.n_layers)]
-        results = trace_layers(PreparedRadargram(rg.data), starts)
+        results = trace(rg, [truth.visible_seed(k, 1000) for k in range(truth.n_layers)])
         for k in np.flatnonzero(truth.resolvable):
             picks, rows = results[k].picks, truth.peak_rows
             err = np.abs(picks - rows[k])
             within.append(np.mean((picks >= 0) & (err <= 2)))
             on_other = np.abs(np.delete(rows, k, axis=0) - picks).min(axis=0)
             following += int(np.sum((on_other <= 2) & (err > 4)) >= 20)
+            score.add(picks, rows[k], results[k].low_confidence)
     assert np.mean(within) >= 0.95
     assert following <= len(within) / 20
+    assert score.wrong > 0 and score.catch >= 0.8
+    assert score.false_rate <= 0.05
