@@ -229,28 +229,22 @@ def review_stack(
     trace.
     """
     task = ensure_task(task)
-    picks = np.array(
-        [retraced[k].picks if k in retraced else layer.picks for k, layer in enumerate(layers)],
-        np.int64,
-    )
-    anchors = seed_traces(layers, 0)  # read only for the layers of `review`, all seeded
+    picks = np.array([_latest(layer, retraced.get(k)).picks for k, layer in enumerate(layers)])
+    t = layers[new].seeds[0][0]
+    anchors = seed_traces(layers, t)
     review = [
         k for k, layer in enumerate(layers) if k != new and k not in retraced and retraceable(layer)
     ]
     shown = stack_flags(picks, anchors, review)
     left = {k: shown[k] & (picks[k] >= 0) for k in review}
     flags = {k: layers[k].low_confidence | left[k] for k in review}
-    t = layers[new].seeds[0][0]
     depth = {int(k): n for n, k in enumerate(np.argsort(picks[:, t], kind="stable"))}
     chosen = sorted(
         (k for k in review if np.count_nonzero(left[k]) >= MOVE_TRACES),
         key=lambda k: abs(depth[k] - depth[new]) if picks[k, t] >= 0 else len(layers),
     )[:REVIEW_LAYERS]
     confidence = np.array(
-        [
-            retraced[k].confidence if k in retraced else layer.confidence
-            for k, layer in enumerate(layers)
-        ]
+        [_latest(layer, retraced.get(k)).confidence for k, layer in enumerate(layers)]
     )
     results: dict[int, TraceResult] = {}
     for done, k in enumerate(chosen):
@@ -271,3 +265,8 @@ def review_stack(
         k: f for k, f in flags.items() if k not in results and np.any(f & ~layers[k].low_confidence)
     }
     return results, gained
+
+
+def _latest(layer: Layer, result: TraceResult | None) -> Layer | TraceResult:
+    """The layer's new trace if a click retraced it (``result``), else the layer as it is."""
+    return layer if result is None else result
