@@ -194,9 +194,9 @@ def test_a_layer_traced_alone_is_flagged_where_the_layers_picked_since_leave_it(
 
 def test_the_layers_a_stack_shows_off_their_place_are_put_back_on_their_reflectors():
     """``synthetic_close_firn(seed=13)``: its two top layers, clicked first, follow the layer
-    below them over a third to a half of the file, and the retrace of the second beside the
-    third click is refused (its own flags do not prefer it). Once the stack shows them off
-    their place, a click puts them both back, names them, and undoes exactly."""
+    below them over a third to a half of the file; the walk beside the third click does not
+    move the second back (its own flags do not prefer the move). The stack flags them off
+    their place, and the third and fourth clicks put both back, name them, and undo exactly."""
     rg, truth = synthetic_close_firn(seed=13)
     layerset, stack = LayerSet(radargram=rg), CommandStack()
     for k in range(2):
