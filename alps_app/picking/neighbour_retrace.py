@@ -82,10 +82,10 @@ def moved_traces(old: np.ndarray, new: np.ndarray) -> np.ndarray:
     return ((old >= 0) != (new >= 0)) | (np.abs(new - old) > MOVE_ROWS)
 
 
-def moved(old: np.ndarray, new: np.ndarray) -> bool:
-    """Whether picks ``new`` left ``old`` (:func:`moved_traces`) on :data:`MOVE_TRACES` traces
-    or more."""
-    return int(np.count_nonzero(moved_traces(old, new))) >= MOVE_TRACES
+def moved(left: np.ndarray) -> bool:
+    """Whether a retrace moved a layer: ``left`` (bool ``[trace]``, :func:`moved_traces`) on
+    :data:`MOVE_TRACES` traces or more."""
+    return int(np.count_nonzero(left)) >= MOVE_TRACES
 
 
 def _clears_flags(old_flags: np.ndarray, new_flags: np.ndarray, left: np.ndarray) -> bool:
@@ -133,8 +133,7 @@ def retrace_neighbours(
         retraced, or whose retrace failed, is absent).
     """
     task = ensure_task(task)
-    picks = np.array([layer.picks for layer in layers], np.int64)
-    confidence = np.array([layer.confidence for layer in layers], float)
+    picks, confidence = _stack_arrays(layers, {})
     t = layers[new].seeds[0][0]
     seeds = seed_traces(layers, t)
     at_seed = [k for k in np.argsort(picks[:, t], kind="stable") if picks[k, t] >= 0]
@@ -158,7 +157,7 @@ def retrace_neighbours(
             if result is None:
                 break
             left = moved_traces(picks[k], result.picks)
-            went = int(np.count_nonzero(left)) >= MOVE_TRACES
+            went = moved(left)
             if went and not (
                 _clears_flags(layer.low_confidence, result.low_confidence, left)
                 or _sat_on(picks[k], picks[beside], left)
@@ -229,13 +228,13 @@ def review_stack(
     trace.
     """
     task = ensure_task(task)
-    picks = np.array([_latest(layer, retraced.get(k)).picks for k, layer in enumerate(layers)])
+    picks, confidence = _stack_arrays(layers, retraced)
     t = layers[new].seeds[0][0]
-    anchors = seed_traces(layers, t)
+    seeds = seed_traces(layers, t)
     review = [
         k for k, layer in enumerate(layers) if k != new and k not in retraced and retraceable(layer)
     ]
-    shown = stack_flags(picks, anchors, review)
+    shown = stack_flags(picks, seeds, review)
     left = {k: shown[k] & (picks[k] >= 0) for k in review}
     flags = {k: layers[k].low_confidence | left[k] for k in review}
     depth = {int(k): n for n, k in enumerate(np.argsort(picks[:, t], kind="stable"))}
@@ -243,21 +242,16 @@ def review_stack(
         (k for k in review if np.count_nonzero(left[k]) >= MOVE_TRACES),
         key=lambda k: abs(depth[k] - depth[new]) if picks[k, t] >= 0 else len(layers),
     )[:REVIEW_LAYERS]
-    confidence = np.array(
-        [_latest(layer, retraced.get(k)).confidence for k, layer in enumerate(layers)]
-    )
     results: dict[int, TraceResult] = {}
     for done, k in enumerate(chosen):
         layer = layers[k]
         task.check(f"retracing {layer.name} in the new stack")
-        result = _retrace(prepared, layer, k, picks, confidence, anchors)
+        result = _retrace(prepared, layer, k, picks, confidence, seeds)
         task.progress((done + 1) / len(chosen), f"Retraced {layer.name}")
         if result is None:
             continue
         went = moved_traces(picks[k], result.picks)
-        if np.count_nonzero(went) < MOVE_TRACES or not _clears_flags(
-            flags[k], result.low_confidence, went
-        ):
+        if not (moved(went) and _clears_flags(flags[k], result.low_confidence, went)):
             continue
         results[k] = result
         picks[k], confidence[k] = result.picks, result.confidence
@@ -267,6 +261,13 @@ def review_stack(
     return results, gained
 
 
-def _latest(layer: Layer, result: TraceResult | None) -> Layer | TraceResult:
-    """The layer's new trace if a click retraced it (``result``), else the layer as it is."""
-    return layer if result is None else result
+def _stack_arrays(
+    layers: Sequence[Layer], retraced: dict[int, TraceResult]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Picks (int64) and confidence (float) ``[layer, trace]`` of ``layers``, those of
+    ``retraced`` (index -> new trace) at their new values: copies, changed as the walk goes."""
+    latest = [retraced.get(k, layer) for k, layer in enumerate(layers)]
+    return (
+        np.array([x.picks for x in latest], np.int64),
+        np.array([x.confidence for x in latest], float),
+    )

@@ -131,15 +131,15 @@ def test_retracing_all_layers_together_clears_the_mark_and_undo_restores_it(firs
 def test_moved_counts_the_traces_left_by_more_than_the_move_rows():
     old = np.full(100, 50)
     near = old + MOVE_ROWS  # every pick within the move rows: not a move
-    assert not moved(old, near)
+    assert not moved(moved_traces(old, near))
     far = old.copy()
     far[: MOVE_TRACES - 1] += MOVE_ROWS + 1
-    assert not moved(old, far)
+    assert not moved(moved_traces(old, far))
     far[MOVE_TRACES - 1] += MOVE_ROWS + 1
-    assert moved(old, far)
+    assert moved(moved_traces(old, far))
     untraced = old.copy()
     untraced[:MOVE_TRACES] = -1
-    assert moved(old, untraced)
+    assert moved(moved_traces(old, untraced))
 
 
 def test_only_unedited_global_layers_with_one_seed_are_retraceable():
